@@ -1,0 +1,22 @@
+# Plain C++17 + GLM: no VTK, ITK or Qt here (DESIGN.md).
+find_package(glm REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(LAOCore STATIC
+  AttributeMap.cxx
+  Camera.cxx
+  Classification.cxx
+  ImageMetrics.cxx
+  LAOParameters.cxx
+  LAOReference.cxx
+  Phantom.cxx
+  RayDirections.cxx
+  Renderer.cxx
+  TransferFunction.cxx
+  Volume.cxx
+  VolumeProperty.cxx
+)
+target_include_directories(LAOCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(LAOCore PUBLIC glm::glm Threads::Threads)
+# Static, but linked into Slicer's shared module libraries in Slicer mode.
+set_target_properties(LAOCore PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,64 @@
+#include "Classification.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lao {
+
+HURange scalarRange(const Volume& v) {
+  if (v.voxels.empty()) throw Error("scalarRange: the volume has no voxels");
+  const auto mm = std::minmax_element(v.voxels.begin(), v.voxels.end());
+  return {*mm.first, *mm.second};
+}
+
+double opacityUnitDistance(const LAOParameters& p, const Geometry& g) {
+  if (p.opacityUnitDistance > 0.0) return p.opacityUnitDistance;
+  return std::min({g.spacing.x, g.spacing.y, g.spacing.z});
+}
+
+double laoOpacity(const VolumeProperty& vp, const LAOParameters& p, double hu) {
+  const double a = p.absorption.enabled ? p.absorption.opacity.evaluate(hu) : vp.scalarOpacity.evaluate(hu);
+  return std::clamp(a, 0.0, 1.0);
+}
+
+double emissionStrength(const LAOParameters& p, double hu, glm::dvec3* color) {
+  if (!p.emission.enabled) {
+    *color = glm::dvec3(0.0);
+    return 0.0;
+  }
+  *color = p.emission.color.evaluate(hu);
+  return p.emission.gain * std::max(0.0, p.emission.strength.evaluate(hu));
+}
+
+LookupTable<LAOSample> makeLAOTable(const VolumeProperty& vp, const LAOParameters& p, HURange r, double step,
+                                    double unitDistance) {
+  LookupTable<LAOSample> t;
+  t.lo = r.lo;
+  t.values.resize(static_cast<std::size_t>(r.hi - r.lo + 1));
+  const double exponent = step / (2.0 * unitDistance);
+  for (int hu = r.lo; hu <= r.hi; ++hu) {
+    glm::dvec3 color;
+    const double s = emissionStrength(p, hu, &color);
+    LAOSample& e = t.values[hu - r.lo];
+    e.halfT = static_cast<float>(std::pow(1.0 - laoOpacity(vp, p, hu), exponent));
+    e.emission = glm::vec3(color * s);
+  }
+  return t;
+}
+
+LookupTable<RenderSample> makeRenderTable(const VolumeProperty& vp, const LAOParameters& p, HURange r) {
+  LookupTable<RenderSample> t;
+  t.lo = r.lo;
+  t.values.resize(static_cast<std::size_t>(r.hi - r.lo + 1));
+  for (int hu = r.lo; hu <= r.hi; ++hu) {
+    glm::dvec3 ecolor;
+    const double s = emissionStrength(p, hu, &ecolor);
+    RenderSample& e = t.values[hu - r.lo];
+    e.colorOpacity = glm::vec4(glm::vec3(vp.color.evaluate(hu)),
+                               static_cast<float>(std::clamp(vp.scalarOpacity.evaluate(hu), 0.0, 1.0)));
+    e.emission = glm::vec3(ecolor * s);
+  }
+  return t;
+}
+
+} // namespace lao

@@ -1,0 +1,21 @@
+#pragma once
+// Engine errors: what failed, the offending value and what was expected (DESIGN.md, "Errors").
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace lao {
+
+class Error : public std::runtime_error {
+public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+// Builds a message from streamable parts: throw Error(cat("radius ", r, " mm: expected > 0")).
+template <typename... Args> std::string cat(const Args&... args) {
+  std::ostringstream s;
+  (s << ... << args);
+  return s.str();
+}
+
+} // namespace lao

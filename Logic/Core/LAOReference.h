@@ -1,0 +1,68 @@
+#pragma once
+// CPU reference of Local Ambient Occlusion on the full-resolution volume (LAO-method.md, Eq. 3-9).
+// It is the ground truth the multiresolution and GL paths are tested against, so it favours exactness:
+// double-precision setup, float accumulation, no approximations beyond the stated discretisation.
+#include "Classification.h"
+#include "LAOParameters.h"
+#include "Volume.h"
+#include "VolumeProperty.h"
+
+#include <atomic>
+#include <functional>
+#include <vector>
+
+namespace lao {
+
+struct LAOComputeOptions {
+  unsigned threads = 0;                      // 0 = all cores
+  bool skipEmpty = true;                     // skip voxels that no visible cell touches (see .cxx)
+  std::function<void(double)> progress;      // fraction done in [0, 1], called from the calling thread
+  const std::atomic<bool>* cancel = nullptr; // set to stop; the result then stays at the previous step
+};
+
+class LAOReference {
+public:
+  // The volume must outlive this object. Throws lao::Error for invalid parameters or volumes < 2 voxels wide.
+  LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p);
+
+  int directionCount() const { return static_cast<int>(dirs_.size()); }
+  int directionsDone() const { return done_; }
+  const std::vector<glm::dvec3>& directions() const { return dirs_; }
+  const std::vector<double>& weights() const { return weights_; }
+  int samplesPerRay() const { return samples_; }
+  double step() const { return step_; } // Delta, mm
+
+  // Eq. 9: adds the next n directions (A^k = (1/k) w_k A_k + (1 - 1/k) A^{k-1}). Returns false when
+  // cancelled, leaving the result at the previous count.
+  bool addDirections(int n, const LAOComputeOptions& opt = {});
+  bool computeAll(const LAOComputeOptions& opt = {}) { return addDirections(directionCount() - done_, opt); }
+  const LightVolume& result() const { return light_; }
+  double raySamples() const { return samplesTaken_; } // samples evaluated so far (statistics)
+
+  // A_k(x) of Eq. 6 (with Eq. 8's emission) for one voxel and direction, unweighted.
+  glm::vec3 directionalLight(const glm::ivec3& voxel, int direction) const;
+  // Eq. 7 at one voxel over all directions, independent of the progressive state.
+  glm::vec3 incidentLight(const glm::ivec3& voxel) const;
+
+private:
+  struct Ray;
+  glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
+  bool voxelVisible(int i, int j, int k) const;
+  bool voxelClipped(const glm::vec3& ijk) const;
+
+  const Volume& ct_;
+  LAOParameters params_;
+  std::vector<glm::dvec3> dirs_;
+  std::vector<double> weights_;
+  LookupTable<LAOSample> table_;
+  std::vector<int> visiblePrefix_; // prefix count of HU with non-zero rendering opacity, for skipEmpty
+  int huLo_ = 0;
+  std::vector<glm::vec4> clipIndex_; // clip planes in index space: keep dot(xyz, ijk) + w >= 0
+  double step_ = 0.0;
+  int samples_ = 0;
+  int done_ = 0;
+  LightVolume light_;
+  double samplesTaken_ = 0.0;
+};
+
+} // namespace lao

@@ -1,0 +1,57 @@
+#pragma once
+// One image type for every voxel grid: CT in HU, incident light, masks. Geometry follows ITK/DICOM:
+// physical = origin + direction * (spacing .* index), in LPS patient coordinates (mm). Slicer shows RAS:
+// RAS = diag(-1,-1,1) * LPS; the NRRD writer records "space: left-posterior-superior" so Slicer converts.
+#include "Error.h"
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace lao {
+
+struct Geometry {
+  glm::ivec3 dims{0};        // voxels along i, j, k
+  glm::dvec3 spacing{1.0};   // mm between voxel centres along i, j, k
+  glm::dvec3 origin{0.0};    // LPS position of voxel (0,0,0) centre, mm
+  glm::dmat3 direction{1.0}; // columns: LPS unit vectors of the i, j, k axes
+
+  std::size_t voxelCount() const {
+    return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) *
+           static_cast<std::size_t>(dims.z);
+  }
+  glm::dvec3 indexToPhysical(const glm::dvec3& ijk) const { return origin + direction * (spacing * ijk); }
+  // direction is orthonormal (checked by validate()), so its inverse is its transpose.
+  glm::dvec3 physicalToIndex(const glm::dvec3& p) const {
+    return (glm::transpose(direction) * (p - origin)) / spacing;
+  }
+  // A physical direction (mm) expressed as a step in continuous index units.
+  glm::dvec3 physicalToIndexVector(const glm::dvec3& v) const {
+    return (glm::transpose(direction) * v) / spacing;
+  }
+  // Throws lao::Error when dims/spacing are not positive or direction is not orthonormal.
+  void validate(const char* what) const;
+  bool sameGrid(const Geometry& o, double tol = 1e-6) const;
+};
+
+template <typename T> struct Image {
+  Geometry geometry;
+  std::vector<T> voxels; // i fastest, then j, then k
+
+  Image() = default;
+  explicit Image(const Geometry& g, const T& fill = T{}) : geometry(g), voxels(g.voxelCount(), fill) {}
+
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * geometry.dims.y + j) * geometry.dims.x + i;
+  }
+  T& at(int i, int j, int k) { return voxels[index(i, j, k)]; }
+  const T& at(int i, int j, int k) const { return voxels[index(i, j, k)]; }
+  const glm::ivec3& dims() const { return geometry.dims; }
+};
+
+using Volume = Image<std::int16_t>;   // CT in Hounsfield units
+using LightVolume = Image<glm::vec3>; // LAO incident light, RGB (ambient grey + gathered emission)
+
+} // namespace lao

@@ -1,0 +1,317 @@
+// Series discovery (ITK GDCMSeriesFileNames), per-file headers (gdcm::Scanner), sorting along the slice
+// normal and the regularity checks that decide between a plain stack, resampling and refusal.
+#include "IOInternal.h"
+
+#include <gdcmScanner.h>
+#include <gdcmTag.h>
+#include <itkGDCMSeriesFileNames.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace fs = std::filesystem;
+
+namespace lao::detail {
+namespace {
+
+const gdcm::Tag kSeriesUid(0x0020, 0x000e), kModality(0x0008, 0x0060), kDescription(0x0008, 0x103e),
+    kIpp(0x0020, 0x0032), kIop(0x0020, 0x0037), kPixelSpacing(0x0028, 0x0030), kRows(0x0028, 0x0010),
+    kColumns(0x0028, 0x0011);
+
+// Parses a backslash-separated DICOM DS/IS value; returns how many numbers were read.
+int parseNumbers(const char* text, double* out, int maxCount) {
+  if (!text) return 0;
+  int n = 0;
+  const char* p = text;
+  while (n < maxCount && *p) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p) break;
+    out[n++] = v;
+    p = end;
+    while (*p == ' ' || *p == '\\') ++p;
+  }
+  return n;
+}
+
+std::string value(const gdcm::Scanner& s, const std::string& file, const gdcm::Tag& tag) {
+  const char* v = s.GetValue(file.c_str(), tag);
+  return v ? trim(v) : std::string();
+}
+
+SliceHeader readHeader(const gdcm::Scanner& s, const std::string& file) {
+  SliceHeader h;
+  h.file = file;
+  double v[6];
+  if (parseNumbers(s.GetValue(file.c_str(), kIpp), v, 3) == 3) {
+    h.ipp = {v[0], v[1], v[2]};
+    h.hasIpp = true;
+  }
+  if (parseNumbers(s.GetValue(file.c_str(), kIop), v, 6) == 6) {
+    h.row = {v[0], v[1], v[2]};
+    h.col = {v[3], v[4], v[5]};
+    h.hasIop = true;
+  }
+  if (parseNumbers(s.GetValue(file.c_str(), kPixelSpacing), v, 2) == 2) {
+    h.pixelSpacing = {v[0], v[1]};
+    h.hasPixelSpacing = true;
+  }
+  if (parseNumbers(s.GetValue(file.c_str(), kRows), v, 1) == 1) h.rows = static_cast<int>(v[0]);
+  if (parseNumbers(s.GetValue(file.c_str(), kColumns), v, 1) == 1) h.columns = static_cast<int>(v[0]);
+  return h;
+}
+
+std::string fileName(const std::string& path) {
+  return fs::path(path).filename().string();
+}
+
+// Files worth a warning when no series claims them: DICOM by name or by the "DICM" magic at byte 128
+// (README/LICENSE files beside a series are not).
+bool looksLikeDicom(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".dcm" || ext == ".dicom" || ext == ".ima") return true;
+  std::ifstream in(path, std::ios::binary);
+  char magic[132] = {};
+  return in.read(magic, sizeof magic) && std::string(magic + 128, 4) == "DICM";
+}
+
+std::string vecString(const glm::dvec3& v) {
+  return cat("(", v.x, ", ", v.y, ", ", v.z, ")");
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Joins at most `shown` items and says how many more there were.
+std::string joinSome(const std::vector<std::string>& items, std::size_t shown = 4) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size() && i < shown; ++i) s += (i ? "; " : "") + items[i];
+  if (items.size() > shown) s += cat("; and ", items.size() - shown, " more");
+  return s;
+}
+
+} // namespace
+
+std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
+  std::error_code ec;
+  if (!fs::exists(folder, ec)) throw Error(cat("DICOM folder '", folder, "' does not exist"));
+  if (!fs::is_directory(folder, ec)) throw Error(cat("'", folder, "' is not a folder"));
+  std::set<std::string> allFiles;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (e.is_regular_file(ec)) allFiles.insert(e.path().string());
+  if (ec) throw Error(cat("cannot list DICOM folder '", folder, "': ", ec.message()));
+  if (allFiles.empty()) throw Error(cat("DICOM folder '", folder, "' is empty (no files)"));
+
+  // Group by SeriesInstanceUID only: UseSeriesDetails would split one series by extra tags (series number,
+  // thickness, ...), but users name series by UID; consistency within a series is checked in
+  // planSeriesLayout.
+  auto names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(false);
+  names->SetRecursive(false);
+  names->SetLoadSequences(false);
+  names->SetLoadPrivateTags(false);
+  std::vector<std::vector<std::string>> groups;
+  try {
+    names->SetDirectory(folder);
+    for (const std::string& uid : names->GetSeriesUIDs()) groups.push_back(names->GetFileNames(uid));
+  } catch (const itk::ExceptionObject& e) {
+    throw Error(cat("scanning DICOM folder '", folder, "' failed: ", e.GetDescription()));
+  }
+  groups.erase(std::remove_if(groups.begin(), groups.end(), [](const auto& g) { return g.empty(); }),
+               groups.end());
+  if (groups.empty())
+    throw Error(cat("no DICOM files among the ", allFiles.size(), " files in folder '", folder, "'"));
+
+  gdcm::Scanner scanner;
+  for (const gdcm::Tag& t : {kSeriesUid, kModality, kDescription, kIpp, kIop, kPixelSpacing, kRows, kColumns})
+    scanner.AddTag(t);
+  std::vector<std::string> claimed;
+  for (const auto& g : groups) claimed.insert(claimed.end(), g.begin(), g.end());
+  scanner.Scan(claimed);
+
+  std::set<std::string> claimedSet;
+  std::vector<SeriesScan> result;
+  for (const auto& files : groups) {
+    SeriesScan s;
+    s.folder = folder;
+    for (const std::string& f : files) {
+      if (!scanner.IsKey(f.c_str())) continue; // ITK listed it but its header cannot be parsed
+      s.slices.push_back(readHeader(scanner, f));
+      claimedSet.insert(fs::path(f).string());
+    }
+    if (s.slices.empty()) continue;
+    const std::string& first = s.slices.front().file;
+    s.info.uid = value(scanner, first, kSeriesUid);
+    s.info.modality = value(scanner, first, kModality);
+    s.info.description = value(scanner, first, kDescription);
+    s.info.rows = s.slices.front().rows;
+    s.info.columns = s.slices.front().columns;
+    // Sort along the normal of the first slice; without full geometry keep ITK's order (reading refuses).
+    const bool sortable = std::all_of(s.slices.begin(), s.slices.end(),
+                                      [](const SliceHeader& h) { return h.hasIpp && h.hasIop; });
+    if (sortable) {
+      const glm::dvec3 n = glm::normalize(glm::cross(s.slices.front().row, s.slices.front().col));
+      for (SliceHeader& h : s.slices) h.position = glm::dot(h.ipp, n);
+      std::stable_sort(s.slices.begin(), s.slices.end(), [](const SliceHeader& a, const SliceHeader& b) {
+        return a.position != b.position ? a.position < b.position : a.file < b.file;
+      });
+    }
+    for (const SliceHeader& h : s.slices) s.info.files.push_back(h.file);
+    s.info.sliceCount = s.slices.size();
+    result.push_back(std::move(s));
+  }
+  if (result.empty())
+    throw Error(
+        cat("no readable DICOM files among the ", allFiles.size(), " files in folder '", folder, "'"));
+  std::vector<std::string> ignored;
+  for (const std::string& f : allFiles)
+    if (!claimedSet.count(f) && looksLikeDicom(f)) ignored.push_back(f);
+  for (SeriesScan& s : result) s.ignoredFiles = ignored;
+  std::stable_sort(result.begin(), result.end(), [](const SeriesScan& a, const SeriesScan& b) {
+    return a.info.sliceCount > b.info.sliceCount;
+  });
+  return result;
+}
+
+SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample) {
+  const auto& sl = series.slices;
+  const std::string what = cat("DICOM series ", series.info.uid, " in '", series.folder, "'");
+  for (const SliceHeader& h : sl) {
+    if (!h.hasIpp) throw Error(cat(what, ": '", h.file, "' has no ImagePositionPatient (0020,0032)"));
+    if (!h.hasIop) throw Error(cat(what, ": '", h.file, "' has no ImageOrientationPatient (0020,0037)"));
+    if (!h.hasPixelSpacing) throw Error(cat(what, ": '", h.file, "' has no PixelSpacing (0028,0030)"));
+    if (h.rows <= 0 || h.columns <= 0)
+      throw Error(cat(what, ": '", h.file, "' has ", h.columns, " x ", h.rows, " pixels, expected >= 1"));
+    if (!(h.pixelSpacing[0] > 0.0) || !(h.pixelSpacing[1] > 0.0))
+      throw Error(cat(what, ": '", h.file, "' has PixelSpacing ", h.pixelSpacing[0], "\\", h.pixelSpacing[1],
+                      ", expected > 0"));
+  }
+  const SliceHeader& f = sl.front();
+  for (const SliceHeader& h : sl) {
+    if (h.rows != f.rows || h.columns != f.columns)
+      throw Error(cat(what, ": '", h.file, "' has ", h.columns, " x ", h.rows, " pixels but '", f.file,
+                      "' has ", f.columns, " x ", f.rows));
+    if (glm::length(h.pixelSpacing - f.pixelSpacing) > 1e-4)
+      throw Error(cat(what, ": '", h.file, "' has PixelSpacing ", h.pixelSpacing[0], "\\", h.pixelSpacing[1],
+                      " but '", f.file, "' has ", f.pixelSpacing[0], "\\", f.pixelSpacing[1]));
+    if (glm::length(h.row - f.row) > 1e-4 || glm::length(h.col - f.col) > 1e-4)
+      throw Error(cat(what, ": orientation changes within the series: '", h.file, "' has row ",
+                      vecString(h.row), " column ", vecString(h.col), " but '", f.file, "' has row ",
+                      vecString(f.row), " column ", vecString(f.col)));
+  }
+  const double lr = glm::length(f.row), lc = glm::length(f.col);
+  if (lr < 0.5 || lc < 0.5 || glm::length(glm::cross(f.row, f.col)) < 0.1 * lr * lc)
+    throw Error(cat(what, ": ImageOrientationPatient row ", vecString(f.row), " column ", vecString(f.col),
+                    " in '", f.file, "' does not span a plane"));
+
+  std::vector<std::string> issues;
+  const double rc = glm::dot(f.row, f.col);
+  if (std::abs(lr - 1) > 1e-3 || std::abs(lc - 1) > 1e-3 || std::abs(rc) > 1e-3)
+    issues.push_back(cat("ImageOrientationPatient row ", vecString(f.row), " column ", vecString(f.col),
+                         " is not orthonormal (|row| = ", lr, ", |column| = ", lc, ", row.column = ", rc,
+                         ")"));
+  // The output frame: row direction, column direction made orthogonal to it, and the slice normal.
+  const glm::dvec3 u = glm::normalize(f.row);
+  const glm::dvec3 v = glm::normalize(f.col - glm::dot(f.col, u) * u);
+  const glm::dvec3 w = glm::cross(u, v);
+
+  const std::size_t n = sl.size();
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    if (sl[i + 1].position - sl[i].position < 1e-3)
+      throw Error(cat(what, ": '", fileName(sl[i].file), "' and '", fileName(sl[i + 1].file),
+                      "' lie at the same position ", sl[i].position,
+                      " mm along the slice normal (duplicate slices?)"));
+
+  // Gantry tilt / shear: consecutive positions must differ only along the normal.
+  const double inPlaneTol = std::max(0.01, 0.01 * std::min(f.pixelSpacing[0], f.pixelSpacing[1]));
+  double worstOffset = 0.0;
+  std::size_t worst = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const glm::dvec3 q = sl[i].ipp - f.ipp;
+    const double off = glm::length(q - glm::dot(q, w) * w);
+    if (off > worstOffset) worstOffset = off, worst = i;
+  }
+  if (worstOffset > inPlaneTol) {
+    const double angle = std::atan2(worstOffset, sl[worst].position - f.position) * 180.0 / M_PI;
+    issues.push_back(cat("slice positions are not along the slice normal (gantry tilt or shear): '",
+                         fileName(sl[worst].file), "' is displaced ", worstOffset,
+                         " mm within the slice plane from '", fileName(f.file), "' (", angle, " degrees)"));
+  }
+
+  double spacingZ = 1.0;
+  if (n >= 2) {
+    std::vector<double> gaps;
+    for (std::size_t i = 0; i + 1 < n; ++i) gaps.push_back(sl[i + 1].position - sl[i].position);
+    const double m = median(gaps);
+    const double tol = std::max(0.01, 0.01 * m);
+    std::vector<std::string> missing, uneven;
+    for (std::size_t i = 0; i < gaps.size(); ++i) {
+      const double g = gaps[i];
+      if (std::abs(g - m) <= tol) continue;
+      const std::string where = cat(" between ", sl[i].position, " mm ('", fileName(sl[i].file), "') and ",
+                                    sl[i + 1].position, " mm ('", fileName(sl[i + 1].file), "')");
+      const double k = std::round(g / m);
+      if (k >= 2 && std::abs(g - k * m) <= tol * k)
+        missing.push_back(cat(k - 1, " slice(s) missing: gap of ", g, " mm", where));
+      else
+        uneven.push_back(cat("gap of ", g, " mm", where));
+    }
+    if (!missing.empty())
+      issues.push_back(cat("missing slices (slice spacing ", m, " mm): ", joinSome(missing)));
+    if (!uneven.empty())
+      issues.push_back(
+          cat("non-uniform slice spacing (median ", m, " mm, tolerance ", tol, " mm): ", joinSome(uneven)));
+    spacingZ = allowResample && !issues.empty() ? m : (sl.back().position - f.position) / double(n - 1);
+  }
+
+  SeriesLayout layout;
+  Geometry& g = layout.geometry;
+  g.direction = glm::dmat3(u, v, w);
+  g.spacing = {f.pixelSpacing[1], f.pixelSpacing[0], spacingZ};
+  if (issues.empty()) {
+    g.dims = {f.columns, f.rows, static_cast<int>(n)};
+    g.origin = f.ipp;
+    g.validate(what.c_str());
+    return layout;
+  }
+  if (!allowResample)
+    throw Error(cat(what, ": ", joinSome(issues),
+                    ". Set ReadOptions::resample (CLI --resample) to resample it onto a "
+                    "regular grid"));
+
+  // Regular grid covering every slice's footprint, axes u, v, w; planes spaced by the median gap.
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const SliceHeader& h : sl)
+    for (int c = 0; c < 4; ++c) {
+      const glm::dvec3 p = h.ipp + double(c & 1 ? h.columns - 1 : 0) * h.pixelSpacing[1] * h.row +
+                           double(c & 2 ? h.rows - 1 : 0) * h.pixelSpacing[0] * h.col;
+      const glm::dvec3 q(glm::dot(p, u), glm::dot(p, v), glm::dot(p, w));
+      lo = glm::min(lo, q);
+      hi = glm::max(hi, q);
+    }
+  for (int a = 0; a < 3; ++a)
+    g.dims[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / g.spacing[a] + 1e-3)) + 1;
+  g.origin = lo.x * u + lo.y * v + lo.z * w;
+  g.validate(what.c_str());
+  layout.resample = true;
+  layout.resampleReason = joinSome(issues);
+  return layout;
+}
+
+} // namespace lao::detail
+
+namespace lao {
+std::vector<DicomSeriesInfo> listDicomSeries(const std::string& folder) {
+  std::vector<DicomSeriesInfo> out;
+  for (detail::SeriesScan& s : detail::scanDicomFolder(folder)) out.push_back(std::move(s.info));
+  return out;
+}
+} // namespace lao

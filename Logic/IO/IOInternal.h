@@ -1,0 +1,61 @@
+#pragma once
+// Private to LAOIO: the pieces the DICOM scanner, the DICOM reader and VolumeIO share.
+#include "DicomSeriesReader.h"
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lao::detail {
+
+// Header fields of one DICOM file that decide where its pixels lie.
+struct SliceHeader {
+  std::string file;
+  glm::dvec3 ipp{0.0};                   // ImagePositionPatient (0020,0032), LPS mm
+  glm::dvec3 row{1, 0, 0}, col{0, 1, 0}; // ImageOrientationPatient (0020,0037) [0..2], [3..5]
+  glm::dvec2 pixelSpacing{1.0};          // (0028,0030) as stored: [0] between rows, [1] between columns
+  int rows = 0, columns = 0;
+  bool hasIpp = false, hasIop = false, hasPixelSpacing = false;
+  double position = 0.0; // dot(ipp, normal), the sort key
+};
+
+struct SeriesScan {
+  DicomSeriesInfo info;
+  std::vector<SliceHeader> slices; // sorted like info.files
+  std::string folder;
+  std::vector<std::string> ignoredFiles; // DICOM-looking files in the folder that no series claimed
+};
+
+// Throws for a missing/empty folder or one without DICOM files; series largest first.
+std::vector<SeriesScan> scanDicomFolder(const std::string& folder);
+
+// Where the voxels of a series go: either a plain stack (slice k -> plane k) or a resampled grid.
+struct SeriesLayout {
+  Geometry geometry;
+  bool resample = false;
+  std::string resampleReason; // what made the stack irregular (empty when not resampled)
+};
+
+// Checks the stack (consistent sizes, orthonormal IOP, duplicates, tilt, gaps) and throws lao::Error for
+// an irregular stack unless resample is allowed.
+SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample);
+
+// Resamples sorted slices (rows*columns floats each, in slice order) onto layout.geometry: linear between
+// the two slices bracketing each output point along the normal, bilinear in each slice at the foot of the
+// point on that slice's plane. Points outside every slice get `background`.
+std::vector<float> resampleSlices(const float* slices, const SeriesScan& series, const Geometry& out,
+                                  float background);
+
+// Rounds to the nearest integer and checks it fits int16; names source and the voxel otherwise.
+std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const glm::ivec3& dims,
+                                  const std::string& source);
+
+// Throws when dims need more than maxBytes as int16.
+void checkBudget(const glm::ivec3& dims, std::size_t maxBytes, const std::string& source);
+
+std::string trim(const std::string& s);
+
+} // namespace lao::detail

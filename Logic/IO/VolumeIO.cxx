@@ -1,0 +1,344 @@
+// ITK file IO for volumes, light volumes and PNGs, the atomic-write helper and the float -> int16 rule
+// shared with the DICOM reader.
+#include "IOInternal.h"
+
+#include <itkGDCMImageIO.h>
+#include <itkImage.h>
+#include <itkImageFileReader.h>
+#include <itkImageFileWriter.h>
+#include <itkMetaImageIO.h>
+#include <itkNiftiImageIO.h>
+#include <itkNrrdImageIO.h>
+#include <itkPNGImageIO.h>
+#include <itkRGBPixel.h>
+#include <itkVector.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace lao {
+namespace detail {
+
+std::string trim(const std::string& s) {
+  const auto keep = [](char c) { return c != ' ' && c != '\0' && c != '\t' && c != '\r' && c != '\n'; };
+  const auto b = std::find_if(s.begin(), s.end(), keep);
+  const auto e = std::find_if(s.rbegin(), s.rend(), keep).base();
+  return b < e ? std::string(b, e) : std::string();
+}
+
+std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const glm::ivec3& dims,
+                                  const std::string& source) {
+  std::vector<std::int16_t> out(count);
+  for (std::size_t n = 0; n < count; ++n) {
+    const double v = std::nearbyint(double(values[n]));
+    if (!(v >= -32768.0 && v <= 32767.0)) {
+      const std::size_t plane = std::size_t(dims.x) * dims.y;
+      throw Error(cat(source, ": value ", values[n], " at voxel (", n % dims.x, ", ", (n % plane) / dims.x,
+                      ", ", n / plane,
+                      ") does not fit int16 [-32768, 32767] (after rescale slope/intercept)"));
+    }
+    out[n] = static_cast<std::int16_t>(v);
+  }
+  return out;
+}
+
+void checkBudget(const glm::ivec3& dims, std::size_t maxBytes, const std::string& source) {
+  const double bytes = 2.0 * dims.x * dims.y * dims.z;
+  if (bytes > double(maxBytes))
+    throw Error(cat(source, ": ", dims.x, " x ", dims.y, " x ", dims.z, " voxels need ", bytes / 1048576.0,
+                    " MiB as int16, over the budget of ", double(maxBytes) / 1048576.0,
+                    " MiB (ReadOptions::maxBytes)"));
+}
+
+} // namespace detail
+
+namespace {
+
+using FloatVolume = itk::Image<float, 3>;
+using ShortVolume = itk::Image<std::int16_t, 3>;
+using VectorVolume = itk::Image<itk::Vector<float, 3>, 3>;
+using RGBRaster = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+// The extension ITK dispatches on, keeping ".nii.gz" whole; case as in the name.
+std::string extensionOf(const std::string& path) {
+  const std::string name = fs::path(path).filename().string();
+  if (name.size() > 7 && lower(name.substr(name.size() - 7)) == ".nii.gz")
+    return name.substr(name.size() - 7);
+  return fs::path(name).extension().string();
+}
+
+std::string tempPathFor(const std::string& path) {
+  const fs::path p(path);
+  const std::string name = p.filename().string();
+  const std::string ext = extensionOf(path);
+  const std::string stem = name.substr(0, name.size() - ext.size());
+  return (p.parent_path() / cat(".", stem, ".tmp-", ::getpid(), ext)).string();
+}
+
+// Writes through a temporary in the target folder (same extension, so ITK picks the same IO), then renames
+// it onto path: readers never see a partial file and a failure leaves nothing behind.
+template <typename WriteFn> void atomicWrite(const std::string& path, WriteFn&& write) {
+  const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw Error(cat("cannot write '", path, "': folder '", dir.string(), "' does not exist"));
+  if (fs::is_directory(path, ec)) throw Error(cat("cannot write '", path, "': it is a folder"));
+  const std::string tmp = tempPathFor(path);
+  try {
+    write(tmp);
+  } catch (const itk::ExceptionObject& e) {
+    std::remove(tmp.c_str());
+    throw Error(cat("writing '", path, "' failed: ", e.GetDescription()));
+  } catch (const std::exception& e) {
+    std::remove(tmp.c_str());
+    throw Error(cat("writing '", path, "' failed: ", e.what()));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw Error(
+        cat("writing '", path, "' failed: cannot rename the temporary onto it: ", std::strerror(err)));
+  }
+}
+
+itk::ImageIOBase::Pointer volumeIOForWrite(const std::string& path, bool allowNifti) {
+  const std::string ext = lower(extensionOf(path));
+  if (ext == ".nrrd") return itk::NrrdImageIO::New().GetPointer();
+  if (ext == ".mha") return itk::MetaImageIO::New().GetPointer();
+  if (allowNifti && (ext == ".nii" || ext == ".nii.gz")) return itk::NiftiImageIO::New().GetPointer();
+  if (ext == ".nhdr" || ext == ".mhd")
+    throw Error(cat("cannot write '", path, "': detached-header format ", ext,
+                    " cannot be written atomically; use .nrrd or .mha"));
+  throw Error(cat("cannot write '", path, "': extension '", ext, "' is not one of .nrrd, .mha",
+                  allowNifti ? ", .nii, .nii.gz" : ""));
+}
+
+// Explicit IO objects rather than ITK's factory registry, so a static link cannot lose a format.
+itk::ImageIOBase::Pointer ioForRead(const std::string& path) {
+  const std::vector<itk::ImageIOBase::Pointer> candidates = {
+      itk::NrrdImageIO::New().GetPointer(), itk::MetaImageIO::New().GetPointer(),
+      itk::NiftiImageIO::New().GetPointer(), itk::PNGImageIO::New().GetPointer(),
+      itk::GDCMImageIO::New().GetPointer()};
+  for (const auto& io : candidates)
+    if (io->CanReadFile(path.c_str())) return io;
+  throw Error(
+      cat("'", path, "' is not a volume file ITK can read (.nrrd/.nhdr, .mha/.mhd, .nii/.nii.gz, DICOM)"));
+}
+
+void checkReadable(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(cat("'", path, "' does not exist"));
+  if (fs::is_directory(path, ec)) throw Error(cat("'", path, "' is a folder, expected a file"));
+}
+
+// Reads header information and checks the voxel shape; returns the IO ready for an ImageFileReader.
+itk::ImageIOBase::Pointer openImage(const std::string& path, unsigned components) {
+  checkReadable(path);
+  itk::ImageIOBase::Pointer io = ioForRead(path);
+  io->SetFileName(path);
+  try {
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    throw Error(cat("cannot read '", path, "': ", e.GetDescription()));
+  }
+  if (io->GetNumberOfComponents() != components)
+    throw Error(cat("'", path, "' has ", io->GetNumberOfComponents(), " components per voxel, expected ",
+                    components));
+  if (io->GetNumberOfDimensions() < 2 || io->GetNumberOfDimensions() > 3)
+    throw Error(cat("'", path, "' has ", io->GetNumberOfDimensions(), " dimensions, expected 2 or 3"));
+  return io;
+}
+
+template <typename ImageT> typename ImageT::Pointer readImage(const std::string& path, itk::ImageIOBase* io) {
+  auto reader = itk::ImageFileReader<ImageT>::New();
+  reader->SetImageIO(io);
+  reader->SetFileName(path);
+  try {
+    reader->Update();
+  } catch (const itk::ExceptionObject& e) {
+    throw Error(cat("cannot read '", path, "': ", e.GetDescription()));
+  }
+  return reader->GetOutput();
+}
+
+template <typename ImageT> typename ImageT::Pointer makeItkImage(const Geometry& g) {
+  auto image = ImageT::New();
+  typename ImageT::SizeType size;
+  typename ImageT::SpacingType spacing;
+  typename ImageT::PointType origin;
+  typename ImageT::DirectionType direction;
+  for (unsigned r = 0; r < 3; ++r) {
+    size[r] = static_cast<itk::SizeValueType>(g.dims[r]);
+    spacing[r] = g.spacing[r];
+    origin[r] = g.origin[r];
+    for (unsigned c = 0; c < 3; ++c) direction(r, c) = g.direction[c][r]; // glm is column-major
+  }
+  image->SetRegions(size);
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  return image;
+}
+
+Geometry geometryOf(const itk::ImageBase<3>* image) {
+  Geometry g;
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  for (unsigned r = 0; r < 3; ++r) {
+    g.dims[r] = static_cast<int>(size[r]);
+    g.spacing[r] = image->GetSpacing()[r];
+    g.origin[r] = image->GetOrigin()[r];
+    for (unsigned c = 0; c < 3; ++c) g.direction[c][r] = image->GetDirection()(r, c);
+  }
+  return g;
+}
+
+template <typename ImageT> void writeImage(ImageT* image, itk::ImageIOBase* io, const std::string& path) {
+  atomicWrite(path, [&](const std::string& tmp) {
+    auto writer = itk::ImageFileWriter<ImageT>::New();
+    writer->SetInput(image);
+    writer->SetImageIO(io);
+    writer->SetFileName(tmp);
+    writer->UseCompressionOn();
+    writer->Update();
+  });
+}
+
+void checkVoxelCount(const Geometry& g, std::size_t n, const char* what) {
+  g.validate(what);
+  if (n != g.voxelCount())
+    throw Error(cat(what, ": ", n, " voxels for a ", g.dims.x, " x ", g.dims.y, " x ", g.dims.z, " grid"));
+}
+
+} // namespace
+
+LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options) {
+  itk::ImageIOBase::Pointer io = openImage(path, 1);
+  glm::ivec3 dims(1);
+  for (unsigned a = 0; a < io->GetNumberOfDimensions(); ++a) dims[a] = static_cast<int>(io->GetDimensions(a));
+  detail::checkBudget(dims, options.maxBytes, cat("'", path, "'"));
+  FloatVolume::Pointer image = readImage<FloatVolume>(path, io);
+  LoadedVolume out;
+  out.source = path;
+  out.volume.geometry = geometryOf(image);
+  out.volume.geometry.validate(path.c_str());
+  out.volume.voxels =
+      detail::toInt16(image->GetBufferPointer(), out.volume.geometry.voxelCount(), dims, cat("'", path, "'"));
+  return out;
+}
+
+LoadedVolume readVolume(const std::string& pathOrFolder, const ReadOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(pathOrFolder, ec)) throw Error(cat("'", pathOrFolder, "' does not exist"));
+  if (fs::is_directory(pathOrFolder, ec)) return readDicomSeries(pathOrFolder, options);
+  const std::string ext = lower(extensionOf(pathOrFolder));
+  auto gdcm = itk::GDCMImageIO::New();
+  if (ext == ".dcm" || ext == ".dicom" || (ext.empty() && gdcm->CanReadFile(pathOrFolder.c_str()))) {
+    // A single DICOM file stands for its series, read from the folder it lies in.
+    ReadOptions o = options;
+    if (o.seriesUid.empty()) {
+      gdcm->SetFileName(pathOrFolder);
+      try {
+        gdcm->ReadImageInformation();
+      } catch (const itk::ExceptionObject& e) {
+        throw Error(cat("cannot read DICOM file '", pathOrFolder, "': ", e.GetDescription()));
+      }
+      std::string uid;
+      gdcm->GetValueFromTag("0020|000e", uid);
+      o.seriesUid = detail::trim(uid);
+      if (o.seriesUid.empty())
+        throw Error(cat("DICOM file '", pathOrFolder, "' has no SeriesInstanceUID (0020,000e)"));
+    }
+    const fs::path parent = fs::path(pathOrFolder).parent_path();
+    return readDicomSeries(parent.empty() ? "." : parent.string(), o);
+  }
+  return readVolumeFile(pathOrFolder, options);
+}
+
+void writeVolume(const Volume& volume, const std::string& path) {
+  checkVoxelCount(volume.geometry, volume.voxels.size(), "writeVolume");
+  itk::ImageIOBase::Pointer io = volumeIOForWrite(path, true);
+  auto image = makeItkImage<ShortVolume>(volume.geometry);
+  // Borrow the voxels (ITK will not free or modify them); the writer only reads.
+  image->GetPixelContainer()->SetImportPointer(const_cast<std::int16_t*>(volume.voxels.data()),
+                                               volume.voxels.size(), false);
+  writeImage(image.GetPointer(), io, path);
+}
+
+void writeLightVolume(const LightVolume& light, const std::string& path) {
+  checkVoxelCount(light.geometry, light.voxels.size(), "writeLightVolume");
+  itk::ImageIOBase::Pointer io = volumeIOForWrite(path, false);
+  auto image = makeItkImage<VectorVolume>(light.geometry);
+  image->Allocate();
+  itk::Vector<float, 3>* dst = image->GetBufferPointer();
+  for (std::size_t n = 0; n < light.voxels.size(); ++n)
+    for (unsigned c = 0; c < 3; ++c) dst[n][c] = light.voxels[n][c];
+  writeImage(image.GetPointer(), io, path);
+}
+
+LightVolume readLightVolume(const std::string& path) {
+  itk::ImageIOBase::Pointer io = openImage(path, 3);
+  VectorVolume::Pointer image = readImage<VectorVolume>(path, io);
+  LightVolume out(geometryOf(image));
+  out.geometry.validate(path.c_str());
+  const itk::Vector<float, 3>* src = image->GetBufferPointer();
+  for (std::size_t n = 0; n < out.voxels.size(); ++n)
+    out.voxels[n] = glm::vec3(src[n][0], src[n][1], src[n][2]);
+  return out;
+}
+
+void writePng(const RGBImage& rgb, const std::string& path) {
+  if (rgb.width <= 0 || rgb.height <= 0 || rgb.rgb.size() != std::size_t(rgb.width) * rgb.height * 3)
+    throw Error(cat("writePng '", path, "': image is ", rgb.width, " x ", rgb.height, " with ",
+                    rgb.rgb.size(), " bytes, expected a non-empty image with 3 bytes per pixel"));
+  if (lower(extensionOf(path)) != ".png")
+    throw Error(cat("writePng '", path, "': expected a .png file name"));
+  auto image = RGBRaster::New();
+  RGBRaster::SizeType size;
+  size[0] = static_cast<itk::SizeValueType>(rgb.width);
+  size[1] = static_cast<itk::SizeValueType>(rgb.height);
+  image->SetRegions(size);
+  image->Allocate();
+  std::memcpy(image->GetBufferPointer(), rgb.rgb.data(), rgb.rgb.size()); // RGBPixel<uchar> is 3 packed bytes
+  auto io = itk::PNGImageIO::New();
+  atomicWrite(path, [&](const std::string& tmp) {
+    auto writer = itk::ImageFileWriter<RGBRaster>::New();
+    writer->SetInput(image);
+    writer->SetImageIO(io);
+    writer->SetFileName(tmp);
+    writer->Update();
+  });
+}
+
+RGBImage readPng(const std::string& path) {
+  checkReadable(path);
+  auto io = itk::PNGImageIO::New();
+  if (!io->CanReadFile(path.c_str())) throw Error(cat("'", path, "' is not a PNG file"));
+  auto reader = itk::ImageFileReader<RGBRaster>::New();
+  reader->SetImageIO(io);
+  reader->SetFileName(path);
+  try {
+    reader->Update();
+  } catch (const itk::ExceptionObject& e) {
+    throw Error(cat("cannot read '", path, "': ", e.GetDescription()));
+  }
+  const auto size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+  RGBImage out(static_cast<int>(size[0]), static_cast<int>(size[1]));
+  std::memcpy(out.rgb.data(), reader->GetOutput()->GetBufferPointer(), out.rgb.size());
+  return out;
+}
+
+} // namespace lao

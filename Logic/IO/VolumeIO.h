@@ -1,0 +1,46 @@
+#pragma once
+// Volume files in and out of the engine (DESIGN.md "Load"). Every reader returns HU as int16 with ITK/DICOM
+// geometry in LPS patient coordinates (mm): physical = origin + direction * (spacing .* index). 3D Slicer
+// shows RAS = diag(-1,-1,1) * LPS; NRRD files written here say "space: left-posterior-superior", so Slicer
+// converts on load. Nothing here writes next to an input unless the caller names that path.
+#include "RGBImage.h"
+#include "Volume.h"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace lao {
+
+struct LoadedVolume {
+  Volume volume;
+  std::string source;                           // folder or file it came from
+  std::string seriesUid, description, modality; // DICOM only (empty for ITK files)
+  std::vector<std::string> warnings; // non-fatal findings (non-CT modality, resampling, ignored files)
+};
+
+struct ReadOptions {
+  std::string seriesUid; // empty: the CT series with most slices (any modality if there is no CT)
+  bool resample =
+      false; // resample tilted / non-uniform / gapped series onto a regular grid instead of refusing
+  std::size_t maxBytes = std::size_t(4) << 30; // refuse volumes whose int16 voxels need more
+};
+
+// Folder -> DICOM series (readDicomSeries). A .dcm file -> the series it belongs to, from its folder.
+// Any other file -> readVolumeFile.
+LoadedVolume readVolume(const std::string& pathOrFolder, const ReadOptions& options = {});
+// Any ITK-readable scalar image (.nrrd/.nhdr/.mha/.mhd/.nii/.nii.gz): read as float, rounded to int16
+// (values outside int16 are an error), spacing/origin/direction kept. 2D images become one slice.
+LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options = {});
+
+// Writers are atomic: they write "<dir>/.<name>.tmp-<pid>.<ext>" and rename it onto path, removing the
+// temporary on failure, so path is either the old file or the complete new one. Detached-header formats
+// (.nhdr/.mhd) are refused because their data file could not be renamed with the header.
+void writeVolume(const Volume& volume, const std::string& path); // .nrrd, .mha, .nii, .nii.gz; int16
+// 3-component float vector image; .nrrd (Slicer loads it as a vector volume) or .mha.
+void writeLightVolume(const LightVolume& light, const std::string& path);
+LightVolume readLightVolume(const std::string& path);
+void writePng(const RGBImage& image, const std::string& path); // through ITK PNGImageIO
+RGBImage readPng(const std::string& path);                     // grey / RGBA PNGs become RGB
+
+} // namespace lao

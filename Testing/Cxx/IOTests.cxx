@@ -1,0 +1,705 @@
+// LAOIO unit tests: synthetic DICOM series written with ITK GDCMImageIO, volume/light/PNG round trips.
+#include "DicomSeriesReader.h"
+#include "VolumeIO.h"
+
+#include <gdcmReader.h>
+#include <gdcmWriter.h>
+#include <gtest/gtest.h>
+#include <itkGDCMImageIO.h>
+#include <itkImage.h>
+#include <itkImageFileWriter.h>
+#include <itkMetaDataObject.h>
+#include <itkNrrdImageIO.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <random>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace lao;
+
+namespace {
+
+// A fresh folder per test, removed afterwards.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = cat("laoio-", ::getpid(), "-", info->test_suite_name(), "-", info->name());
+    std::replace(name.begin(), name.end(), '/', '_'); // parameterised names contain '/'
+    path = fs::temp_directory_path() / name;
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+  std::string str() const { return path.string(); }
+};
+
+glm::dvec3 rotate(const glm::dvec3& v, glm::dvec3 axis, double degrees) { // Rodrigues
+  axis = glm::normalize(axis);
+  const double a = degrees * M_PI / 180.0;
+  return v * std::cos(a) + glm::cross(axis, v) * std::sin(a) + axis * glm::dot(axis, v) * (1 - std::cos(a));
+}
+
+// Default voxel pattern: distinct per (i, j, k) so any reordering shows, HU in [-1000, 499].
+double defaultPattern(int i, int j, int k, const glm::dvec3&) {
+  return (i * 7 + j * 13 + k * 101) % 1500 - 1000;
+}
+
+// A linear function of the LPS position: linear/bilinear interpolation reproduces it exactly.
+double linearPattern(int, int, int, const glm::dvec3& p) {
+  return 0.5 * p.x - 0.8 * p.y + 2.0 * p.z + 10.0;
+}
+
+struct Synth {
+  std::string uid = "1.2.826.0.1.3680043.9.7777.1";
+  std::string modality = "CT";
+  std::string prefix = "img";
+  int columns = 12, rows = 10, slices = 7;
+  glm::dvec3 row{1, 0, 0}, col{0, 1, 0};
+  double betweenRows = 0.8, betweenColumns = 0.7; // PixelSpacing[0], [1]
+  glm::dvec3 origin{-20.0, 15.0, 30.0};
+  std::vector<double> positions; // along the normal from origin; default k * 2.5
+  glm::dvec3 shiftPerSlice{0.0}; // in-plane IPP displacement per slice (gantry tilt)
+  double intercept = -1024, slope = 1;
+  std::function<double(int, int, int, const glm::dvec3&)> value = defaultPattern;
+
+  glm::dvec3 normal() const { return glm::normalize(glm::cross(row, col)); }
+  double position(int k) const { return positions.empty() ? 2.5 * k : positions[k]; }
+  glm::dvec3 ipp(int k) const { return origin + position(k) * normal() + double(k) * shiftPerSlice; }
+  glm::dvec3 pixel(int i, int j, int k) const {
+    return ipp(k) + i * betweenColumns * row + j * betweenRows * col;
+  }
+  std::int16_t hu(int i, int j, int k) const {
+    return static_cast<std::int16_t>(std::lround(value(i, j, k, pixel(i, j, k))));
+  }
+  std::string fileName(int k) const { return cat(prefix, "_", fileIndex(k), ".dcm"); }
+  // File names and instance numbers are deliberately out of position order.
+  int fileIndex(int k) const {
+    std::vector<int> perm(slices);
+    for (int n = 0; n < slices; ++n) perm[n] = n;
+    std::shuffle(perm.begin(), perm.end(), std::mt19937(42));
+    return perm[k];
+  }
+};
+
+std::string ds(const glm::dvec3& v) {
+  return cat(std::setprecision(12), v.x, "\\", v.y, "\\", v.z);
+}
+
+void writeSlice(const Synth& s, int k, const std::string& file) {
+  using Slice = itk::Image<std::int16_t, 2>;
+  auto image = Slice::New();
+  Slice::SizeType size;
+  size[0] = s.columns;
+  size[1] = s.rows;
+  image->SetRegions(size);
+  Slice::SpacingType spacing;
+  spacing[0] = s.betweenColumns;
+  spacing[1] = s.betweenRows;
+  image->SetSpacing(spacing);
+  image->Allocate();
+  for (int j = 0; j < s.rows; ++j)
+    for (int i = 0; i < s.columns; ++i) image->GetBufferPointer()[j * s.columns + i] = s.hu(i, j, k);
+
+  auto io = itk::GDCMImageIO::New();
+  io->KeepOriginalUIDOn(); // else GDCMImageIO replaces the series UID with a fresh one
+  itk::MetaDataDictionary& d = io->GetMetaDataDictionary();
+  const bool ct = s.modality == "CT";
+  const auto put = [&](const char* tag, const std::string& v) {
+    itk::EncapsulateMetaData<std::string>(d, tag, v);
+  };
+  put("0008|0016", ct ? "1.2.840.10008.5.1.4.1.1.2" : "1.2.840.10008.5.1.4.1.1.4");
+  put("0008|0018", cat(s.uid, ".", k + 1));
+  put("0008|0060", s.modality);
+  put("0008|103e", "synthetic " + s.prefix);
+  put("0010|0010", "Synthetic^Phantom");
+  put("0020|000d", "1.2.826.0.1.3680043.9.7777.99");
+  put("0020|000e", s.uid);
+  put("0020|0052", "1.2.826.0.1.3680043.9.7777.98");
+  put("0020|0013", cat(s.slices - k)); // InstanceNumber 1 = highest position, as in real scanners
+  put("0020|0032", ds(s.ipp(k)));
+  put("0020|0037", ds(s.row) + "\\" + ds(s.col));
+  put("0028|0030", cat(std::setprecision(12), s.betweenRows, "\\", s.betweenColumns));
+  if (ct) { // GDCMImageIO inverse-rescales the buffer: stored = (HU - intercept) / slope
+    put("0028|1052", cat(s.intercept));
+    put("0028|1053", cat(s.slope));
+  }
+  image->SetMetaDataDictionary(d);
+  auto writer = itk::ImageFileWriter<Slice>::New();
+  writer->SetImageIO(io);
+  writer->SetInput(image);
+  writer->SetFileName(file);
+  writer->Update();
+}
+
+// GDCM replaces a non-orthonormal IOP by 1\0\0\0\1\0 when writing, so put it back in afterwards.
+void patchOrientation(const std::string& file, const glm::dvec3& row, const glm::dvec3& col) {
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  ASSERT_TRUE(reader.Read());
+  std::string iop = ds(row) + "\\" + ds(col);
+  if (iop.size() % 2) iop += ' ';
+  gdcm::DataElement de(gdcm::Tag(0x0020, 0x0037));
+  de.SetVR(gdcm::VR::DS);
+  de.SetByteValue(iop.c_str(), static_cast<std::uint32_t>(iop.size()));
+  reader.GetFile().GetDataSet().Replace(de);
+  gdcm::Writer writer;
+  writer.SetFile(reader.GetFile());
+  writer.SetFileName(file.c_str());
+  ASSERT_TRUE(writer.Write());
+}
+
+void writeSeries(const Synth& s, const std::string& dir) {
+  for (int k = 0; k < s.slices; ++k) writeSlice(s, k, (fs::path(dir) / s.fileName(k)).string());
+}
+
+void expectDirection(const Geometry& g, const Synth& s) {
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_NEAR(g.direction[0][r], s.row[r], 1e-4);
+    EXPECT_NEAR(g.direction[1][r], s.col[r], 1e-4);
+    EXPECT_NEAR(g.direction[2][r], s.normal()[r], 1e-4);
+  }
+}
+
+Synth oblique() {
+  Synth s;
+  s.row = rotate({1, 0, 0}, {1, 2, 3}, 25.0);
+  s.col = rotate({0, 1, 0}, {1, 2, 3}, 25.0);
+  return s;
+}
+
+// Runs f, expects lao::Error, returns its message.
+template <typename F> std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected lao::Error";
+  return {};
+}
+
+#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+
+} // namespace
+
+// ---------------------------------------------------------------------------------------------- DICOM
+
+TEST(DicomSeries, ShuffledObliqueSeriesReadsIdenticalVoxelsAndGeometry) {
+  TempDir dir;
+  const Synth s = oblique();
+  writeSeries(s, dir.str());
+  const LoadedVolume v = readDicomSeries(dir.str());
+  const Geometry& g = v.volume.geometry;
+  ASSERT_EQ(g.dims, glm::ivec3(s.columns, s.rows, s.slices));
+  EXPECT_NEAR(g.spacing.x, s.betweenColumns, 1e-4); // PixelSpacing[1]
+  EXPECT_NEAR(g.spacing.y, s.betweenRows, 1e-4);    // PixelSpacing[0]
+  EXPECT_NEAR(g.spacing.z, 2.5, 1e-4);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(g.origin[a], s.ipp(0)[a], 1e-4);
+  expectDirection(g, s);
+  int mismatches = 0;
+  for (int k = 0; k < s.slices; ++k)
+    for (int j = 0; j < s.rows; ++j)
+      for (int i = 0; i < s.columns; ++i) mismatches += v.volume.at(i, j, k) != s.hu(i, j, k);
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(v.seriesUid, s.uid);
+  EXPECT_EQ(v.modality, "CT");
+  EXPECT_TRUE(v.warnings.empty()) << v.warnings.front();
+}
+
+TEST(DicomSeries, FilesAreSortedByPositionNotNameOrInstanceNumber) {
+  TempDir dir;
+  const Synth s = oblique();
+  writeSeries(s, dir.str());
+  const auto series = listDicomSeries(dir.str());
+  ASSERT_EQ(series.size(), 1u);
+  ASSERT_EQ(series[0].files.size(), std::size_t(s.slices));
+  for (int k = 0; k < s.slices; ++k) EXPECT_EQ(fs::path(series[0].files[k]).filename(), s.fileName(k)) << k;
+  EXPECT_EQ(series[0].rows, s.rows);
+  EXPECT_EQ(series[0].columns, s.columns);
+  EXPECT_EQ(series[0].modality, "CT");
+}
+
+TEST(DicomSeries, RescaleSlopeAndInterceptGiveHU) {
+  TempDir dir;
+  Synth s;
+  s.slope = 2.0;
+  s.intercept = -1000.0;
+  s.value = [](int i, int j, int k, const glm::dvec3&) {
+    return 2.0 * ((i * 7 + j * 13 + k * 101) % 700) - 1000;
+  };
+  writeSeries(s, dir.str());
+  auto io = itk::GDCMImageIO::New(); // the file really carries the rescale, so stored != HU
+  io->SetFileName(dir / s.fileName(0));
+  io->ReadImageInformation();
+  EXPECT_DOUBLE_EQ(io->GetRescaleSlope(), 2.0);
+  EXPECT_DOUBLE_EQ(io->GetRescaleIntercept(), -1000.0);
+  const LoadedVolume v = readDicomSeries(dir.str());
+  for (int k = 0; k < s.slices; ++k) EXPECT_EQ(v.volume.at(3, 4, k), s.hu(3, 4, k));
+  EXPECT_EQ(v.volume.at(0, 0, 0), -1000);
+}
+
+TEST(DicomSeries, MissingFolderIsNamed) {
+  const std::string m = errorOf([] { readDicomSeries("/nonexistent/laoio/ct"); });
+  EXPECT_CONTAINS(m, "/nonexistent/laoio/ct");
+  EXPECT_CONTAINS(m, "does not exist");
+}
+
+TEST(DicomSeries, EmptyFolderIsRefused) {
+  TempDir dir;
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, dir.str());
+  EXPECT_CONTAINS(m, "empty");
+}
+
+TEST(DicomSeries, FolderWithoutDicomFilesIsRefused) {
+  TempDir dir;
+  std::ofstream(dir / "notes.txt") << "not a DICOM file\n";
+  std::ofstream(dir / "fake.dcm") << "also not DICOM";
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, dir.str());
+  EXPECT_CONTAINS(m, "no DICOM files among the 2 files");
+}
+
+TEST(DicomSeries, MissingSliceReportsGapPositionsAndNeighbours) {
+  TempDir dir;
+  const Synth s;
+  writeSeries(s, dir.str());
+  fs::remove(dir / s.fileName(3)); // positions 5.0 and 10.0 mm around the hole (origin . normal = 30)
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, "1 slice(s) missing");
+  EXPECT_CONTAINS(m, "gap of 5 mm");
+  EXPECT_CONTAINS(m, "35 mm ('" + s.fileName(2) + "')");
+  EXPECT_CONTAINS(m, "40 mm ('" + s.fileName(4) + "')");
+  EXPECT_CONTAINS(m, "ReadOptions::resample");
+}
+
+TEST(DicomSeries, NonUniformSpacingReportsGapsAndResampleHint) {
+  TempDir dir;
+  Synth s;
+  s.slices = 6;
+  s.positions = {0, 2, 4, 7, 9, 11};
+  writeSeries(s, dir.str());
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, dir.str());
+  EXPECT_CONTAINS(m, "non-uniform slice spacing (median 2 mm");
+  EXPECT_CONTAINS(m, "gap of 3 mm between 34 mm");
+  EXPECT_CONTAINS(m, "--resample");
+}
+
+TEST(DicomSeries, GantryTiltIsRefused) {
+  TempDir dir;
+  Synth s;
+  s.shiftPerSlice = 0.4 * s.col;
+  writeSeries(s, dir.str());
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, "gantry tilt");
+  EXPECT_CONTAINS(m, "displaced 2.4 mm"); // slice 6 vs slice 0
+  EXPECT_CONTAINS(m, "ReadOptions::resample");
+}
+
+TEST(DicomSeries, NonOrthogonalOrientationIsRefused) {
+  TempDir dir;
+  Synth s;
+  writeSeries(s, dir.str());
+  for (int k = 0; k < s.slices; ++k)
+    patchOrientation(dir / s.fileName(k), s.row, glm::normalize(glm::dvec3(0.1, 1.0, 0.0)));
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, "not orthonormal");
+  EXPECT_CONTAINS(m, "ReadOptions::resample");
+}
+
+TEST(DicomSeries, NonOrthogonalSeriesResampledMatchesAnalyticPattern) {
+  TempDir dir;
+  Synth s;
+  s.col = glm::normalize(glm::dvec3(0.1, 1.0, 0.0)); // sheared in-plane axes (true pixel positions)
+  s.value = linearPattern;
+  writeSeries(s, dir.str());
+  for (int k = 0; k < s.slices; ++k) patchOrientation(dir / s.fileName(k), s.row, s.col);
+  ReadOptions o;
+  o.resample = true;
+  const LoadedVolume v = readDicomSeries(dir.str(), o);
+  const Geometry& g = v.volume.geometry;
+  EXPECT_NEAR(g.direction[1][0], 0.0, 1e-9); // column axis made orthogonal to the row axis
+  EXPECT_NEAR(g.direction[1][1], 1.0, 1e-9);
+  int inside = 0;
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i) {
+        const glm::dvec3 q = g.indexToPhysical(glm::dvec3(i, j, k)) - s.ipp(k);
+        const double b = q.y / (s.col.y * s.betweenRows),
+                     a = (q.x - b * s.betweenRows * s.col.x) / s.betweenColumns;
+        if (a < 1e-6 || b < 1e-6 || a > s.columns - 1 - 1e-6 || b > s.rows - 1 - 1e-6) continue;
+        ++inside;
+        ASSERT_NEAR(v.volume.at(i, j, k), linearPattern(0, 0, 0, g.indexToPhysical(glm::dvec3(i, j, k))),
+                    1.0);
+      }
+  EXPECT_GT(inside, s.columns * s.rows * s.slices / 2);
+  EXPECT_CONTAINS(v.warnings.at(0), "not orthonormal");
+}
+
+TEST(DicomSeries, UnreadableDicomBesideSeriesIsAWarning) {
+  TempDir dir;
+  const Synth s;
+  writeSeries(s, dir.str());
+  std::ofstream(dir / "broken.dcm") << "not really DICOM";
+  std::ofstream(dir / "README.txt") << "notes beside the series are not worth a warning";
+  const LoadedVolume v = readDicomSeries(dir.str());
+  EXPECT_EQ(v.volume.dims().z, s.slices);
+  ASSERT_EQ(v.warnings.size(), 1u);
+  EXPECT_CONTAINS(v.warnings[0], "1 file(s)");
+  EXPECT_CONTAINS(v.warnings[0], "broken.dcm");
+}
+
+TEST(DicomSeries, TiltedSeriesResampledMatchesAnalyticPattern) {
+  TempDir dir;
+  Synth s = oblique();
+  s.slices = 9;
+  s.shiftPerSlice = 0.5 * s.betweenRows * s.col; // half a row per slice, 4 rows over the stack
+  s.value = linearPattern;
+  writeSeries(s, dir.str());
+  ReadOptions o;
+  o.resample = true;
+  const LoadedVolume v = readDicomSeries(dir.str(), o);
+  const Geometry& g = v.volume.geometry;
+  ASSERT_EQ(g.dims, glm::ivec3(s.columns, s.rows + 4, s.slices));
+  EXPECT_NEAR(g.spacing.x, s.betweenColumns, 1e-4);
+  EXPECT_NEAR(g.spacing.y, s.betweenRows, 1e-4);
+  EXPECT_NEAR(g.spacing.z, 2.5, 1e-4);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(g.origin[a], s.ipp(0)[a], 1e-4);
+  expectDirection(g, s);
+  std::int16_t background = 32767;
+  for (int k = 0; k < s.slices; ++k)
+    for (int j = 0; j < s.rows; ++j)
+      for (int i = 0; i < s.columns; ++i) background = std::min(background, s.hu(i, j, k));
+  int inside = 0;
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i) {
+        const double row = j - 0.5 * k; // row of slice k under this voxel
+        if (row >= 0 && row <= s.rows - 1) {
+          ++inside;
+          const glm::dvec3 p = g.indexToPhysical(glm::dvec3(i, j, k));
+          ASSERT_NEAR(v.volume.at(i, j, k), linearPattern(0, 0, 0, p), 1.0) << i << "," << j << "," << k;
+        } else {
+          ASSERT_EQ(v.volume.at(i, j, k), background) << i << "," << j << "," << k;
+        }
+      }
+  EXPECT_EQ(inside, s.columns * (s.rows * 5 + (s.rows - 1) * 4)); // odd slices fall between output rows
+  ASSERT_EQ(v.warnings.size(), 1u);
+  EXPECT_CONTAINS(v.warnings[0], "resampled");
+  EXPECT_CONTAINS(v.warnings[0], "gantry tilt");
+}
+
+TEST(DicomSeries, NonUniformSeriesResampledInterpolatesBetweenSlices) {
+  TempDir dir;
+  Synth s;
+  s.slices = 6;
+  s.positions = {0, 2, 4, 7, 9, 11};
+  s.value = linearPattern;
+  writeSeries(s, dir.str());
+  ReadOptions o;
+  o.resample = true;
+  const LoadedVolume v = readDicomSeries(dir.str(), o);
+  const Geometry& g = v.volume.geometry;
+  ASSERT_EQ(g.dims, glm::ivec3(s.columns, s.rows, 6)); // planes at 0, 2, ..., 10 mm: median spacing
+  EXPECT_NEAR(g.spacing.z, 2.0, 1e-6);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(g.origin[a], s.ipp(0)[a], 1e-4);
+  double worst = 0;
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i)
+        worst = std::max(worst, std::abs(v.volume.at(i, j, k) -
+                                         linearPattern(0, 0, 0, g.indexToPhysical(glm::dvec3(i, j, k)))));
+  EXPECT_LE(worst, 1.0); // stored values are rounded (0.5) and the result is rounded again (0.5)
+  EXPECT_CONTAINS(v.warnings.at(0), "non-uniform");
+}
+
+TEST(DicomSeries, NonCTModalityIsAWarning) {
+  TempDir dir;
+  Synth s;
+  s.modality = "MR";
+  writeSeries(s, dir.str());
+  const LoadedVolume v = readDicomSeries(dir.str());
+  EXPECT_EQ(v.modality, "MR");
+  ASSERT_EQ(v.warnings.size(), 1u);
+  EXPECT_CONTAINS(v.warnings[0], "modality 'MR', not CT");
+  EXPECT_EQ(v.volume.at(2, 3, 4), s.hu(2, 3, 4));
+}
+
+TEST(DicomSeries, VolumeOverBudgetIsRefused) {
+  TempDir dir;
+  const Synth s;
+  writeSeries(s, dir.str());
+  ReadOptions o;
+  o.maxBytes = 1024; // the series needs 12*10*7*2 = 1680 bytes
+  const std::string m = errorOf([&] { readDicomSeries(dir.str(), o); });
+  EXPECT_CONTAINS(m, "12 x 10 x 7 voxels");
+  EXPECT_CONTAINS(m, "budget of 0.000976562 MiB");
+  EXPECT_CONTAINS(m, "maxBytes");
+}
+
+namespace {
+void writeTwoSeries(const std::string& dir, Synth& big, Synth& small) {
+  big.uid = "1.2.826.0.1.3680043.9.7777.10";
+  big.prefix = "big";
+  small.uid = "1.2.826.0.1.3680043.9.7777.20";
+  small.prefix = "small";
+  small.slices = 4;
+  small.value = [](int i, int j, int k, const glm::dvec3&) { return 100.0 + i + j + k; };
+  writeSeries(big, dir);
+  writeSeries(small, dir);
+}
+} // namespace
+
+TEST(DicomSeries, TwoSeriesAreListedLargestFirst) {
+  TempDir dir;
+  Synth big, small;
+  writeTwoSeries(dir.str(), big, small);
+  const auto list = listDicomSeries(dir.str());
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0].uid, big.uid);
+  EXPECT_EQ(list[0].sliceCount, 7u);
+  EXPECT_EQ(list[1].uid, small.uid);
+  EXPECT_EQ(list[1].sliceCount, 4u);
+  EXPECT_EQ(list[1].description, "synthetic small");
+}
+
+TEST(DicomSeries, DefaultPicksSeriesWithMostSlices) {
+  TempDir dir;
+  Synth big, small;
+  writeTwoSeries(dir.str(), big, small);
+  const LoadedVolume v = readDicomSeries(dir.str());
+  EXPECT_EQ(v.seriesUid, big.uid);
+  EXPECT_EQ(v.volume.dims().z, 7);
+  ASSERT_FALSE(v.warnings.empty());
+  EXPECT_CONTAINS(v.warnings[0], "holds 2 series");
+}
+
+TEST(DicomSeries, SeriesUidPicksTheOtherSeries) {
+  TempDir dir;
+  Synth big, small;
+  writeTwoSeries(dir.str(), big, small);
+  ReadOptions o;
+  o.seriesUid = small.uid;
+  const LoadedVolume v = readDicomSeries(dir.str(), o);
+  EXPECT_EQ(v.seriesUid, small.uid);
+  EXPECT_EQ(v.volume.dims().z, 4);
+  EXPECT_EQ(v.volume.at(1, 2, 3), 106);
+}
+
+TEST(DicomSeries, UnknownSeriesUidListsAvailableSeries) {
+  TempDir dir;
+  Synth big, small;
+  writeTwoSeries(dir.str(), big, small);
+  ReadOptions o;
+  o.seriesUid = "1.2.3.4";
+  const std::string m = errorOf([&] { readDicomSeries(dir.str(), o); });
+  EXPECT_CONTAINS(m, "'1.2.3.4'");
+  EXPECT_CONTAINS(m, big.uid + " (CT, 7 slices");
+  EXPECT_CONTAINS(m, small.uid + " (CT, 4 slices");
+}
+
+TEST(DicomSeries, CorruptSliceIsNamed) {
+  TempDir dir;
+  Synth s;
+  s.columns = s.rows = 64;
+  writeSeries(s, dir.str());
+  const std::string bad = dir / s.fileName(2);
+  fs::resize_file(bad, fs::file_size(bad) - 4000); // cut into the pixel data
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, "'" + bad + "' is truncated");
+  EXPECT_CONTAINS(m, "needs 8192 bytes");
+}
+
+TEST(DicomSeries, ReadVolumeOnOneFileLoadsItsSeries) {
+  TempDir dir;
+  Synth big, small;
+  writeTwoSeries(dir.str(), big, small);
+  const LoadedVolume v = readVolume(dir / small.fileName(0));
+  EXPECT_EQ(v.seriesUid, small.uid);
+  EXPECT_EQ(v.volume.dims().z, 4);
+}
+
+// ----------------------------------------------------------------------------------------- ITK files
+
+namespace {
+Volume obliqueVolume() {
+  Geometry g;
+  g.dims = {5, 4, 3};
+  g.spacing = {0.7, 0.9, 2.5};
+  g.origin = {-12.5, 30.25, 7.0};
+  const Synth s = oblique();
+  g.direction = glm::dmat3(s.row, s.col, s.normal());
+  Volume v(g);
+  for (std::size_t n = 0; n < v.voxels.size(); ++n)
+    v.voxels[n] = static_cast<std::int16_t>(int(n) * 397 - 20000);
+  return v;
+}
+
+void expectSameVolume(const Volume& a, const Volume& b) {
+  ASSERT_EQ(a.dims(), b.dims());
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_NEAR(a.geometry.spacing[r], b.geometry.spacing[r], 1e-4);
+    EXPECT_NEAR(a.geometry.origin[r], b.geometry.origin[r], 1e-4);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.geometry.direction[c][r], b.geometry.direction[c][r], 1e-4);
+  }
+  EXPECT_EQ(a.voxels, b.voxels);
+}
+
+std::vector<std::string> listNames(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+} // namespace
+
+class VolumeRoundTrip : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VolumeRoundTrip, KeepsVoxelsAndGeometry) {
+  TempDir dir;
+  const Volume v = obliqueVolume();
+  const std::string file = dir / (std::string("vol") + GetParam());
+  writeVolume(v, file);
+  const LoadedVolume back = readVolume(file);
+  expectSameVolume(v, back.volume);
+  EXPECT_EQ(back.source, file);
+  EXPECT_EQ(listNames(dir.str()), std::vector<std::string>{"vol" + std::string(GetParam())}); // no temp left
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, VolumeRoundTrip, ::testing::Values(".nrrd", ".mha", ".nii", ".nii.gz"),
+                         [](const auto& info) {
+                           std::string n = info.param + 1;
+                           std::replace(n.begin(), n.end(), '.', '_');
+                           return n;
+                         });
+
+TEST(VolumeFiles, NrrdRecordsLPSSpace) {
+  TempDir dir;
+  writeVolume(obliqueVolume(), dir / "v.nrrd");
+  std::ifstream in(dir / "v.nrrd", std::ios::binary);
+  std::string header((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_CONTAINS(header.substr(0, 1000), "space: left-posterior-superior");
+}
+
+TEST(VolumeFiles, ValuesOutsideInt16AreRefused) {
+  TempDir dir;
+  using F = itk::Image<float, 3>;
+  auto image = F::New();
+  F::SizeType size;
+  size.Fill(2);
+  image->SetRegions(size);
+  image->Allocate();
+  image->FillBuffer(0.0f);
+  image->GetBufferPointer()[7] = 40000.0f;
+  auto writer = itk::ImageFileWriter<F>::New();
+  writer->SetInput(image);
+  writer->SetFileName(dir / "big.nrrd");
+  writer->SetImageIO(itk::NrrdImageIO::New());
+  writer->Update();
+  const std::string m = errorOf([&] { readVolumeFile(dir / "big.nrrd"); });
+  EXPECT_CONTAINS(m, "big.nrrd");
+  EXPECT_CONTAINS(m, "value 40000 at voxel (1, 1, 1)");
+  EXPECT_CONTAINS(m, "int16");
+}
+
+TEST(VolumeFiles, MissingFileIsNamed) {
+  const std::string m = errorOf([] { readVolume("/nonexistent/laoio/v.nrrd"); });
+  EXPECT_CONTAINS(m, "'/nonexistent/laoio/v.nrrd' does not exist");
+}
+
+TEST(VolumeFiles, UnreadableFileIsNamed) {
+  TempDir dir;
+  std::ofstream(dir / "junk.nrrd") << "this is not NRRD";
+  const std::string m = errorOf([&] { readVolume(dir / "junk.nrrd"); });
+  EXPECT_CONTAINS(m, "junk.nrrd");
+}
+
+TEST(VolumeFiles, WriteIntoMissingFolderFails) {
+  const std::string m = errorOf([] { writeVolume(obliqueVolume(), "/nonexistent/laoio/out.nrrd"); });
+  EXPECT_CONTAINS(m, "'/nonexistent/laoio/out.nrrd'");
+  EXPECT_CONTAINS(m, "does not exist");
+}
+
+TEST(VolumeFiles, WriteUnderAFileFailsAndLeavesNothing) {
+  TempDir dir;
+  std::ofstream(dir / "plain") << "x";
+  const std::string m = errorOf([&] { writeVolume(obliqueVolume(), dir / "plain/out.nrrd"); });
+  EXPECT_CONTAINS(m, "plain/out.nrrd");
+  EXPECT_EQ(listNames(dir.str()), std::vector<std::string>{"plain"});
+}
+
+TEST(VolumeFiles, OverwriteReplacesAtomically) {
+  TempDir dir;
+  Volume v = obliqueVolume();
+  writeVolume(v, dir / "v.mha");
+  v.voxels[0] = 1234;
+  writeVolume(v, dir / "v.mha");
+  EXPECT_EQ(readVolume(dir / "v.mha").volume.voxels[0], 1234);
+  EXPECT_EQ(listNames(dir.str()), std::vector<std::string>{"v.mha"});
+}
+
+TEST(VolumeFiles, DetachedHeaderWriteIsRefused) {
+  TempDir dir;
+  const std::string m = errorOf([&] { writeVolume(obliqueVolume(), dir / "v.nhdr"); });
+  EXPECT_CONTAINS(m, ".nhdr");
+  EXPECT_TRUE(listNames(dir.str()).empty());
+}
+
+TEST(LightVolumeFiles, NrrdRoundTripKeepsVectorsAndGeometry) {
+  TempDir dir;
+  LightVolume l(obliqueVolume().geometry);
+  for (std::size_t n = 0; n < l.voxels.size(); ++n)
+    l.voxels[n] = glm::vec3(0.01f * n, 1.0f - 0.02f * n, 0.5f);
+  writeLightVolume(l, dir / "light.nrrd");
+  const LightVolume back = readLightVolume(dir / "light.nrrd");
+  ASSERT_TRUE(back.geometry.sameGrid(l.geometry, 1e-4));
+  for (std::size_t n = 0; n < l.voxels.size(); ++n)
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(back.voxels[n][c], l.voxels[n][c]);
+  EXPECT_EQ(listNames(dir.str()), std::vector<std::string>{"light.nrrd"});
+  std::ifstream in(dir / "light.nrrd", std::ios::binary);
+  std::string header((std::istreambuf_iterator<char>(in)), {});
+  header = header.substr(0, header.find("\n\n"));
+  EXPECT_CONTAINS(header, "kinds: vector domain domain domain"); // Slicer: vector volume
+  EXPECT_CONTAINS(header, "space: left-posterior-superior");
+}
+
+TEST(LightVolumeFiles, ScalarFileIsRefused) {
+  TempDir dir;
+  writeVolume(obliqueVolume(), dir / "v.nrrd");
+  const std::string m = errorOf([&] { readLightVolume(dir / "v.nrrd"); });
+  EXPECT_CONTAINS(m, "1 components per voxel, expected 3");
+}
+
+TEST(PngFiles, RoundTripKeepsPixelsTopRowFirst) {
+  TempDir dir;
+  RGBImage img(7, 5);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 7; ++x) {
+      std::uint8_t* p = img.pixel(x, y);
+      p[0] = std::uint8_t(x * 30), p[1] = std::uint8_t(y * 50), p[2] = std::uint8_t(255 - x - y);
+    }
+  writePng(img, dir / "shot.png");
+  const RGBImage back = readPng(dir / "shot.png");
+  EXPECT_EQ(back.width, 7);
+  EXPECT_EQ(back.height, 5);
+  EXPECT_EQ(back.rgb, img.rgb);
+  EXPECT_EQ(listNames(dir.str()), std::vector<std::string>{"shot.png"});
+}
+
+TEST(PngFiles, NonPngIsRefused) {
+  TempDir dir;
+  std::ofstream(dir / "x.png") << "nope";
+  EXPECT_CONTAINS(errorOf([&] { readPng(dir / "x.png"); }), "x.png");
+  EXPECT_CONTAINS(errorOf([&] { writePng(RGBImage(2, 2), dir / "x.jpg"); }), "expected a .png");
+}
