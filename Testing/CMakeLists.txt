@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(Cxx)
+add_subdirectory(Cli)
 add_subdirectory(Performance)

@@ -13,3 +13,17 @@ gtest_discover_tests(LAOCoreTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/IOTests.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/IOTests.cmake)
 endif()
+
+add_executable(LAOPresetTests PresetTests.cxx)
+target_link_libraries(LAOPresetTests PRIVATE LAOIO GTest::gtest_main)
+gtest_discover_tests(LAOPresetTests TEST_PREFIX "Preset." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(LAOPresetDataTests PresetDataTests.cxx)
+target_compile_definitions(LAOPresetDataTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+target_link_libraries(LAOPresetDataTests PRIVATE LAOIO GTest::gtest_main)
+gtest_discover_tests(LAOPresetDataTests TEST_PREFIX "PresetData." PROPERTIES LABELS data DISCOVERY_TIMEOUT 60)
+
+add_executable(LAORenderTests RenderGoldenTests.cxx)
+target_compile_definitions(LAORenderTests PRIVATE LAO_BASELINE_DIR="${CMAKE_SOURCE_DIR}/Testing/Data/Baselines")
+target_link_libraries(LAORenderTests PRIVATE LAOIO GTest::gtest_main)
+gtest_discover_tests(LAORenderTests TEST_PREFIX "Render." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

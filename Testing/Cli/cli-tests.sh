@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# End-to-end checks of the `lao` CLI: exit codes, one clear error line for bad input, and a full
+# phantom -> compute -> render run whose outputs are checked (NRRD header, PNG signature and size).
+# Usage: cli-tests.sh <path to lao>
+set -u
+lao=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+
+check() { # check NAME EXPECTED_STATUS REGEX -- command...
+  local name=$1 want=$2 regex=$3
+  shift 4
+  local out status
+  out=$("$@" 2>&1)
+  status=$?
+  if [ "$status" -ne "$want" ]; then
+    echo "FAIL $name: exit $status, expected $want; output: $out"
+    fail=$((fail + 1))
+  elif ! grep -Eq -- "$regex" <<<"$out"; then
+    echo "FAIL $name: output does not match /$regex/: $out"
+    fail=$((fail + 1))
+  else
+    echo "ok   $name"
+    pass=$((pass + 1))
+  fi
+}
+
+check help 0 "commands:" -- "$lao" --help
+check no-args 2 "usage: lao" -- "$lao"
+check unknown-command 2 "unknown command 'bogus'" -- "$lao" bogus
+check render-help 0 "--clip-mode" -- "$lao" render --help
+check missing-input 1 "^lao: error: .*/no/such/folder" -- "$lao" info "$tmp/no/such/folder"
+check unknown-option 1 "unknown option '--radious'" -- "$lao" compute x -o y --radious 3
+
+check phantom 0 "wrote" -- "$lao" phantom -o "$tmp/ph.nrrd" --size 32
+check info 0 "dimensions: 32 x 32 x 32" -- "$lao" info "$tmp/ph.nrrd"
+check compute 0 "wrote" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light.nrrd" --rays octahedron-vertices:0 --radius 6
+check light-header 0 "kinds: vector domain domain domain" -- awk 'NF == 0 { exit } { print }' "$tmp/light.nrrd"
+check render 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" --lao "$tmp/light.nrrd" -o "$tmp/img.png" --size 40x30 \
+  --rays octahedron-vertices:0 --radius 6
+check png-signature 0 "^89504e470d0a1a0a0000000d4948445200000028" -- sh -c "head -c 24 '$tmp/img.png' | od -An -tx1 | tr -d ' \n'"
+check render-clipped 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/clip.png" --size 32x32 --rays octahedron-vertices:0 \
+  --clip superior:0.3 --clip 0,0,0,1,0,0 --clip-mode context --shading lao+phong --view superior --projection perspective
+
+check overwrite-input 1 "is the input" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/ph.nrrd"
+check bad-preset 1 "preset 'CT-Nothing' not found; available: .*ct-bone" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --preset CT-Nothing
+check bad-size 1 "--size '10': expected WxH" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --size 10
+check bad-clip 1 "side 'top' is not" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --clip top:0.5
+check bad-radius 1 "--radius -2: expected a value in" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --radius -2
+check wrong-grid-lao 1 "is on another grid" -- sh -c "'$lao' phantom -o '$tmp/ph2.nrrd' --size 24 >/dev/null 2>&1 &&
+  '$lao' render '$tmp/ph2.nrrd' --lao '$tmp/light.nrrd' -o '$tmp/x.png'"
+check missing-output-dir 1 "output folder .* does not exist" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/none/x.png"
+check no-partial-output 0 "^$" -- sh -c "ls -A '$tmp' | grep -E '^x\\.|tmp-' || true"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
