@@ -9,6 +9,7 @@ add_library(LAOCore STATIC
   ImageMetrics.cxx
   LAOParameters.cxx
   LAOReference.cxx
+  LAOReferenceRows.cxx
   Phantom.cxx
   RayDirections.cxx
   Renderer.cxx

@@ -10,13 +10,6 @@
 
 namespace lao {
 
-// One ray direction in index space, sampled M times from t = a to t = R.
-struct LAOReference::Ray {
-  glm::vec3 firstOffset; // index-space offset of the first sample (t = a) from the voxel
-  glm::vec3 step;        // index-space step Delta
-  float lInner;          // l_i = s_i / (R - a) for 1 < i < M (Sec. 4.2); the end samples get half
-};
-
 LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
     : ct_(ct), params_(p) {
   ct.geometry.validate("LAO input volume");
@@ -41,7 +34,14 @@ LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAO
 
   const HURange range = scalarRange(ct);
   huLo_ = range.lo;
-  table_ = makeLAOTable(vp, p, range, step_, opacityUnitDistance(p, ct.geometry));
+  const LookupTable<LAOSample> table = makeLAOTable(vp, p, range, step_, opacityUnitDistance(p, ct.geometry));
+  for (const LAOSample& e : table.values) {
+    halfT_.push_back(e.halfT);
+    emission_.push_back(e.emission);
+    emissionOn_ = emissionOn_ || e.emission != glm::vec3(0.0f);
+  }
+  halfT_.push_back(halfT_.back()); // spare entry: interpolation at the top HU reads one past it
+  emission_.push_back(emission_.back());
 
   // A voxel's light is read by the renderer only through the 8 cells around it; a cell can be visible only
   // if some HU between its corner min and max has non-zero opacity in the (interpolated) render table.
@@ -58,7 +58,7 @@ LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAO
       clipIndex_.emplace_back(glm::vec3(ni), static_cast<float>(glm::dot(n, g.origin - c.origin)));
     }
   }
-  light_ = LightVolume(ct.geometry, glm::vec3(0.0f));
+  light_ = LightVolume(ct.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
 }
 
 bool LAOReference::voxelClipped(const glm::vec3& ijk) const {
@@ -67,37 +67,80 @@ bool LAOReference::voxelClipped(const glm::vec3& ijk) const {
   return false;
 }
 
+// Samples 0..n-1 of a ray lie inside the volume and the kept half-spaces; the region is convex and holds
+// the voxel itself, so once a ray leaves it, it never comes back.
+int LAOReference::insideCount(const Ray& ray, const glm::vec3& q) const {
+  const glm::ivec3 d = ct_.dims();
+  float mMax = static_cast<float>(samples_ - 1);
+  for (int a = 0; a < 3; ++a) {
+    const float v = ray.step[a];
+    if (v > 0.0f)
+      mMax = std::min(mMax, (static_cast<float>(d[a] - 1) - q[a]) / v);
+    else if (v < 0.0f)
+      mMax = std::min(mMax, -q[a] / v);
+    else if (q[a] < 0.0f || q[a] > static_cast<float>(d[a] - 1))
+      return 0;
+  }
+  for (const glm::vec4& c : clipIndex_) {
+    const float at0 = glm::dot(glm::vec3(c), q) + c.w, dn = glm::dot(glm::vec3(c), ray.step);
+    if (dn < 0.0f)
+      mMax = std::min(mMax, -at0 / dn);
+    else if (at0 < 0.0f)
+      return 0;
+  }
+  return mMax < 0.0f ? 0 : static_cast<int>(mMax) + 1;
+}
+
 // Eq. 6 with Eq. 8, second-order in the step: sample i's opacity covers its extent s_i (corrected by
 // s_i / Delta_0, Sec. 4.2), split at the sample; the half before it attenuates its own light, so the
 // transmittance at the sample is exact for a homogeneous medium (ours: trapezoidal optical depth).
+// Samples outside the volume or in removed tissue are empty space: light without absorption.
+template <bool Emission>
 glm::vec3 LAOReference::trace(const Ray& ray, const glm::vec3& start, long* samples) const {
-  const glm::ivec3 dims = ct_.dims();
-  const bool clip = !clipIndex_.empty();
-
-  glm::vec3 pos = start + ray.firstOffset;
-  float T = 1.0f, ambient = 0.0f;
+  const glm::vec3 q = start + ray.firstOffset;
+  const int n = insideCount(ray, q), M = samples_;
+  const glm::ivec3 d = ct_.dims();
+  const std::size_t sy = static_cast<std::size_t>(d.x), sz = sy * static_cast<std::size_t>(d.y);
+  const std::int16_t* vox = ct_.voxels.data();
+  const float* halfT = halfT_.data();
+  const glm::vec3* emis = emission_.data();
+  const float lo = static_cast<float>(huLo_), l = ray.lInner;
+  float T = 1.0f, ambient = 0.0f, lsum = 0.0f;
   glm::vec3 emission(0.0f);
-  const int M = samples_;
+  glm::vec3 p = q;
   int m = 0;
-  for (; m < M; ++m, pos += ray.step) {
-    const float l = (m == 0 || m == M - 1) ? 0.5f * ray.lInner : ray.lInner;
-    if (!insideIndexBox(dims, pos) ||
-        (clip && voxelClipped(pos))) { // outside or removed: empty space, light without absorption
-      ambient += l * T;
-      continue;
-    }
-    const LAOSample s = table_.lookup(trilinear<std::int16_t, float>(ct_, pos));
-    if (m > 0) T *= s.halfT;
-    ambient += l * T;
-    emission += (l * T) * s.emission;
-    if (m < M - 1) T *= s.halfT;
-    if (T < 1e-6f) { // what is left can add at most T * (1 + c_E): below float resolution of the result
+  for (; m < n; ++m, p += ray.step) {
+    // Trilinear HU (Sampling.h inlined: this loop is the whole cost of the pass).
+    const int x0 = std::min(static_cast<int>(p.x), d.x - 2), y0 = std::min(static_cast<int>(p.y), d.y - 2),
+              z0 = std::min(static_cast<int>(p.z), d.z - 2);
+    const float fx = p.x - x0, fy = p.y - y0, fz = p.z - z0;
+    const std::int16_t* c = vox + z0 * sz + y0 * sy + x0;
+    const float c00 = c[0] + fx * (c[1] - c[0]), c10 = c[sy] + fx * (c[sy + 1] - c[sy]);
+    const float c01 = c[sz] + fx * (c[sz + 1] - c[sz]), c11 = c[sz + sy] + fx * (c[sz + sy + 1] - c[sz + sy]);
+    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+    // Table read with linear interpolation; HU lies in [lo, hi] and the table has one spare entry.
+    const float t = c0 + fz * (c1 - c0) - lo;
+    const int i = static_cast<int>(t);
+    const float f = t - i;
+    const float h = halfT[i] + f * (halfT[i + 1] - halfT[i]);
+    const float w = (m == 0 || m == M - 1) ? 0.5f * l : l;
+    if (m > 0) T *= h;
+    ambient += w * T;
+    if constexpr (Emission) emission += (w * T) * (emis[i] + f * (emis[i + 1] - emis[i]));
+    lsum += w;
+    if (m < M - 1) T *= h;
+    if (T < 1e-6f) { // what is left adds at most T * (1 + c_E): below float resolution of the result
       ++m;
       break;
     }
   }
   *samples += m;
+  ambient += T * std::max(0.0f, 1.0f - lsum); // the rest of the ray runs through empty space
   return glm::vec3(ambient) + emission;
+}
+
+glm::vec3 LAOReference::trace(const Ray& ray, const glm::vec3& start, long* samples) const {
+  return emissionOn_ ? trace<true>(ray, start, samples) : trace<false>(ray, start, samples);
 }
 
 glm::vec3 LAOReference::directionalLight(const glm::ivec3& v, int k) const {
@@ -117,27 +160,12 @@ glm::vec3 LAOReference::incidentLight(const glm::ivec3& v) const {
   return glm::vec3(sum / static_cast<double>(directionCount()));
 }
 
-bool LAOReference::voxelVisible(int i, int j, int k) const {
-  const glm::ivec3 d = ct_.dims();
-  int lo = 32767, hi = -32768;
-  for (int z = std::max(0, k - 1); z <= std::min(d.z - 1, k + 1); ++z)
-    for (int y = std::max(0, j - 1); y <= std::min(d.y - 1, j + 1); ++y)
-      for (int x = std::max(0, i - 1); x <= std::min(d.x - 1, i + 1); ++x) {
-        const int h = ct_.at(x, y, z);
-        lo = std::min(lo, h);
-        hi = std::max(hi, h);
-      }
-  return visiblePrefix_[hi - huLo_ + 1] - visiblePrefix_[lo - huLo_] > 0;
-}
-
 bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   n = std::clamp(n, 0, directionCount() - done_);
   if (n == 0) return true;
   const Geometry& g = ct_.geometry;
-  const glm::ivec3 d = ct_.dims();
   const double inv = 1.0 / (params_.radius - params_.offset);
   std::vector<Ray> rays;
-  std::vector<float> blend; // weight of direction done_+q in the running mean, Eq. 9 unrolled
   for (int q = 0; q < n; ++q) {
     const glm::dvec3 s = g.physicalToIndexVector(dirs_[done_ + q]);
     rays.push_back({glm::vec3(s * params_.offset), glm::vec3(s * step_), static_cast<float>(step_ * inv)});
@@ -146,41 +174,38 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   const int k0 = done_, k1 = done_ + n;
   const float keep = static_cast<float>(k0) / k1;
 
-  std::vector<glm::vec3> scratch(light_.voxels.size()); // new directions land here; committed only at the end
-  std::atomic<long> rowsDone{0};
+  if (padded_.empty()) buildPadded();
+  if (activeFor_ == -1) buildActive(opt.skipEmpty);
+  if (activeFor_ != static_cast<int>(opt.skipEmpty))
+    throw Error("LAO: skipEmpty changed between addDirections calls; start a new LAOReference instead");
+  std::vector<float> w(static_cast<std::size_t>(n));
+  for (int q = 0; q < n; ++q) w[q] = static_cast<float>(weights_[k0 + q]);
+
+  // The new directions land in a compact buffer over the active voxels, committed only at the end.
+  std::vector<glm::vec3> scratch(activeCount_);
+  std::atomic<long> runsDone{0};
   std::atomic<long> samples{0};
-  const long rows = static_cast<long>(d.y) * d.z;
+  const long runs = static_cast<long>(runs_.size());
   const std::thread::id caller = std::this_thread::get_id();
-  parallelFor(rows, opt.threads ? opt.threads : defaultThreadCount(), opt.cancel, [&](long row) {
-    const int j = static_cast<int>(row % d.y), k = static_cast<int>(row / d.y);
+  const unsigned threads = opt.threads ? opt.threads : defaultThreadCount();
+  parallelFor(runs, threads, opt.cancel, [&](long r) {
+    const Run& run = runs_[r];
     long local = 0;
-    for (int i = 0; i < d.x; ++i) {
-      glm::vec3& out = scratch[light_.index(i, j, k)];
-      const glm::vec3 v(i, j, k);
-      if ((opt.skipEmpty && !voxelVisible(i, j, k)) || (!clipIndex_.empty() && voxelClipped(v))) {
-        out = glm::vec3(-1.0f); // marker: never rendered, stored as unoccluded (1)
-        continue;
-      }
-      glm::vec3 sum(0.0f);
-      for (int q = 0; q < n; ++q) sum += static_cast<float>(weights_[k0 + q]) * trace(rays[q], v, &local);
-      out = sum;
-    }
+    traceRun(run, rays.data(), w.data(), n, scratch.data() + run.offset - run.i0, &local);
     samples += local;
-    const long doneNow = ++rowsDone;
-    if (opt.progress && std::this_thread::get_id() == caller)
-      opt.progress(static_cast<double>(doneNow) / rows);
+    const long doneNow = ++runsDone;
+    if (opt.progress && std::this_thread::get_id() == caller && doneNow % 64 == 0)
+      opt.progress(static_cast<double>(doneNow) / runs);
   });
   if (opt.cancel && opt.cancel->load()) return false;
 
-  // Commit: skipped voxels hold 1 whatever k is; the others follow Eq. 9.
+  // Commit Eq. 9 on the active voxels; the others hold 1 whatever k is.
   const float add = 1.0f / k1;
-  parallelFor(d.z, opt.threads ? opt.threads : defaultThreadCount(), nullptr, [&](long k) {
-    const std::size_t b = static_cast<std::size_t>(k) * d.x * d.y,
-                      e = b + static_cast<std::size_t>(d.x) * d.y;
-    for (std::size_t i = b; i < e; ++i) {
-      const glm::vec3 s = scratch[i];
-      light_.voxels[i] = s.x < 0.0f ? glm::vec3(1.0f) : keep * light_.voxels[i] + add * s;
-    }
+  parallelFor(runs, threads, nullptr, [&](long r) {
+    const Run& run = runs_[r];
+    glm::vec3* out = &light_.voxels[light_.index(run.i0, run.j, run.k)];
+    const glm::vec3* in = scratch.data() + run.offset;
+    for (int i = 0; i < run.i1 - run.i0; ++i) out[i] = keep * out[i] + add * in[i];
   });
   done_ = k1;
   samplesTaken_ += static_cast<double>(samples.load());

@@ -45,16 +45,41 @@ public:
   glm::vec3 incidentLight(const glm::ivec3& voxel) const;
 
 private:
-  struct Ray;
+  // One ray direction in index space, sampled M times from t = a to t = R.
+  struct Ray {
+    glm::vec3 firstOffset; // index-space offset of the first sample (t = a) from the voxel
+    glm::vec3 step;        // index-space step Delta
+    float lInner;          // l_i = s_i / (R - a) for 1 < i < M (Sec. 4.2); the end samples get half
+  };
   glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
-  bool voxelVisible(int i, int j, int k) const;
+  template <bool Emission> glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
+  int insideCount(const Ray& ray, const glm::vec3& q) const;
+  // A run of consecutive active voxels i0..i1-1 of row (j, k); offset: its place in the compact buffer.
+  struct Run {
+    int j, k, i0, i1;
+    std::size_t offset;
+  };
+  struct RowScratch;
+  void buildPadded();
+  void buildActive(bool skipEmpty);
+  void traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
+                long* samples) const;
+  template <bool Emission>
+  void traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
+                    long* samples, RowScratch& s) const;
   bool voxelClipped(const glm::vec3& ijk) const;
 
   const Volume& ct_;
   LAOParameters params_;
   std::vector<glm::dvec3> dirs_;
   std::vector<double> weights_;
-  LookupTable<LAOSample> table_;
+  std::vector<float> halfT_;        // per HU from huLo_: transmittance over half a step (Eq. 6)
+  std::vector<glm::vec3> emission_; // per HU: c_E (Eq. 8)
+  bool emissionOn_ = false;
+  std::vector<std::int16_t> padded_; // the CT with one replicated voxel on every side (row pass)
+  std::vector<Run> runs_;            // the voxels the pass computes (visible and not clipped)
+  std::size_t activeCount_ = 0;
+  int activeFor_ = -1;             // skipEmpty value runs_ were built for
   std::vector<int> visiblePrefix_; // prefix count of HU with non-zero rendering opacity, for skipEmpty
   int huLo_ = 0;
   std::vector<glm::vec4> clipIndex_; // clip planes in index space: keep dot(xyz, ijk) + w >= 0

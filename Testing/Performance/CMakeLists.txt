@@ -1,0 +1,4 @@
+# Benchmarks: built with the tests, run by hand (see BENCHMARKS.md); never registered with ctest.
+add_executable(lao-bench-cpu LAOBenchmark.cxx)
+target_compile_definitions(lao-bench-cpu PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+target_link_libraries(lao-bench-cpu PRIVATE LAOCore LAOIO)

@@ -1,0 +1,186 @@
+// The LAO pass over whole rows of voxels (the hot path of LAOReference::addDirections).
+// For one direction, the m-th samples of all voxels of a row share their fractional position: the row
+// is a shift by whole voxels along i. So the trilinear weights and the base address are computed once per
+// sample index and the loop over the row reads consecutive voxels. Results equal trace() per voxel up to
+// float rounding and trace()'s early termination (T < 1e-6).
+#include "LAOReference.h"
+#include "Parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lao {
+
+struct LAOReference::RowScratch {
+  std::vector<float> T, ambient;
+  std::vector<glm::vec3> emission;
+  std::vector<int> inside;
+  void resize(std::size_t n) {
+    T.resize(n);
+    ambient.resize(n);
+    emission.resize(n);
+    inside.resize(n);
+  }
+};
+
+void LAOReference::buildPadded() {
+  // One voxel of replicated border on every side: interpolation at the last plane (weight 0 on the far
+  // corner) and float rounding at the box faces never read outside the buffer.
+  const glm::ivec3 d = ct_.dims();
+  const int px = d.x + 2, py = d.y + 2, pz = d.z + 2;
+  padded_.resize(static_cast<std::size_t>(px) * py * pz);
+  for (int z = 0; z < pz; ++z)
+    for (int y = 0; y < py; ++y)
+      for (int x = 0; x < px; ++x)
+        padded_[(static_cast<std::size_t>(z) * py + y) * px + x] = ct_.at(
+            std::clamp(x - 1, 0, d.x - 1), std::clamp(y - 1, 0, d.y - 1), std::clamp(z - 1, 0, d.z - 1));
+}
+
+// AVX2 + FMA where the CPU has them (chosen at load time), plain x86-64 otherwise.
+template <bool Emission>
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void
+LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
+                           long* samples, RowScratch& s) const {
+  const int j = run.j, k = run.k, i0 = run.i0, i1 = run.i1;
+  const glm::ivec3 d = ct_.dims();
+  const std::size_t px = static_cast<std::size_t>(d.x) + 2, py = static_cast<std::size_t>(d.y) + 2;
+  const std::int16_t* vox = padded_.data();
+  const float* halfT = halfT_.data();
+  const glm::vec3* emis = emission_.data();
+  const float lo = static_cast<float>(huLo_);
+  const int M = samples_;
+  float* T = s.T.data();
+  float* amb = s.ambient.data();
+  glm::vec3* em = s.emission.data();
+  int* inside = s.inside.data();
+  for (int r = 0; r < nRays; ++r) {
+    const Ray& ray = rays[r];
+    const float l = ray.lInner;
+    const glm::vec3 q0 = glm::vec3(0.0f, j, k) + ray.firstOffset;
+    int maxInside = 0;
+    for (int i = i0; i < i1; ++i) {
+      inside[i] = insideCount(ray, q0 + glm::vec3(i, 0, 0));
+      maxInside = std::max(maxInside, inside[i]);
+      T[i] = 1.0f;
+      amb[i] = 0.0f;
+      if constexpr (Emission) em[i] = glm::vec3(0.0f);
+    }
+    int a = i0, b = i1; // voxels whose rays are still inside; the set only shrinks as m grows
+    for (int m = 0; m < maxInside; ++m) {
+      while (a < b && inside[a] <= m) ++a;
+      while (b > a && inside[b - 1] <= m) --b;
+      if (a >= b) break;
+      const glm::vec3 p = q0 + static_cast<float>(m) * ray.step + glm::vec3(1.0f); // +1: padding
+      const glm::vec3 f0 = glm::floor(p);
+      const float fx = p.x - f0.x, fy = p.y - f0.y, fz = p.z - f0.z;
+      const std::int16_t* base = vox +
+                                 (static_cast<std::size_t>(f0.z) * py + static_cast<std::size_t>(f0.y)) * px +
+                                 static_cast<int>(f0.x);
+      const std::int16_t* r00 = base;
+      const std::int16_t* r10 = base + px;
+      const std::int16_t* r01 = base + px * py;
+      const std::int16_t* r11 = base + px * py + px;
+      const float w = (m == 0 || m == M - 1) ? 0.5f * l : l;
+      const bool before = m > 0, after = m < M - 1;
+      for (int i = a; i < b; ++i) {
+        const float c00 = r00[i] + fx * (r00[i + 1] - r00[i]), c10 = r10[i] + fx * (r10[i + 1] - r10[i]);
+        const float c01 = r01[i] + fx * (r01[i + 1] - r01[i]), c11 = r11[i] + fx * (r11[i + 1] - r11[i]);
+        const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+        const float t = c0 + fz * (c1 - c0) - lo;
+        const int e = static_cast<int>(t);
+        const float f = t - e;
+        const float h = halfT[e] + f * (halfT[e + 1] - halfT[e]);
+        const bool active = m < inside[i];
+        const float Tb = before ? T[i] * h : T[i];
+        amb[i] += active ? w * Tb : 0.0f;
+        if constexpr (Emission)
+          if (active) em[i] += (w * Tb) * (emis[e] + f * (emis[e + 1] - emis[e]));
+        T[i] = active ? (after ? Tb * h : Tb) : T[i];
+      }
+    }
+    const float wr = weights[r];
+    for (int i = i0; i < i1; ++i) {
+      const int n = inside[i];
+      // Light of the samples past the exit: empty space, sum of their l_i = 1 - (those taken).
+      const float taken = n == 0 ? 0.0f : (n >= M ? 1.0f : 0.5f * l + static_cast<float>(n - 1) * l);
+      const float A = amb[i] + T[i] * std::max(0.0f, 1.0f - taken);
+      out[i] += wr * (Emission ? glm::vec3(A) + em[i] : glm::vec3(A));
+      *samples += n;
+    }
+  }
+}
+
+void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
+                            long* samples) const {
+  thread_local RowScratch s;
+  s.resize(static_cast<std::size_t>(ct_.dims().x));
+  if (emissionOn_)
+    traceRunImpl<true>(run, rays, weights, nRays, out, samples, s);
+  else
+    traceRunImpl<false>(run, rays, weights, nRays, out, samples, s);
+}
+
+// Visible voxels: the renderer reads a voxel's light only through the 8 cells around it, and a cell can be
+// visible only if some HU between its corners' min and max has non-zero opacity. The 3x3x3 min/max
+// (separable: x, then y, then z) bounds all 8 cells at once.
+void LAOReference::buildActive(bool skipEmpty) {
+  const glm::ivec3 d = ct_.dims();
+  const std::size_t sy = static_cast<std::size_t>(d.x), sz = sy * d.y, N = sz * d.z;
+  std::vector<std::int16_t> mn, mx;
+  if (skipEmpty) {
+    mn.resize(N);
+    mx.resize(N);
+    const std::int16_t* v = ct_.voxels.data();
+    // Pass along x from the CT, then along y and z in place through a per-line copy.
+    parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
+      const std::size_t b = static_cast<std::size_t>(row) * sy;
+      for (int i = 0; i < d.x; ++i) {
+        std::int16_t lo = v[b + i], hi = lo;
+        if (i > 0) lo = std::min(lo, v[b + i - 1]), hi = std::max(hi, v[b + i - 1]);
+        if (i + 1 < d.x) lo = std::min(lo, v[b + i + 1]), hi = std::max(hi, v[b + i + 1]);
+        mn[b + i] = lo;
+        mx[b + i] = hi;
+      }
+    });
+    // y then z: out-of-place over whole rows, so every access is contiguous.
+    std::vector<std::int16_t> mn2(N), mx2(N);
+    auto pass = [&](const std::vector<std::int16_t>& lo, const std::vector<std::int16_t>& hi,
+                    std::vector<std::int16_t>& lo2, std::vector<std::int16_t>& hi2, std::size_t stride,
+                    int n) {
+      parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
+        const std::size_t b = static_cast<std::size_t>(row) * sy;
+        const int t = static_cast<int>(stride == sy ? row % d.y : row / d.y); // position along the pass axis
+        const std::size_t prev = t > 0 ? b - stride : b, next = t + 1 < n ? b + stride : b;
+        for (int i = 0; i < d.x; ++i) {
+          lo2[b + i] = std::min({lo[prev + i], lo[b + i], lo[next + i]});
+          hi2[b + i] = std::max({hi[prev + i], hi[b + i], hi[next + i]});
+        }
+      });
+    };
+    pass(mn, mx, mn2, mx2, sy, d.y);
+    pass(mn2, mx2, mn, mx, sz, d.z);
+  }
+  runs_.clear();
+  activeCount_ = 0;
+  for (int k = 0; k < d.z; ++k)
+    for (int j = 0; j < d.y; ++j) {
+      const std::size_t b = light_.index(0, j, k);
+      auto active = [&](int i) {
+        if (skipEmpty && visiblePrefix_[mx[b + i] - huLo_ + 1] - visiblePrefix_[mn[b + i] - huLo_] == 0)
+          return false;
+        return clipIndex_.empty() || !voxelClipped(glm::vec3(i, j, k));
+      };
+      for (int i = 0; i < d.x;) {
+        while (i < d.x && !active(i)) ++i;
+        const int i0 = i;
+        while (i < d.x && active(i)) ++i;
+        if (i > i0) {
+          runs_.push_back({j, k, i0, i, activeCount_});
+          activeCount_ += static_cast<std::size_t>(i - i0);
+        }
+      }
+    }
+  activeFor_ = skipEmpty;
+}
+
+} // namespace lao
