@@ -4,12 +4,15 @@ find_package(Threads REQUIRED)
 
 add_library(LAOCore STATIC
   AttributeMap.cxx
+  BlockPyramid.cxx
   Camera.cxx
   Classification.cxx
   ImageMetrics.cxx
   LAOParameters.cxx
   LAOReference.cxx
   LAOReferenceRows.cxx
+  LODSelection.cxx
+  PackedVolume.cxx
   Phantom.cxx
   RayDirections.cxx
   Renderer.cxx

@@ -1,0 +1,63 @@
+#pragma once
+// Flat multiresolution blocking (LAO-method.md, "Multiresolution"; Ljung et al.): the volume cut into
+// 16^3 blocks, each kept at all levels 16^3, 8^3, 4^3, 2^3, 1^3, with the statistics LOD selection needs so
+// that a TF change never re-reads the full-resolution voxels. Built once per volume.
+#include "MultiresConstants.h"
+#include "Volume.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace lao {
+
+namespace multires {
+constexpr int kBlockSize = LAO_BLOCK_SIZE;
+constexpr int kLevels = LAO_LEVEL_COUNT;
+constexpr int kCoarsestNonEmpty = LAO_COARSEST_NONEMPTY_LEVEL;
+constexpr int kCellSize = LAO_CELL_SIZE;
+constexpr int kEmptyLevel = LAO_EMPTY_LEVEL;
+constexpr int kHistogramBins = 16; // per block, over the block's own [min, max]
+static_assert(kBlockSize >> kCoarsestNonEmpty == kCellSize, "cells are the coarsest non-empty level");
+static_assert(kBlockSize >> (kLevels - 1) == 1, "the last level is a single sample");
+constexpr int samplesPerEdge(int level) {
+  return kBlockSize >> level;
+}
+} // namespace multires
+
+class BlockPyramid {
+public:
+  // Edge blocks are padded logically: voxels past the volume repeat the last voxel.
+  explicit BlockPyramid(const Volume& ct);
+
+  const Geometry& geometry() const { return geometry_; }
+  const glm::ivec3& blockCounts() const { return blocks_; }
+  int blockCount() const { return blocks_.x * blocks_.y * blocks_.z; }
+  int blockIndex(const glm::ivec3& b) const { return (b.z * blocks_.y + b.y) * blocks_.x + b.x; }
+  glm::ivec3 blockCoord(int index) const;
+
+  // Samples of one block at one level, x fastest; sample s covers voxels [s * 2^L, (s+1) * 2^L) of the block
+  // and holds their mean (rounded).
+  const std::int16_t* level(int block, int level) const;
+  std::int16_t minimum(int block) const { return stats_[block].min; }
+  std::int16_t maximum(int block) const { return stats_[block].max; }
+  // Joint histogram of (full-resolution voxel, its level-L sample) over kHistogramBins bins spanning the
+  // block's [min, max]: counts[L - 1][fullBin * bins + levelBin], L = 1..4. Bin centres: binValue().
+  const std::uint16_t* jointHistogram(int block, int level) const;
+  double binValue(int block, int bin) const;
+  // Number of real (not padded) voxels of the block.
+  int voxelCount(int block) const { return stats_[block].voxels; }
+
+private:
+  struct Stats {
+    std::int16_t min = 0, max = 0;
+    int voxels = 0;
+  };
+  Geometry geometry_;
+  glm::ivec3 blocks_{0};
+  std::vector<std::int16_t> data_; // per block: all levels back to back (4681 samples)
+  std::vector<Stats> stats_;
+  std::vector<std::uint16_t> joint_; // per block: 4 levels x bins^2
+};
+
+} // namespace lao

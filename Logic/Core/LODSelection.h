@@ -1,0 +1,44 @@
+#pragma once
+// TF-driven level-of-detail selection under a memory budget (LAO-method.md, "Multiresolution"; ours,
+// after Ljung et al.): a block's significance is the TF-domain error of each level, estimated from its
+// joint histograms; the budget goes greedily to the best error reduction per byte. Redone on every TF or
+// crop change; never reads the full-resolution voxels.
+#include "BlockPyramid.h"
+#include "LAOParameters.h"
+#include "VolumeProperty.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace lao {
+
+struct LODSettings {
+  // Bytes the packed data may use: CT atlas (int16) plus LAO light atlas (RGBA16F) = 10 bytes per texel.
+  // 0 = no limit (every non-empty block at minLevel).
+  std::size_t budgetBytes = 0;
+  int minLevel = 0;                           // finest level a non-empty block may get
+  int maxLevel = multires::kCoarsestNonEmpty; // coarsest level a non-empty block may get (<= 2)
+  static constexpr std::size_t kBytesPerTexel = 2 + 8;
+  void validate() const;
+};
+
+struct LODSelection {
+  std::vector<std::uint8_t> level; // per block: 0..4, or multires::kEmptyLevel
+  std::size_t texels = 0;          // atlas texels of the selected levels
+  std::size_t bytes = 0;           // texels * kBytesPerTexel
+  std::size_t fullBytes = 0;       // every block at level 0
+  double reduction = 1.0;          // fullBytes / bytes
+  double error = 0.0;              // estimated mean squared opacity error per voxel of the choice
+  std::array<int, multires::kLevels + 1> histogram{}; // blocks per level 0..4, then empty blocks
+};
+
+// Opacity that decides significance: max of the main TF, the absorption TF (when enabled) and 1 where the
+// emission TF is non-zero, so tissue that only occludes or only glows in the LAO pass is kept.
+std::vector<float> significanceTable(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi);
+
+LODSelection selectLOD(const BlockPyramid& pyramid, const VolumeProperty& vp, const LAOParameters& p,
+                       const LODSettings& settings);
+
+} // namespace lao

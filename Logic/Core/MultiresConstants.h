@@ -1,0 +1,19 @@
+// Constants shared by C++ (lao::multires) and GLSL (#include'd into shaders): keep to #defines and
+// comments so both languages read this file unchanged.
+#ifndef LAO_MULTIRES_CONSTANTS_H
+#define LAO_MULTIRES_CONSTANTS_H
+
+// Edge of a block in voxels (Sec. 4.1: flat blocking with 16^3 blocks).
+#define LAO_BLOCK_SIZE 16
+// Levels per block: level L keeps (LAO_BLOCK_SIZE >> L)^3 samples: 16, 8, 4, 2, 1.
+#define LAO_LEVEL_COUNT 5
+// Coarsest level a non-empty block may get (4^3): the reverse index works at this granularity.
+#define LAO_COARSEST_NONEMPTY_LEVEL 2
+// Edge of a reverse-index cell in atlas texels (= the sample count of LAO_COARSEST_NONEMPTY_LEVEL).
+#define LAO_CELL_SIZE 4
+// Forward-index level value of an empty block: not in the atlas; its value is the block's constant.
+#define LAO_EMPTY_LEVEL 15
+// Reverse-index marker of an atlas cell that no block uses.
+#define LAO_UNUSED_CELL 65535
+
+#endif

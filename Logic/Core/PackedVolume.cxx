@@ -1,0 +1,209 @@
+#include "PackedVolume.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lao {
+
+using namespace multires;
+
+namespace {
+constexpr int kSlotCells = (kBlockSize / kCellSize) * (kBlockSize / kCellSize) * (kBlockSize / kCellSize);
+
+// Morton code (2 bits per axis) -> cell position inside a 16^3 slot.
+glm::ivec3 mortonCell(int m) {
+  glm::ivec3 c(0);
+  for (int bit = 0; bit < 2; ++bit) {
+    c.x |= ((m >> (3 * bit)) & 1) << bit;
+    c.y |= ((m >> (3 * bit + 1)) & 1) << bit;
+    c.z |= ((m >> (3 * bit + 2)) & 1) << bit;
+  }
+  return c;
+}
+} // namespace
+
+PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::uint8_t>& levels)
+    : pyramid_(&pyramid) {
+  const int nb = pyramid.blockCount();
+  if (static_cast<int>(levels.size()) != nb)
+    throw Error(cat("packing: ", levels.size(), " block levels for ", nb, " blocks"));
+  std::vector<int> order;
+  for (int b = 0; b < nb; ++b) {
+    if (levels[b] == kEmptyLevel) continue;
+    if (levels[b] > kCoarsestNonEmpty)
+      throw Error(cat("packing: block ", b, " has level ", int(levels[b]), ", expected 0 to ",
+                      kCoarsestNonEmpty, " or empty (", kEmptyLevel, ")"));
+    order.push_back(b);
+  }
+  // Largest blocks first: a running cell counter then stays aligned to every block's size (buddy allocation).
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return levels[a] < levels[b]; });
+  std::vector<int> firstCell(nb, -1);
+  long cells = 0;
+  for (int b : order) {
+    firstCell[b] = static_cast<int>(cells);
+    const int n = samplesPerEdge(levels[b]) / kCellSize;
+    cells += n * n * n;
+  }
+  const long slots = std::max(1L, (cells + kSlotCells - 1) / kSlotCells);
+  glm::ivec3 grid;
+  grid.x = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(slots)) - 1e-9));
+  grid.y = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(slots) / grid.x) - 1e-9));
+  grid.z = static_cast<int>((slots + static_cast<long>(grid.x) * grid.y - 1) /
+                            (static_cast<long>(grid.x) * grid.y));
+  atlas_ = grid * kBlockSize;
+  if (atlas_.x > 65535 || atlas_.y > 65535 || atlas_.z > 65535)
+    throw Error(
+        cat("packing: atlas of ", atlas_.x, "x", atlas_.y, "x", atlas_.z, " texels exceeds 16-bit offsets"));
+
+  data_.assign(static_cast<std::size_t>(atlas_.x) * atlas_.y * atlas_.z, 0);
+  forward_.assign(nb, {0, 0, 0, static_cast<std::uint16_t>(kEmptyLevel)});
+  blockValue_.resize(nb);
+  const glm::ivec3 cg = cellCount();
+  reverse_.assign(static_cast<std::size_t>(cg.x) * cg.y * cg.z, {0, 0, 0, LAO_UNUSED_CELL});
+  for (int b = 0; b < nb; ++b) blockValue_[b] = pyramid.level(b, kLevels - 1)[0];
+  blockValueF_.assign(blockValue_.begin(), blockValue_.end());
+  for (int b : order) {
+    const int L = levels[b], n = samplesPerEdge(L);
+    const int slot = firstCell[b] / kSlotCells;
+    const glm::ivec3 slotOrigin =
+        glm::ivec3(slot % grid.x, (slot / grid.x) % grid.y, slot / (grid.x * grid.y)) * kBlockSize;
+    const glm::ivec3 origin = slotOrigin + mortonCell(firstCell[b] % kSlotCells) * kCellSize;
+    forward_[b] = {static_cast<std::uint16_t>(origin.x), static_cast<std::uint16_t>(origin.y),
+                   static_cast<std::uint16_t>(origin.z), static_cast<std::uint16_t>(L)};
+    const std::int16_t* src = pyramid.level(b, L);
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        std::copy_n(
+            src + (z * n + y) * n, n,
+            data_.begin() +
+                ((static_cast<std::size_t>(origin.z + z) * atlas_.y + origin.y + y) * atlas_.x + origin.x));
+    const glm::ivec3 bc = pyramid.blockCoord(b);
+    const int nc = n / kCellSize;
+    for (int z = 0; z < nc; ++z)
+      for (int y = 0; y < nc; ++y)
+        for (int x = 0; x < nc; ++x) {
+          const glm::ivec3 c = origin / kCellSize + glm::ivec3(x, y, z);
+          reverse_[(static_cast<std::size_t>(c.z) * cg.y + c.y) * cg.x + c.x] = {
+              static_cast<std::uint16_t>(bc.x), static_cast<std::uint16_t>(bc.y),
+              static_cast<std::uint16_t>(bc.z), static_cast<std::uint16_t>(L | x << 4 | y << 6 | z << 8)};
+        }
+  }
+}
+
+bool PackedVolume::texelPosition(const glm::ivec3& t, glm::vec3* voxel, int* block) const {
+  const glm::ivec3 c = t / kCellSize, cg = cellCount();
+  const auto& e = reverse_[(static_cast<std::size_t>(c.z) * cg.y + c.y) * cg.x + c.x];
+  if (e[3] == LAO_UNUSED_CELL) return false;
+  const int L = e[3] & 15;
+  const glm::ivec3 cell((e[3] >> 4) & 3, (e[3] >> 6) & 3, (e[3] >> 8) & 3);
+  const glm::ivec3 bc(e[0], e[1], e[2]);
+  const glm::ivec3 local = cell * kCellSize + t % kCellSize;
+  const float f = static_cast<float>(kBlockSize) / samplesPerEdge(L);
+  *voxel = glm::vec3(bc * kBlockSize) + (glm::vec3(local) + 0.5f) * f - 0.5f;
+  *block = pyramid_->blockIndex(bc);
+  return true;
+}
+
+int PackedVolume::levelAt(const glm::vec3& p) const {
+  const glm::ivec3 n = pyramid_->blockCounts();
+  const glm::ivec3 b =
+      glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), n - 1);
+  const int L = level(pyramid_->blockIndex(b));
+  return L == kEmptyLevel ? kLevels - 1 : L;
+}
+
+// The blend of the (up to) 8 blocks whose centres surround p. Along each axis a block's weight is 1 inside
+// its sample hull and ramps linearly to 0 across the gap to the neighbour's hull; the product over the axes
+// is normalised by the sum over the 8 blocks.
+template <typename T, typename Get>
+T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Get get) const {
+  const glm::ivec3 nb = pyramid_->blockCounts();
+  const glm::ivec3 d = pyramid_->geometry().dims;
+  const glm::vec3 p = glm::clamp(pIn, glm::vec3(0.0f), glm::vec3(d - 1));
+  const glm::ivec3 b0 = glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize) - 0.5f));
+  int idx[8], lev[8];
+  glm::ivec3 bc[8];
+  for (int c = 0; c < 8; ++c) {
+    bc[c] = glm::clamp(b0 + glm::ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), glm::ivec3(0), nb - 1);
+    idx[c] = pyramid_->blockIndex(bc[c]);
+    lev[c] = level(idx[c]);
+  }
+  auto spacing = [](int L) {
+    return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
+  };
+  T sum{};
+  float wsum = 0.0f;
+  for (int c = 0; c < 8; ++c) {
+    float w = 1.0f;
+    glm::vec3 q;
+    const float f = spacing(lev[c]);
+    for (int a = 0; a < 3; ++a) {
+      const int bit = (c >> a) & 1, other = c ^ (1 << a);
+      const float lo = bc[c][a] * kBlockSize + 0.5f * f - 0.5f,
+                  hi = bc[c][a] * kBlockSize + kBlockSize - 0.5f * f - 0.5f;
+      q[a] = std::clamp(p[a], lo, hi);
+      if (bc[c][a] == bc[other][a]) { // clamped at the volume edge: one block on this axis
+        w *= bit ? 0.0f : 1.0f;
+        continue;
+      }
+      const float fo = spacing(lev[other]);
+      // Gap between the lower block's hull end and the upper block's hull start.
+      const float gapLo = bit ? bc[other][a] * kBlockSize + kBlockSize - 0.5f * fo - 0.5f : hi;
+      const float gapHi = bit ? lo : bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
+      const float t = std::clamp((p[a] - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
+      w *= bit ? t : 1.0f - t;
+    }
+    if (w <= 0.0f) continue;
+    wsum += w;
+    if (lev[c] == kEmptyLevel) {
+      sum += w * blockField[idx[c]];
+      continue;
+    }
+    // Trilinear inside the block at the clamped position, in sample coordinates of its level.
+    const int n = samplesPerEdge(lev[c]);
+    if (n == 1) {
+      sum += w * get(idx[c], glm::ivec3(0));
+      continue;
+    }
+    const glm::vec3 s = (q - glm::vec3(bc[c] * kBlockSize) + 0.5f) / f - 0.5f;
+    const glm::ivec3 s0 = glm::min(glm::ivec3(glm::floor(s)), glm::ivec3(n - 2));
+    const glm::vec3 fr = s - glm::vec3(s0);
+    T v{};
+    for (int k = 0; k < 8; ++k) {
+      const glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+      const float wk = (o.x ? fr.x : 1 - fr.x) * (o.y ? fr.y : 1 - fr.y) * (o.z ? fr.z : 1 - fr.z);
+      if (wk != 0.0f) v += wk * get(idx[c], s0 + o);
+    }
+    sum += w * v;
+  }
+  if (wsum <= 0.0f) { // cannot happen with hulls inside blocks; guards the division
+    const glm::ivec3 b =
+        glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
+    return blockField[pyramid_->blockIndex(b)];
+  }
+  return sum / wsum;
+}
+
+float PackedVolume::sample(const glm::vec3& p) const {
+  return blend<float>(p, blockValueF_, [&](int b, const glm::ivec3& s) {
+    const glm::ivec3 t = atlasOffset(b) + s;
+    return static_cast<float>(data_[(static_cast<std::size_t>(t.z) * atlas_.y + t.y) * atlas_.x + t.x]);
+  });
+}
+
+template <typename T>
+T PackedVolume::sampleField(const std::vector<T>& field, const std::vector<T>& blockField,
+                            const glm::vec3& p) const {
+  return blend<T>(p, blockField, [&](int b, const glm::ivec3& s) {
+    const glm::ivec3 t = atlasOffset(b) + s;
+    return field[(static_cast<std::size_t>(t.z) * atlas_.y + t.y) * atlas_.x + t.x];
+  });
+}
+
+template float PackedVolume::sampleField<float>(const std::vector<float>&, const std::vector<float>&,
+                                                const glm::vec3&) const;
+template glm::vec3 PackedVolume::sampleField<glm::vec3>(const std::vector<glm::vec3>&,
+                                                        const std::vector<glm::vec3>&,
+                                                        const glm::vec3&) const;
+
+} // namespace lao

@@ -1,0 +1,67 @@
+#pragma once
+// The selected blocks packed into one brick atlas (LAO-method.md, "Packing"), laid out exactly as the GL
+// textures will be:
+//   atlas          R16I, atlas.x x atlas.y x atlas.z texels: HU samples, no border replication
+//   forward index  RGBA16UI, one texel per block: (atlas x, atlas y, atlas z, level); level 15 = empty
+//   block values   R16I, one per block: the constant an empty block stands for (its rounded mean)
+//   reverse index  RGBA16UI, one texel per 4^3 atlas cell: (block x, block y, block z, packed) where
+//                  packed = level | cellX << 4 | cellY << 6 | cellZ << 8, or 65535 for an unused cell
+// Blocks are placed by buddy allocation in 16^3 slots (largest first), so nothing is wasted but the tail.
+#include "BlockPyramid.h"
+#include "LODSelection.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace lao {
+
+class PackedVolume {
+public:
+  PackedVolume(const BlockPyramid& pyramid, const std::vector<std::uint8_t>& levels);
+
+  const BlockPyramid& pyramid() const { return *pyramid_; }
+  const glm::ivec3& atlasSize() const { return atlas_; }
+  const std::vector<std::int16_t>& atlas() const { return data_; }
+  const std::vector<std::array<std::uint16_t, 4>>& forwardIndex() const { return forward_; }
+  const std::vector<std::int16_t>& blockValues() const { return blockValue_; }
+  const std::vector<std::array<std::uint16_t, 4>>& reverseIndex() const { return reverse_; }
+  glm::ivec3 cellCount() const { return atlas_ / multires::kCellSize; }
+
+  int level(int block) const { return forward_[block][3]; }
+  bool empty(int block) const { return forward_[block][3] == multires::kEmptyLevel; }
+  glm::ivec3 atlasOffset(int block) const {
+    return {forward_[block][0], forward_[block][1], forward_[block][2]};
+  }
+
+  // Continuous volume index position (voxel centres at integers) of atlas texel t, through the reverse
+  // index; false for texels of unused cells.
+  bool texelPosition(const glm::ivec3& t, glm::vec3* voxel, int* block) const;
+
+  // Interblock interpolation (Ljung et al.): trilinear inside a block's sample hull; between blocks, the
+  // neighbouring blocks' samples clamped to their hulls, blended with normalised linear ramps across the
+  // gap. Equals trilinear interpolation of the volume when every block is at level 0. p: voxel index
+  // coordinates, clamped to the volume.
+  float sample(const glm::vec3& p) const;
+  // The same blend over a per-texel field in the atlas layout (e.g. the LAO light atlas), with per-block
+  // constants for empty blocks.
+  template <typename T>
+  T sampleField(const std::vector<T>& atlasField, const std::vector<T>& blockField, const glm::vec3& p) const;
+
+  // Level of the block holding voxel position p (for adaptive sampling).
+  int levelAt(const glm::vec3& p) const;
+
+private:
+  template <typename T, typename Get>
+  T blend(const glm::vec3& p, const std::vector<T>& blockField, Get get) const;
+
+  const BlockPyramid* pyramid_;
+  glm::ivec3 atlas_{0};
+  std::vector<std::int16_t> data_;
+  std::vector<std::array<std::uint16_t, 4>> forward_;
+  std::vector<std::int16_t> blockValue_;
+  std::vector<float> blockValueF_; // the same as float, for blending
+  std::vector<std::array<std::uint16_t, 4>> reverse_;
+};
+
+} // namespace lao

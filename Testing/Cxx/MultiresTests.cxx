@@ -1,0 +1,231 @@
+// Flat multiresolution blocking: pyramid, TF-driven LOD under a budget, packing and indices, interblock
+// interpolation (LAO-method.md, "Multiresolution").
+#include "BlockPyramid.h"
+#include "LODSelection.h"
+#include "PackedVolume.h"
+#include "Sampling.h"
+#include "TestVolumes.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace lao;
+using namespace lao::multires;
+
+namespace {
+// Smooth field with structure at several scales; 37 x 29 x 21 voxels so edge blocks are partial.
+Volume smoothVolume() {
+  Geometry g;
+  g.dims = {37, 29, 21};
+  return test::makeVolume(g, [](const glm::dvec3& p) {
+    return 400.0 * std::sin(p.x * 0.21) * std::cos(p.y * 0.17) + 300.0 * std::sin(p.z * 0.25 + p.x * 0.05);
+  });
+}
+std::vector<std::uint8_t> randomLevels(const BlockPyramid& py, unsigned seed, bool allowEmpty) {
+  std::mt19937 rng(seed);
+  std::vector<std::uint8_t> l(py.blockCount());
+  for (auto& x : l) {
+    const int r = static_cast<int>(rng() % (allowEmpty ? 4 : 3));
+    x = static_cast<std::uint8_t>(r == 3 ? kEmptyLevel : r);
+  }
+  return l;
+}
+std::size_t atlasIndex(const PackedVolume& pv, const glm::ivec3& t) {
+  const glm::ivec3 a = pv.atlasSize();
+  return (static_cast<std::size_t>(t.z) * a.y + t.y) * a.x + t.x;
+}
+} // namespace
+
+TEST(BlockPyramid, LevelsAreMeansAndStatsCoverRealVoxels) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  EXPECT_EQ(py.blockCounts(), glm::ivec3(3, 2, 2));
+  for (int b = 0; b < py.blockCount(); ++b) {
+    const glm::ivec3 bc = py.blockCoord(b);
+    int lo = 32767, hi = -32768, count = 0;
+    double sum = 0.0;
+    for (int z = 0; z < 16; ++z)
+      for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+          const glm::ivec3 q = bc * 16 + glm::ivec3(x, y, z);
+          const glm::ivec3 c = glm::min(q, v.dims() - 1); // logical padding repeats the edge
+          const int h = v.at(c.x, c.y, c.z);
+          sum += h;
+          if (q == c) lo = std::min(lo, h), hi = std::max(hi, h), ++count;
+          EXPECT_EQ(py.level(b, 0)[(z * 16 + y) * 16 + x], h);
+        }
+    EXPECT_EQ(py.minimum(b), lo);
+    EXPECT_EQ(py.maximum(b), hi);
+    EXPECT_EQ(py.voxelCount(b), count);
+    EXPECT_NEAR(py.level(b, 4)[0], sum / 4096.0, 2.0); // mean of means, rounded at each level
+  }
+}
+
+TEST(Packing, FullLODReproducesVoxelsExactly) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, std::vector<std::uint8_t>(py.blockCount(), 0));
+  for (int k = 0; k < v.dims().z; ++k)
+    for (int j = 0; j < v.dims().y; ++j)
+      for (int i = 0; i < v.dims().x; ++i) {
+        const glm::ivec3 q(i, j, k), b = q / 16;
+        const glm::ivec3 t = pv.atlasOffset(py.blockIndex(b)) + q - b * 16;
+        ASSERT_EQ(pv.atlas()[atlasIndex(pv, t)], v.at(i, j, k)) << i << "," << j << "," << k;
+      }
+}
+
+TEST(Packing, ForwardAndReverseIndicesRoundTrip) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const auto levels = randomLevels(py, seed, true);
+    const PackedVolume pv(py, levels);
+    std::size_t used = 0;
+    for (int b = 0; b < py.blockCount(); ++b) {
+      ASSERT_EQ(pv.level(b), levels[b]);
+      if (pv.empty(b)) continue;
+      const int n = samplesPerEdge(levels[b]);
+      used += static_cast<std::size_t>(n) * n * n;
+      // Every texel of the block maps back to this block and to the centre of the voxels it averages.
+      for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+          for (int x = 0; x < n; ++x) {
+            const glm::ivec3 t = pv.atlasOffset(b) + glm::ivec3(x, y, z);
+            glm::vec3 p;
+            int back = -1;
+            ASSERT_TRUE(pv.texelPosition(t, &p, &back));
+            EXPECT_EQ(back, b);
+            const float f = 16.0f / n;
+            EXPECT_EQ(p, glm::vec3(py.blockCoord(b) * 16) + (glm::vec3(x, y, z) + 0.5f) * f - 0.5f);
+            EXPECT_EQ(pv.atlas()[atlasIndex(pv, t)], py.level(b, levels[b])[(z * n + y) * n + x]);
+          }
+    }
+    // Cells not claimed by a block are marked unused, and blocks never overlap.
+    std::size_t claimed = 0;
+    for (const auto& e : pv.reverseIndex()) claimed += e[3] != LAO_UNUSED_CELL;
+    EXPECT_EQ(claimed * kCellSize * kCellSize * kCellSize, used) << "seed " << seed;
+  }
+}
+
+TEST(LODSelection, EmptyBlocksAreExactlyThoseWithZeroOpacityOverTheirRange) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  VolumeProperty vp = test::stepOpacity(250.0, 100.0); // visible above 250 HU only
+  const LAOParameters p;
+  const LODSelection s = selectLOD(py, vp, p, {});
+  int empty = 0;
+  for (int b = 0; b < py.blockCount(); ++b) {
+    bool anyVisible = false;
+    for (int h = py.minimum(b); h <= py.maximum(b); ++h)
+      anyVisible = anyVisible || vp.scalarOpacity.evaluate(h) > 0.0;
+    EXPECT_EQ(s.level[b] == kEmptyLevel, !anyVisible) << "block " << b;
+    empty += !anyVisible;
+  }
+  EXPECT_GT(empty, 0);
+  EXPECT_LT(empty, py.blockCount());
+  EXPECT_EQ(s.histogram[kLevels], empty);
+}
+
+TEST(LODSelection, AbsorptionAndEmissionKeepBlocksTheMainTFHides) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  const VolumeProperty vp = test::constantOpacity(0.0); // nothing rendered
+  LAOParameters p;
+  EXPECT_EQ(selectLOD(py, vp, p, {}).histogram[kLevels], py.blockCount());
+  p.absorption.enabled = true;
+  p.absorption.opacity.points = {{-4000, 0.1}, {4000, 0.1}};
+  EXPECT_EQ(selectLOD(py, vp, p, {}).histogram[kLevels], 0);
+}
+
+TEST(LODSelection, BudgetIsNeverExceededAndLimitsHold) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  const VolumeProperty vp = test::stepOpacity(-200.0, 600.0);
+  const LODSelection full = selectLOD(py, vp, LAOParameters(), {});
+  EXPECT_EQ(full.histogram[0], py.blockCount() - full.histogram[kLevels]); // no budget: all at level 0
+  for (double fraction : {0.9, 0.5, 0.25, 0.1}) {
+    LODSettings st;
+    st.budgetBytes = static_cast<std::size_t>(fraction * full.bytes);
+    LODSelection s;
+    try {
+      s = selectLOD(py, vp, LAOParameters(), st);
+    } catch (const Error& e) { // only when even 4^3 everywhere does not fit
+      EXPECT_NE(std::string(e.what()).find("below the minimum"), std::string::npos) << e.what();
+      continue;
+    }
+    EXPECT_LE(s.bytes, st.budgetBytes) << fraction;
+    EXPECT_GE(s.reduction, 1.0 / fraction - 1e-9);
+    for (auto l : s.level) EXPECT_TRUE(l == kEmptyLevel || l <= kCoarsestNonEmpty);
+  }
+  LODSettings coarse;
+  coarse.minLevel = 1;
+  for (auto l : selectLOD(py, vp, LAOParameters(), coarse).level) EXPECT_TRUE(l == kEmptyLevel || l >= 1);
+  coarse.maxLevel = 3;
+  EXPECT_THROW(coarse.validate(), Error);
+}
+
+// Under a tight budget the block with high TF-domain variation is refined first; a uniform block stays
+// coarse.
+TEST(LODSelection, TFDomainVariationGetsPriority) {
+  Geometry g;
+  g.dims = {48, 16, 16};
+  std::mt19937 rng(7);
+  Volume v(g);
+  for (int k = 0; k < 16; ++k)
+    for (int j = 0; j < 16; ++j)
+      for (int i = 0; i < 48; ++i)
+        v.at(i, j, k) = i < 16
+                            ? static_cast<std::int16_t>(rng() % 2 ? 800 : -800) // speckle across the TF edge
+                        : i < 32 ? std::int16_t(500)                            // uniform, visible
+                                 : static_cast<std::int16_t>(300 + 10 * i);     // smooth ramp
+  const BlockPyramid py(v);
+  const VolumeProperty vp = test::stepOpacity(0.0, 100.0);
+  LODSettings st;
+  st.budgetBytes = (3 * 64 + (512 - 64)) * LODSettings::kBytesPerTexel; // room to refine one block to 8^3
+  const LODSelection s = selectLOD(py, vp, LAOParameters(), st);
+  EXPECT_EQ(s.level[0], 1);
+  EXPECT_EQ(s.level[1], 2);
+  EXPECT_EQ(s.level[2], 2);
+  EXPECT_GT(s.error, 0.0);
+}
+
+TEST(InterblockInterpolation, EqualsTrilinearAtFullLOD) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, std::vector<std::uint8_t>(py.blockCount(), 0));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int n = 0; n < 20000; ++n) {
+    const glm::vec3 p(u(rng) * 36, u(rng) * 28, u(rng) * 20);
+    ASSERT_NEAR(pv.sample(p), (trilinear<std::int16_t, float>(v, p)), 1e-2)
+        << p.x << "," << p.y << "," << p.z;
+  }
+}
+
+// Mixed levels: the field stays continuous across every block face. Along lines sampled every 0.01 voxel
+// consecutive values may differ by the field's own slope (at most ~110 HU per voxel: 1.1 HU per step,
+// measured 1.09) plus the steepening of a coarse block's ramp across a narrow gap; bound 3 HU per step.
+// A jump between levels (no ramp) would be tens of HU.
+TEST(InterblockInterpolation, ContinuousAcrossBlockFacesBetweenLevels) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  for (unsigned seed = 11; seed <= 13; ++seed) {
+    const PackedVolume pv(py, randomLevels(py, seed, true));
+    double worst = 0.0;
+    for (int line = 0; line < 60; ++line) {
+      const float y = 0.37f * line, z = 0.29f * line;
+      for (int axis = 0; axis < 3; ++axis) {
+        float prev = 0.0f;
+        for (int i = 0; i <= 3600; ++i) {
+          glm::vec3 p(y, z, 0.5f * y);
+          p[axis] = 0.01f * i;
+          const float s = pv.sample(p);
+          if (i > 0) worst = std::max(worst, static_cast<double>(std::abs(s - prev)));
+          prev = s;
+        }
+      }
+    }
+    EXPECT_LT(worst, 3.0) << "seed " << seed;
+  }
+}
