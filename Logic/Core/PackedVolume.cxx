@@ -114,12 +114,32 @@ int PackedVolume::levelAt(const glm::vec3& p) const {
 
 // The blend of the (up to) 8 blocks whose centres surround p. Along each axis a block's weight is 1 inside
 // its sample hull and ramps linearly to 0 across the gap to the neighbour's hull; the product over the axes
-// is normalised by the sum over the 8 blocks.
+// is normalised by the sum over the 8 blocks. With every block at level 0 the gaps are one voxel wide and
+// the weights are exactly trilinear; where neighbours differ in level it is continuous, not exactly the
+// block's own trilinear near its hull's edge.
 template <typename T, typename Get>
 T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Get get) const {
   const glm::ivec3 nb = pyramid_->blockCounts();
   const glm::ivec3 d = pyramid_->geometry().dims;
   const glm::vec3 p = glm::clamp(pIn, glm::vec3(0.0f), glm::vec3(d - 1));
+  auto spacing = [](int L) {
+    return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
+  };
+  auto trilinearIn = [&](int block, const glm::ivec3& bc, int L, const glm::vec3& q) {
+    const int n = samplesPerEdge(L);
+    if (n == 1) return get(block, glm::ivec3(0));
+    const float f = spacing(L);
+    const glm::vec3 s = (q - glm::vec3(bc * kBlockSize) + 0.5f) / f - 0.5f;
+    const glm::ivec3 s0 = glm::clamp(glm::ivec3(glm::floor(s)), glm::ivec3(0), glm::ivec3(n - 2));
+    const glm::vec3 fr = s - glm::vec3(s0);
+    T v{};
+    for (int k = 0; k < 8; ++k) {
+      const glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+      const float wk = (o.x ? fr.x : 1 - fr.x) * (o.y ? fr.y : 1 - fr.y) * (o.z ? fr.z : 1 - fr.z);
+      if (wk != 0.0f) v += wk * get(block, s0 + o);
+    }
+    return v;
+  };
   const glm::ivec3 b0 = glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize) - 0.5f));
   int idx[8], lev[8];
   glm::ivec3 bc[8];
@@ -128,9 +148,17 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
     idx[c] = pyramid_->blockIndex(bc[c]);
     lev[c] = level(idx[c]);
   }
-  auto spacing = [](int L) {
-    return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
-  };
+  // Fast path: with all 8 blocks at one level, inside a block's hull the blend is that block's trilinear.
+  if (lev[0] != kEmptyLevel && std::all_of(lev + 1, lev + 8, [&](int l) { return l == lev[0]; })) {
+    const glm::ivec3 bc =
+        glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
+    const int block = pyramid_->blockIndex(bc);
+    const float h = 0.5f * spacing(lev[0]) - 0.5f;
+    const glm::vec3 lo = glm::vec3(bc * kBlockSize) + h,
+                    hi = glm::vec3(bc * kBlockSize) + (kBlockSize - 1.0f) - h;
+    if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
+      return trilinearIn(block, bc, lev[0], p);
+  }
   T sum{};
   float wsum = 0.0f;
   for (int c = 0; c < 8; ++c) {
@@ -147,7 +175,8 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
         continue;
       }
       const float fo = spacing(lev[other]);
-      // Gap between the lower block's hull end and the upper block's hull start.
+      // Gap between the lower block's hull end and the upper block's hull start; the pair's two ramps
+      // across it sum to 1.
       const float gapLo = bit ? bc[other][a] * kBlockSize + kBlockSize - 0.5f * fo - 0.5f : hi;
       const float gapHi = bit ? lo : bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
       const float t = std::clamp((p[a] - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
@@ -159,22 +188,7 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
       sum += w * blockField[idx[c]];
       continue;
     }
-    // Trilinear inside the block at the clamped position, in sample coordinates of its level.
-    const int n = samplesPerEdge(lev[c]);
-    if (n == 1) {
-      sum += w * get(idx[c], glm::ivec3(0));
-      continue;
-    }
-    const glm::vec3 s = (q - glm::vec3(bc[c] * kBlockSize) + 0.5f) / f - 0.5f;
-    const glm::ivec3 s0 = glm::min(glm::ivec3(glm::floor(s)), glm::ivec3(n - 2));
-    const glm::vec3 fr = s - glm::vec3(s0);
-    T v{};
-    for (int k = 0; k < 8; ++k) {
-      const glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-      const float wk = (o.x ? fr.x : 1 - fr.x) * (o.y ? fr.y : 1 - fr.y) * (o.z ? fr.z : 1 - fr.z);
-      if (wk != 0.0f) v += wk * get(idx[c], s0 + o);
-    }
-    sum += w * v;
+    sum += w * trilinearIn(idx[c], bc[c], lev[c], q);
   }
   if (wsum <= 0.0f) { // cannot happen with hulls inside blocks; guards the division
     const glm::ivec3 b =
