@@ -25,8 +25,10 @@ void adaptiveSamples(const PackedVolume& pv, const glm::vec3& o, const glm::vec3
       const int L = pv.levelAt(p);
       float exit = 1e30f;
       for (int a = 0; a < 3; ++a) {
-        if (dir[a] > 0.0f) exit = std::min(exit, ((b[a] + 1) * kBlockSize - 0.5f - o[a]) / dir[a]);
-        else if (dir[a] < 0.0f) exit = std::min(exit, (b[a] * kBlockSize - 0.5f - o[a]) / dir[a]);
+        if (dir[a] > 0.0f)
+          exit = std::min(exit, ((b[a] + 1) * kBlockSize - 0.5f - o[a]) / dir[a]);
+        else if (dir[a] < 0.0f)
+          exit = std::min(exit, (b[a] * kBlockSize - 0.5f - o[a]) / dir[a]);
       }
       // First grid index strictly past the exit: the first sample inside the next block.
       const int entry = static_cast<int>(std::floor((exit - t0) / delta)) + 1;

@@ -18,7 +18,7 @@ struct AdaptiveSample {
 // Samples from t0 to t1 (both on the grid, t1 = t0 + M * Delta exactly hit) of the ray o + t * dir, where
 // o and dir are in voxel index units per mm (dirIndex = index-space change per mm). Extents s_i =
 // before + after sum to t1 - t0.
-void adaptiveSamples(const PackedVolume& pv, const glm::vec3& o, const glm::vec3& dirIndex, float t0, float t1,
-                     float delta, std::vector<AdaptiveSample>* out);
+void adaptiveSamples(const PackedVolume& pv, const glm::vec3& o, const glm::vec3& dirIndex, float t0,
+                     float t1, float delta, std::vector<AdaptiveSample>* out);
 
 } // namespace lao

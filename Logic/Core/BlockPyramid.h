@@ -17,6 +17,15 @@ constexpr int kLevels = LAO_LEVEL_COUNT;
 constexpr int kCoarsestNonEmpty = LAO_COARSEST_NONEMPTY_LEVEL;
 constexpr int kCellSize = LAO_CELL_SIZE;
 constexpr int kEmptyLevel = LAO_EMPTY_LEVEL;
+constexpr int kEmptyFlag = LAO_EMPTY_FLAG;
+// Level values of the forward index: 0..4, kEmptyFlag | 0..4 (empty, stored), or kEmptyLevel (empty, not
+// stored).
+constexpr bool isEmptyLevel(int v) {
+  return v == kEmptyLevel || (v & kEmptyFlag) != 0;
+}
+constexpr int storageLevel(int v) {
+  return v == kEmptyLevel ? kEmptyLevel : (v & 15);
+}
 constexpr int kHistogramBins = 16; // per block, over the block's own [min, max]
 static_assert(kBlockSize >> kCoarsestNonEmpty == kCellSize, "cells are the coarsest non-empty level");
 static_assert(kBlockSize >> (kLevels - 1) == 1, "the last level is a single sample");

@@ -3,6 +3,7 @@ find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(LAOCore STATIC
+  AdaptiveSampling.cxx
   AttributeMap.cxx
   BlockPyramid.cxx
   Camera.cxx
@@ -12,6 +13,7 @@ add_library(LAOCore STATIC
   LAOReference.cxx
   LAOReferenceRows.cxx
   LODSelection.cxx
+  PackedLAO.cxx
   PackedVolume.cxx
   Phantom.cxx
   RayDirections.cxx

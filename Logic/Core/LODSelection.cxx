@@ -13,6 +13,9 @@ using namespace multires;
 void LODSettings::validate() const {
   if (minLevel < 0 || minLevel > kCoarsestNonEmpty)
     throw Error(cat("LOD minLevel ", minLevel, ": expected 0 to ", kCoarsestNonEmpty));
+  if (emptyLevel != kEmptyLevel && (emptyLevel < 0 || emptyLevel >= kLevels))
+    throw Error(cat("LOD emptyLevel ", emptyLevel, ": expected 0 to ", kLevels - 1, " or ", kEmptyLevel,
+                    " (not stored)"));
   if (maxLevel < minLevel || maxLevel > kCoarsestNonEmpty)
     throw Error(cat("LOD maxLevel ", maxLevel, ": expected ", minLevel, " to ", kCoarsestNonEmpty,
                     " (non-empty blocks keep at least 4^3 samples)"));
@@ -46,12 +49,18 @@ LODSelection selectLOD(const BlockPyramid& py, const VolumeProperty& vp, const L
   };
 
   LODSelection out;
-  out.level.assign(nb, kEmptyLevel);
+  const int emptyValue =
+      settings.emptyLevel == kEmptyLevel ? kEmptyLevel : (kEmptyFlag | settings.emptyLevel);
+  out.level.assign(nb, static_cast<std::uint8_t>(emptyValue));
+  const std::size_t emptyTexels = settings.emptyLevel == kEmptyLevel ? 0 : texels(settings.emptyLevel);
   // err[b][L]: total squared opacity error of block b at level L (sum over its voxels), L = 0 is exact.
   std::vector<std::array<double, kLevels>> err(nb);
   std::vector<int> nonEmpty;
   for (int b = 0; b < nb; ++b) {
-    if (prefix[py.maximum(b) - lo + 1] - prefix[py.minimum(b) - lo] == 0) continue;
+    if (prefix[py.maximum(b) - lo + 1] - prefix[py.minimum(b) - lo] == 0) {
+      out.texels += emptyTexels;
+      continue;
+    }
     nonEmpty.push_back(b);
     std::array<double, kHistogramBins> a;
     for (int i = 0; i < kHistogramBins; ++i) {
@@ -108,7 +117,7 @@ LODSelection selectLOD(const BlockPyramid& py, const VolumeProperty& vp, const L
   double total = 0.0, voxels = 0.0;
   for (int b = 0; b < nb; ++b) {
     voxels += py.voxelCount(b);
-    if (out.level[b] == kEmptyLevel)
+    if (isEmptyLevel(out.level[b]))
       ++out.histogram[kLevels];
     else {
       ++out.histogram[out.level[b]];

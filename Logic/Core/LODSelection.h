@@ -20,6 +20,9 @@ struct LODSettings {
   std::size_t budgetBytes = 0;
   int minLevel = 0;                           // finest level a non-empty block may get
   int maxLevel = multires::kCoarsestNonEmpty; // coarsest level a non-empty block may get (<= 2)
+  // Level of empty blocks (0..4), or kEmptyLevel to leave them out of the atlas (a constant instead). The
+  // default 4^3 keeps the field next to visible tissue close to the data at a cost of 64 texels a block.
+  int emptyLevel = multires::kCoarsestNonEmpty;
   static constexpr std::size_t kBytesPerTexel = 2 + 8;
   void validate() const;
 };

@@ -11,8 +11,11 @@
 #define LAO_COARSEST_NONEMPTY_LEVEL 2
 // Edge of a reverse-index cell in atlas texels (= the sample count of LAO_COARSEST_NONEMPTY_LEVEL).
 #define LAO_CELL_SIZE 4
-// Forward-index level value of an empty block: not in the atlas; its value is the block's constant.
+// Forward-index level value of an empty block that is not in the atlas; its value is the block's constant.
 #define LAO_EMPTY_LEVEL 15
+// Added to the level of an empty block that is in the atlas (at the separate empty-block LOD): the LAO pass
+// computes it, the renderer skips it.
+#define LAO_EMPTY_FLAG 16
 // Reverse-index marker of an atlas cell that no block uses.
 #define LAO_UNUSED_CELL 65535
 

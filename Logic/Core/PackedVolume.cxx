@@ -30,18 +30,21 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
   std::vector<int> order;
   for (int b = 0; b < nb; ++b) {
     if (levels[b] == kEmptyLevel) continue;
-    if (levels[b] > kCoarsestNonEmpty)
+    const bool flagged = (levels[b] & kEmptyFlag) != 0;
+    if ((!flagged && levels[b] > kCoarsestNonEmpty) || (flagged && storageLevel(levels[b]) >= kLevels))
       throw Error(cat("packing: block ", b, " has level ", int(levels[b]), ", expected 0 to ",
-                      kCoarsestNonEmpty, " or empty (", kEmptyLevel, ")"));
+                      kCoarsestNonEmpty, ", ", kEmptyFlag, " + 0 to ", kLevels - 1, " (empty, stored) or ",
+                      kEmptyLevel, " (empty)"));
     order.push_back(b);
   }
   // Largest blocks first: a running cell counter then stays aligned to every block's size (buddy allocation).
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return levels[a] < levels[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return storageLevel(levels[a]) < storageLevel(levels[b]); });
   std::vector<int> firstCell(nb, -1);
   long cells = 0;
   for (int b : order) {
     firstCell[b] = static_cast<int>(cells);
-    const int n = samplesPerEdge(levels[b]) / kCellSize;
+    const int n = std::max(1, samplesPerEdge(storageLevel(levels[b])) / kCellSize); // 2^3, 1^3: a whole cell
     cells += n * n * n;
   }
   const long slots = std::max(1L, (cells + kSlotCells - 1) / kSlotCells);
@@ -63,13 +66,13 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
   for (int b = 0; b < nb; ++b) blockValue_[b] = pyramid.level(b, kLevels - 1)[0];
   blockValueF_.assign(blockValue_.begin(), blockValue_.end());
   for (int b : order) {
-    const int L = levels[b], n = samplesPerEdge(L);
+    const int L = storageLevel(levels[b]), n = samplesPerEdge(L);
     const int slot = firstCell[b] / kSlotCells;
     const glm::ivec3 slotOrigin =
         glm::ivec3(slot % grid.x, (slot / grid.x) % grid.y, slot / (grid.x * grid.y)) * kBlockSize;
     const glm::ivec3 origin = slotOrigin + mortonCell(firstCell[b] % kSlotCells) * kCellSize;
     forward_[b] = {static_cast<std::uint16_t>(origin.x), static_cast<std::uint16_t>(origin.y),
-                   static_cast<std::uint16_t>(origin.z), static_cast<std::uint16_t>(L)};
+                   static_cast<std::uint16_t>(origin.z), static_cast<std::uint16_t>(levels[b])};
     const std::int16_t* src = pyramid.level(b, L);
     for (int z = 0; z < n; ++z)
       for (int y = 0; y < n; ++y)
@@ -78,7 +81,7 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
             data_.begin() +
                 ((static_cast<std::size_t>(origin.z + z) * atlas_.y + origin.y + y) * atlas_.x + origin.x));
     const glm::ivec3 bc = pyramid.blockCoord(b);
-    const int nc = n / kCellSize;
+    const int nc = std::max(1, n / kCellSize);
     for (int z = 0; z < nc; ++z)
       for (int y = 0; y < nc; ++y)
         for (int x = 0; x < nc; ++x) {
@@ -98,6 +101,8 @@ bool PackedVolume::texelPosition(const glm::ivec3& t, glm::vec3* voxel, int* blo
   const glm::ivec3 cell((e[3] >> 4) & 3, (e[3] >> 6) & 3, (e[3] >> 8) & 3);
   const glm::ivec3 bc(e[0], e[1], e[2]);
   const glm::ivec3 local = cell * kCellSize + t % kCellSize;
+  if (glm::any(glm::greaterThanEqual(local, glm::ivec3(samplesPerEdge(L)))))
+    return false; // 2^3 / 1^3 in a cell
   const float f = static_cast<float>(kBlockSize) / samplesPerEdge(L);
   *voxel = glm::vec3(bc * kBlockSize) + (glm::vec3(local) + 0.5f) * f - 0.5f;
   *block = pyramid_->blockIndex(bc);

@@ -2,7 +2,8 @@
 // The selected blocks packed into one brick atlas (LAO-method.md, "Packing"), laid out exactly as the GL
 // textures will be:
 //   atlas          R16I, atlas.x x atlas.y x atlas.z texels: HU samples, no border replication
-//   forward index  RGBA16UI, one texel per block: (atlas x, atlas y, atlas z, level); level 15 = empty
+//   forward index  RGBA16UI, one texel per block: (atlas x, atlas y, atlas z, level); level 16 + L = empty
+//                  but stored at level L, 15 = empty and not stored
 //   block values   R16I, one per block: the constant an empty block stands for (its rounded mean)
 //   reverse index  RGBA16UI, one texel per 4^3 atlas cell: (block x, block y, block z, packed) where
 //                  packed = level | cellX << 4 | cellY << 6 | cellZ << 8, or 65535 for an unused cell
@@ -28,8 +29,9 @@ public:
   const std::vector<std::array<std::uint16_t, 4>>& reverseIndex() const { return reverse_; }
   glm::ivec3 cellCount() const { return atlas_ / multires::kCellSize; }
 
-  int level(int block) const { return forward_[block][3]; }
-  bool empty(int block) const { return forward_[block][3] == multires::kEmptyLevel; }
+  // Level the block's samples are stored at (0..4), or kEmptyLevel when it is not in the atlas.
+  int level(int block) const { return multires::storageLevel(forward_[block][3]); }
+  bool empty(int block) const { return multires::isEmptyLevel(forward_[block][3]); }
   glm::ivec3 atlasOffset(int block) const {
     return {forward_[block][0], forward_[block][1], forward_[block][2]};
   }

@@ -4,6 +4,7 @@ set(LAO_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared CT d
 add_executable(LAOCoreTests
   LAOReferenceTests.cxx
   MultiresTests.cxx
+  PackedLAOTests.cxx
   ParametersTests.cxx
   RayDirectionTests.cxx
   RendererTests.cxx

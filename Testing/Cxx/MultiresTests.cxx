@@ -119,7 +119,7 @@ TEST(LODSelection, EmptyBlocksAreExactlyThoseWithZeroOpacityOverTheirRange) {
     bool anyVisible = false;
     for (int h = py.minimum(b); h <= py.maximum(b); ++h)
       anyVisible = anyVisible || vp.scalarOpacity.evaluate(h) > 0.0;
-    EXPECT_EQ(s.level[b] == kEmptyLevel, !anyVisible) << "block " << b;
+    EXPECT_EQ(isEmptyLevel(s.level[b]), !anyVisible) << "block " << b;
     empty += !anyVisible;
   }
   EXPECT_GT(empty, 0);
@@ -156,11 +156,11 @@ TEST(LODSelection, BudgetIsNeverExceededAndLimitsHold) {
     }
     EXPECT_LE(s.bytes, st.budgetBytes) << fraction;
     EXPECT_GE(s.reduction, 1.0 / fraction - 1e-9);
-    for (auto l : s.level) EXPECT_TRUE(l == kEmptyLevel || l <= kCoarsestNonEmpty);
+    for (auto l : s.level) EXPECT_TRUE(isEmptyLevel(l) || l <= kCoarsestNonEmpty);
   }
   LODSettings coarse;
   coarse.minLevel = 1;
-  for (auto l : selectLOD(py, vp, LAOParameters(), coarse).level) EXPECT_TRUE(l == kEmptyLevel || l >= 1);
+  for (auto l : selectLOD(py, vp, LAOParameters(), coarse).level) EXPECT_TRUE(isEmptyLevel(l) || l >= 1);
   coarse.maxLevel = 3;
   EXPECT_THROW(coarse.validate(), Error);
 }

@@ -1,0 +1,198 @@
+#include "PackedLAO.h"
+
+#include "Classification.h"
+#include "Parallel.h"
+#include "RayDirections.h"
+#include "RendererCore.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace lao {
+
+using namespace multires;
+
+PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p)
+    : pv_(pv), params_(p) {
+  vp.validate();
+  p.validate();
+  const Geometry& g = pv.pyramid().geometry();
+  dirs_ = rayDirections(p.rayFamily, p.subdivision);
+  weights_ = directionalWeights(dirs_, p.weightDirection, p.weightBias);
+  const double length = p.radius - p.offset;
+  const double target = p.stepFactor * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
+  step_ = length / std::max(1, static_cast<int>(std::ceil(length / target - 1e-9)));
+  unit_ = opacityUnitDistance(p, g);
+  int lo = 32767, hi = -32768;
+  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
+    lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
+  huLo_ = lo;
+  for (int h = lo; h <= hi + 1; ++h) { // one spare entry for interpolation at the top
+    const double a = laoOpacity(vp, p, std::min(h, hi));
+    tau_.push_back(static_cast<float>(-std::log(std::max(1e-12, 1.0 - a))));
+    glm::dvec3 c;
+    emission_.push_back(glm::vec3(c * emissionStrength(p, std::min(h, hi), &c)));
+  }
+  if (p.clipMode == ClipMode::Cropped)
+    for (const ClipPlane& c : p.clipPlanes) {
+      const glm::dvec3 n = glm::normalize(c.normal);
+      clipIndex_.emplace_back(glm::vec3(g.spacing * (glm::transpose(g.direction) * n)),
+                              static_cast<float>(glm::dot(n, g.origin - c.origin)));
+    }
+  // Work items: every used atlas texel, then every empty block's centre.
+  const glm::ivec3 a = pv.atlasSize();
+  for (int z = 0; z < a.z; ++z)
+    for (int y = 0; y < a.y; ++y)
+      for (int x = 0; x < a.x; ++x) {
+        glm::vec3 v;
+        int b;
+        if (pv.texelPosition({x, y, z}, &v, &b))
+          items_.push_back({v, (static_cast<std::size_t>(z) * a.y + y) * a.x + x});
+      }
+  const std::size_t atlasTexels = pv.atlas().size();
+  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
+    if (pv.empty(b))
+      items_.push_back({glm::vec3(pv.pyramid().blockCoord(b) * kBlockSize) + 7.5f, atlasTexels + b});
+  atlasLight_.assign(atlasTexels, glm::vec3(1.0f));
+  blockLight_.assign(pv.pyramid().blockCount(), glm::vec3(1.0f));
+}
+
+glm::vec3 PackedLAO::directionalLight(const glm::vec3& x, int k, long* count) const {
+  const Geometry& g = pv_.pyramid().geometry();
+  const glm::vec3 dir(g.physicalToIndexVector(dirs_[k])); // index units per mm
+  // The ray stays inside the volume and the kept half-spaces until tExit (convex region).
+  float tExit = static_cast<float>(params_.radius);
+  for (int a = 0; a < 3; ++a) {
+    if (dir[a] > 0.0f)
+      tExit = std::min(tExit, (g.dims[a] - 1 - x[a]) / dir[a]);
+    else if (dir[a] < 0.0f)
+      tExit = std::min(tExit, -x[a] / dir[a]);
+  }
+  for (const glm::vec4& c : clipIndex_) {
+    const float at0 = glm::dot(glm::vec3(c), x) + c.w, dn = glm::dot(glm::vec3(c), dir);
+    if (at0 < 0.0f) return glm::vec3(1.0f); // the voxel itself is removed: never rendered
+    if (dn < 0.0f) tExit = std::min(tExit, -at0 / dn);
+  }
+  thread_local std::vector<AdaptiveSample> samples;
+  const float a = static_cast<float>(params_.offset), R = static_cast<float>(params_.radius);
+  adaptiveSamples(pv_, x, dir, a, R, static_cast<float>(step_), &samples);
+  const float inv = 1.0f / (R - a), invUnit = static_cast<float>(1.0 / unit_);
+  float T = 1.0f, ambient = 0.0f, lsum = 0.0f;
+  glm::vec3 emission(0.0f);
+  long n = 0;
+  for (const AdaptiveSample& s : samples) {
+    if (s.t > tExit + 1e-4f) break; // the rest of the ray runs through empty space
+    ++n;
+    const float t = pv_.sample(x + s.t * dir) - static_cast<float>(huLo_);
+    const int e = std::clamp(static_cast<int>(t), 0, static_cast<int>(tau_.size()) - 2);
+    const float f = std::clamp(t - e, 0.0f, 1.0f);
+    const float tau = tau_[e] + f * (tau_[e + 1] - tau_[e]);
+    const float l = (s.before + s.after) * inv;
+    T *= std::exp(-tau * s.before * invUnit); // Eq. 6, extent s_i split at the sample (see LAOReference)
+    ambient += l * T;
+    emission += (l * T) * (emission_[e] + f * (emission_[e + 1] - emission_[e]));
+    lsum += l;
+    T *= std::exp(-tau * s.after * invUnit);
+    if (T < 1e-6f) break;
+  }
+  if (count) *count += n;
+  return glm::vec3(ambient + T * std::max(0.0f, 1.0f - lsum)) + emission;
+}
+
+bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
+  n = std::clamp(n, 0, directionCount() - done_);
+  if (n == 0) return true;
+  const int k0 = done_, k1 = done_ + n;
+  std::vector<glm::vec3> scratch(items_.size(), glm::vec3(0.0f));
+  std::atomic<long> chunksDone{0}, samples{0};
+  constexpr long kChunk = 256;
+  const long chunks = (static_cast<long>(items_.size()) + kChunk - 1) / kChunk;
+  const std::thread::id caller = std::this_thread::get_id();
+  parallelFor(chunks, opt.threads ? opt.threads : defaultThreadCount(), opt.cancel, [&](long c) {
+    long local = 0;
+    const std::size_t e = std::min(items_.size(), static_cast<std::size_t>((c + 1) * kChunk));
+    for (std::size_t i = static_cast<std::size_t>(c * kChunk); i < e; ++i)
+      for (int q = 0; q < n; ++q)
+        scratch[i] +=
+            static_cast<float>(weights_[k0 + q]) * directionalLight(items_[i].voxel, k0 + q, &local);
+    samples += local;
+    const long d = ++chunksDone;
+    if (opt.progress && std::this_thread::get_id() == caller) opt.progress(static_cast<double>(d) / chunks);
+  });
+  if (opt.cancel && opt.cancel->load()) return false;
+  const float keep = static_cast<float>(k0) / k1, add = 1.0f / k1;
+  const std::size_t atlasTexels = atlasLight_.size();
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    glm::vec3& out = items_[i].slot < atlasTexels ? atlasLight_[items_[i].slot]
+                                                  : blockLight_[items_[i].slot - atlasTexels];
+    out = (k0 == 0 ? glm::vec3(0.0f) : keep * out) + add * scratch[i]; // Eq. 9
+  }
+  done_ = k1;
+  samples_ += static_cast<double>(samples.load());
+  if (opt.progress) opt.progress(1.0);
+  return true;
+}
+
+LightVolume PackedLAO::toLightVolume() const {
+  const Geometry& g = pv_.pyramid().geometry();
+  LightVolume out(g);
+  parallelFor(static_cast<long>(g.dims.y) * g.dims.z, defaultThreadCount(), nullptr, [&](long row) {
+    const int j = static_cast<int>(row % g.dims.y), k = static_cast<int>(row / g.dims.y);
+    for (int i = 0; i < g.dims.x; ++i)
+      out.at(i, j, k) = pv_.sampleField(atlasLight_, blockLight_, glm::vec3(i, j, k));
+  });
+  return out;
+}
+
+namespace {
+// Packed source for the renderer: interblock-interpolated CT and light, steps of 2^L base steps in a
+// level-L block but never past the first base-grid sample of the next block; empty blocks are skipped.
+struct PackedSource {
+  const PackedVolume& pv;
+  const PackedLAO* light;
+  float hu(const glm::vec3& p) const { return pv.sample(p); }
+  glm::vec3 incident(const glm::vec3& p) const {
+    return pv.sampleField(light->atlasLight(), light->blockLight(), p);
+  }
+  int advance(const glm::vec3& o, const glm::vec3& di, double t, double step, bool* skip) const {
+    const glm::vec3 p = o + static_cast<float>(t) * di;
+    const glm::ivec3 nb = pv.pyramid().blockCounts();
+    const glm::ivec3 b =
+        glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
+    const int block = pv.pyramid().blockIndex(b);
+    double exit = 1e30;
+    for (int a = 0; a < 3; ++a) { // di: index units per mm
+      if (di[a] > 0.0f)
+        exit = std::min(exit, ((b[a] + 1) * kBlockSize - 0.5 - o[a]) / di[a]);
+      else if (di[a] < 0.0f)
+        exit = std::min(exit, (b[a] * kBlockSize - 0.5 - o[a]) / di[a]);
+    }
+    const long entry = static_cast<long>(std::floor(exit / step)) + 1,
+               n = static_cast<long>(std::llround(t / step));
+    const long toNext = std::max(1L, entry - n);
+    // Empty blocks are skipped whole: the TF gives zero opacity to every value they hold.
+    *skip = pv.empty(block);
+    return static_cast<int>(*skip ? toNext : std::min<long>(toNext, 1L << pv.levelAt(p)));
+  }
+};
+} // namespace
+
+RGBImage renderPacked(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
+                      const PackedLAO* light, const Camera& camera, const RenderSettings& s,
+                      RenderStats* stats) {
+  const Geometry& g = pv.pyramid().geometry();
+  vp.validate();
+  params.validate();
+  camera.validate();
+  s.validate();
+  const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
+  if (useLAO && !light) throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
+  int lo = 32767, hi = -32768;
+  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
+    lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
+  const RenderContext ctx(g, vp, params, {lo, hi}, s);
+  return renderWith(PackedSource{pv, light}, g, ctx, camera, s, stats);
+}
+
+} // namespace lao

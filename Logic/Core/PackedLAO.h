@@ -1,0 +1,64 @@
+#pragma once
+// LAO on the packed multiresolution layout (LAO-method.md, Sec. 4.1-4.2): one incident-light value per
+// atlas texel (the light atlas has the CT atlas' layout, so LOD selection reduces LAO work directly) and
+// one per empty block (at its centre). Rays sample the interblock-interpolated field with adaptive steps.
+#include "AdaptiveSampling.h"
+#include "LAOParameters.h"
+#include "LAOReference.h"
+#include "PackedVolume.h"
+#include "Renderer.h"
+#include "VolumeProperty.h"
+
+#include <vector>
+
+namespace lao {
+
+class PackedLAO {
+public:
+  // pv (and its pyramid) must outlive this object.
+  PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p);
+
+  int directionCount() const { return static_cast<int>(dirs_.size()); }
+  int directionsDone() const { return done_; }
+  // Eq. 9 over the next n directions; false when cancelled (result unchanged). opt.skipEmpty is ignored:
+  // LOD selection already dropped the empty blocks.
+  bool addDirections(int n, const LAOComputeOptions& opt = {});
+  bool computeAll(const LAOComputeOptions& opt = {}) { return addDirections(directionCount() - done_, opt); }
+
+  const std::vector<glm::vec3>& atlasLight() const { return atlasLight_; } // atlas layout
+  const std::vector<glm::vec3>& blockLight() const { return blockLight_; } // per block (empty blocks)
+  double raySamples() const { return samples_; }
+  std::size_t texelCount() const { return items_.size(); }
+
+  // A_k (Eq. 6 with Eq. 8) at a voxel position for one direction, on the packed field with adaptive steps.
+  glm::vec3 directionalLight(const glm::vec3& voxel, int direction, long* samples = nullptr) const;
+  // The light volume resampled on the CT grid (interblock interpolation), e.g. for NRRD output.
+  LightVolume toLightVolume() const;
+
+private:
+  struct Item {
+    glm::vec3 voxel;
+    std::size_t slot; // atlas texel index, or atlas size + block index for an empty block
+  };
+  const PackedVolume& pv_;
+  LAOParameters params_;
+  std::vector<glm::dvec3> dirs_;
+  std::vector<double> weights_;
+  std::vector<float> tau_;          // optical depth per Delta_0, per HU from huLo_ (absorption TF if on)
+  std::vector<glm::vec3> emission_; // c_E per HU
+  int huLo_ = 0;
+  double step_ = 0.0, unit_ = 1.0;
+  std::vector<glm::vec4> clipIndex_;
+  std::vector<Item> items_;
+  std::vector<glm::vec3> atlasLight_, blockLight_;
+  int done_ = 0;
+  double samples_ = 0.0;
+};
+
+// Renders the packed volume with its light atlas: the CPU renderer's shading, with adaptive sampling
+// (steps follow block levels) and empty-block skipping.
+RGBImage renderPacked(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
+                      const PackedLAO* light, const Camera& camera, const RenderSettings& settings,
+                      RenderStats* stats = nullptr);
+
+} // namespace lao

@@ -1,0 +1,156 @@
+#pragma once
+// Private to the CPU renderers: the ray loop and the shading of one sample (Eq. 1, 2), shared by the
+// full-resolution renderer and the packed multiresolution one through a Source (what to sample and how
+// far to step).
+#include "Classification.h"
+#include "Parallel.h"
+#include "Renderer.h"
+#include "Sampling.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <vector>
+
+namespace lao {
+
+// Ray parameter interval [t0, t1] inside the index box [0, d-1]^3 (slab method in index space).
+inline bool clipToBox(const glm::dvec3& o, const glm::dvec3& dir, const glm::ivec3& d, double* t0,
+                      double* t1) {
+  for (int a = 0; a < 3; ++a) {
+    const double hi = d[a] - 1;
+    if (std::abs(dir[a]) < 1e-12) {
+      if (o[a] < 0.0 || o[a] > hi) return false;
+      continue;
+    }
+    double ta = (0.0 - o[a]) / dir[a], tb = (hi - o[a]) / dir[a];
+    if (ta > tb) std::swap(ta, tb);
+    *t0 = std::max(*t0, ta);
+    *t1 = std::min(*t1, tb);
+  }
+  return *t0 <= *t1;
+}
+
+struct RenderContext {
+  RenderContext(const Geometry& g, const VolumeProperty& vp, const LAOParameters& params, HURange range,
+                const RenderSettings& s)
+      : table(makeRenderTable(vp, params, range)) {
+    useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
+    usePhong = s.shading == Shading::Phong || s.shading == Shading::LAOPhong;
+    addEmission = s.emission && params.emission.enabled;
+    step = s.stepFactor * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
+    const double unit = opacityUnitDistance(params, g);
+    // Optical depth per render step, -ln(1 - alpha) * step / Delta_0 (Sec. 4.2's opacity correction).
+    for (RenderSample& e : table.values)
+      e.colorOpacity.a = static_cast<float>(-std::log(std::max(1e-7, 1.0 - e.colorOpacity.a)) * step / unit);
+    for (const ClipPlane& c : params.clipPlanes) planes.push_back({glm::normalize(c.normal), c.origin});
+    ka = static_cast<float>(vp.ambient), kd = static_cast<float>(vp.diffuse),
+    ks = static_cast<float>(vp.specular), sp = static_cast<float>(vp.specularPower);
+    laoNorm = 1.0f / std::max(1e-6f, ka + kd);
+    exposure = static_cast<float>(s.exposure);
+  }
+  struct Plane {
+    glm::dvec3 n, o;
+  };
+  LookupTable<RenderSample> table; // color, optical depth per render step, emission
+  std::vector<Plane> planes;
+  bool useLAO, usePhong, addEmission;
+  double step;
+  float ka, kd, ks, sp, laoNorm, exposure;
+};
+
+// Full-resolution source: trilinear everywhere, one base step per sample.
+struct FullResSource {
+  const Volume& ct;
+  const LightVolume* light;
+  float hu(const glm::vec3& p) const { return trilinear<std::int16_t, float>(ct, p); }
+  glm::vec3 incident(const glm::vec3& p) const { return trilinear<glm::vec3, glm::vec3>(*light, p); }
+  // Base-grid steps to the next sample and whether the current one is skipped (empty space).
+  int advance(const glm::vec3&, const glm::vec3&, double, double, bool* skip) const {
+    *skip = false;
+    return 1;
+  }
+};
+
+template <typename Source>
+RGBImage renderWith(const Source& src, const Geometry& g, const RenderContext& ctx, const Camera& camera,
+                    const RenderSettings& s, RenderStats* stats) {
+  const glm::ivec3 d = g.dims;
+  const glm::dmat3 toIndexDir = glm::transpose(g.direction);
+  const glm::vec3 invSpacing(1.0 / g.spacing);
+  const glm::mat3 dirF(g.direction);
+  const double step = ctx.step;
+  RGBImage img(s.width, s.height);
+  std::atomic<long> samples{0};
+  parallelFor(s.height, s.threads ? s.threads : defaultThreadCount(), nullptr, [&](long y) {
+    long local = 0;
+    for (int x = 0; x < s.width; ++x) {
+      glm::dvec3 o, dir;
+      camera.ray(x, static_cast<int>(y), s.width, s.height, &o, &dir);
+      double t0 = -1e300, t1 = 1e300;
+      bool hit = clipToBox(g.physicalToIndex(o), toIndexDir * dir / g.spacing, d, &t0, &t1);
+      for (const RenderContext::Plane& p : ctx.planes) { // keep dot(o + t dir - p.o, n) >= 0
+        const double dn = glm::dot(dir, p.n), c = glm::dot(o - p.o, p.n);
+        if (std::abs(dn) < 1e-12)
+          hit = hit && c >= 0.0;
+        else if (dn > 0.0)
+          t0 = std::max(t0, -c / dn);
+        else
+          t1 = std::min(t1, -c / dn);
+      }
+      t0 = std::max(t0, 0.0);
+      glm::vec3 color(0.0f);
+      float alpha = 0.0f;
+      if (hit && t0 <= t1) {
+        // Samples on the global grid t = n * step, so neighbouring pixels sample consistently.
+        const glm::vec3 oi(g.physicalToIndex(o)), di(toIndexDir * dir / g.spacing);
+        const glm::vec3 view(-dir);
+        for (double n = std::ceil(t0 / step); n * step <= t1;) {
+          const double t = n * step;
+          const glm::vec3 p = oi + static_cast<float>(t) * di;
+          bool skip = false;
+          const int k = src.advance(oi, di, t, step, &skip);
+          n += k;
+          if (skip || !insideIndexBox(d, p)) continue;
+          ++local;
+          const RenderSample e = ctx.table.lookup(src.hu(p));
+          if (e.colorOpacity.a <= 0.0f) continue;
+          const float a = 1.0f - std::exp(-e.colorOpacity.a * static_cast<float>(k)); // extent k steps
+          const glm::vec3 c(e.colorOpacity);
+          glm::vec3 rgb = c;
+          glm::vec3 A(1.0f);
+          if (ctx.useLAO) A = ctx.exposure * src.incident(p);
+          if (ctx.usePhong) {
+            // Central differences in index space -> physical gradient; two-sided headlight.
+            auto hu = [&](glm::vec3 q) { return src.hu(glm::clamp(q, glm::vec3(0.0f), glm::vec3(d - 1))); };
+            const glm::vec3 gi(hu(p + glm::vec3(1, 0, 0)) - hu(p - glm::vec3(1, 0, 0)),
+                               hu(p + glm::vec3(0, 1, 0)) - hu(p - glm::vec3(0, 1, 0)),
+                               hu(p + glm::vec3(0, 0, 1)) - hu(p - glm::vec3(0, 0, 1)));
+            const glm::vec3 grad = dirF * (gi * 0.5f * invSpacing);
+            const float len = glm::length(grad);
+            const float ndl = len > 1e-6f ? std::abs(glm::dot(grad / len, view)) : 1.0f;
+            const float spec = len > 1e-6f ? ctx.ks * std::pow(ndl, ctx.sp) : 0.0f; // headlight: H = L = V
+            rgb = s.shading == Shading::Phong
+                      ? c * (ctx.ka + ctx.kd * ndl) + spec
+                      : c * A * ((ctx.ka + ctx.kd * ndl) * ctx.laoNorm) + spec; // (ours)
+          } else if (ctx.useLAO) {
+            rgb = c * A; // LAO replaces the ambient term of Eq. 2
+          }
+          if (ctx.addEmission) rgb += e.emission;
+          color += (1.0f - alpha) * a * rgb;
+          alpha += (1.0f - alpha) * a;
+          if (alpha >= s.terminationOpacity) break;
+        }
+      }
+      color += (1.0f - alpha) * glm::vec3(s.background);
+      std::uint8_t* px = img.pixel(x, static_cast<int>(y));
+      for (int c = 0; c < 3; ++c)
+        px[c] = static_cast<std::uint8_t>(std::lround(std::clamp(color[c], 0.0f, 1.0f) * 255.0f));
+    }
+    samples += local;
+  });
+  if (stats) stats->samples = static_cast<double>(samples.load());
+  return img;
+}
+
+} // namespace lao

@@ -1,0 +1,178 @@
+// Adaptive sampling and LAO / rendering on the packed layout (LAO-method.md, Sec. 4.1-4.2).
+#include "AdaptiveSampling.h"
+#include "ImageMetrics.h"
+#include "LAOReference.h"
+#include "PackedLAO.h"
+#include "TestVolumes.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace lao;
+using namespace lao::multires;
+
+namespace {
+Volume blobs() {
+  return test::makeVolume(test::cube(40), [](const glm::dvec3& p) {
+    const double a = glm::length(p - glm::dvec3(14, 18, 20)), b = glm::length(p - glm::dvec3(27, 22, 17));
+    return 1000.0 * std::clamp(std::max(7.0 - a, 5.0 - b), -1.0, 1.0);
+  });
+}
+LAOParameters params(double R = 6.0) {
+  LAOParameters p;
+  p.radius = R;
+  p.offset = 0.5;
+  p.opacityUnitDistance = 1.0;
+  return p;
+}
+int blockOf(const PackedVolume& pv, const glm::vec3& p) {
+  const glm::ivec3 b =
+      glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / 16.0f)), glm::ivec3(0), pv.pyramid().blockCounts() - 1);
+  return pv.pyramid().blockIndex(b);
+}
+} // namespace
+
+// Random rays through blocks of random levels: samples on the base grid, extents summing to R - a (so the
+// l_i sum to 1), strides no longer than the level allows, and every block entered at its first grid point.
+TEST(AdaptiveSampling, ExtentsSumToRayLengthAndBlocksAreEnteredOnTheGrid) {
+  const Volume v = blobs();
+  const BlockPyramid py(v);
+  std::mt19937 rng(5);
+  std::vector<std::uint8_t> levels(py.blockCount());
+  for (auto& l : levels) l = static_cast<std::uint8_t>(rng() % 3);
+  const PackedVolume pv(py, levels);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<AdaptiveSample> s;
+  const float a = 0.5f, R = 20.0f, delta = 0.5f;
+  for (int n = 0; n < 300; ++n) {
+    const glm::vec3 o(20 + 10 * u(rng), 20 + 10 * u(rng), 20 + 10 * u(rng));
+    const glm::vec3 dir = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+    adaptiveSamples(pv, o, dir, a, R, delta, &s);
+    double extent = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      extent += s[i].before + s[i].after;
+      const double m = (s[i].t - a) / delta;
+      ASSERT_NEAR(m, std::round(m), 1e-3) << "sample off the base grid";
+      if (i == 0) continue;
+      const glm::vec3 p = o + s[i].t * dir, q = o + s[i - 1].t * dir;
+      const int L = pv.levelAt(q);
+      EXPECT_LE(s[i].t - s[i - 1].t, (1 << L) * delta + 1e-4); // stride follows the level
+      if (blockOf(pv, p) != blockOf(pv, q)) { // the grid point before this one lies outside its block
+        EXPECT_NE(blockOf(pv, o + (s[i].t - delta) * dir), blockOf(pv, p));
+      }
+    }
+    EXPECT_NEAR(extent, R - a, 1e-3);
+    EXPECT_FLOAT_EQ(s.back().t, R);
+  }
+}
+
+// Fig. 3's failure case: a one-voxel opaque slab at the first plane of a fine block, after a coarse block.
+// Steps of the coarse block (4 base steps) would jump over it; entering the block on the grid samples it.
+// Without the slab the ray towards it sees nothing (A_k = 1); with it, A_k is the light gathered before the
+// slab, at most (16 - 8 - a) / (R - a) = 0.65 (less, as the coarse neighbour's ramp starts it earlier).
+TEST(AdaptiveSampling, ThinSlabAfterCoarseBlockIsNotSkipped) {
+  Geometry g;
+  g.dims = {48, 16, 16};
+  const Volume v =
+      test::makeVolume(g, [](const glm::dvec3& p) { return std::abs(p.x - 16.0) < 0.6 ? 1000.0 : 0.0; });
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, {2, 0, 2}); // coarse, fine (holds the slab), coarse
+  LAOParameters p = params(12.0);
+  p.rayFamily = RayFamily::OctahedronVertices;
+  p.subdivision = 0; // direction 0 is +x
+  const PackedLAO lao(pv, test::stepOpacity(100.0, 100.0), p);
+  const double A = lao.directionalLight({8, 8, 8}, 0).x;
+  EXPECT_LT(A, (16.0 - 8.0 - p.offset) / (p.radius - p.offset));
+  EXPECT_GT(A, 0.3);
+  std::vector<AdaptiveSample> s;
+  adaptiveSamples(pv, {8, 8, 8}, {1, 0, 0}, 0.5f, 12.0f, 0.5f, &s);
+  bool hit = false;
+  for (const AdaptiveSample& x : s) hit = hit || (8 + x.t >= 15.5f && 8 + x.t <= 16.5f);
+  EXPECT_TRUE(hit) << "no sample inside the slab";
+}
+
+// With every block at level 0 the packed path is the reference: same field, same uniform steps.
+TEST(PackedLAO, FullLODMatchesReference) {
+  const Volume v = blobs();
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const LAOParameters p = params();
+  LAOReference ref(v, vp, p);
+  LAOComputeOptions o;
+  o.skipEmpty = false;
+  ASSERT_TRUE(ref.computeAll(o));
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, std::vector<std::uint8_t>(py.blockCount(), 0));
+  PackedLAO packed(pv, vp, p);
+  ASSERT_TRUE(packed.computeAll());
+  const LightVolume light = packed.toLightVolume();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < light.voxels.size(); ++i)
+    worst = std::max(worst, static_cast<double>(glm::length(light.voxels[i] - ref.result().voxels[i])));
+  EXPECT_LT(worst, 2e-3); // float accumulation plus exp(-lerp(tau)) vs lerp(transmittance) between HU
+}
+
+TEST(PackedLAO, ProgressiveEqualsFullAndCancelKeepsResult) {
+  const Volume v = blobs();
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const BlockPyramid py(v);
+  LODSettings st;
+  st.budgetBytes = 200000;
+  const PackedVolume pv(py, selectLOD(py, vp, params(), st).level);
+  PackedLAO all(pv, vp, params()), steps(pv, vp, params());
+  ASSERT_TRUE(all.computeAll());
+  for (int k = 0; k < steps.directionCount(); ++k) ASSERT_TRUE(steps.addDirections(1));
+  for (std::size_t i = 0; i < all.atlasLight().size(); ++i)
+    ASSERT_LT(glm::length(all.atlasLight()[i] - steps.atlasLight()[i]), 1e-5);
+  std::atomic<bool> cancel{true};
+  LAOComputeOptions o;
+  o.cancel = &cancel;
+  PackedLAO c(pv, vp, params());
+  ASSERT_TRUE(c.addDirections(2));
+  const auto before = c.atlasLight();
+  EXPECT_FALSE(c.addDirections(3, o));
+  EXPECT_EQ(c.directionsDone(), 2);
+  EXPECT_EQ(c.atlasLight(), before);
+}
+
+TEST(PackedRender, FullLODMatchesFullResolutionRender) {
+  const Volume v = blobs();
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const LAOParameters p = params();
+  LAOReference ref(v, vp, p);
+  ASSERT_TRUE(ref.computeAll());
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, std::vector<std::uint8_t>(py.blockCount(), 0));
+  PackedLAO packed(pv, vp, p);
+  ASSERT_TRUE(packed.computeAll());
+  RenderSettings rs;
+  rs.width = rs.height = 64;
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective);
+  const RGBImage a = renderVolume(v, vp, p, &ref.result(), cam, rs);
+  const RGBImage b = renderPacked(pv, vp, p, &packed, cam, rs);
+  EXPECT_GE(psnr(a, b), 45.0);
+}
+
+// Under a budget the packed render stays close to full resolution and skips empty blocks.
+TEST(PackedRender, ReducedLODStaysCloseAndTakesFewerSamples) {
+  const Volume v = blobs();
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const LAOParameters p = params();
+  const BlockPyramid py(v);
+  const PackedVolume full(py, selectLOD(py, vp, p, {}).level);
+  LODSettings st;
+  st.budgetBytes = selectLOD(py, vp, p, {}).bytes / 3;
+  const PackedVolume reduced(py, selectLOD(py, vp, p, st).level);
+  RenderSettings rs;
+  rs.width = rs.height = 64;
+  rs.shading = Shading::None;
+  const Camera cam = Camera::fromView(ViewPreset::Left, v.geometry, Projection::Orthographic);
+  RenderStats sf, sr, sv;
+  const RGBImage ref = renderVolume(v, vp, p, nullptr, cam, rs, &sv);
+  const RGBImage a = renderPacked(full, vp, p, nullptr, cam, rs, &sf);
+  const RGBImage b = renderPacked(reduced, vp, p, nullptr, cam, rs, &sr);
+  EXPECT_GE(psnr(ref, a), 45.0);
+  EXPECT_GE(psnr(ref, b), 25.0);
+  EXPECT_LT(sr.samples, sf.samples);
+  EXPECT_LE(sf.samples, sv.samples);
+}
