@@ -5,6 +5,7 @@
 #include "DicomSeriesReader.h"
 #include "Error.h"
 #include "LAOReference.h"
+#include "PackedLAO.h"
 #include "Phantom.h"
 #include "Presets.h"
 #include "Renderer.h"
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 namespace fs = std::filesystem;
 
@@ -44,6 +46,10 @@ const std::vector<OptionSpec> kLAOOptions = {
      "(anterior, posterior, left, right, superior, inferior)",
      true},
     {"--clip-mode", "MODE", "cropped (removed tissue casts no shadow) or context (it still does)"},
+    {"--lod", "auto|full",
+     "multiresolution: auto picks block levels under --budget from the TF (default full)"},
+    {"--budget", "MB",
+     "memory for the packed CT + LAO atlases with --lod auto (default 256); implies --lod auto"},
     {"--threads", "N", "worker threads (default: all cores)"},
     {"--help", "", "show this help"},
 };
@@ -154,6 +160,30 @@ ClipPlane parseClip(const std::string& spec, const Geometry& g) {
 struct Setup {
   Preset preset;
   unsigned threads = 0;
+  bool lodAuto = false;
+  LODSettings lod;
+};
+
+// The multiresolution representation for --lod auto: pyramid (once per volume), LOD selection and packing
+// (once per TF / crop change), with a line on what was chosen.
+struct Multires {
+  Multires(const Volume& ct, const Setup& s) : pyramid(ct) {
+    const auto t0 = std::chrono::steady_clock::now();
+    selection = selectLOD(pyramid, s.preset.volumeProperty, s.preset.lao, s.lod);
+    packed = std::make_unique<PackedVolume>(pyramid, selection.level);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  std::string summary() const {
+    const auto& h = selection.histogram;
+    return cat("LOD: blocks 16^3 ", h[0], ", 8^3 ", h[1], ", 4^3 ", h[2], ", 2^3 ", h[3], ", 1^3 ", h[4],
+               ", empty ", h[5], "; ", selection.bytes / 1048576.0, " of ", selection.fullBytes / 1048576.0,
+               " MiB (reduction ", selection.reduction, "x), estimated TF error ", selection.error,
+               "; selected and packed in ", seconds, " s");
+  }
+  BlockPyramid pyramid;
+  LODSelection selection;
+  std::unique_ptr<PackedVolume> packed;
+  double seconds = 0.0;
 };
 
 Setup setup(const ParsedArgs& a, const Geometry& g) {
@@ -179,8 +209,28 @@ Setup setup(const ParsedArgs& a, const Geometry& g) {
     for (const std::string& c : a.values.at("--clip")) l.clipPlanes.push_back(parseClip(c, g));
   if (a.has("--clip-mode")) l.clipMode = parseClipMode(a.get("--clip-mode"));
   if (a.has("--threads")) s.threads = static_cast<unsigned>(toInt("--threads", a.get("--threads"), 1, 1024));
+  const std::string lod = a.get("--lod", a.has("--budget") ? "auto" : "full");
+  if (lod != "auto" && lod != "full") throw Error(cat("--lod '", lod, "': expected auto or full"));
+  s.lodAuto = lod == "auto";
+  if (a.has("--budget") && !s.lodAuto) throw Error("--budget needs --lod auto");
+  s.lod.budgetBytes =
+      static_cast<std::size_t>(toDouble("--budget", a.get("--budget", "256"), 1, 1 << 20) * 1024 * 1024);
   l.validate();
   return s;
+}
+
+std::unique_ptr<PackedLAO> computePackedLAO(const Multires& m, const Setup& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto lao = std::make_unique<PackedLAO>(*m.packed, s.preset.volumeProperty, s.preset.lao);
+  ProgressBar bar(cat("LAO, packed (", lao->directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
+  LAOComputeOptions o;
+  o.threads = s.threads;
+  o.progress = [&](double f) { bar(f); };
+  lao->computeAll(o);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cerr << cat("LAO: ", lao->directionCount(), " directions over ", lao->texelCount(), " packed texels, ",
+                   lao->raySamples() / 1e6, " M ray samples in ", sec, " s\n");
+  return lao;
 }
 
 LightVolume computeLAO(const Volume& ct, const Setup& s) {
@@ -205,10 +255,13 @@ bool wantsHelp(const std::vector<std::string>& args) {
 } // namespace
 
 int runInfo(const std::vector<std::string>& args) {
-  const auto specs = join({&kInputOptions}, {{"--help", "", "show this help"}});
+  const auto specs = join({&kInputOptions, &kLAOOptions});
   if (wantsHelp(args)) {
-    std::cout << usage("lao info <input> [options]",
-                       "Prints the DICOM series found, the volume geometry (LPS) and the HU range.", specs);
+    std::cout << usage(
+        "lao info <input> [options]",
+        "Prints the DICOM series found, the volume geometry (LPS), the HU range and the multiresolution\n"
+        "level-of-detail histogram and data reduction the preset's TF gives under --budget.",
+        specs);
     return 0;
   }
   const ParsedArgs a = parse(args, specs);
@@ -234,6 +287,10 @@ int runInfo(const std::vector<std::string>& args) {
     std::cout << cat(c == 0 ? "direction:  " : "            ", "axis ", "ijk"[c], " = (", g.direction[c].x,
                      ", ", g.direction[c].y, ", ", g.direction[c].z, ") LPS\n");
   std::cout << cat("HU range:   ", r.lo, " .. ", r.hi, "\n");
+  const Setup s = setup(a, g);
+  const Multires m(v.volume, s);
+  std::cout << cat("preset:     ", s.preset.name, " (", s.preset.source, ")\n");
+  std::cout << m.summary() << " (budget " << s.lod.budgetBytes / 1048576.0 << " MiB)\n";
   return 0;
 }
 
@@ -253,7 +310,14 @@ int runCompute(const std::vector<std::string>& args) {
   if (a.positional.size() == 1) refuseOverwritingInput(a.positional[0], a.get("-o"));
   const LoadedVolume v = load(a);
   const Setup s = setup(a, v.volume.geometry);
-  const LightVolume light = computeLAO(v.volume, s);
+  LightVolume light;
+  if (s.lodAuto) {
+    const Multires m(v.volume, s);
+    std::cerr << m.summary() << "\n";
+    light = computePackedLAO(m, s)->toLightVolume(); // resampled on the CT grid for the NRRD
+  } else {
+    light = computeLAO(v.volume, s);
+  }
   writeLightVolume(light, a.get("-o"));
   std::cerr << "wrote " << a.get("-o") << "\n";
   return 0;
@@ -309,24 +373,37 @@ int runRender(const std::vector<std::string>& args) {
   rs.validate();
   LightVolume light;
   const bool needLight = rs.shading == Shading::LAO || rs.shading == Shading::LAOPhong;
-  if (needLight) {
-    if (a.has("--lao")) {
-      light = readLightVolume(a.get("--lao"));
-      if (!light.geometry.sameGrid(v.volume.geometry, 1e-4))
-        throw Error(cat("--lao '", a.get("--lao"), "' is on another grid than the CT (",
-                        light.geometry.dims.x, "x", light.geometry.dims.y, "x", light.geometry.dims.z,
-                        "): compute it from the same input"));
-    } else {
-      light = computeLAO(v.volume, s);
-    }
-  }
   const Camera cam = Camera::fromView(
       view, v.volume.geometry, proj == "perspective" ? Projection::Perspective : Projection::Orthographic);
-  const auto t0 = std::chrono::steady_clock::now();
   RenderStats stats;
-  const RGBImage img = renderVolume(v.volume, s.preset.volumeProperty, s.preset.lao,
-                                    needLight ? &light : nullptr, cam, rs, &stats);
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RGBImage img;
+  double sec = 0.0;
+  if (s.lodAuto) {
+    if (a.has("--lao")) throw Error("--lao (a full-resolution light volume) works with --lod full only");
+    const Multires m(v.volume, s);
+    std::cerr << m.summary() << "\n";
+    std::unique_ptr<PackedLAO> packedLight;
+    if (needLight) packedLight = computePackedLAO(m, s);
+    const auto t0 = std::chrono::steady_clock::now();
+    img = renderPacked(*m.packed, s.preset.volumeProperty, s.preset.lao, packedLight.get(), cam, rs, &stats);
+    sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else {
+    if (needLight) {
+      if (a.has("--lao")) {
+        light = readLightVolume(a.get("--lao"));
+        if (!light.geometry.sameGrid(v.volume.geometry, 1e-4))
+          throw Error(cat("--lao '", a.get("--lao"), "' is on another grid than the CT (",
+                          light.geometry.dims.x, "x", light.geometry.dims.y, "x", light.geometry.dims.z,
+                          "): compute it from the same input"));
+      } else {
+        light = computeLAO(v.volume, s);
+      }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    img = renderVolume(v.volume, s.preset.volumeProperty, s.preset.lao, needLight ? &light : nullptr, cam, rs,
+                       &stats);
+    sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   std::cerr << cat("render: ", rs.width, "x", rs.height, " ", toString(rs.shading), ", ", stats.samples / 1e6,
                    " M samples in ", sec, " s\n");
   writePng(img, a.get("-o"));

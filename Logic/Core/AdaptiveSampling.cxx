@@ -12,17 +12,16 @@ void adaptiveSamples(const PackedVolume& pv, const glm::vec3& o, const glm::vec3
   out->clear();
   const int M = std::max(1, static_cast<int>(std::lround((t1 - t0) / delta)));
   const glm::ivec3 nb = pv.pyramid().blockCounts();
-  int m = 0;
+  int m = 0, entry = -1, stride = 1; // entry: first grid index past the current block
   float prevT = t0;
   while (true) {
     const float t = t0 + static_cast<float>(m) * delta;
-    const glm::vec3 p = o + t * dir;
-    int next = M;
-    if (m < M) {
-      // Block of this sample and where the ray leaves it (slab test against its box in index space).
+    if (m >= entry && m < M) {
+      // Entering a block: its level gives the stride; the slab test gives where the ray leaves it.
+      const glm::vec3 p = o + t * dir;
       const glm::ivec3 b =
           glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
-      const int L = pv.levelAt(p);
+      stride = 1 << pv.levelAt(p);
       float exit = 1e30f;
       for (int a = 0; a < 3; ++a) {
         if (dir[a] > 0.0f)
@@ -30,10 +29,9 @@ void adaptiveSamples(const PackedVolume& pv, const glm::vec3& o, const glm::vec3
         else if (dir[a] < 0.0f)
           exit = std::min(exit, (b[a] * kBlockSize - 0.5f - o[a]) / dir[a]);
       }
-      // First grid index strictly past the exit: the first sample inside the next block.
-      const int entry = static_cast<int>(std::floor((exit - t0) / delta)) + 1;
-      next = std::min({m + (1 << L), std::max(entry, m + 1), M});
+      entry = std::max(m + 1, static_cast<int>(std::floor((exit - t0) / delta)) + 1);
     }
+    const int next = std::min({m + stride, entry, M});
     AdaptiveSample s;
     s.t = t;
     s.before = m == 0 ? 0.0f : 0.5f * (t - prevT);

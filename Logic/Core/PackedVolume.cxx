@@ -65,6 +65,22 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
   reverse_.assign(static_cast<std::size_t>(cg.x) * cg.y * cg.z, {0, 0, 0, LAO_UNUSED_CELL});
   for (int b = 0; b < nb; ++b) blockValue_[b] = pyramid.level(b, kLevels - 1)[0];
   blockValueF_.assign(blockValue_.begin(), blockValue_.end());
+  // Blocks whose neighbours (26, or fewer at the volume edge) are stored at the same level.
+  const glm::ivec3 nbc = pyramid.blockCounts();
+  uniform_.assign(nb, 0);
+  for (int b = 0; b < nb; ++b) {
+    const int L = levels[b] == kEmptyLevel ? -1 : storageLevel(levels[b]);
+    bool same = L >= 0;
+    const glm::ivec3 c = pyramid.blockCoord(b);
+    for (int dz = -1; dz <= 1 && same; ++dz)
+      for (int dy = -1; dy <= 1 && same; ++dy)
+        for (int dx = -1; dx <= 1 && same; ++dx) {
+          const glm::ivec3 q = glm::clamp(c + glm::ivec3(dx, dy, dz), glm::ivec3(0), nbc - 1);
+          const int o = levels[pyramid.blockIndex(q)];
+          same = o != kEmptyLevel && storageLevel(o) == L;
+        }
+    uniform_[b] = same;
+  }
   for (int b : order) {
     const int L = storageLevel(levels[b]), n = samplesPerEdge(L);
     const int slot = firstCell[b] / kSlotCells;
@@ -145,6 +161,20 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
     }
     return v;
   };
+  // Fast path: a block whose 26 neighbours share its level is, inside its hull, its own trilinear field.
+  {
+    const glm::ivec3 bc =
+        glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
+    const int block = pyramid_->blockIndex(bc);
+    if (uniform_[block]) {
+      const int L = level(block);
+      const float h = 0.5f * spacing(L) - 0.5f;
+      const glm::vec3 lo = glm::vec3(bc * kBlockSize) + h,
+                      hi = glm::vec3(bc * kBlockSize) + (kBlockSize - 1.0f) - h;
+      if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
+        return trilinearIn(block, bc, L, p);
+    }
+  }
   const glm::ivec3 b0 = glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize) - 0.5f));
   int idx[8], lev[8];
   glm::ivec3 bc[8];

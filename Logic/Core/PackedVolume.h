@@ -62,7 +62,8 @@ private:
   std::vector<std::int16_t> data_;
   std::vector<std::array<std::uint16_t, 4>> forward_;
   std::vector<std::int16_t> blockValue_;
-  std::vector<float> blockValueF_; // the same as float, for blending
+  std::vector<float> blockValueF_;    // the same as float, for blending
+  std::vector<std::uint8_t> uniform_; // per block: all neighbours stored at its level (fast path)
   std::vector<std::array<std::uint16_t, 4>> reverse_;
 };
 
