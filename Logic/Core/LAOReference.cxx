@@ -10,7 +10,8 @@
 
 namespace lao {
 
-LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
+LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p,
+                           bool allocateVolume)
     : ct_(ct), params_(p) {
   ct.geometry.validate("LAO input volume");
   const glm::ivec3 d = ct.dims();
@@ -43,12 +44,7 @@ LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAO
   halfT_.push_back(halfT_.back()); // spare entry: interpolation at the top HU reads one past it
   emission_.push_back(emission_.back());
 
-  // A voxel's light is read by the renderer only through the 8 cells around it; a cell can be visible only
-  // if some HU between its corner min and max has non-zero opacity in the (interpolated) render table.
-  visiblePrefix_.assign(range.hi - range.lo + 2, 0);
-  for (int hu = range.lo; hu <= range.hi; ++hu)
-    visiblePrefix_[hu - range.lo + 1] =
-        visiblePrefix_[hu - range.lo] + (vp.scalarOpacity.evaluate(hu) > 0.0 ? 1 : 0);
+  vp_ = vp;
 
   if (p.clipMode == ClipMode::Cropped) {
     const Geometry& g = ct.geometry;
@@ -58,7 +54,23 @@ LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAO
       clipIndex_.emplace_back(glm::vec3(ni), static_cast<float>(glm::dot(n, g.origin - c.origin)));
     }
   }
-  light_ = LightVolume(ct.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
+  if (allocateVolume)
+    light_ = LightVolume(ct.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
+}
+
+LAOReference::LAOReference(const Volume& field, const VolumeProperty& vp, const LAOParameters& p,
+                           std::vector<Run> points)
+    : LAOReference(field, vp, p, false) { // results go to pointLight_
+  pointMode_ = true;
+  runs_ = std::move(points);
+  activeCount_ = 0;
+  for (Run& r : runs_) {
+    if (r.count < 1 || r.stride < 1)
+      throw Error(cat("LAO point run of ", r.count, " points, stride ", r.stride));
+    r.offset = activeCount_;
+    activeCount_ += static_cast<std::size_t>(r.count);
+  }
+  pointLight_.assign(activeCount_, glm::vec3(0.0f));
 }
 
 bool LAOReference::voxelClipped(const glm::vec3& ijk) const {
@@ -73,6 +85,7 @@ int LAOReference::insideCount(const Ray& ray, const glm::vec3& q) const {
   const glm::ivec3 d = ct_.dims();
   float mMax = static_cast<float>(samples_ - 1);
   for (int a = 0; a < 3; ++a) {
+    if (q[a] < 0.0f || q[a] > static_cast<float>(d[a] - 1)) return 0; // the first sample is already outside
     const float v = ray.step[a];
     if (v > 0.0f)
       mMax = std::min(mMax, (static_cast<float>(d[a] - 1) - q[a]) / v);
@@ -175,8 +188,8 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   const float keep = static_cast<float>(k0) / k1;
 
   if (padded_.empty()) buildPadded();
-  if (activeFor_ == -1) buildActive(opt.skipEmpty);
-  if (activeFor_ != static_cast<int>(opt.skipEmpty))
+  if (activeFor_ == -1 && !pointMode_) buildActive(opt.skipEmpty);
+  if (!pointMode_ && activeFor_ != static_cast<int>(opt.skipEmpty))
     throw Error("LAO: skipEmpty changed between addDirections calls; start a new LAOReference instead");
   std::vector<float> w(static_cast<std::size_t>(n));
   for (int q = 0; q < n; ++q) w[q] = static_cast<float>(weights_[k0 + q]);
@@ -191,7 +204,7 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   parallelFor(runs, threads, opt.cancel, [&](long r) {
     const Run& run = runs_[r];
     long local = 0;
-    traceRun(run, rays.data(), w.data(), n, scratch.data() + run.offset - run.i0, &local);
+    traceRun(run, rays.data(), w.data(), n, scratch.data() + run.offset, &local);
     samples += local;
     const long doneNow = ++runsDone;
     if (opt.progress && std::this_thread::get_id() == caller && doneNow % 64 == 0)
@@ -203,9 +216,12 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   const float add = 1.0f / k1;
   parallelFor(runs, threads, nullptr, [&](long r) {
     const Run& run = runs_[r];
-    glm::vec3* out = &light_.voxels[light_.index(run.i0, run.j, run.k)];
+    glm::vec3* out =
+        pointMode_ ? &pointLight_[run.offset]
+                   : &light_.voxels[light_.index(static_cast<int>(run.start.x), static_cast<int>(run.start.y),
+                                                 static_cast<int>(run.start.z))];
     const glm::vec3* in = scratch.data() + run.offset;
-    for (int i = 0; i < run.i1 - run.i0; ++i) out[i] = keep * out[i] + add * in[i];
+    for (int i = 0; i < run.count; ++i) out[i] = keep * out[i] + add * in[i];
   });
   done_ = k1;
   samplesTaken_ += static_cast<double>(samples.load());

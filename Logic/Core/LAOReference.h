@@ -20,10 +20,15 @@ struct LAOComputeOptions {
   const std::atomic<bool>* cancel = nullptr; // set to stop; the result then stays at the previous step
 };
 
+// Per voxel (i fastest): 1 where the renderer can read the voxel's light, i.e. some HU within the 3x3x3
+// neighbourhood's [min, max] has non-zero opacity under vp. Voxels outside it need no LAO.
+std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& vp);
+
 class LAOReference {
 public:
   // The volume must outlive this object. Throws lao::Error for invalid parameters or volumes < 2 voxels wide.
-  LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p);
+  LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
+      : LAOReference(ct, vp, p, true) {}
 
   int directionCount() const { return static_cast<int>(dirs_.size()); }
   int directionsDone() const { return done_; }
@@ -45,6 +50,7 @@ public:
   glm::vec3 incidentLight(const glm::ivec3& voxel) const;
 
 private:
+  LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p, bool allocateVolume);
   // One ray direction in index space, sampled M times from t = a to t = R.
   struct Ray {
     glm::vec3 firstOffset; // index-space offset of the first sample (t = a) from the voxel
@@ -54,11 +60,23 @@ private:
   glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
   template <bool Emission> glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
   int insideCount(const Ray& ray, const glm::vec3& q) const;
-  // A run of consecutive active voxels i0..i1-1 of row (j, k); offset: its place in the compact buffer.
+
+public:
+  // Points start + (i * stride, 0, 0), i < count, in voxel index coordinates (stride: whole voxels), so the
+  // row pass shares their trilinear weights. offset: their place in the compact result.
   struct Run {
-    int j, k, i0, i1;
+    glm::vec3 start;
+    int count;
+    int stride;
     std::size_t offset;
   };
+  // LAO at the given points only, on `field` (e.g. the packed volume reconstructed on the CT grid): the
+  // multiresolution fast path. Results in pointLight(), in run order.
+  LAOReference(const Volume& field, const VolumeProperty& vp, const LAOParameters& p,
+               std::vector<Run> points);
+  const std::vector<glm::vec3>& pointLight() const { return pointLight_; }
+
+private:
   struct RowScratch;
   void buildPadded();
   void buildActive(bool skipEmpty);
@@ -79,14 +97,16 @@ private:
   std::vector<std::int16_t> padded_; // the CT with one replicated voxel on every side (row pass)
   std::vector<Run> runs_;            // the voxels the pass computes (visible and not clipped)
   std::size_t activeCount_ = 0;
-  int activeFor_ = -1;             // skipEmpty value runs_ were built for
-  std::vector<int> visiblePrefix_; // prefix count of HU with non-zero rendering opacity, for skipEmpty
+  int activeFor_ = -1; // skipEmpty value runs_ were built for
+  VolumeProperty vp_;
   int huLo_ = 0;
   std::vector<glm::vec4> clipIndex_; // clip planes in index space: keep dot(xyz, ijk) + w >= 0
   double step_ = 0.0;
   int samples_ = 0;
   int done_ = 0;
   LightVolume light_;
+  bool pointMode_ = false;
+  std::vector<glm::vec3> pointLight_;
   double samplesTaken_ = 0.0;
 };
 

@@ -41,7 +41,7 @@ template <bool Emission>
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void
 LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                            long* samples, RowScratch& s) const {
-  const int j = run.j, k = run.k, i0 = run.i0, i1 = run.i1;
+  const int i0 = 0, i1 = run.count, st = run.stride;
   const glm::ivec3 d = ct_.dims();
   const std::size_t px = static_cast<std::size_t>(d.x) + 2, py = static_cast<std::size_t>(d.y) + 2;
   const std::int16_t* vox = padded_.data();
@@ -56,10 +56,10 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
   for (int r = 0; r < nRays; ++r) {
     const Ray& ray = rays[r];
     const float l = ray.lInner;
-    const glm::vec3 q0 = glm::vec3(0.0f, j, k) + ray.firstOffset;
+    const glm::vec3 q0 = run.start + ray.firstOffset;
     int maxInside = 0;
     for (int i = i0; i < i1; ++i) {
-      inside[i] = insideCount(ray, q0 + glm::vec3(i, 0, 0));
+      inside[i] = insideCount(ray, q0 + glm::vec3(static_cast<float>(i * st), 0.0f, 0.0f));
       maxInside = std::max(maxInside, inside[i]);
       T[i] = 1.0f;
       amb[i] = 0.0f;
@@ -83,8 +83,9 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
       const float w = (m == 0 || m == M - 1) ? 0.5f * l : l;
       const bool before = m > 0, after = m < M - 1;
       for (int i = a; i < b; ++i) {
-        const float c00 = r00[i] + fx * (r00[i + 1] - r00[i]), c10 = r10[i] + fx * (r10[i + 1] - r10[i]);
-        const float c01 = r01[i] + fx * (r01[i + 1] - r01[i]), c11 = r11[i] + fx * (r11[i + 1] - r11[i]);
+        const int x = i * st; // points of a run are whole voxels apart: they share fx, fy, fz
+        const float c00 = r00[x] + fx * (r00[x + 1] - r00[x]), c10 = r10[x] + fx * (r10[x + 1] - r10[x]);
+        const float c01 = r01[x] + fx * (r01[x + 1] - r01[x]), c11 = r11[x] + fx * (r11[x + 1] - r11[x]);
         const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
         const float t = c0 + fz * (c1 - c0) - lo;
         const int e = static_cast<int>(t);
@@ -113,7 +114,7 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
 void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                             long* samples) const {
   thread_local RowScratch s;
-  s.resize(static_cast<std::size_t>(ct_.dims().x));
+  s.resize(static_cast<std::size_t>(std::max(ct_.dims().x, run.count)));
   if (emissionOn_)
     traceRunImpl<true>(run, rays, weights, nRays, out, samples, s);
   else
@@ -123,51 +124,59 @@ void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weight
 // Visible voxels: the renderer reads a voxel's light only through the 8 cells around it, and a cell can be
 // visible only if some HU between its corners' min and max has non-zero opacity. The 3x3x3 min/max
 // (separable: x, then y, then z) bounds all 8 cells at once.
-void LAOReference::buildActive(bool skipEmpty) {
-  const glm::ivec3 d = ct_.dims();
+std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& vp) {
+  const glm::ivec3 d = ct.dims();
   const std::size_t sy = static_cast<std::size_t>(d.x), sz = sy * d.y, N = sz * d.z;
-  std::vector<std::int16_t> mn, mx;
-  if (skipEmpty) {
-    mn.resize(N);
-    mx.resize(N);
-    const std::int16_t* v = ct_.voxels.data();
-    // Pass along x from the CT, then along y and z in place through a per-line copy.
+  const HURange range = scalarRange(ct);
+  std::vector<int> prefix(range.hi - range.lo + 2, 0);
+  for (int hu = range.lo; hu <= range.hi; ++hu)
+    prefix[hu - range.lo + 1] = prefix[hu - range.lo] + (vp.scalarOpacity.evaluate(hu) > 0.0 ? 1 : 0);
+  std::vector<std::int16_t> mn(N), mx(N);
+  const std::int16_t* v = ct.voxels.data();
+  parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
+    const std::size_t b = static_cast<std::size_t>(row) * sy;
+    for (int i = 0; i < d.x; ++i) {
+      std::int16_t lo = v[b + i], hi = lo;
+      if (i > 0) lo = std::min(lo, v[b + i - 1]), hi = std::max(hi, v[b + i - 1]);
+      if (i + 1 < d.x) lo = std::min(lo, v[b + i + 1]), hi = std::max(hi, v[b + i + 1]);
+      mn[b + i] = lo;
+      mx[b + i] = hi;
+    }
+  });
+  // y then z: out-of-place over whole rows, so every access is contiguous.
+  std::vector<std::int16_t> mn2(N), mx2(N);
+  auto pass = [&](const std::vector<std::int16_t>& lo, const std::vector<std::int16_t>& hi,
+                  std::vector<std::int16_t>& lo2, std::vector<std::int16_t>& hi2, std::size_t stride, int n) {
     parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
       const std::size_t b = static_cast<std::size_t>(row) * sy;
+      const int t = static_cast<int>(stride == sy ? row % d.y : row / d.y); // position along the pass axis
+      const std::size_t prev = t > 0 ? b - stride : b, next = t + 1 < n ? b + stride : b;
       for (int i = 0; i < d.x; ++i) {
-        std::int16_t lo = v[b + i], hi = lo;
-        if (i > 0) lo = std::min(lo, v[b + i - 1]), hi = std::max(hi, v[b + i - 1]);
-        if (i + 1 < d.x) lo = std::min(lo, v[b + i + 1]), hi = std::max(hi, v[b + i + 1]);
-        mn[b + i] = lo;
-        mx[b + i] = hi;
+        lo2[b + i] = std::min({lo[prev + i], lo[b + i], lo[next + i]});
+        hi2[b + i] = std::max({hi[prev + i], hi[b + i], hi[next + i]});
       }
     });
-    // y then z: out-of-place over whole rows, so every access is contiguous.
-    std::vector<std::int16_t> mn2(N), mx2(N);
-    auto pass = [&](const std::vector<std::int16_t>& lo, const std::vector<std::int16_t>& hi,
-                    std::vector<std::int16_t>& lo2, std::vector<std::int16_t>& hi2, std::size_t stride,
-                    int n) {
-      parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
-        const std::size_t b = static_cast<std::size_t>(row) * sy;
-        const int t = static_cast<int>(stride == sy ? row % d.y : row / d.y); // position along the pass axis
-        const std::size_t prev = t > 0 ? b - stride : b, next = t + 1 < n ? b + stride : b;
-        for (int i = 0; i < d.x; ++i) {
-          lo2[b + i] = std::min({lo[prev + i], lo[b + i], lo[next + i]});
-          hi2[b + i] = std::max({hi[prev + i], hi[b + i], hi[next + i]});
-        }
-      });
-    };
-    pass(mn, mx, mn2, mx2, sy, d.y);
-    pass(mn2, mx2, mn, mx, sz, d.z);
-  }
+  };
+  pass(mn, mx, mn2, mx2, sy, d.y);
+  pass(mn2, mx2, mn, mx, sz, d.z);
+  std::vector<std::uint8_t> visible(N);
+  parallelFor(static_cast<long>(d.z), defaultThreadCount(), nullptr, [&](long k) {
+    for (std::size_t i = k * sz; i < (k + 1) * sz; ++i)
+      visible[i] = prefix[mx[i] - range.lo + 1] - prefix[mn[i] - range.lo] > 0;
+  });
+  return visible;
+}
+
+void LAOReference::buildActive(bool skipEmpty) {
+  const glm::ivec3 d = ct_.dims();
+  const std::vector<std::uint8_t> visible = skipEmpty ? visibleVoxels(ct_, vp_) : std::vector<std::uint8_t>();
   runs_.clear();
   activeCount_ = 0;
   for (int k = 0; k < d.z; ++k)
     for (int j = 0; j < d.y; ++j) {
       const std::size_t b = light_.index(0, j, k);
       auto active = [&](int i) {
-        if (skipEmpty && visiblePrefix_[mx[b + i] - huLo_ + 1] - visiblePrefix_[mn[b + i] - huLo_] == 0)
-          return false;
+        if (skipEmpty && !visible[b + i]) return false;
         return clipIndex_.empty() || !voxelClipped(glm::vec3(i, j, k));
       };
       for (int i = 0; i < d.x;) {
@@ -175,7 +184,7 @@ void LAOReference::buildActive(bool skipEmpty) {
         const int i0 = i;
         while (i < d.x && active(i)) ++i;
         if (i > i0) {
-          runs_.push_back({j, k, i0, i, activeCount_});
+          runs_.push_back({glm::vec3(i0, j, k), i - i0, 1, activeCount_});
           activeCount_ += static_cast<std::size_t>(i - i0);
         }
       }

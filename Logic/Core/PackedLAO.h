@@ -9,14 +9,25 @@
 #include "Renderer.h"
 #include "VolumeProperty.h"
 
+#include <memory>
 #include <vector>
 
 namespace lao {
 
+// How the packed LAO samples its rays:
+//  Exact: the interblock-interpolated field at every sample, adaptive steps (Sec. 4.2): the reference the
+//         GL pass follows; slow on the CPU (an 8-block blend per sample).
+//  Fast:  the field reconstructed once on the CT grid, then the row-coherent reference kernel with base
+//         steps over the texel rows of each block (texels of a row are 2^L voxels apart, so they share
+//         trilinear weights). Same texel count, so the LOD reduction carries over to the LAO work.
+enum class PackedLAOMethod { Exact, Fast };
+
 class PackedLAO {
 public:
   // pv (and its pyramid) must outlive this object.
-  PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p);
+  PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
+            PackedLAOMethod method = PackedLAOMethod::Fast);
+  ~PackedLAO();
 
   int directionCount() const { return static_cast<int>(dirs_.size()); }
   int directionsDone() const { return done_; }
@@ -51,6 +62,11 @@ private:
   std::vector<glm::vec4> clipIndex_;
   std::vector<Item> items_;
   std::vector<glm::vec3> atlasLight_, blockLight_;
+  PackedLAOMethod method_;
+  Volume reconstructed_;                 // Fast: the packed field on the CT grid
+  std::vector<std::uint8_t> visible_;    // Fast: visibleVoxels() of it
+  std::unique_ptr<LAOReference> engine_; // Fast: row kernel over the texel rows
+  std::vector<std::size_t> pointSlots_;  // Fast: slot of each engine point (see Item::slot)
   int done_ = 0;
   double samples_ = 0.0;
 };

@@ -1,5 +1,7 @@
 #include "PackedVolume.h"
 
+#include "Parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -231,6 +233,24 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
     return blockField[pyramid_->blockIndex(b)];
   }
   return sum / wsum;
+}
+
+Volume PackedVolume::reconstruct() const {
+  Volume out(pyramid_->geometry());
+  const glm::ivec3 d = out.dims();
+  parallelFor(pyramid_->blockCount(), defaultThreadCount(), nullptr, [&](long b) {
+    const glm::ivec3 o = pyramid_->blockCoord(static_cast<int>(b)) * kBlockSize;
+    const glm::ivec3 e = glm::min(o + kBlockSize, d);
+    // A full-resolution block among full-resolution neighbours is its own voxels (hull = whole block).
+    const bool copy = uniform_[b] && level(static_cast<int>(b)) == 0;
+    const std::int16_t* src = pyramid_->level(static_cast<int>(b), 0);
+    for (int k = o.z; k < e.z; ++k)
+      for (int j = o.y; j < e.y; ++j)
+        for (int i = o.x; i < e.x; ++i)
+          out.at(i, j, k) = copy ? src[((k - o.z) * kBlockSize + j - o.y) * kBlockSize + i - o.x]
+                                 : static_cast<std::int16_t>(std::lround(sample(glm::vec3(i, j, k))));
+  });
+  return out;
 }
 
 float PackedVolume::sample(const glm::vec3& p) const {

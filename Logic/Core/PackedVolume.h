@@ -50,6 +50,9 @@ public:
   template <typename T>
   T sampleField(const std::vector<T>& atlasField, const std::vector<T>& blockField, const glm::vec3& p) const;
 
+  // The interblock-interpolated field sampled at every voxel of the CT grid (rounded to int16).
+  Volume reconstruct() const;
+
   // Level of the block holding voxel position p (for adaptive sampling).
   int levelAt(const glm::vec3& p) const;
 

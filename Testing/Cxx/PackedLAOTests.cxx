@@ -97,10 +97,8 @@ TEST(PackedLAO, FullLODMatchesReference) {
   const Volume v = blobs();
   const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
   const LAOParameters p = params();
-  LAOReference ref(v, vp, p);
-  LAOComputeOptions o;
-  o.skipEmpty = false;
-  ASSERT_TRUE(ref.computeAll(o));
+  LAOReference ref(v, vp, p); // skips the voxels no visible cell touches, as the packed pass does
+  ASSERT_TRUE(ref.computeAll());
   const BlockPyramid py(v);
   const PackedVolume pv(py, std::vector<std::uint8_t>(py.blockCount(), 0));
   PackedLAO packed(pv, vp, p);
@@ -110,6 +108,15 @@ TEST(PackedLAO, FullLODMatchesReference) {
   for (std::size_t i = 0; i < light.voxels.size(); ++i)
     worst = std::max(worst, static_cast<double>(glm::length(light.voxels[i] - ref.result().voxels[i])));
   EXPECT_LT(worst, 2e-3); // float accumulation plus exp(-lerp(tau)) vs lerp(transmittance) between HU
+  // The exact method (interblock blend and adaptive steps at every sample) agrees as well.
+  PackedLAO exact(pv, vp, p, PackedLAOMethod::Exact);
+  ASSERT_TRUE(exact.computeAll());
+  double worstExact = 0.0;
+  for (std::size_t i = 0; i < exact.atlasLight().size(); ++i)
+    if (packed.atlasLight()[i] != glm::vec3(1.0f)) // texels the fast method computed
+      worstExact = std::max(worstExact,
+                            static_cast<double>(glm::length(exact.atlasLight()[i] - packed.atlasLight()[i])));
+  EXPECT_LT(worstExact, 2e-3);
 }
 
 TEST(PackedLAO, ProgressiveEqualsFullAndCancelKeepsResult) {

@@ -2,3 +2,7 @@
 add_executable(lao-bench-cpu LAOBenchmark.cxx)
 target_compile_definitions(lao-bench-cpu PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(lao-bench-cpu PRIVATE LAOCore LAOIO)
+
+add_executable(lao-bench-multires MultiresBenchmark.cxx)
+target_compile_definitions(lao-bench-multires PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+target_link_libraries(lao-bench-multires PRIVATE LAOCore LAOIO)

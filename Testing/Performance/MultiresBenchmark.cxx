@@ -1,0 +1,109 @@
+// Multiresolution vs full resolution on a real CT (issue benchmark, not a test), side by side in one run:
+// for each preset and budget (fraction of the full 16^3 size), LOD selection time, data reduction, LAO time
+// (packed, fast method) against the full-resolution reference, render time (512x512) of both, the light
+// difference |dA| on the CT grid and the PSNR of the packed render against the full-resolution one.
+// Usage: lao-bench-multires [--input DIR|FILE] [--presets a,b] [--budgets 1,0.25,0.1] [--size N] [--slices N]
+#include "ImageMetrics.h"
+#include "LAOReference.h"
+#include "PackedLAO.h"
+#include "Presets.h"
+#include "Renderer.h"
+#include "VolumeIO.h"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+using namespace lao;
+
+namespace {
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string x; std::getline(in, x, ',');) out.push_back(x);
+  return out;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001",
+              presets = "ct-bone,ct-soft-tissue", budgets = "1,0.25,0.1";
+  int size = 512;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--input")
+      input = v;
+    else if (a == "--presets")
+      presets = v;
+    else if (a == "--budgets")
+      budgets = v;
+    else if (a == "--size")
+      size = std::stoi(v);
+    else {
+      std::fprintf(stderr, "lao-bench-multires: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  try {
+    const Volume ct = readVolume(input).volume;
+    auto t0 = std::chrono::steady_clock::now();
+    const BlockPyramid pyramid(ct);
+    std::printf("input %s: %dx%dx%d; block pyramid built in %.2f s (once per volume)\n", input.c_str(),
+                ct.dims().x, ct.dims().y, ct.dims().z, since(t0));
+    std::printf("%-15s %7s %9s %8s %10s %9s %9s %8s %9s %9s %8s %9s %9s\n", "preset", "budget", "reduction",
+                "lod_s", "tf_error", "lao_full", "lao_pack", "lao_x", "rend_full", "rend_pack", "rend_x",
+                "mean|dA|", "PSNR_dB");
+    for (const std::string& name : split(presets)) {
+      const Preset p = findPreset(name);
+      RenderSettings rs;
+      rs.width = rs.height = size;
+      const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Orthographic);
+      t0 = std::chrono::steady_clock::now();
+      LAOReference ref(ct, p.volumeProperty, p.lao);
+      ref.computeAll();
+      const double laoFull = since(t0);
+      t0 = std::chrono::steady_clock::now();
+      const RGBImage full = renderVolume(ct, p.volumeProperty, p.lao, &ref.result(), cam, rs);
+      const double renderFull = since(t0);
+      const std::size_t fullBytes = selectLOD(pyramid, p.volumeProperty, p.lao, {}).fullBytes;
+      for (const std::string& b : split(budgets)) {
+        LODSettings st;
+        st.budgetBytes = static_cast<std::size_t>(std::stod(b) * fullBytes);
+        t0 = std::chrono::steady_clock::now();
+        const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
+        const PackedVolume pv(pyramid, sel.level);
+        const double lodTime = since(t0);
+        t0 = std::chrono::steady_clock::now();
+        PackedLAO lao(pv, p.volumeProperty, p.lao);
+        lao.computeAll();
+        const double laoPacked = since(t0);
+        t0 = std::chrono::steady_clock::now();
+        const RGBImage img = renderPacked(pv, p.volumeProperty, p.lao, &lao, cam, rs);
+        const double renderPackedTime = since(t0);
+        // |dA| over the voxels the reference computed (the others hold 1 in both by construction).
+        const LightVolume light = lao.toLightVolume();
+        double sum = 0.0;
+        long n = 0;
+        for (std::size_t i = 0; i < light.voxels.size(); ++i)
+          if (ref.result().voxels[i] != glm::vec3(1.0f)) {
+            sum += std::abs(light.voxels[i].x - ref.result().voxels[i].x);
+            ++n;
+          }
+        std::printf(
+            "%-15s %6.0f%% %8.2fx %8.3f %10.2e %8.2fs %8.2fs %7.2fx %8.2fs %8.2fs %7.2fx %9.4f %9.2f\n",
+            name.c_str(), 100.0 * std::stod(b), sel.reduction, lodTime, sel.error, laoFull, laoPacked,
+            laoFull / laoPacked, renderFull, renderPackedTime, renderFull / renderPackedTime,
+            n ? sum / n : 0.0, psnr(full, img));
+        std::fflush(stdout);
+      }
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "lao-bench-multires: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
