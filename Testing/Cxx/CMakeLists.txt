@@ -29,3 +29,8 @@ add_executable(LAORenderTests RenderGoldenTests.cxx)
 target_compile_definitions(LAORenderTests PRIVATE LAO_BASELINE_DIR="${CMAKE_SOURCE_DIR}/Testing/Data/Baselines")
 target_link_libraries(LAORenderTests PRIVATE LAOIO GTest::gtest_main)
 gtest_discover_tests(LAORenderTests TEST_PREFIX "Render." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(LAOMultiresDataTests MultiresDataTests.cxx)
+target_compile_definitions(LAOMultiresDataTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+target_link_libraries(LAOMultiresDataTests PRIVATE LAOIO GTest::gtest_main)
+gtest_discover_tests(LAOMultiresDataTests TEST_PREFIX "MultiresData." PROPERTIES LABELS "data;slow" DISCOVERY_TIMEOUT 60)
