@@ -1,5 +1,6 @@
 add_subdirectory(Core)
 add_subdirectory(IO)
+add_subdirectory(GL)
 
 # Slicer-mode facade (vtkSlicerModuleLogic); standalone builds use Core/IO directly.
 if(LAO_SLICER_MODE)

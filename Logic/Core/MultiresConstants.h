@@ -1,4 +1,4 @@
-// Constants shared by C++ (lao::multires) and GLSL (#include'd into shaders): keep to #defines and
+// Constants shared by C++ (lao::multires, Logic/GL) and GLSL (#include'd into shaders): keep to #defines and
 // comments so both languages read this file unchanged.
 #ifndef LAO_MULTIRES_CONSTANTS_H
 #define LAO_MULTIRES_CONSTANTS_H
@@ -18,5 +18,12 @@
 #define LAO_EMPTY_FLAG 16
 // Reverse-index marker of an atlas cell that no block uses.
 #define LAO_UNUSED_CELL 65535
+
+// Work-group size of the LAO compute passes (x, y, z invocations).
+#define LAO_LAO_GROUP_X 8
+#define LAO_LAO_GROUP_Y 8
+#define LAO_LAO_GROUP_Z 1
+// Most clip planes a pass takes (uniform array size).
+#define LAO_MAX_CLIP_PLANES 8
 
 #endif

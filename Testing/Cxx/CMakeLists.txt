@@ -34,3 +34,9 @@ add_executable(LAOMultiresDataTests MultiresDataTests.cxx)
 target_compile_definitions(LAOMultiresDataTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(LAOMultiresDataTests PRIVATE LAOIO GTest::gtest_main)
 gtest_discover_tests(LAOMultiresDataTests TEST_PREFIX "MultiresData." PROPERTIES LABELS "data;slow" DISCOVERY_TIMEOUT 60)
+
+# GL suites run headless (EGL) on whatever OpenGL the machine has: llvmpipe here, a GPU elsewhere.
+add_executable(LAOGLTests GLTests.cxx)
+target_compile_definitions(LAOGLTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+target_link_libraries(LAOGLTests PRIVATE LAOGL LAOIO GTest::gtest_main)
+gtest_discover_tests(LAOGLTests TEST_PREFIX "GL." PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,143 @@
+#include "GLLAOPass.h"
+
+#include "Classification.h"
+#include "Error.h"
+#include "GLContext.h"
+#include "GLProgram.h"
+#include "MultiresConstants.h"
+#include "RayDirections.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace lao::gl {
+
+GLLAOPass::GLLAOPass(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
+    : geometry_(ct.geometry), params_(p) {
+  ct.geometry.validate("GL LAO input volume");
+  const glm::ivec3 d = ct.dims();
+  if (d.x < 2 || d.y < 2 || d.z < 2)
+    throw Error(
+        cat("GL LAO input volume is ", d.x, "x", d.y, "x", d.z, ": expected at least 2 voxels per axis"));
+  vp.validate();
+  p.validate();
+  if (p.clipMode == ClipMode::Cropped && p.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
+    throw Error(cat(p.clipPlanes.size(), " clip planes: the GL pass takes at most ", LAO_MAX_CLIP_PLANES));
+  checkCapabilities(d.x, d.y, d.z);
+  dirs_ = rayDirections(p.rayFamily, p.subdivision);
+  weights_ = directionalWeights(dirs_, p.weightDirection, p.weightBias);
+  // Same discretisation as LAOReference: M equal steps of at most stepFactor x the finest spacing.
+  const double length = p.radius - p.offset;
+  const double target =
+      p.stepFactor * std::min({ct.geometry.spacing.x, ct.geometry.spacing.y, ct.geometry.spacing.z});
+  samples_ = std::max(2, static_cast<int>(std::ceil(length / target - 1e-9)) + 1);
+  step_ = length / (samples_ - 1);
+  const HURange range = scalarRange(ct);
+  huLo_ = range.lo;
+  const LookupTable<LAOSample> table = makeLAOTable(vp, p, range, step_, opacityUnitDistance(p, ct.geometry));
+  std::vector<float> halfT;
+  std::vector<glm::vec4> emission;
+  for (const LAOSample& e : table.values) {
+    halfT.push_back(e.halfT);
+    emission.emplace_back(e.emission, 0.0f);
+  }
+  halfT.push_back(halfT.back()); // spare entry: interpolation at the top HU reads one past it
+  emission.push_back(emission.back());
+  if (p.clipMode == ClipMode::Cropped)
+    for (const ClipPlane& c : p.clipPlanes) {
+      const glm::dvec3 n = glm::normalize(c.normal);
+      clip_.emplace_back(glm::vec3(ct.geometry.spacing * (glm::transpose(ct.geometry.direction) * n)),
+                         static_cast<float>(glm::dot(n, ct.geometry.origin - c.origin)));
+    }
+
+  program_ = computeProgram("lao_full.comp");
+  // Uploads: HU as R16I (exact int16, fetched without filtering), the tables as storage buffers.
+  volume_ = newTexture(GL_TEXTURE_3D);
+  glTextureStorage3D(volume_.id(), 1, GL_R16I, d.x, d.y, d.z);
+  // Integer textures are complete only with NEAREST filtering; texelFetch ignores it otherwise.
+  glTextureParameteri(volume_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(volume_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage3D(volume_.id(), 0, 0, 0, 0, d.x, d.y, d.z, GL_RED_INTEGER, GL_SHORT, ct.voxels.data());
+  halfT_ = newBuffer();
+  glNamedBufferStorage(halfT_.id(), static_cast<GLsizeiptr>(halfT.size() * sizeof(float)), halfT.data(), 0);
+  emission_ = newBuffer();
+  glNamedBufferStorage(emission_.id(), static_cast<GLsizeiptr>(emission.size() * sizeof(glm::vec4)),
+                       emission.data(), 0);
+  light_ = newTexture(GL_TEXTURE_3D);
+  glTextureStorage3D(light_.id(), 1, GL_RGBA32F, d.x, d.y, d.z);
+  const float zero[4] = {0, 0, 0, 0};
+  glClearTexImage(light_.id(), 0, GL_RGBA, GL_FLOAT, zero);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error(cat("GL LAO setup for a ", d.x, "x", d.y, "x", d.z, " volume failed (GL error 0x", std::hex,
+                    e, "): out of GPU memory?"));
+}
+
+void GLLAOPass::addDirections(int n) {
+  n = std::clamp(n, 0, directionCount() - done_);
+  if (n == 0) return;
+  const glm::ivec3 d = geometry_.dims;
+  const GLuint prog = program_.id();
+  glUseProgram(prog);
+  glBindTextureUnit(0, volume_.id());
+  glBindImageTexture(0, light_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, halfT_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());
+  glUniform1i(glGetUniformLocation(prog, "volume"), 0);
+  glUniform3i(glGetUniformLocation(prog, "dims"), d.x, d.y, d.z);
+  glUniform1i(glGetUniformLocation(prog, "huLo"), huLo_);
+  glUniform1i(glGetUniformLocation(prog, "samples"), samples_);
+  glUniform1f(glGetUniformLocation(prog, "lInner"),
+              static_cast<float>(step_ / (params_.radius - params_.offset)));
+  glUniform1i(glGetUniformLocation(prog, "clipCount"), static_cast<int>(clip_.size()));
+  if (!clip_.empty())
+    glUniform4fv(glGetUniformLocation(prog, "clip"), static_cast<GLsizei>(clip_.size()), &clip_[0].x);
+  for (int q = 0; q < n; ++q) {
+    const int k = done_ + 1; // Eq. 9: A^k = (1/k) w_k A_k + (1 - 1/k) A^{k-1}
+    const glm::dvec3 s = geometry_.physicalToIndexVector(dirs_[done_]);
+    glUniform3fv(glGetUniformLocation(prog, "firstOffset"), 1, &glm::vec3(s * params_.offset)[0]);
+    glUniform3fv(glGetUniformLocation(prog, "stepVec"), 1, &glm::vec3(s * step_)[0]);
+    glUniform1f(glGetUniformLocation(prog, "weight"), static_cast<float>(weights_[done_]));
+    glUniform1f(glGetUniformLocation(prog, "keep"), static_cast<float>(k - 1) / k);
+    glUniform1f(glGetUniformLocation(prog, "add"), 1.0f / k);
+    glDispatchCompute((d.x + LAO_LAO_GROUP_X - 1) / LAO_LAO_GROUP_X,
+                      (d.y + LAO_LAO_GROUP_Y - 1) / LAO_LAO_GROUP_Y,
+                      (d.z + LAO_LAO_GROUP_Z - 1) / LAO_LAO_GROUP_Z);
+    // The next direction reads what this one stored in the light image (Eq. 9 accumulates in place).
+    glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    ++done_;
+  }
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error(cat("GL LAO dispatch failed (GL error 0x", std::hex, e, ")"));
+}
+
+int GLLAOPass::step(double seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int ran = 0;
+  while (done_ < directionCount()) {
+    addDirections(1);
+    glFinish(); // timing needs the work done, not queued
+    ++ran;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= seconds) break;
+  }
+  return ran;
+}
+
+LightVolume GLLAOPass::download() const {
+  // Reads back what the dispatches wrote through image stores.
+  glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT);
+  const glm::ivec3 d = geometry_.dims;
+  std::vector<glm::vec4> rgba(static_cast<std::size_t>(d.x) * d.y * d.z);
+  glGetTextureImage(light_.id(), 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(rgba.size() * sizeof(glm::vec4)),
+                    rgba.data());
+  LightVolume out(geometry_);
+  for (std::size_t i = 0; i < rgba.size(); ++i) out.voxels[i] = glm::vec3(rgba[i]);
+  return out;
+}
+
+double GLLAOPass::raySamplesPerDirection() const {
+  return static_cast<double>(geometry_.voxelCount()) * samples_;
+}
+
+} // namespace lao::gl

@@ -1,0 +1,109 @@
+#include "GLProgram.h"
+
+#include "EmbeddedFiles.h"
+#include "Error.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace lao::gl {
+
+namespace {
+std::string fileText(const std::string& name) {
+  if (const char* dir = std::getenv("LAO_SHADER_DIR")) { // development override: read from disk
+    std::ifstream in(std::string(dir) + "/" + name);
+    if (in) {
+      std::ostringstream s;
+      s << in.rdbuf();
+      return s.str();
+    }
+  }
+  for (const EmbeddedFile& f : embeddedFiles())
+    if (name == f.name) return f.text;
+  throw Error(cat("shader file '", name, "' is not among the embedded shaders"));
+}
+
+void expand(const std::string& name, std::vector<std::string>* files, std::ostringstream& out, int depth) {
+  if (depth > 8) throw Error(cat("shader include nesting too deep at '", name, "'"));
+  const int index = static_cast<int>(files->size());
+  files->push_back(name);
+  std::istringstream in(fileText(name));
+  static const std::regex include("^\\s*#\\s*include\\s+\"([^\"]+)\"\\s*$");
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    std::smatch m;
+    if (std::regex_match(line, m, include)) {
+      out << "#line 1 " << files->size() << "\n";
+      expand(m[1].str(), files, out, depth + 1);
+      out << "#line " << number + 1 << " " << index << "\n";
+    } else {
+      out << line << "\n";
+    }
+  }
+}
+
+// Driver logs say "<source>:<line>(<col>)" (Mesa) or "<source>(<line>)" (NVIDIA): put file names in.
+std::string nameLog(const std::string& log, const std::vector<std::string>& files) {
+  std::string out = log;
+  for (int i = static_cast<int>(files.size()) - 1; i >= 0; --i)
+    out =
+        std::regex_replace(out, std::regex("(^|\\n)" + std::to_string(i) + "([:(])"), "$1" + files[i] + "$2");
+  return out;
+}
+
+Program compile(const std::string& text, const std::vector<std::string>& files) {
+  const GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
+  const char* src = text.c_str();
+  glShaderSource(shader, 1, &src, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0, length = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+  std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+  glGetShaderInfoLog(shader, length, nullptr, log.data());
+  if (!ok) {
+    glDeleteShader(shader);
+    throw Error(cat("compiling ", files.front(), " failed:\n", nameLog(log.c_str(), files)));
+  }
+  Program p(glCreateProgram());
+  glAttachShader(p.id(), shader);
+  glLinkProgram(p.id());
+  glDeleteShader(shader); // stays alive while attached
+  glGetProgramiv(p.id(), GL_LINK_STATUS, &ok);
+  if (!ok) {
+    glGetProgramiv(p.id(), GL_INFO_LOG_LENGTH, &length);
+    std::string plog(static_cast<std::size_t>(std::max(length, 1)), '\0');
+    glGetProgramInfoLog(p.id(), length, nullptr, plog.data());
+    throw Error(cat("linking ", files.front(), " failed:\n", nameLog(plog.c_str(), files)));
+  }
+  return p;
+}
+} // namespace
+
+std::string shaderSource(const std::string& name, const std::vector<std::string>& defines,
+                         std::vector<std::string>* files) {
+  std::ostringstream body;
+  expand(name, files, body, 0);
+  // The #version line must come first; defines go right after it, then #line restores the numbering.
+  std::string text = body.str();
+  const auto eol = text.find('\n');
+  if (text.rfind("#version", 0) != 0) throw Error(cat("shader '", name, "' does not start with #version"));
+  std::string head = text.substr(0, eol + 1);
+  for (const std::string& d : defines) head += "#define " + d + "\n";
+  return head + "#line 2 0\n" + text.substr(eol + 1);
+}
+
+Program computeProgram(const std::string& name, const std::vector<std::string>& defines) {
+  std::vector<std::string> files;
+  return compile(shaderSource(name, defines, &files), files);
+}
+
+Program computeProgramFromText(const std::string& text, const std::string& name) {
+  return compile(text, {name});
+}
+
+} // namespace lao::gl

@@ -1,0 +1,154 @@
+// The GL LAO pass against the CPU reference on real OpenGL (headless EGL: llvmpipe here, a GPU elsewhere).
+#include "Error.h"
+#include "GLContext.h"
+#include "GLLAOPass.h"
+#include "GLProgram.h"
+#include "LAOReference.h"
+#include "TestVolumes.h"
+#include "VolumeIO.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+using namespace lao;
+
+namespace {
+gl::HeadlessContext& context() {
+  static std::unique_ptr<gl::HeadlessContext> c = gl::HeadlessContext::create();
+  c->makeCurrent();
+  return *c;
+}
+
+Volume blobs(int n) {
+  return test::makeVolume(test::cube(n), [n](const glm::dvec3& p) {
+    const double s = n / 32.0;
+    const double a = glm::length(p - s * glm::dvec3(12, 14, 16)),
+                 b = glm::length(p - s * glm::dvec3(21, 18, 13));
+    return 1000.0 * std::clamp(std::max(6.0 * s - a, 4.0 * s - b), -1.0, 1.0);
+  });
+}
+
+LAOParameters params() {
+  LAOParameters p;
+  p.radius = 6.0;
+  p.offset = 0.5;
+  p.opacityUnitDistance = 1.0;
+  return p;
+}
+
+double maxDifference(const LightVolume& a, const LightVolume& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.voxels.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, static_cast<double>(std::abs(a.voxels[i][c] - b.voxels[i][c])));
+  return worst;
+}
+
+LightVolume cpu(const Volume& v, const VolumeProperty& vp, const LAOParameters& p, int directions = -1) {
+  LAOReference ref(v, vp, p);
+  LAOComputeOptions o;
+  o.skipEmpty = false; // the GL pass computes every voxel
+  if (directions < 0)
+    ref.computeAll(o);
+  else
+    ref.addDirections(directions, o);
+  return ref.result();
+}
+} // namespace
+
+TEST(GLContext, HeadlessCoreContextWithComputeShaders) {
+  const gl::GLInfo& i = context().info();
+  std::printf("%s: %s, OpenGL %s\n", i.platform.c_str(), i.renderer.c_str(), i.version.c_str());
+  EXPECT_GE(i.major * 10 + i.minor, 43);
+  EXPECT_GE(i.max3DTextureSize, 256);
+  EXPECT_NO_THROW(gl::checkCapabilities(64, 64, 64));
+  try {
+    gl::checkCapabilities(i.max3DTextureSize + 1, 8, 8);
+    FAIL() << "oversized volume accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds the largest 3D texture"), std::string::npos) << e.what();
+  }
+}
+
+// Bound 1e-3: float arithmetic on both sides (the CPU row kernel accumulates in float too) and a different
+// summation order; both read the same int16 voxels and the same tables.
+TEST(GLLAOPass, MatchesCPUReference) {
+  context();
+  const Volume v = blobs(32);
+  VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  LAOParameters p = params();
+  p.emission.enabled = true;
+  p.emission.color.points = {{300, {1, 0.4, 0.1}}};
+  p.emission.strength.points = {{300, 0}, {900, 0.8}};
+  p.absorption.enabled = true;
+  p.absorption.opacity.points = {{-1000, 0.02}, {1000, 0.9}};
+  p.weightBias = 0.4;
+  gl::GLLAOPass pass(v, vp, p);
+  pass.computeAll();
+  const double d = maxDifference(pass.download(), cpu(v, vp, p));
+  std::printf("synthetic 32^3, emission + absorption: max |GL - CPU| = %.2e\n", d);
+  EXPECT_LE(d, 1e-3);
+}
+
+TEST(GLLAOPass, ClipPlanesMatchCPU) {
+  context();
+  const Volume v = blobs(32);
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  LAOParameters p = params();
+  p.clipPlanes = {{{16, 0, 0}, {1, 0, 0}}, {{0, 0, 20}, {0.2, 0, -1}}};
+  for (ClipMode m : {ClipMode::Cropped, ClipMode::Context}) {
+    p.clipMode = m;
+    gl::GLLAOPass pass(v, vp, p);
+    pass.computeAll();
+    EXPECT_LE(maxDifference(pass.download(), cpu(v, vp, p)), 1e-3) << toString(m);
+  }
+}
+
+// After k directions the GL result is the CPU's Eq. 9 mean of the same k directions.
+TEST(GLLAOPass, ProgressiveMatchesCPUAfterEachStep) {
+  context();
+  const Volume v = blobs(24);
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const LAOParameters p = params();
+  gl::GLLAOPass pass(v, vp, p);
+  for (int k : {1, 2, 5}) {
+    pass.addDirections(k - pass.directionsDone());
+    EXPECT_EQ(pass.directionsDone(), k);
+    EXPECT_LE(maxDifference(pass.download(), cpu(v, vp, p, k)), 1e-3) << "after " << k << " directions";
+  }
+  EXPECT_GE(pass.step(0.0), 1); // a zero budget still makes progress
+}
+
+TEST(GLLAOPass, HeadCTMatchesCPUReference) {
+  const fs::path head = fs::path(LAO_SHARED_DATA) / "ct" / "slicer_ctheadaxial_64";
+  if (!fs::is_directory(head))
+    GTEST_SKIP() << "head CT not found at '" << head.string() << "' (set LAO_SHARED_DATA)";
+  context();
+  const Volume v = readVolume(head.string()).volume;
+  VolumeProperty vp;
+  vp.color.points = {{0, {1, 1, 1}}, {4000, {1, 1, 1}}};
+  vp.scalarOpacity.points = {{0, 0}, {500, 0}, {1200, 0.6}, {4000, 0.8}};
+  LAOParameters p;
+  p.radius = 12.0;
+  gl::GLLAOPass pass(v, vp, p);
+  pass.computeAll();
+  const double d = maxDifference(pass.download(), cpu(v, vp, p));
+  std::printf("head CT 64x64x93: max |GL - CPU| = %.2e\n", d);
+  EXPECT_LE(d, 1e-3);
+}
+
+TEST(GLProgram, CompileErrorsNameFileAndLine) {
+  context();
+  try {
+    gl::computeProgramFromText(
+        "#version 430 core\nlayout(local_size_x = 1) in;\nvoid main() { undefinedCall(); }\n", "broken.comp");
+    FAIL() << "broken shader compiled";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("compiling broken.comp failed"), std::string::npos) << m;
+    EXPECT_NE(m.find("broken.comp:3"), std::string::npos) << m; // the driver's line, with the file name
+  }
+  EXPECT_THROW(gl::computeProgram("no_such_shader.comp"), Error);
+}
