@@ -4,6 +4,8 @@
 #include "CommandLine.h"
 #include "DicomSeriesReader.h"
 #include "Error.h"
+#include "GLContext.h"
+#include "GLLAOPass.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
 #include "Phantom.h"
@@ -50,6 +52,11 @@ const std::vector<OptionSpec> kLAOOptions = {
      "multiresolution: auto picks block levels under --budget from the TF (default full)"},
     {"--budget", "MB",
      "memory for the packed CT + LAO atlases with --lod auto (default 256); implies --lod auto"},
+    {"--backend", "gl|cpu|auto",
+     "LAO engine: gl (headless OpenGL 4.3), cpu, or auto: gl when the capability check "
+     "passes, else cpu (default auto; --lod auto runs on the cpu)"},
+    {"--progressive", "N", "stop after the first N ray directions (Eq. 9: a usable partial result)"},
+    {"--verbose", "", "timing lines for each stage"},
     {"--threads", "N", "worker threads (default: all cores)"},
     {"--help", "", "show this help"},
 };
@@ -162,6 +169,9 @@ struct Setup {
   unsigned threads = 0;
   bool lodAuto = false;
   LODSettings lod;
+  std::string backend = "auto";
+  int progressive = 0; // 0: all directions
+  bool verbose = false;
 };
 
 // The multiresolution representation for --lod auto: pyramid (once per volume), LOD selection and packing
@@ -209,10 +219,18 @@ Setup setup(const ParsedArgs& a, const Geometry& g) {
     for (const std::string& c : a.values.at("--clip")) l.clipPlanes.push_back(parseClip(c, g));
   if (a.has("--clip-mode")) l.clipMode = parseClipMode(a.get("--clip-mode"));
   if (a.has("--threads")) s.threads = static_cast<unsigned>(toInt("--threads", a.get("--threads"), 1, 1024));
+  s.backend = a.get("--backend", "auto");
+  if (s.backend != "gl" && s.backend != "cpu" && s.backend != "auto")
+    throw Error(cat("--backend '", s.backend, "': expected gl, cpu or auto"));
+  if (a.has("--progressive")) s.progressive = toInt("--progressive", a.get("--progressive"), 1, 100000);
+  s.verbose = a.has("--verbose");
   const std::string lod = a.get("--lod", a.has("--budget") ? "auto" : "full");
   if (lod != "auto" && lod != "full") throw Error(cat("--lod '", lod, "': expected auto or full"));
   s.lodAuto = lod == "auto";
   if (a.has("--budget") && !s.lodAuto) throw Error("--budget needs --lod auto");
+  if (s.lodAuto && s.backend == "gl")
+    throw Error(
+        "--backend gl runs the full-resolution pass; the packed (--lod auto) pass is CPU-only so far");
   s.lod.budgetBytes =
       static_cast<std::size_t>(toDouble("--budget", a.get("--budget", "256"), 1, 1 << 20) * 1024 * 1024);
   l.validate();
@@ -233,17 +251,70 @@ std::unique_ptr<PackedLAO> computePackedLAO(const Multires& m, const Setup& s) {
   return lao;
 }
 
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool softwareRenderer(const std::string& renderer) {
+  for (const char* sw : {"llvmpipe", "softpipe", "SwiftShader", "swrast"})
+    if (renderer.find(sw) != std::string::npos) return true;
+  return false;
+}
+
+// The GL pass on a headless context; throws lao::Error when there is no usable OpenGL. With --backend auto
+// a software rasterizer is declined (the CPU engine is faster than llvmpipe): returns false then.
+bool computeLAOOnGL(const Volume& ct, const Setup& s, LightVolume* out) {
+  auto t0 = std::chrono::steady_clock::now();
+  const auto context = gl::HeadlessContext::create();
+  const gl::GLInfo& info = context->info();
+  if (s.backend == "auto" && softwareRenderer(info.renderer)) {
+    std::cerr << "lao: OpenGL is software rendering (" << info.renderer
+              << "): using the faster CPU engine (--backend gl forces GL)\n";
+    return false;
+  }
+  if (s.verbose)
+    std::cerr << cat("GL: ", info.platform, ", ", info.renderer, ", OpenGL ", info.version, " (",
+                     secondsSince(t0), " s)\n");
+  t0 = std::chrono::steady_clock::now();
+  gl::GLLAOPass pass(ct, s.preset.volumeProperty, s.preset.lao);
+  if (s.verbose) std::cerr << cat("GL: shaders and uploads in ", secondsSince(t0), " s\n");
+  const int n = s.progressive ? std::min(s.progressive, pass.directionCount()) : pass.directionCount();
+  ProgressBar bar(
+      cat("LAO on GL (", n, " of ", pass.directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
+  t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < n; ++k) {
+    const auto tk = std::chrono::steady_clock::now();
+    pass.step(0.0); // one direction, finished
+    if (s.verbose) std::cerr << cat("GL: direction ", k + 1, " in ", secondsSince(tk), " s\n");
+    bar(static_cast<double>(k + 1) / n);
+  }
+  const double sec = secondsSince(t0);
+  std::cerr << cat("LAO (GL): ", n, " directions, ", n * pass.raySamplesPerDirection() / 1e6,
+                   " M ray samples (at most) in ", sec, " s on ", info.renderer, "\n");
+  *out = pass.download();
+  return true;
+}
+
 LightVolume computeLAO(const Volume& ct, const Setup& s) {
+  if (s.backend != "cpu") {
+    try {
+      LightVolume light;
+      if (computeLAOOnGL(ct, s, &light)) return light;
+    } catch (const Error& e) {
+      if (s.backend == "gl") throw;
+      std::cerr << "lao: GL unavailable (" << e.what() << "); using the CPU engine\n";
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   LAOReference lao(ct, s.preset.volumeProperty, s.preset.lao);
-  ProgressBar bar(cat("LAO (", lao.directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
+  const int n = s.progressive ? std::min(s.progressive, lao.directionCount()) : lao.directionCount();
+  ProgressBar bar(cat("LAO (", n, " of ", lao.directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
   LAOComputeOptions o;
   o.threads = s.threads;
   o.progress = [&](double f) { bar(f); };
-  lao.computeAll(o);
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cerr << cat("LAO: ", lao.directionCount(), " directions x ", lao.samplesPerRay(), " samples, ",
-                   lao.raySamples() / 1e6, " M ray samples in ", sec, " s\n");
+  lao.addDirections(n, o);
+  std::cerr << cat("LAO (CPU): ", n, " directions x ", lao.samplesPerRay(), " samples, ",
+                   lao.raySamples() / 1e6, " M ray samples in ", secondsSince(t0), " s\n");
   return lao.result();
 }
 

@@ -44,6 +44,12 @@ check png-signature 0 "^89504e470d0a1a0a0000000d4948445200000028" -- sh -c "head
 check render-clipped 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/clip.png" --size 32x32 --rays octahedron-vertices:0 \
   --clip superior:0.3 --clip 0,0,0,1,0,0 --clip-mode context --shading lao+phong --view superior --projection perspective
 
+check compute-gl 0 "LAO \\(GL\\): 6 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-gl.nrrd" --backend gl \
+  --rays octahedron-vertices:0 --radius 6
+check progressive 0 "LAO \\(CPU\\): 2 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-p.nrrd" --backend cpu \
+  --progressive 2
+check bad-backend 1 "--backend 'vulkan': expected gl, cpu or auto" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --backend vulkan
+check gl-packed 1 "packed \\(--lod auto\\) pass is CPU-only" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --backend gl --lod auto
 check overwrite-input 1 "is the input" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/ph.nrrd"
 check bad-preset 1 "preset 'CT-Nothing' not found; available: .*ct-bone" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --preset CT-Nothing
 check bad-size 1 "--size '10': expected WxH" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --size 10

@@ -6,3 +6,7 @@ target_link_libraries(lao-bench-cpu PRIVATE LAOCore LAOIO)
 add_executable(lao-bench-multires MultiresBenchmark.cxx)
 target_compile_definitions(lao-bench-multires PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(lao-bench-multires PRIVATE LAOCore LAOIO)
+
+add_executable(lao-bench-gl GLBenchmark.cxx)
+target_compile_definitions(lao-bench-gl PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+target_link_libraries(lao-bench-gl PRIVATE LAOCore LAOIO LAOGL)
