@@ -4,6 +4,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 set(LAO_SHADER_FILES
   ${LAO_RESOURCES_DIR}/Shaders/lao_full.comp
+  ${LAO_RESOURCES_DIR}/Shaders/raycast_full.comp
   ${CMAKE_SOURCE_DIR}/Logic/Core/MultiresConstants.h
 )
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedFiles.cxx)
@@ -18,6 +19,7 @@ add_library(LAOGL STATIC
   GLContext.cxx
   GLProgram.cxx
   GLLAOPass.cxx
+  GLRenderPass.cxx
   ${embedded}
 )
 target_include_directories(LAOGL PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

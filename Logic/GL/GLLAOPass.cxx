@@ -67,6 +67,8 @@ GLLAOPass::GLLAOPass(const Volume& ct, const VolumeProperty& vp, const LAOParame
                        emission.data(), 0);
   light_ = newTexture(GL_TEXTURE_3D);
   glTextureStorage3D(light_.id(), 1, GL_RGBA32F, d.x, d.y, d.z);
+  glTextureParameteri(light_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // complete without mipmaps
+  glTextureParameteri(light_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   const float zero[4] = {0, 0, 0, 0};
   glClearTexImage(light_.id(), 0, GL_RGBA, GL_FLOAT, zero);
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)

@@ -3,7 +3,10 @@
 #include "GLContext.h"
 #include "GLLAOPass.h"
 #include "GLProgram.h"
+#include "GLRenderPass.h"
+#include "ImageMetrics.h"
 #include "LAOReference.h"
+#include "Renderer.h"
 #include "TestVolumes.h"
 #include "VolumeIO.h"
 
@@ -151,4 +154,64 @@ TEST(GLProgram, CompileErrorsNameFileAndLine) {
     EXPECT_NE(m.find("broken.comp:3"), std::string::npos) << m; // the driver's line, with the file name
   }
   EXPECT_THROW(gl::computeProgram("no_such_shader.comp"), Error);
+}
+
+// The GL ray caster against the CPU renderer: same camera model and shading, PSNR >= 45 dB (float vs double
+// ray setup moves a few edge samples by one grid step; everything else is the same arithmetic).
+TEST(GLRenderPass, MatchesCPURenderer) {
+  context();
+  const Volume v = blobs(32);
+  VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  vp.color.points = {{-1000, {0.2, 0.3, 0.9}}, {0, {0.9, 0.6, 0.4}}, {1000, {1, 1, 0.9}}};
+  LAOParameters p = params();
+  p.emission.enabled = true;
+  p.emission.color.points = {{300, {1, 0.4, 0.1}}};
+  p.emission.strength.points = {{300, 0}, {900, 0.3}};
+  p.clipPlanes = {{{0, 0, 18}, {0.1, 0.2, -1}}};
+  gl::GLLAOPass glLight(v, vp, p);
+  glLight.computeAll();
+  LAOReference cpuLight(v, vp, p);
+  LAOComputeOptions o;
+  o.skipEmpty = false;
+  cpuLight.computeAll(o);
+  const gl::GLRenderPass glr(v, vp, p);
+  RenderSettings rs;
+  rs.width = 96;
+  rs.height = 80;
+  for (Projection proj : {Projection::Orthographic, Projection::Perspective})
+    for (Shading sh : {Shading::None, Shading::LAO, Shading::Phong, Shading::LAOPhong}) {
+      rs.shading = sh;
+      const Camera cam = Camera::fromView(ViewPreset::Left, v.geometry, proj);
+      const RGBImage a = renderVolume(v, vp, p, &cpuLight.result(), cam, rs);
+      const RGBImage b = glr.render(cam, rs, &glLight);
+      const double db = psnr(a, b);
+      EXPECT_GT(meanLuminance(b, 0, 0, rs.width, rs.height), 3.0) << "empty image"; // the blobs cover ~10%
+      std::printf("%s %s: PSNR %.1f dB\n", proj == Projection::Orthographic ? "ortho" : "persp", toString(sh),
+                  db);
+      EXPECT_GE(db, 45.0) << toString(sh);
+    }
+}
+
+// A slab cut in half: in cropped mode the removed half casts no ambient shadow on the cut face, so the face
+// is brighter than in context mode, where the removed tissue still occludes it.
+TEST(GLRenderPass, CutFaceBrighterInCroppedMode) {
+  context();
+  const Volume v = test::makeVolume(test::cube(32), [](const glm::dvec3& p) {
+    return p.y > 8 && p.y < 24 && p.z > 4 && p.z < 28 ? 1000.0 : -1000.0;
+  });
+  const VolumeProperty vp = test::stepOpacity(0.0, 500.0);
+  LAOParameters p = params();
+  p.clipPlanes = {{{16, 0, 0}, {-1, 0, 0}}}; // keep x <= 16: the cut face looks towards +x (patient left)
+  RenderSettings rs;
+  rs.width = rs.height = 64;
+  const Camera cam = Camera::fromView(ViewPreset::Left, v.geometry, Projection::Orthographic);
+  double lum[2];
+  for (int m = 0; m < 2; ++m) {
+    p.clipMode = m == 0 ? ClipMode::Cropped : ClipMode::Context;
+    gl::GLLAOPass light(v, vp, p);
+    light.computeAll();
+    lum[m] = meanLuminance(gl::GLRenderPass(v, vp, p).render(cam, rs, &light), 24, 24, 40, 40);
+  }
+  std::printf("cut face luminance: cropped %.1f, context %.1f\n", lum[0], lum[1]);
+  EXPECT_GT(lum[0], 1.3 * lum[1]);
 }

@@ -1,0 +1,132 @@
+#include "GLRenderPass.h"
+
+#include "Error.h"
+#include "GLContext.h"
+#include "GLProgram.h"
+#include "MultiresConstants.h"
+#include "RendererCore.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cmath>
+
+namespace lao::gl {
+
+GLRenderPass::GLRenderPass(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
+    : geometry_(ct.geometry), vp_(vp), params_(p) {
+  ct.geometry.validate("GL render input volume");
+  vp.validate();
+  p.validate();
+  const glm::ivec3 d = ct.dims();
+  if (d.x < 2 || d.y < 2 || d.z < 2)
+    throw Error(
+        cat("GL render input volume is ", d.x, "x", d.y, "x", d.z, ": expected at least 2 voxels per axis"));
+  if (p.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
+    throw Error(
+        cat(p.clipPlanes.size(), " clip planes: the GL renderer takes at most ", LAO_MAX_CLIP_PLANES));
+  checkCapabilities(d.x, d.y, d.z);
+  const HURange r = scalarRange(ct);
+  huLo_ = r.lo;
+  huHi_ = r.hi;
+  program_ = computeProgram("raycast_full.comp");
+  volume_ = newTexture(GL_TEXTURE_3D);
+  glTextureStorage3D(volume_.id(), 1, GL_R16I, d.x, d.y, d.z);
+  glTextureParameteri(volume_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // integer textures: NEAREST only
+  glTextureParameteri(volume_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage3D(volume_.id(), 0, 0, 0, 0, d.x, d.y, d.z, GL_RED_INTEGER, GL_SHORT, ct.voxels.data());
+}
+
+RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s, const GLLAOPass* light) const {
+  camera.validate();
+  s.validate();
+  const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
+  if (useLAO && !light) throw Error(cat("shading '", toString(s.shading), "' needs the GL LAO pass"));
+  const RenderContext ctx(geometry_, vp_, params_, {huLo_, huHi_}, s); // the CPU renderer's tables
+  std::vector<glm::vec4> table, emission;
+  for (const RenderSample& e : ctx.table.values) {
+    table.push_back(e.colorOpacity);
+    emission.emplace_back(e.emission, 0.0f);
+  }
+  Buffer tableBuf = newBuffer(), emissionBuf = newBuffer();
+  glNamedBufferStorage(tableBuf.id(), static_cast<GLsizeiptr>(table.size() * sizeof(glm::vec4)), table.data(),
+                       0);
+  glNamedBufferStorage(emissionBuf.id(), static_cast<GLsizeiptr>(emission.size() * sizeof(glm::vec4)),
+                       emission.data(), 0);
+  Texture image = newTexture(GL_TEXTURE_2D);
+  glTextureStorage2D(image.id(), 1, GL_RGBA32F, s.width, s.height);
+
+  const GLuint prog = program_.id();
+  glUseProgram(prog);
+  auto loc = [&](const char* n) { return glGetUniformLocation(prog, n); };
+  glBindTextureUnit(0, volume_.id());
+  glUniform1i(loc("volume"), 0);
+  if (light) {
+    glBindTextureUnit(1, light->lightTexture());
+    glUniform1i(loc("light"), 1);
+  }
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, tableBuf.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emissionBuf.id());
+  glBindImageTexture(0, image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  const Geometry& g = geometry_;
+  glUniform3i(loc("dims"), g.dims.x, g.dims.y, g.dims.z);
+  glUniform1i(loc("huLo"), huLo_);
+  glUniform1i(loc("tableSize"), static_cast<int>(table.size()));
+  glUniform2i(loc("size"), s.width, s.height);
+  // Camera::ray's frame, in float.
+  const glm::dvec3 forward = glm::normalize(camera.focalPoint - camera.position);
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, camera.viewUp));
+  const glm::dvec3 up = glm::cross(right, forward);
+  glUniform1i(loc("orthographic"), camera.projection == Projection::Orthographic);
+  glUniform3fv(loc("camPosition"), 1, glm::value_ptr(glm::vec3(camera.position)));
+  glUniform3fv(loc("camForward"), 1, glm::value_ptr(glm::vec3(forward)));
+  glUniform3fv(loc("camRight"), 1, glm::value_ptr(glm::vec3(right)));
+  glUniform3fv(loc("camUp"), 1, glm::value_ptr(glm::vec3(up)));
+  glUniform1f(loc("parallelScale"), static_cast<float>(camera.parallelScale));
+  glUniform1f(loc("tanHalfAngle"), static_cast<float>(std::tan(glm::radians(camera.viewAngle / 2.0))));
+  const glm::dmat3 toIndex =
+      glm::dmat3(glm::dvec3(1.0 / g.spacing.x, 0, 0), glm::dvec3(0, 1.0 / g.spacing.y, 0),
+                 glm::dvec3(0, 0, 1.0 / g.spacing.z)) *
+      glm::transpose(g.direction);
+  glUniformMatrix3fv(loc("toIndexDir"), 1, GL_FALSE, glm::value_ptr(glm::mat3(toIndex)));
+  glUniform3fv(loc("originIndex"), 1, glm::value_ptr(glm::vec3(-(toIndex * g.origin))));
+  glUniformMatrix3fv(loc("indexToPhysDir"), 1, GL_FALSE, glm::value_ptr(glm::mat3(g.direction)));
+  glUniform3fv(loc("invSpacing"), 1, glm::value_ptr(glm::vec3(1.0 / g.spacing)));
+  glUniform1f(loc("stepLength"), static_cast<float>(ctx.step));
+  glUniform1i(loc("shading"), static_cast<int>(s.shading));
+  glUniform1i(loc("addEmission"), ctx.addEmission);
+  glUniform1f(loc("ka"), ctx.ka);
+  glUniform1f(loc("kd"), ctx.kd);
+  glUniform1f(loc("ks"), ctx.ks);
+  glUniform1f(loc("specularPower"), ctx.sp);
+  glUniform1f(loc("laoNorm"), ctx.laoNorm);
+  glUniform1f(loc("exposure"), ctx.exposure);
+  glUniform1f(loc("terminationOpacity"), static_cast<float>(s.terminationOpacity));
+  glUniform3fv(loc("background"), 1, glm::value_ptr(glm::vec3(s.background)));
+  glUniform1i(loc("planeCount"), static_cast<int>(ctx.planes.size()));
+  std::vector<glm::vec3> normals, origins;
+  for (const RenderContext::Plane& pl : ctx.planes) normals.emplace_back(pl.n), origins.emplace_back(pl.o);
+  if (!normals.empty()) {
+    glUniform3fv(loc("planeNormal"), static_cast<GLsizei>(normals.size()), glm::value_ptr(normals[0]));
+    glUniform3fv(loc("planeOrigin"), static_cast<GLsizei>(origins.size()), glm::value_ptr(origins[0]));
+  }
+  glDispatchCompute((s.width + 7) / 8, (s.height + 7) / 8, 1);
+  // The read-back below fetches what the image stores wrote.
+  glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT);
+  std::vector<glm::vec4> pixels(static_cast<std::size_t>(s.width) * s.height);
+  glGetTextureImage(image.id(), 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(pixels.size() * sizeof(glm::vec4)),
+                    pixels.data());
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error(cat("GL render failed (GL error 0x", std::hex, e, ")"));
+  RGBImage img(s.width, s.height);
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const glm::vec4& c = pixels[static_cast<std::size_t>(y) * s.width + x];
+      std::uint8_t* px = img.pixel(x, y);
+      for (int k = 0; k < 3; ++k)
+        px[k] = static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));
+    }
+  return img;
+}
+
+} // namespace lao::gl

@@ -1,0 +1,27 @@
+#pragma once
+// Ray casting on the GPU over the full-resolution volume (Eq. 1, 2), into an offscreen RGBA32F image read
+// back as an RGBImage. Same camera model and shading as lao::renderVolume, so the two compare pixel by
+// pixel. Needs a current OpenGL >= 4.3 core context.
+#include "Camera.h"
+#include "GLLAOPass.h"
+#include "RGBImage.h"
+#include "Renderer.h"
+
+namespace lao::gl {
+
+class GLRenderPass {
+public:
+  GLRenderPass(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p);
+  // light: the LAO pass whose incident light is the ambient term; null when shading uses no LAO.
+  RGBImage render(const Camera& camera, const RenderSettings& settings, const GLLAOPass* light) const;
+
+private:
+  Geometry geometry_;
+  VolumeProperty vp_;
+  LAOParameters params_;
+  int huLo_ = 0, huHi_ = 0;
+  Program program_;
+  Texture volume_;
+};
+
+} // namespace lao::gl

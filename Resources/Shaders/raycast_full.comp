@@ -1,0 +1,137 @@
+#version 430 core
+// Front-to-back ray casting of the full-resolution volume into an RGBA32F image, one invocation per pixel.
+// Mirrors renderWith() (Logic/Core/RendererCore.h) with FullResSource: same camera model, clip planes,
+// global sample grid, opacity correction, LAO as the ambient term (Eq. 2), emission, Blinn-Phong headlight,
+// early ray termination.
+#include "MultiresConstants.h"
+
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+
+layout(binding = 0) uniform isampler3D volume; // R16I HU
+layout(binding = 1) uniform sampler3D light;   // RGBA32F incident light (texelFetch, manual trilinear)
+layout(std430, binding = 0) readonly buffer Table { vec4 colorTau[]; };     // rgb, optical depth per step
+layout(std430, binding = 1) readonly buffer Emission { vec4 emission[]; };  // c_E per HU
+layout(rgba32f, binding = 0) uniform writeonly image2D image;
+
+uniform ivec3 dims;
+uniform int huLo;
+uniform int tableSize;
+uniform ivec2 size;
+uniform int orthographic;
+uniform vec3 camPosition, camForward, camRight, camUp;
+uniform float parallelScale, tanHalfAngle;
+uniform mat3 toIndexDir;       // transpose(direction) / spacing, per axis
+uniform vec3 originIndex;      // physicalToIndex(0): index of the LPS origin
+uniform mat3 indexToPhysDir;   // direction (for gradients)
+uniform vec3 invSpacing;
+uniform float stepLength;      // mm
+uniform int shading;           // 0 none, 1 lao, 2 phong, 3 lao+phong
+uniform int addEmission;
+uniform float ka, kd, ks, specularPower, laoNorm, exposure, terminationOpacity;
+uniform vec3 background;
+uniform int planeCount;
+uniform vec3 planeNormal[LAO_MAX_CLIP_PLANES];
+uniform vec3 planeOrigin[LAO_MAX_CLIP_PLANES];
+
+float fetch(ivec3 c) { return float(texelFetch(volume, c, 0).r); }
+float hu(vec3 p) {
+  ivec3 c0 = min(ivec3(p), dims - 2);
+  vec3 f = p - vec3(c0);
+  float c00 = mix(fetch(c0), fetch(c0 + ivec3(1, 0, 0)), f.x);
+  float c10 = mix(fetch(c0 + ivec3(0, 1, 0)), fetch(c0 + ivec3(1, 1, 0)), f.x);
+  float c01 = mix(fetch(c0 + ivec3(0, 0, 1)), fetch(c0 + ivec3(1, 0, 1)), f.x);
+  float c11 = mix(fetch(c0 + ivec3(0, 1, 1)), fetch(c0 + ivec3(1, 1, 1)), f.x);
+  return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
+}
+vec3 lightAt(vec3 p) {
+  ivec3 c0 = min(ivec3(p), dims - 2);
+  vec3 f = p - vec3(c0);
+  vec3 c00 = mix(texelFetch(light, c0, 0).rgb, texelFetch(light, c0 + ivec3(1, 0, 0), 0).rgb, f.x);
+  vec3 c10 = mix(texelFetch(light, c0 + ivec3(0, 1, 0), 0).rgb, texelFetch(light, c0 + ivec3(1, 1, 0), 0).rgb, f.x);
+  vec3 c01 = mix(texelFetch(light, c0 + ivec3(0, 0, 1), 0).rgb, texelFetch(light, c0 + ivec3(1, 0, 1), 0).rgb, f.x);
+  vec3 c11 = mix(texelFetch(light, c0 + ivec3(0, 1, 1), 0).rgb, texelFetch(light, c0 + ivec3(1, 1, 1), 0).rgb, f.x);
+  return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
+}
+// LookupTable::lookup: clamp to the table, lerp between integer HU.
+void lookup(float h, out vec4 ct, out vec3 e) {
+  float t = clamp(h - float(huLo), 0.0, float(tableSize - 1));
+  int i = int(t);
+  int j = min(i + 1, tableSize - 1);
+  float f = t - float(i);
+  ct = mix(colorTau[i], colorTau[j], f);
+  e = mix(emission[i].rgb, emission[j].rgb, f);
+}
+
+void main() {
+  ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+  if (any(greaterThanEqual(px, size))) return;
+  // Camera::ray: the pixel centre; the view height spans [-1, 1].
+  float aspect = float(size.x) / float(size.y);
+  float u = ((float(px.x) + 0.5) / float(size.x) * 2.0 - 1.0) * aspect;
+  float v = 1.0 - (float(px.y) + 0.5) / float(size.y) * 2.0;
+  vec3 o, dir;
+  if (orthographic != 0) {
+    o = camPosition + camRight * (u * parallelScale) + camUp * (v * parallelScale);
+    dir = camForward;
+  } else {
+    o = camPosition;
+    dir = normalize(camForward + camRight * (u * tanHalfAngle) + camUp * (v * tanHalfAngle));
+  }
+  vec3 oi = toIndexDir * o + originIndex, di = toIndexDir * dir;
+  float t0 = -1e30, t1 = 1e30;
+  bool hit = true;
+  for (int a = 0; a < 3; ++a) { // slab test against [0, d-1] in index space
+    float hi = float(dims[a] - 1);
+    if (abs(di[a]) < 1e-12) {
+      if (oi[a] < 0.0 || oi[a] > hi) hit = false;
+      continue;
+    }
+    float ta = -oi[a] / di[a], tb = (hi - oi[a]) / di[a];
+    t0 = max(t0, min(ta, tb));
+    t1 = min(t1, max(ta, tb));
+  }
+  for (int i = 0; i < planeCount; ++i) { // keep dot(o + t dir - origin, n) >= 0
+    float dn = dot(dir, planeNormal[i]), c = dot(o - planeOrigin[i], planeNormal[i]);
+    if (abs(dn) < 1e-12) hit = hit && c >= 0.0;
+    else if (dn > 0.0) t0 = max(t0, -c / dn);
+    else t1 = min(t1, -c / dn);
+  }
+  t0 = max(t0, 0.0);
+  vec3 color = vec3(0.0);
+  float alpha = 0.0;
+  if (hit && t0 <= t1) {
+    vec3 view = -dir;
+    for (float n = ceil(t0 / stepLength); n * stepLength <= t1; n += 1.0) {
+      float t = n * stepLength;
+      vec3 p = oi + t * di;
+      if (any(lessThan(p, vec3(0.0))) || any(greaterThan(p, vec3(dims - 1)))) continue;
+      vec4 ct;
+      vec3 e;
+      lookup(hu(p), ct, e);
+      if (ct.a <= 0.0) continue;
+      float a = 1.0 - exp(-ct.a);
+      vec3 c = ct.rgb, rgb = c, A = vec3(1.0);
+      bool useLAO = shading == 1 || shading == 3;
+      if (useLAO) A = exposure * lightAt(p);
+      if (shading >= 2) {
+        vec3 hi = vec3(dims - 1);
+        vec3 gi = vec3(hu(clamp(p + vec3(1, 0, 0), vec3(0.0), hi)) - hu(clamp(p - vec3(1, 0, 0), vec3(0.0), hi)),
+                       hu(clamp(p + vec3(0, 1, 0), vec3(0.0), hi)) - hu(clamp(p - vec3(0, 1, 0), vec3(0.0), hi)),
+                       hu(clamp(p + vec3(0, 0, 1), vec3(0.0), hi)) - hu(clamp(p - vec3(0, 0, 1), vec3(0.0), hi)));
+        vec3 grad = indexToPhysDir * (gi * 0.5 * invSpacing);
+        float len = length(grad);
+        float ndl = len > 1e-6 ? abs(dot(grad / len, view)) : 1.0;
+        float spec = len > 1e-6 ? ks * pow(ndl, specularPower) : 0.0;
+        rgb = shading == 2 ? c * (ka + kd * ndl) + spec : c * A * ((ka + kd * ndl) * laoNorm) + spec;
+      } else if (useLAO) {
+        rgb = c * A;
+      }
+      if (addEmission != 0) rgb += e;
+      color += (1.0 - alpha) * a * rgb;
+      alpha += (1.0 - alpha) * a;
+      if (alpha >= terminationOpacity) break;
+    }
+  }
+  color += (1.0 - alpha) * background;
+  imageStore(image, px, vec4(color, 1.0));
+}
