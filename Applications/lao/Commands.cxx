@@ -6,6 +6,7 @@
 #include "Error.h"
 #include "GLContext.h"
 #include "GLLAOPass.h"
+#include "GLRenderPass.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
 #include "Phantom.h"
@@ -295,6 +296,39 @@ bool computeLAOOnGL(const Volume& ct, const Setup& s, LightVolume* out) {
   return true;
 }
 
+// LAO and ray casting on GL for `lao render`; false when the CPU should do it (see computeLAOOnGL).
+bool renderOnGL(const Volume& ct, const Setup& s, const RenderSettings& rs, const Camera& cam, bool needLight,
+                RGBImage* img, double* seconds) {
+  if (s.backend == "cpu") return false;
+  try {
+    const auto context = gl::HeadlessContext::create();
+    if (s.backend == "auto" && softwareRenderer(context->info().renderer)) {
+      std::cerr << "lao: OpenGL is software rendering (" << context->info().renderer
+                << "): using the faster CPU engine (--backend gl forces GL)\n";
+      return false;
+    }
+    std::unique_ptr<gl::GLLAOPass> light;
+    if (needLight) {
+      auto t0 = std::chrono::steady_clock::now();
+      light = std::make_unique<gl::GLLAOPass>(ct, s.preset.volumeProperty, s.preset.lao);
+      const int n =
+          s.progressive ? std::min(s.progressive, light->directionCount()) : light->directionCount();
+      for (int k = 0; k < n; ++k) light->step(0.0);
+      std::cerr << cat("LAO (GL): ", n, " directions in ", secondsSince(t0), " s on ",
+                       context->info().renderer, "\n");
+    }
+    const gl::GLRenderPass pass(ct, s.preset.volumeProperty, s.preset.lao);
+    const auto t0 = std::chrono::steady_clock::now();
+    *img = pass.render(cam, rs, light.get());
+    *seconds = secondsSince(t0);
+    return true;
+  } catch (const Error& e) {
+    if (s.backend == "gl") throw;
+    std::cerr << "lao: GL unavailable (" << e.what() << "); using the CPU engine\n";
+    return false;
+  }
+}
+
 LightVolume computeLAO(const Volume& ct, const Setup& s) {
   if (s.backend != "cpu") {
     try {
@@ -458,6 +492,8 @@ int runRender(const std::vector<std::string>& args) {
     const auto t0 = std::chrono::steady_clock::now();
     img = renderPacked(*m.packed, s.preset.volumeProperty, s.preset.lao, packedLight.get(), cam, rs, &stats);
     sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else if (!a.has("--lao") && renderOnGL(v.volume, s, rs, cam, needLight, &img, &sec)) {
+    stats.samples = 0; // not counted on the GPU
   } else {
     if (needLight) {
       if (a.has("--lao")) {

@@ -46,6 +46,8 @@ check render-clipped 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/clip.png
 
 check compute-gl 0 "LAO \\(GL\\): 6 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-gl.nrrd" --backend gl \
   --rays octahedron-vertices:0 --radius 6
+check render-gl 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/img-gl.png" --backend gl --size 40x30 \
+  --rays octahedron-vertices:0 --radius 6 --clip superior:0.3
 check progressive 0 "LAO \\(CPU\\): 2 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-p.nrrd" --backend cpu \
   --progressive 2
 check bad-backend 1 "--backend 'vulkan': expected gl, cpu or auto" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --backend vulkan
