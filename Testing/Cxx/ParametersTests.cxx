@@ -3,6 +3,8 @@
 #include "LAOParameters.h"
 #include "VolumeProperty.h"
 
+#include "TestHelpers.h"
+
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -32,14 +34,6 @@ LAOParameters allFieldsSet() {
   return p;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 } // namespace
 
 TEST(TransferFunction, EvaluatesPiecewiseLinearWithClamping) {
@@ -63,17 +57,18 @@ TEST(TransferFunction, SlicerStringRoundTrips) {
 }
 
 TEST(TransferFunction, MalformedStringsAreRejected) {
-  EXPECT_NE(errorOf([] { parseScalarFunction("", "opacity"); }).find("empty"), std::string::npos);
-  EXPECT_NE(errorOf([] { parseScalarFunction("4 0 0 1", "opacity"); }).find("count says 4"),
+  EXPECT_NE(test::errorOf([] { parseScalarFunction("", "opacity"); }).find("empty"), std::string::npos);
+  EXPECT_NE(test::errorOf([] { parseScalarFunction("4 0 0 1", "opacity"); }).find("count says 4"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { parseScalarFunction("3 0 0 1", "opacity"); }).find("multiple of 2"),
+  EXPECT_NE(test::errorOf([] { parseScalarFunction("3 0 0 1", "opacity"); }).find("multiple of 2"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { parseScalarFunction("4 0 0 x 1", "opacity"); }).find("'x'"), std::string::npos);
-  EXPECT_NE(errorOf([] { parseScalarFunction("4 10 0 5 1", "opacity"); }).find("non-decreasing"),
+  EXPECT_NE(test::errorOf([] { parseScalarFunction("4 0 0 x 1", "opacity"); }).find("'x'"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { parseColorFunction("4 0 1 2 0", "color"); }).find("color component 2"),
+  EXPECT_NE(test::errorOf([] { parseScalarFunction("4 10 0 5 1", "opacity"); }).find("non-decreasing"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { parseColorFunction("8 0 0 0 0 1 1 1", "color"); }).find("count says 8"),
+  EXPECT_NE(test::errorOf([] { parseColorFunction("4 0 1 2 0", "color"); }).find("color component 2"),
+            std::string::npos);
+  EXPECT_NE(test::errorOf([] { parseColorFunction("8 0 0 0 0 1 1 1", "color"); }).find("count says 8"),
             std::string::npos);
 }
 
@@ -122,7 +117,7 @@ TEST(LAOParameters, MalformedAttributesNameFieldAndValue) {
   for (const Bad& b : cases) {
     AttributeMap m = good;
     m[b.key] = b.value;
-    const std::string err = errorOf([&] { LAOParameters::fromAttributes(m); });
+    const std::string err = test::errorOf([&] { LAOParameters::fromAttributes(m); });
     EXPECT_NE(err.find(b.expect), std::string::npos) << b.key << "=" << b.value << " gave: '" << err << "'";
   }
 }
@@ -142,6 +137,6 @@ TEST(VolumeProperty, SlicerAttributesRoundTrip) {
   EXPECT_DOUBLE_EQ(vp.scalarOpacity.evaluate(641.385), 0.715686);
   EXPECT_TRUE(VolumeProperty::fromAttributes(vp.toAttributes()) == vp);
   slicer.erase("scalarOpacity");
-  EXPECT_NE(errorOf([&] { VolumeProperty::fromAttributes(slicer); }).find("scalarOpacity"),
+  EXPECT_NE(test::errorOf([&] { VolumeProperty::fromAttributes(slicer); }).find("scalarOpacity"),
             std::string::npos);
 }

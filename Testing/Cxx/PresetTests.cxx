@@ -2,6 +2,8 @@
 #include "Error.h"
 #include "Presets.h"
 
+#include "TestHelpers.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -57,14 +59,6 @@ Preset everyFieldSet() {
   return p;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 } // namespace
 
 TEST(PresetJson, RoundTripsEveryField) {
@@ -107,7 +101,7 @@ TEST(PresetJson, ErrorsNameFileFieldAndValue) {
       {R"({"version": 7})", "version: 7"},
   };
   for (const Bad& b : cases) {
-    const std::string err = errorOf([&] { presetFromJsonText(b.json, "my.json"); });
+    const std::string err = test::errorOf([&] { presetFromJsonText(b.json, "my.json"); });
     EXPECT_NE(err.find("my.json"), std::string::npos) << b.json << " -> " << err;
     EXPECT_NE(err.find(b.expect), std::string::npos) << b.json << " -> " << err;
   }
@@ -136,7 +130,7 @@ TEST(SlicerPresets, VpFileReadsSlicersLineOrder) {
   EXPECT_DOUBLE_EQ(p.volumeProperty.scalarOpacity.evaluate(3071), 0.7);
   EXPECT_FALSE(p.hasLao);
   const std::string shortFile = dir.write("Short.vp", "1\n1\n0.9\n");
-  EXPECT_NE(errorOf([&] { readSlicerVp(shortFile); }).find("3 non-empty lines, expected 9"),
+  EXPECT_NE(test::errorOf([&] { readSlicerVp(shortFile); }).find("3 non-empty lines, expected 9"),
             std::string::npos);
 }
 
@@ -157,10 +151,10 @@ TEST(SlicerPresets, XmlSkipsBrokenEntriesAndReportsThem) {
   PresetSearch s;
   s.slicerPresetsXml = path;
   EXPECT_EQ(findPreset("good", s).name, "Good"); // case-insensitive fallback
-  EXPECT_NE(errorOf([&] { findPreset("Broken", s); }).find("cannot be used"), std::string::npos);
-  const std::string missing = errorOf([&] { findPreset("CT-Nothing", s); });
+  EXPECT_NE(test::errorOf([&] { findPreset("Broken", s); }).find("cannot be used"), std::string::npos);
+  const std::string missing = test::errorOf([&] { findPreset("CT-Nothing", s); });
   EXPECT_NE(missing.find("available:"), std::string::npos) << missing;
   EXPECT_NE(missing.find("ct-bone"), std::string::npos) << missing;
   const std::string notXml = dir.write("bad.xml", "<MRML><VolumeProperty name=");
-  EXPECT_NE(errorOf([&] { readSlicerPresetsXml(notXml); }).find("not valid XML"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { readSlicerPresetsXml(notXml); }).find("not valid XML"), std::string::npos);
 }
