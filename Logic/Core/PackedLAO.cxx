@@ -43,22 +43,24 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
       clipIndex_.emplace_back(glm::vec3(g.spacing * (glm::transpose(g.direction) * n)),
                               static_cast<float>(glm::dot(n, g.origin - c.origin)));
     }
-  // Work items: every used atlas texel, then every empty block's centre.
-  const glm::ivec3 a = pv.atlasSize();
-  for (int z = 0; z < a.z; ++z)
-    for (int y = 0; y < a.y; ++y)
-      for (int x = 0; x < a.x; ++x) {
-        glm::vec3 v;
-        int b;
-        if (pv.texelPosition({x, y, z}, &v, &b))
-          items_.push_back({v, (static_cast<std::size_t>(z) * a.y + y) * a.x + x});
-      }
   const std::size_t atlasTexels = pv.atlas().size();
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
-    if (pv.empty(b))
-      items_.push_back({glm::vec3(pv.pyramid().blockCoord(b) * kBlockSize) + 7.5f, atlasTexels + b});
   atlasLight_.assign(atlasTexels, glm::vec3(1.0f));
   blockLight_.assign(pv.pyramid().blockCount(), glm::vec3(1.0f));
+  if (method == PackedLAOMethod::Exact) {
+    // Work items: every used atlas texel, then the centre of every block that is not in the atlas.
+    const glm::ivec3 a = pv.atlasSize();
+    for (int z = 0; z < a.z; ++z)
+      for (int y = 0; y < a.y; ++y)
+        for (int x = 0; x < a.x; ++x) {
+          glm::vec3 v;
+          int b;
+          if (pv.texelPosition({x, y, z}, &v, &b))
+            items_.push_back({v, (static_cast<std::size_t>(z) * a.y + y) * a.x + x});
+        }
+    for (int b = 0; b < pv.pyramid().blockCount(); ++b)
+      if (pv.level(b) == kEmptyLevel)
+        items_.push_back({glm::vec3(pv.pyramid().blockCoord(b) * kBlockSize) + 7.5f, atlasTexels + b});
+  }
   if (method != PackedLAOMethod::Fast) return;
   // One run per texel row of each stored block (texels 2^L voxels apart), one point per unstored block.
   reconstructed_ = pv.reconstruct();
@@ -214,25 +216,24 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
 }
 
 LightVolume PackedLAO::toLightVolume() const {
-  const Geometry& g = pv_.pyramid().geometry();
-  LightVolume out(g);
-  parallelFor(static_cast<long>(g.dims.y) * g.dims.z, defaultThreadCount(), nullptr, [&](long row) {
-    const int j = static_cast<int>(row % g.dims.y), k = static_cast<int>(row / g.dims.y);
-    for (int i = 0; i < g.dims.x; ++i)
-      out.at(i, j, k) = pv_.sampleField(atlasLight_, blockLight_, glm::vec3(i, j, k));
-  });
-  return out;
+  return pv_.reconstructField(atlasLight_, blockLight_);
 }
 
 namespace {
-// Packed source for the renderer: interblock-interpolated CT and light, steps of 2^L base steps in a
-// level-L block but never past the first base-grid sample of the next block; empty blocks are skipped.
+// Packed source for the renderer: the interblock-interpolated CT and light (blended per sample, or read
+// from caches reconstructed on the CT grid), steps of 2^L base steps in a level-L block but never past the
+// first base-grid sample of the next block; empty blocks are skipped.
 struct PackedSource {
   const PackedVolume& pv;
   const PackedLAO* light;
-  float hu(const glm::vec3& p) const { return pv.sample(p); }
+  const Volume* huCache;         // null: blend per sample
+  const LightVolume* lightCache; // null: blend per sample
+  float hu(const glm::vec3& p) const {
+    return huCache ? trilinear<std::int16_t, float>(*huCache, p) : pv.sample(p);
+  }
   glm::vec3 incident(const glm::vec3& p) const {
-    return pv.sampleField(light->atlasLight(), light->blockLight(), p);
+    return lightCache ? trilinear<glm::vec3, glm::vec3>(*lightCache, p)
+                      : pv.sampleField(light->atlasLight(), light->blockLight(), p);
   }
   int advance(const glm::vec3& o, const glm::vec3& di, double t, double step, bool* skip) const {
     const glm::vec3 p = o + static_cast<float>(t) * di;
@@ -255,23 +256,46 @@ struct PackedSource {
     return static_cast<int>(*skip ? toNext : std::min<long>(toNext, 1L << pv.levelAt(p)));
   }
 };
+
+HURange packedRange(const PackedVolume& pv) {
+  int lo = 32767, hi = -32768;
+  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
+    lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
+  return {lo, hi};
+}
 } // namespace
+
+PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
+                               const PackedLAO* light)
+    : pv_(pv), vp_(vp), params_(params), light_(light), hu_(pv.reconstruct()) {
+  vp.validate();
+  params.validate();
+  if (light) lightCache_ = light->toLightVolume();
+}
+
+RGBImage PackedRenderer::render(const Camera& camera, const RenderSettings& s, RenderStats* stats) const {
+  camera.validate();
+  s.validate();
+  const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
+  if (useLAO && !light_) throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
+  const RenderContext ctx(pv_.pyramid().geometry(), vp_, params_, packedRange(pv_), s);
+  return renderWith(PackedSource{pv_, light_, &hu_, light_ ? &lightCache_ : nullptr},
+                    pv_.pyramid().geometry(), ctx, camera, s, stats);
+}
 
 RGBImage renderPacked(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
                       const PackedLAO* light, const Camera& camera, const RenderSettings& s,
-                      RenderStats* stats) {
-  const Geometry& g = pv.pyramid().geometry();
+                      RenderStats* stats, bool exact) {
+  if (!exact) return PackedRenderer(pv, vp, params, light).render(camera, s, stats);
   vp.validate();
   params.validate();
   camera.validate();
   s.validate();
   const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
   if (useLAO && !light) throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
-  int lo = 32767, hi = -32768;
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
-    lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
-  const RenderContext ctx(g, vp, params, {lo, hi}, s);
-  return renderWith(PackedSource{pv, light}, g, ctx, camera, s, stats);
+  const RenderContext ctx(pv.pyramid().geometry(), vp, params, packedRange(pv), s);
+  return renderWith(PackedSource{pv, light, nullptr, nullptr}, pv.pyramid().geometry(), ctx, camera, s,
+                    stats);
 }
 
 } // namespace lao

@@ -39,7 +39,7 @@ public:
   const std::vector<glm::vec3>& atlasLight() const { return atlasLight_; } // atlas layout
   const std::vector<glm::vec3>& blockLight() const { return blockLight_; } // per block (empty blocks)
   double raySamples() const { return samples_; }
-  std::size_t texelCount() const { return items_.size(); }
+  std::size_t texelCount() const { return engine_ ? pointSlots_.size() : items_.size(); } // texels computed
 
   // A_k (Eq. 6 with Eq. 8) at a voxel position for one direction, on the packed field with adaptive steps.
   glm::vec3 directionalLight(const glm::vec3& voxel, int direction, long* samples = nullptr) const;
@@ -71,10 +71,27 @@ private:
   double samples_ = 0.0;
 };
 
-// Renders the packed volume with its light atlas: the CPU renderer's shading, with adaptive sampling
-// (steps follow block levels) and empty-block skipping.
+// Renders the packed volume with its light: the CPU renderer's shading, with adaptive sampling (steps follow
+// block levels) and empty-block skipping. The field is the interblock interpolation, read from caches
+// reconstructed on the CT grid once per LOD / LAO change (a CPU strategy: the GL pass samples the atlas).
+class PackedRenderer {
+public:
+  PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
+                 const PackedLAO* light);
+  RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr) const;
+
+private:
+  const PackedVolume& pv_;
+  VolumeProperty vp_;
+  LAOParameters params_;
+  const PackedLAO* light_;
+  Volume hu_;
+  LightVolume lightCache_;
+};
+
+// One frame; exact = blend the 8 blocks at every sample instead of reading the reconstructed caches.
 RGBImage renderPacked(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
                       const PackedLAO* light, const Camera& camera, const RenderSettings& settings,
-                      RenderStats* stats = nullptr);
+                      RenderStats* stats = nullptr, bool exact = false);
 
 } // namespace lao

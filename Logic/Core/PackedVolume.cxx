@@ -235,21 +235,123 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
   return sum / wsum;
 }
 
+// The blend() above evaluated at every voxel of the CT grid, block octant by block octant: within an
+// octant the 8 dual-cell blocks are fixed, so their per-axis ramps and clamped coordinates are tabulated
+// once for the 8 positions along each axis, and a voxel costs the weight products and the trilinear
+// reads of the blocks that weigh. Same formula as blend(), so the same values.
+template <typename T, typename Get, typename Put>
+void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Put put) const {
+  const glm::ivec3 nb = pyramid_->blockCounts();
+  const glm::ivec3 d = pyramid_->geometry().dims;
+  constexpr int H = kBlockSize / 2;
+  auto spacing = [](int L) {
+    return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
+  };
+  parallelFor(static_cast<long>(pyramid_->blockCount()) * 8, defaultThreadCount(), nullptr, [&](long item) {
+    const int block = static_cast<int>(item / 8), o = static_cast<int>(item % 8);
+    const glm::ivec3 oct(o & 1, (o >> 1) & 1, (o >> 2) & 1);
+    const glm::ivec3 start = pyramid_->blockCoord(block) * kBlockSize + oct * H;
+    if (glm::any(glm::greaterThanEqual(start, d))) return;
+    const glm::ivec3 end = glm::min(start + H, d);
+    const glm::ivec3 b0 = pyramid_->blockCoord(block) + oct - 1;
+    int idx[8], lev[8];
+    glm::ivec3 bc[8];
+    for (int c = 0; c < 8; ++c) {
+      bc[c] = glm::clamp(b0 + glm::ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), glm::ivec3(0), nb - 1);
+      idx[c] = pyramid_->blockIndex(bc[c]);
+      lev[c] = level(idx[c]);
+    }
+    if (std::all_of(lev, lev + 8, [](int l) { return l == 0; })) { // full resolution all around: the voxels
+      const int own = (1 - oct.x) | (1 - oct.y) << 1 | (1 - oct.z) << 2;
+      for (int z = start.z; z < end.z; ++z)
+        for (int y = start.y; y < end.y; ++y)
+          for (int x = start.x; x < end.x; ++x)
+            put(x, y, z, get(idx[own], glm::ivec3(x, y, z) - bc[own] * kBlockSize));
+      return;
+    }
+    float w[8][3][H], q[8][3][H];
+    for (int c = 0; c < 8; ++c) {
+      const float f = spacing(lev[c]);
+      for (int a = 0; a < 3; ++a) {
+        const int bit = (c >> a) & 1, other = c ^ (1 << a);
+        const float lo = bc[c][a] * kBlockSize + 0.5f * f - 0.5f,
+                    hi = bc[c][a] * kBlockSize + kBlockSize - 0.5f * f - 0.5f;
+        const float fo = spacing(lev[other]);
+        const float gapLo = bit ? bc[other][a] * kBlockSize + kBlockSize - 0.5f * fo - 0.5f : hi;
+        const float gapHi = bit ? lo : bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
+        for (int t = 0; t < H; ++t) {
+          const float p = static_cast<float>(start[a] + t);
+          q[c][a][t] = std::clamp(p, lo, hi);
+          if (bc[c][a] == bc[other][a])
+            w[c][a][t] = bit ? 0.0f : 1.0f;
+          else {
+            const float r = std::clamp((p - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
+            w[c][a][t] = bit ? r : 1.0f - r;
+          }
+        }
+      }
+    }
+    for (int z = start.z; z < end.z; ++z)
+      for (int y = start.y; y < end.y; ++y)
+        for (int x = start.x; x < end.x; ++x) {
+          const int tx = x - start.x, ty = y - start.y, tz = z - start.z;
+          T sum{};
+          float wsum = 0.0f;
+          for (int c = 0; c < 8; ++c) {
+            const float wc = w[c][0][tx] * w[c][1][ty] * w[c][2][tz];
+            if (wc <= 0.0f) continue;
+            wsum += wc;
+            if (lev[c] == kEmptyLevel) {
+              sum += wc * blockField[idx[c]];
+              continue;
+            }
+            const int n = samplesPerEdge(lev[c]);
+            if (n == 1) {
+              sum += wc * get(idx[c], glm::ivec3(0));
+              continue;
+            }
+            const float f = spacing(lev[c]);
+            const glm::vec3 s =
+                (glm::vec3(q[c][0][tx], q[c][1][ty], q[c][2][tz]) - glm::vec3(bc[c] * kBlockSize) + 0.5f) /
+                    f -
+                0.5f;
+            const glm::ivec3 s0 = glm::clamp(glm::ivec3(glm::floor(s)), glm::ivec3(0), glm::ivec3(n - 2));
+            const glm::vec3 fr = s - glm::vec3(s0);
+            T v{};
+            for (int k = 0; k < 8; ++k) {
+              const glm::ivec3 e(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+              const float wk = (e.x ? fr.x : 1 - fr.x) * (e.y ? fr.y : 1 - fr.y) * (e.z ? fr.z : 1 - fr.z);
+              if (wk != 0.0f) v += wk * get(idx[c], s0 + e);
+            }
+            sum += wc * v;
+          }
+          put(x, y, z, wsum > 0.0f ? sum / wsum : blockField[block]);
+        }
+  });
+}
+
 Volume PackedVolume::reconstruct() const {
   Volume out(pyramid_->geometry());
-  const glm::ivec3 d = out.dims();
-  parallelFor(pyramid_->blockCount(), defaultThreadCount(), nullptr, [&](long b) {
-    const glm::ivec3 o = pyramid_->blockCoord(static_cast<int>(b)) * kBlockSize;
-    const glm::ivec3 e = glm::min(o + kBlockSize, d);
-    // A full-resolution block among full-resolution neighbours is its own voxels (hull = whole block).
-    const bool copy = uniform_[b] && level(static_cast<int>(b)) == 0;
-    const std::int16_t* src = pyramid_->level(static_cast<int>(b), 0);
-    for (int k = o.z; k < e.z; ++k)
-      for (int j = o.y; j < e.y; ++j)
-        for (int i = o.x; i < e.x; ++i)
-          out.at(i, j, k) = copy ? src[((k - o.z) * kBlockSize + j - o.y) * kBlockSize + i - o.x]
-                                 : static_cast<std::int16_t>(std::lround(sample(glm::vec3(i, j, k))));
-  });
+  reconstructWith<float>(
+      blockValueF_,
+      [&](int b, const glm::ivec3& s) {
+        const glm::ivec3 t = atlasOffset(b) + s;
+        return static_cast<float>(data_[(static_cast<std::size_t>(t.z) * atlas_.y + t.y) * atlas_.x + t.x]);
+      },
+      [&](int x, int y, int z, float v) { out.at(x, y, z) = static_cast<std::int16_t>(std::lround(v)); });
+  return out;
+}
+
+LightVolume PackedVolume::reconstructField(const std::vector<glm::vec3>& field,
+                                           const std::vector<glm::vec3>& blockField) const {
+  LightVolume out(pyramid_->geometry());
+  reconstructWith<glm::vec3>(
+      blockField,
+      [&](int b, const glm::ivec3& s) {
+        const glm::ivec3 t = atlasOffset(b) + s;
+        return field[(static_cast<std::size_t>(t.z) * atlas_.y + t.y) * atlas_.x + t.x];
+      },
+      [&](int x, int y, int z, const glm::vec3& v) { out.at(x, y, z) = v; });
   return out;
 }
 

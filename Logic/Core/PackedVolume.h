@@ -52,6 +52,9 @@ public:
 
   // The interblock-interpolated field sampled at every voxel of the CT grid (rounded to int16).
   Volume reconstruct() const;
+  // The same for a per-texel field (the light atlas), on the CT grid.
+  LightVolume reconstructField(const std::vector<glm::vec3>& atlasField,
+                               const std::vector<glm::vec3>& blockField) const;
 
   // Level of the block holding voxel position p (for adaptive sampling).
   int levelAt(const glm::vec3& p) const;
@@ -59,6 +62,8 @@ public:
 private:
   template <typename T, typename Get>
   T blend(const glm::vec3& p, const std::vector<T>& blockField, Get get) const;
+  template <typename T, typename Get, typename Put>
+  void reconstructWith(const std::vector<T>& blockField, Get get, Put put) const;
 
   const BlockPyramid* pyramid_;
   glm::ivec3 atlas_{0};

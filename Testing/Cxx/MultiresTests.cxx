@@ -229,3 +229,22 @@ TEST(InterblockInterpolation, ContinuousAcrossBlockFacesBetweenLevels) {
     EXPECT_LT(worst, 3.0) << "seed " << seed;
   }
 }
+
+// The octant-tabulated reconstruction is the blend evaluated at every voxel.
+TEST(InterblockInterpolation, ReconstructionEqualsSamplingAtVoxels) {
+  const Volume v = smoothVolume();
+  const BlockPyramid py(v);
+  for (unsigned seed = 21; seed <= 23; ++seed) {
+    std::vector<std::uint8_t> levels = randomLevels(py, seed, true);
+    levels[1] = static_cast<std::uint8_t>(kEmptyFlag | 2); // an empty block stored at 4^3 as well
+    const PackedVolume pv(py, levels);
+    const Volume r = pv.reconstruct();
+    double worst = 0.0;
+    for (int k = 0; k < v.dims().z; ++k)
+      for (int j = 0; j < v.dims().y; ++j)
+        for (int i = 0; i < v.dims().x; ++i)
+          worst =
+              std::max(worst, std::abs(r.at(i, j, k) - static_cast<double>(pv.sample(glm::vec3(i, j, k)))));
+    EXPECT_LE(worst, 0.5 + 1e-3) << "seed " << seed; // int16 rounding only
+  }
+}

@@ -180,6 +180,8 @@ TEST(PackedRender, ReducedLODStaysCloseAndTakesFewerSamples) {
   const RGBImage b = renderPacked(reduced, vp, p, nullptr, cam, rs, &sr);
   EXPECT_GE(psnr(ref, a), 45.0);
   EXPECT_GE(psnr(ref, b), 25.0);
+  // The cached field (reconstructed at voxels, trilinear between) stands for the per-sample blend.
+  EXPECT_GE(psnr(renderPacked(reduced, vp, p, nullptr, cam, rs, nullptr, true), b), 40.0);
   EXPECT_LT(sr.samples, sf.samples);
   EXPECT_LE(sf.samples, sv.samples);
 }

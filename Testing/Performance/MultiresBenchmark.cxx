@@ -1,6 +1,7 @@
 // Multiresolution vs full resolution on a real CT (issue benchmark, not a test), side by side in one run:
 // for each preset and budget (fraction of the full 16^3 size), LOD selection time, data reduction, LAO time
-// (packed, fast method) against the full-resolution reference, render time (512x512) of both, the light
+// (packed, fast method) against the full-resolution reference, render time per frame (512x512) of both
+// (the packed renderer's caches are built once per LAO update and not counted), the light
 // difference |dA| on the CT grid and the PSNR of the packed render against the full-resolution one.
 // Usage: lao-bench-multires [--input DIR|FILE] [--presets a,b] [--budgets 1,0.25,0.1] [--size N] [--slices N]
 #include "ImageMetrics.h"
@@ -81,8 +82,9 @@ int main(int argc, char** argv) {
         PackedLAO lao(pv, p.volumeProperty, p.lao);
         lao.computeAll();
         const double laoPacked = since(t0);
+        const PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // caches: once per LAO update
         t0 = std::chrono::steady_clock::now();
-        const RGBImage img = renderPacked(pv, p.volumeProperty, p.lao, &lao, cam, rs);
+        const RGBImage img = renderer.render(cam, rs);
         const double renderPackedTime = since(t0);
         // |dA| over the voxels the reference computed (the others hold 1 in both by construction).
         const LightVolume light = lao.toLightVolume();
