@@ -62,15 +62,51 @@ LAOReference::LAOReference(const Volume& field, const VolumeProperty& vp, const 
                            std::vector<Run> points)
     : LAOReference(field, vp, p, false) { // results go to pointLight_
   pointMode_ = true;
-  runs_ = std::move(points);
+  // Points removed by a clip plane take the light of their projection onto the cut (single-point runs);
+  // the others keep their rows. Offsets follow the caller's point order.
+  runs_.clear();
   activeCount_ = 0;
-  for (Run& r : runs_) {
+  for (const Run& r : points) {
     if (r.count < 1 || r.stride < 1)
       throw Error(cat("LAO point run of ", r.count, " points, stride ", r.stride));
-    r.offset = activeCount_;
-    activeCount_ += static_cast<std::size_t>(r.count);
+    for (int i = 0; i < r.count;) {
+      const glm::vec3 pt = r.start + glm::vec3(static_cast<float>(i * r.stride), 0.0f, 0.0f);
+      if (!clipIndex_.empty() && voxelClipped(pt)) {
+        runs_.push_back({projectToKept(pt), 1, r.stride, activeCount_});
+        ++activeCount_;
+        ++i;
+        continue;
+      }
+      int e = i + 1;
+      while (e < r.count &&
+             (clipIndex_.empty() ||
+              !voxelClipped(r.start + glm::vec3(static_cast<float>(e * r.stride), 0.0f, 0.0f))))
+        ++e;
+      runs_.push_back({pt, e - i, r.stride, activeCount_});
+      activeCount_ += static_cast<std::size_t>(e - i);
+      i = e;
+    }
   }
   pointLight_.assign(activeCount_, glm::vec3(0.0f));
+}
+
+glm::vec3 LAOReference::projectToKept(const glm::vec3& ijk) const {
+  glm::vec3 p = ijk;
+  for (int pass = 0; pass < 3; ++pass) // alternating projections for several planes
+    for (const glm::vec4& c : clipIndex_) {
+      const glm::vec3 n(c);
+      const float at = glm::dot(n, p) + c.w;
+      if (at < 0.0f) p -= (at / glm::dot(n, n)) * n * 1.0001f;
+    }
+  return p;
+}
+
+bool LAOReference::nearKept(const glm::vec3& ijk, float reach) const {
+  for (const glm::vec4& c : clipIndex_) {
+    const glm::vec3 n(c);
+    if (glm::dot(n, ijk) + c.w + reach * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) < 0.0f) return false;
+  }
+  return true;
 }
 
 bool LAOReference::voxelClipped(const glm::vec3& ijk) const {
@@ -216,10 +252,7 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   const float add = 1.0f / k1;
   parallelFor(runs, threads, nullptr, [&](long r) {
     const Run& run = runs_[r];
-    glm::vec3* out =
-        pointMode_ ? &pointLight_[run.offset]
-                   : &light_.voxels[light_.index(static_cast<int>(run.start.x), static_cast<int>(run.start.y),
-                                                 static_cast<int>(run.start.z))];
+    glm::vec3* out = pointMode_ ? &pointLight_[run.offset] : &light_.voxels[run.target];
     const glm::vec3* in = scratch.data() + run.offset;
     for (int i = 0; i < run.count; ++i) out[i] = keep * out[i] + add * in[i];
   });

@@ -69,7 +69,13 @@ public:
     int count;
     int stride;
     std::size_t offset;
+    std::size_t target = 0; // voxel mode: light-volume index of the first point
   };
+  // Where a point removed by the clip planes takes its light: its projection onto the kept region, so
+  // the light is continuous across a cut face (texels on the removed side are interpolated into it).
+  glm::vec3 projectToKept(const glm::vec3& ijk) const;
+  // Removed, but within `reach` voxels (per axis) of the kept region.
+  bool nearKept(const glm::vec3& ijk, float reach) const;
   // LAO at the given points only, on `field` (e.g. the packed volume reconstructed on the CT grid): the
   // multiresolution fast path. Results in pointLight(), in run order.
   LAOReference(const Volume& field, const VolumeProperty& vp, const LAOParameters& p,

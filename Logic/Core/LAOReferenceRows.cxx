@@ -180,11 +180,19 @@ void LAOReference::buildActive(bool skipEmpty) {
         return clipIndex_.empty() || !voxelClipped(glm::vec3(i, j, k));
       };
       for (int i = 0; i < d.x;) {
-        while (i < d.x && !active(i)) ++i;
+        while (i < d.x && !active(i)) {
+          // A removed voxel next to the kept region: a single-point run at its projection onto the cut.
+          if (!clipIndex_.empty() && (!skipEmpty || visible[b + i]) && voxelClipped(glm::vec3(i, j, k)) &&
+              nearKept(glm::vec3(i, j, k), 1.0f)) {
+            runs_.push_back({projectToKept(glm::vec3(i, j, k)), 1, 1, activeCount_, b + i});
+            activeCount_ += 1;
+          }
+          ++i;
+        }
         const int i0 = i;
         while (i < d.x && active(i)) ++i;
         if (i > i0) {
-          runs_.push_back({glm::vec3(i0, j, k), i - i0, 1, activeCount_});
+          runs_.push_back({glm::vec3(i0, j, k), i - i0, 1, activeCount_, b + i0});
           activeCount_ += static_cast<std::size_t>(i - i0);
         }
       }

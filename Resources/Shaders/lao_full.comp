@@ -42,6 +42,25 @@ bool clipped(vec3 p) {
   return false;
 }
 
+// LAOReference::nearKept / projectToKept: a removed voxel within one voxel of the kept region takes the
+// light of its projection onto the cut, so the light stays continuous across the cut face.
+bool nearKept(vec3 p) {
+  for (int i = 0; i < clipCount; ++i) {
+    vec3 n = clip[i].xyz;
+    if (dot(n, p) + clip[i].w + abs(n.x) + abs(n.y) + abs(n.z) < 0.0) return false;
+  }
+  return true;
+}
+vec3 projectToKept(vec3 p) {
+  for (int pass = 0; pass < 3; ++pass)
+    for (int i = 0; i < clipCount; ++i) {
+      vec3 n = clip[i].xyz;
+      float at = dot(n, p) + clip[i].w;
+      if (at < 0.0) p -= (at / dot(n, n)) * n * 1.0001;
+    }
+  return p;
+}
+
 // Samples 0..n-1 lie inside the volume and the kept half-spaces (a convex region holding the voxel).
 int insideCount(vec3 q) {
   float mMax = float(samples - 1);
@@ -63,10 +82,11 @@ void main() {
   ivec3 v = ivec3(gl_GlobalInvocationID);
   if (any(greaterThanEqual(v, dims))) return;
   vec3 A;
-  if (clipped(vec3(v))) {
-    A = vec3(1.0); // removed: never rendered, unoccluded like the CPU reference
+  bool removed = clipped(vec3(v)) && !nearKept(vec3(v));
+  if (removed) {
+    A = vec3(1.0); // removed and away from the cut: never read, unoccluded like the CPU reference
   } else {
-    vec3 q = vec3(v) + firstOffset;
+    vec3 q = (clipped(vec3(v)) ? projectToKept(vec3(v)) : vec3(v)) + firstOffset;
     int n = insideCount(q);
     float T = 1.0, ambient = 0.0, lsum = 0.0;
     vec3 glow = vec3(0.0);
@@ -88,6 +108,6 @@ void main() {
     A *= weight;
   }
   vec4 old = imageLoad(light, v);
-  vec3 next = clipped(vec3(v)) ? vec3(1.0) : keep * old.rgb + add * A;
+  vec3 next = removed ? vec3(1.0) : keep * old.rgb + add * A;
   imageStore(light, v, vec4(next, 1.0));
 }

@@ -251,3 +251,17 @@ TEST(LAOReference, RejectsBadParameters) {
   Volume flat(test::cube(1));
   EXPECT_THROW(LAOReference(flat, test::constantOpacity(0.1), params()), Error);
 }
+
+// A removed voxel next to the cut takes the light of its projection onto the cut, so trilinear reads
+// across the cut face see continuous light instead of a bright rim of unoccluded (A = 1) voxels.
+TEST(LAOReference, RemovedVoxelsNextToTheCutTakeTheCutsLight) {
+  const Volume v = test::makeVolume(test::cube(24), [](const glm::dvec3&) { return 500.0; });
+  LAOParameters p = params(6.0, 0.5);
+  p.clipPlanes = {{{10.5, 0, 0}, {1, 0, 0}}}; // keep x >= 10.5
+  LAOReference lao(v, test::constantOpacity(0.2), p);
+  ASSERT_TRUE(lao.computeAll());
+  const glm::vec3 removed = lao.result().at(10, 12, 12), kept = lao.result().at(11, 12, 12);
+  EXPECT_LT(removed.x, 0.9f);                             // not the unoccluded 1 of a skipped voxel
+  EXPECT_NEAR(removed.x, kept.x, 0.15);                   // close to its kept neighbour (one voxel apart)
+  EXPECT_EQ(lao.result().at(3, 12, 12), glm::vec3(1.0f)); // far from the cut: never read
+}

@@ -43,11 +43,29 @@ TEST(RenderGolden, HeadPhantomMatchesBaseline) {
   EXPECT_GE(db, 40.0) << "rendered image differs from " << baseline;
 }
 
-// In cropped mode the removed half no longer occludes what the cut exposes, so the image is brighter than
-// in context mode, where the removed tissue still casts its ambient shadow.
+// A tissue slab cut in half: in cropped mode the removed half casts no ambient shadow on the cut face, so the
+// face is brighter than in context mode, where the removed tissue still occludes it.
 TEST(RenderGolden, CroppedModeLightsTheCutFace) {
-  const RGBImage cropped = renderPhantom(Shading::LAO, ClipMode::Cropped);
-  const RGBImage context = renderPhantom(Shading::LAO, ClipMode::Context);
-  const double lc = meanLuminance(cropped, 0, 0, 96, 96), lx = meanLuminance(context, 0, 0, 96, 96);
-  EXPECT_GT(lc, 1.05 * lx) << "cropped " << lc << " vs context " << lx;
+  const Volume ct = makeHeadPhantom(48);
+  Geometry g = ct.geometry;
+  Volume slab(g);
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i)
+        slab.at(i, j, k) = (j > 12 && j < 36 && k > 6 && k < 42) ? 1200 : -1000;
+  Preset p = findPreset("ct-bone");
+  p.lao.clipPlanes = {{g.indexToPhysical(glm::dvec3(24, 0, 0)), {-1, 0, 0}}}; // the cut face looks left (+x)
+  RenderSettings rs;
+  rs.width = rs.height = 96;
+  rs.shading = Shading::LAO;
+  const Camera cam = Camera::fromView(ViewPreset::Left, g, Projection::Orthographic);
+  double lum[2];
+  for (int m = 0; m < 2; ++m) {
+    p.lao.clipMode = m == 0 ? ClipMode::Cropped : ClipMode::Context;
+    LAOReference lao(slab, p.volumeProperty, p.lao);
+    ASSERT_TRUE(lao.computeAll());
+    lum[m] =
+        meanLuminance(renderVolume(slab, p.volumeProperty, p.lao, &lao.result(), cam, rs), 36, 36, 60, 60);
+  }
+  EXPECT_GT(lum[0], 1.3 * lum[1]) << "cropped " << lum[0] << " vs context " << lum[1];
 }
