@@ -30,6 +30,19 @@ double emissionStrength(const LAOParameters& p, double hu, glm::dvec3* color) {
   return p.emission.gain * std::max(0.0, p.emission.strength.evaluate(hu));
 }
 
+void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi, std::vector<float>* tau,
+                    std::vector<glm::vec3>* emission) {
+  tau->clear();
+  emission->clear();
+  for (int h = lo; h <= hi + 1; ++h) {
+    const double a = laoOpacity(vp, p, std::min(h, hi));
+    tau->push_back(static_cast<float>(-std::log(std::max(1e-12, 1.0 - a))));
+    glm::dvec3 c;
+    const double s = emissionStrength(p, std::min(h, hi), &c);
+    emission->push_back(glm::vec3(c * s));
+  }
+}
+
 LookupTable<LAOSample> makeLAOTable(const VolumeProperty& vp, const LAOParameters& p, HURange r, double step,
                                     double unitDistance) {
   LookupTable<LAOSample> t;

@@ -42,6 +42,11 @@ LookupTable<LAOSample> makeLAOTable(const VolumeProperty& vp, const LAOParameter
                                     double unitDistance);
 LookupTable<RenderSample> makeRenderTable(const VolumeProperty& vp, const LAOParameters& p, HURange r);
 
+// Per HU from lo to hi plus one spare entry: optical depth -ln(1 - alpha) per Delta_0 of the LAO opacity,
+// and c_E. The packed LAO passes (CPU exact, GL) step by variable extents, so they need depth, not halfT.
+void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi, std::vector<float>* tau,
+                    std::vector<glm::vec3>* emission);
+
 // Opacity used inside the LAO pass: the absorption TF when enabled, else the main scalar opacity.
 double laoOpacity(const VolumeProperty& vp, const LAOParameters& p, double hu);
 double emissionStrength(const LAOParameters& p, double hu, glm::dvec3* color);

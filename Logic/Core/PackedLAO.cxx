@@ -31,12 +31,7 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
   for (int b = 0; b < pv.pyramid().blockCount(); ++b)
     lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
   huLo_ = lo;
-  for (int h = lo; h <= hi + 1; ++h) { // one spare entry for interpolation at the top
-    const double a = laoOpacity(vp, p, std::min(h, hi));
-    tau_.push_back(static_cast<float>(-std::log(std::max(1e-12, 1.0 - a))));
-    glm::dvec3 c;
-    emission_.push_back(glm::vec3(c * emissionStrength(p, std::min(h, hi), &c)));
-  }
+  laoDepthTables(vp, p, lo, hi, &tau_, &emission_);
   if (p.clipMode == ClipMode::Cropped)
     for (const ClipPlane& c : p.clipPlanes) {
       const glm::dvec3 n = glm::normalize(c.normal);

@@ -2,10 +2,12 @@
 #include "Error.h"
 #include "GLContext.h"
 #include "GLLAOPass.h"
+#include "GLPackedLAOPass.h"
 #include "GLProgram.h"
 #include "GLRenderPass.h"
 #include "ImageMetrics.h"
 #include "LAOReference.h"
+#include "PackedLAO.h"
 #include "Renderer.h"
 #include "TestVolumes.h"
 #include "VolumeIO.h"
@@ -16,6 +18,7 @@
 
 namespace fs = std::filesystem;
 using namespace lao;
+using lao::multires::kEmptyLevel;
 
 namespace {
 gl::HeadlessContext& context() {
@@ -214,4 +217,40 @@ TEST(GLRenderPass, CutFaceBrighterInCroppedMode) {
   }
   std::printf("cut face luminance: cropped %.1f, context %.1f\n", lum[0], lum[1]);
   EXPECT_GT(lum[0], 1.3 * lum[1]);
+}
+
+// The packed GL pass against PackedLAO's exact method (same blend, adaptive steps and tables): every used
+// atlas texel and every unstored block's light within 1e-3, at a budget that mixes 16^3, 8^3 and 4^3 blocks.
+TEST(GLPackedLAOPass, MatchesCPUExactMethod) {
+  context();
+  const Volume v = blobs(40);
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  LAOParameters p = params();
+  p.emission.enabled = true;
+  p.emission.color.points = {{300, {1, 0.4, 0.1}}};
+  p.emission.strength.points = {{300, 0}, {900, 0.8}};
+  const BlockPyramid py(v);
+  LODSettings st;
+  st.budgetBytes = 250000;
+  st.emptyLevel = kEmptyLevel; // unstored empty blocks too
+  const LODSelection sel = selectLOD(py, vp, p, st);
+  ASSERT_GT(sel.histogram[1] + sel.histogram[2], 0) << "the budget should mix levels";
+  const PackedVolume pv(py, sel.level);
+  PackedLAO cpuPass(pv, vp, p, PackedLAOMethod::Exact);
+  ASSERT_TRUE(cpuPass.computeAll());
+  gl::GLPackedLAOPass glPass(pv, vp, p);
+  glPass.computeAll();
+  std::vector<glm::vec3> atlas, blocks;
+  glPass.download(&atlas, &blocks);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < atlas.size(); ++i)
+    worst = std::max(worst, static_cast<double>(glm::length(atlas[i] - cpuPass.atlasLight()[i])));
+  for (int b = 0; b < py.blockCount(); ++b)
+    if (pv.level(b) == kEmptyLevel)
+      worst = std::max(worst, static_cast<double>(glm::length(blocks[b] - cpuPass.blockLight()[b])));
+  std::printf("packed 40^3, mixed levels: max |GL - CPU exact| = %.2e\n", worst);
+  EXPECT_LE(worst, 1e-3);
+  long occluded = 0; // the comparison is not between untouched images: many texels are really shadowed
+  for (const glm::vec3& a : atlas) occluded += a.x < 0.8f;
+  EXPECT_GT(occluded, 1000);
 }

@@ -1,0 +1,165 @@
+#include "GLPackedLAOPass.h"
+
+#include "Classification.h"
+#include "Error.h"
+#include "GLContext.h"
+#include "GLProgram.h"
+#include "MultiresConstants.h"
+#include "RayDirections.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace lao::gl {
+
+namespace {
+Texture texture3D(GLenum format, const glm::ivec3& size) {
+  Texture t = newTexture(GL_TEXTURE_3D);
+  glTextureStorage3D(t.id(), 1, format, size.x, size.y, size.z);
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // integer / fetched textures: NEAREST
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
+}
+} // namespace
+
+GLPackedLAOPass::GLPackedLAOPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p)
+    : pv_(pv), params_(p) {
+  vp.validate();
+  p.validate();
+  if (p.clipMode == ClipMode::Cropped && p.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
+    throw Error(cat(p.clipPlanes.size(), " clip planes: the GL pass takes at most ", LAO_MAX_CLIP_PLANES));
+  const glm::ivec3 as = pv.atlasSize(), nb = pv.pyramid().blockCounts();
+  checkCapabilities(as.x, as.y, as.z);
+  const Geometry& g = pv.pyramid().geometry();
+  dirs_ = rayDirections(p.rayFamily, p.subdivision);
+  weights_ = directionalWeights(dirs_, p.weightDirection, p.weightBias);
+  // PackedLAO's discretisation: base steps of at most stepFactor x the finest spacing, exactly R - a long.
+  const double length = p.radius - p.offset;
+  const double target = p.stepFactor * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
+  step_ = length / std::max(1, static_cast<int>(std::ceil(length / target - 1e-9)));
+  unit_ = opacityUnitDistance(p, g);
+  int lo = 32767, hi = -32768;
+  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
+    lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
+  huLo_ = lo;
+  std::vector<float> tau;
+  std::vector<glm::vec3> emission;
+  laoDepthTables(vp, p, lo, hi, &tau, &emission);
+  tableSize_ = static_cast<int>(tau.size());
+  std::vector<glm::vec4> emission4;
+  for (const glm::vec3& e : emission) emission4.emplace_back(e, 0.0f);
+  if (p.clipMode == ClipMode::Cropped)
+    for (const ClipPlane& c : p.clipPlanes) {
+      const glm::dvec3 n = glm::normalize(c.normal);
+      clip_.emplace_back(glm::vec3(g.spacing * (glm::transpose(g.direction) * n)),
+                         static_cast<float>(glm::dot(n, g.origin - c.origin)));
+    }
+
+  program_ = computeProgram("lao_packed.comp");
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  atlas_ = texture3D(GL_R16I, as);
+  glTextureSubImage3D(atlas_.id(), 0, 0, 0, 0, as.x, as.y, as.z, GL_RED_INTEGER, GL_SHORT, pv.atlas().data());
+  forward_ = texture3D(GL_RGBA16UI, nb);
+  glTextureSubImage3D(forward_.id(), 0, 0, 0, 0, nb.x, nb.y, nb.z, GL_RGBA_INTEGER, GL_UNSIGNED_SHORT,
+                      pv.forwardIndex().data());
+  const glm::ivec3 cells = pv.cellCount();
+  reverse_ = texture3D(GL_RGBA16UI, cells);
+  glTextureSubImage3D(reverse_.id(), 0, 0, 0, 0, cells.x, cells.y, cells.z, GL_RGBA_INTEGER,
+                      GL_UNSIGNED_SHORT, pv.reverseIndex().data());
+  blockValues_ = texture3D(GL_R16I, nb);
+  glTextureSubImage3D(blockValues_.id(), 0, 0, 0, 0, nb.x, nb.y, nb.z, GL_RED_INTEGER, GL_SHORT,
+                      pv.blockValues().data());
+  tau_ = newBuffer();
+  glNamedBufferStorage(tau_.id(), static_cast<GLsizeiptr>(tau.size() * sizeof(float)), tau.data(), 0);
+  emission_ = newBuffer();
+  glNamedBufferStorage(emission_.id(), static_cast<GLsizeiptr>(emission4.size() * sizeof(glm::vec4)),
+                       emission4.data(), 0);
+  atlasLight_ = texture3D(GL_RGBA32F, as);
+  blockLight_ = texture3D(GL_RGBA32F, nb);
+  const float one[4] = {1, 1, 1, 1}; // unused texels and stored blocks keep 1, as in PackedLAO
+  glClearTexImage(atlasLight_.id(), 0, GL_RGBA, GL_FLOAT, one);
+  glClearTexImage(blockLight_.id(), 0, GL_RGBA, GL_FLOAT, one);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error(cat("GL packed LAO setup for a ", as.x, "x", as.y, "x", as.z, " atlas failed (GL error 0x",
+                    std::hex, e, "): out of GPU memory?"));
+}
+
+void GLPackedLAOPass::addDirections(int n) {
+  n = std::clamp(n, 0, directionCount() - done_);
+  if (n == 0) return;
+  const Geometry& g = pv_.pyramid().geometry();
+  const glm::ivec3 as = pv_.atlasSize(), nb = pv_.pyramid().blockCounts();
+  const GLuint prog = program_.id();
+  auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
+  glUseProgram(prog);
+  const Texture* inputs[] = {&atlas_, &forward_, &reverse_, &blockValues_};
+  const char* names[] = {"atlas", "forwardIndex", "reverseIndex", "blockValues"};
+  for (int u = 0; u < 4; ++u) {
+    glBindTextureUnit(u, inputs[u]->id());
+    glUniform1i(loc(names[u]), u);
+  }
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, tau_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());
+  glBindImageTexture(0, atlasLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+  glBindImageTexture(1, blockLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+  glUniform3i(loc("dims"), g.dims.x, g.dims.y, g.dims.z);
+  glUniform3i(loc("blocks"), nb.x, nb.y, nb.z);
+  glUniform1i(loc("huLo"), huLo_);
+  glUniform1i(loc("tableSize"), tableSize_);
+  glUniform1f(loc("offsetA"), static_cast<float>(params_.offset));
+  glUniform1f(loc("radiusR"), static_cast<float>(params_.radius));
+  glUniform1f(loc("delta"), static_cast<float>(step_));
+  glUniform1f(loc("invUnit"), static_cast<float>(1.0 / unit_));
+  glUniform1i(loc("clipCount"), static_cast<int>(clip_.size()));
+  if (!clip_.empty()) glUniform4fv(loc("clip"), static_cast<GLsizei>(clip_.size()), glm::value_ptr(clip_[0]));
+  for (int q = 0; q < n; ++q) {
+    const int k = done_ + 1; // Eq. 9
+    glUniform3fv(loc("dir"), 1, glm::value_ptr(glm::vec3(g.physicalToIndexVector(dirs_[done_]))));
+    glUniform1f(loc("weight"), static_cast<float>(weights_[done_]));
+    glUniform1f(loc("keep"), static_cast<float>(k - 1) / k);
+    glUniform1f(loc("add"), 1.0f / k);
+    glUniform1i(loc("mode"), 0);
+    glDispatchCompute((as.x + LAO_LAO_GROUP_X - 1) / LAO_LAO_GROUP_X,
+                      (as.y + LAO_LAO_GROUP_Y - 1) / LAO_LAO_GROUP_Y,
+                      (as.z + LAO_LAO_GROUP_Z - 1) / LAO_LAO_GROUP_Z);
+    glUniform1i(loc("mode"), 1);
+    glDispatchCompute((nb.x + LAO_LAO_GROUP_X - 1) / LAO_LAO_GROUP_X,
+                      (nb.y + LAO_LAO_GROUP_Y - 1) / LAO_LAO_GROUP_Y,
+                      (nb.z + LAO_LAO_GROUP_Z - 1) / LAO_LAO_GROUP_Z);
+    // The next direction reads what this one stored (Eq. 9 accumulates in place).
+    glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    ++done_;
+  }
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error(cat("GL packed LAO dispatch failed (GL error 0x", std::hex, e, ")"));
+}
+
+int GLPackedLAOPass::step(double seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int ran = 0;
+  while (done_ < directionCount()) {
+    addDirections(1);
+    glFinish(); // timing needs the work done, not queued
+    ++ran;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= seconds) break;
+  }
+  return ran;
+}
+
+void GLPackedLAOPass::download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const {
+  glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT); // reads back what the image stores wrote
+  auto read = [](GLuint tex, std::size_t count, std::vector<glm::vec3>* out) {
+    std::vector<glm::vec4> rgba(count);
+    glGetTextureImage(tex, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(rgba.size() * sizeof(glm::vec4)),
+                      rgba.data());
+    out->resize(count);
+    for (std::size_t i = 0; i < count; ++i) (*out)[i] = glm::vec3(rgba[i]);
+  };
+  read(atlasLight_.id(), pv_.atlas().size(), atlasLight);
+  read(blockLight_.id(), static_cast<std::size_t>(pv_.pyramid().blockCount()), blockLight);
+}
+
+} // namespace lao::gl

@@ -1,0 +1,42 @@
+#pragma once
+// The LAO pass on the GPU over the packed multiresolution layout (LAO-method.md, Sec. 4.1-4.2): the atlas,
+// forward index, reverse index and block constants uploaded as PackedVolume lays them out (R16I, RGBA16UI,
+// RGBA16UI, R16I), one direction per dispatch over the atlas texels (and over the blocks that are not in
+// the atlas), Eq. 9 in RGBA32F images of the atlas and block-grid sizes. Same equations as PackedLAO's
+// exact method; needs a current OpenGL >= 4.3 core context.
+#include "GLObjects.h"
+#include "LAOParameters.h"
+#include "PackedVolume.h"
+#include "VolumeProperty.h"
+
+#include <vector>
+
+namespace lao::gl {
+
+class GLPackedLAOPass {
+public:
+  GLPackedLAOPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p);
+
+  int directionCount() const { return static_cast<int>(dirs_.size()); }
+  int directionsDone() const { return done_; }
+  void addDirections(int n);
+  void computeAll() { addDirections(directionCount() - done_); }
+  int step(double seconds);
+  // Light per atlas texel (atlas layout) and per block (meaningful for blocks not in the atlas).
+  void download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const;
+
+private:
+  const PackedVolume& pv_;
+  LAOParameters params_;
+  std::vector<glm::dvec3> dirs_;
+  std::vector<double> weights_;
+  double step_ = 0.0, unit_ = 1.0;
+  int huLo_ = 0, tableSize_ = 0;
+  std::vector<glm::vec4> clip_;
+  Program program_;
+  Texture atlas_, forward_, reverse_, blockValues_, atlasLight_, blockLight_;
+  Buffer tau_, emission_;
+  int done_ = 0;
+};
+
+} // namespace lao::gl
