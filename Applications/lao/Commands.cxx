@@ -1,12 +1,10 @@
 #include "Commands.h"
 
 #include "Classification.h"
+#include "CliSupport.h"
 #include "CommandLine.h"
 #include "DicomSeriesReader.h"
 #include "Error.h"
-#include "GLContext.h"
-#include "GLLAOPass.h"
-#include "GLRenderPass.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
 #include "Phantom.h"
@@ -68,31 +66,6 @@ std::vector<OptionSpec> join(std::initializer_list<const std::vector<OptionSpec>
   for (const auto* l : lists) all.insert(all.end(), l->begin(), l->end());
   return all;
 }
-
-// A progress bar on a terminal; a line per quarter otherwise (logs stay readable).
-class ProgressBar {
-public:
-  explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(isatty(STDERR_FILENO)) {}
-  void operator()(double f) {
-    const int pct = static_cast<int>(std::floor(f * 100.0));
-    if (tty_) {
-      if (pct == last_) return;
-      const int w = 30, filled = pct * w / 100;
-      std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(), std::string(filled, '#').c_str(),
-                   std::string(w - filled, '.').c_str(), pct);
-      if (pct >= 100) std::fputc('\n', stderr);
-    } else if (pct / 25 != last_ / 25 || last_ < 0) {
-      std::fprintf(stderr, "%s %d%%\n", label_.c_str(), pct);
-    }
-    std::fflush(stderr);
-    last_ = pct;
-  }
-
-private:
-  std::string label_;
-  bool tty_;
-  int last_ = -1;
-};
 
 ReadOptions readOptions(const ParsedArgs& a) {
   ReadOptions o;
@@ -165,16 +138,6 @@ ClipPlane parseClip(const std::string& spec, const Geometry& g) {
   return c;
 }
 
-struct Setup {
-  Preset preset;
-  unsigned threads = 0;
-  bool lodAuto = false;
-  LODSettings lod;
-  std::string backend = "auto";
-  int progressive = 0; // 0: all directions
-  bool verbose = false;
-};
-
 // The multiresolution representation for --lod auto: pyramid (once per volume), LOD selection and packing
 // (once per TF / crop change), with a line on what was chosen.
 struct Multires {
@@ -229,9 +192,7 @@ Setup setup(const ParsedArgs& a, const Geometry& g) {
   if (lod != "auto" && lod != "full") throw Error(cat("--lod '", lod, "': expected auto or full"));
   s.lodAuto = lod == "auto";
   if (a.has("--budget") && !s.lodAuto) throw Error("--budget needs --lod auto");
-  if (s.lodAuto && s.backend == "gl")
-    throw Error(
-        "--backend gl runs the full-resolution pass; the packed (--lod auto) pass is CPU-only so far");
+
   s.lod.budgetBytes =
       static_cast<std::size_t>(toDouble("--budget", a.get("--budget", "256"), 1, 1 << 20) * 1024 * 1024);
   l.validate();
@@ -250,83 +211,6 @@ std::unique_ptr<PackedLAO> computePackedLAO(const Multires& m, const Setup& s) {
   std::cerr << cat("LAO: ", lao->directionCount(), " directions over ", lao->texelCount(), " packed texels, ",
                    lao->raySamples() / 1e6, " M ray samples in ", sec, " s\n");
   return lao;
-}
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-bool softwareRenderer(const std::string& renderer) {
-  for (const char* sw : {"llvmpipe", "softpipe", "SwiftShader", "swrast"})
-    if (renderer.find(sw) != std::string::npos) return true;
-  return false;
-}
-
-// The GL pass on a headless context; throws lao::Error when there is no usable OpenGL. With --backend auto
-// a software rasterizer is declined (the CPU engine is faster than llvmpipe): returns false then.
-bool computeLAOOnGL(const Volume& ct, const Setup& s, LightVolume* out) {
-  auto t0 = std::chrono::steady_clock::now();
-  const auto context = gl::HeadlessContext::create();
-  const gl::GLInfo& info = context->info();
-  if (s.backend == "auto" && softwareRenderer(info.renderer)) {
-    std::cerr << "lao: OpenGL is software rendering (" << info.renderer
-              << "): using the faster CPU engine (--backend gl forces GL)\n";
-    return false;
-  }
-  if (s.verbose)
-    std::cerr << cat("GL: ", info.platform, ", ", info.renderer, ", OpenGL ", info.version, " (",
-                     secondsSince(t0), " s)\n");
-  t0 = std::chrono::steady_clock::now();
-  gl::GLLAOPass pass(ct, s.preset.volumeProperty, s.preset.lao);
-  if (s.verbose) std::cerr << cat("GL: shaders and uploads in ", secondsSince(t0), " s\n");
-  const int n = s.progressive ? std::min(s.progressive, pass.directionCount()) : pass.directionCount();
-  ProgressBar bar(
-      cat("LAO on GL (", n, " of ", pass.directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
-  t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < n; ++k) {
-    const auto tk = std::chrono::steady_clock::now();
-    pass.step(0.0); // one direction, finished
-    if (s.verbose) std::cerr << cat("GL: direction ", k + 1, " in ", secondsSince(tk), " s\n");
-    bar(static_cast<double>(k + 1) / n);
-  }
-  const double sec = secondsSince(t0);
-  std::cerr << cat("LAO (GL): ", n, " directions, ", n * pass.raySamplesPerDirection() / 1e6,
-                   " M ray samples (at most) in ", sec, " s on ", info.renderer, "\n");
-  *out = pass.download();
-  return true;
-}
-
-// LAO and ray casting on GL for `lao render`; false when the CPU should do it (see computeLAOOnGL).
-bool renderOnGL(const Volume& ct, const Setup& s, const RenderSettings& rs, const Camera& cam, bool needLight,
-                RGBImage* img, double* seconds) {
-  if (s.backend == "cpu") return false;
-  try {
-    const auto context = gl::HeadlessContext::create();
-    if (s.backend == "auto" && softwareRenderer(context->info().renderer)) {
-      std::cerr << "lao: OpenGL is software rendering (" << context->info().renderer
-                << "): using the faster CPU engine (--backend gl forces GL)\n";
-      return false;
-    }
-    std::unique_ptr<gl::GLLAOPass> light;
-    if (needLight) {
-      auto t0 = std::chrono::steady_clock::now();
-      light = std::make_unique<gl::GLLAOPass>(ct, s.preset.volumeProperty, s.preset.lao);
-      const int n =
-          s.progressive ? std::min(s.progressive, light->directionCount()) : light->directionCount();
-      for (int k = 0; k < n; ++k) light->step(0.0);
-      std::cerr << cat("LAO (GL): ", n, " directions in ", secondsSince(t0), " s on ",
-                       context->info().renderer, "\n");
-    }
-    const gl::GLRenderPass pass(ct, s.preset.volumeProperty, s.preset.lao);
-    const auto t0 = std::chrono::steady_clock::now();
-    *img = pass.render(cam, rs, light.get());
-    *seconds = secondsSince(t0);
-    return true;
-  } catch (const Error& e) {
-    if (s.backend == "gl") throw;
-    std::cerr << "lao: GL unavailable (" << e.what() << "); using the CPU engine\n";
-    return false;
-  }
 }
 
 LightVolume computeLAO(const Volume& ct, const Setup& s) {
@@ -419,7 +303,10 @@ int runCompute(const std::vector<std::string>& args) {
   if (s.lodAuto) {
     const Multires m(v.volume, s);
     std::cerr << m.summary() << "\n";
-    light = computePackedLAO(m, s)->toLightVolume(); // resampled on the CT grid for the NRRD
+    std::vector<glm::vec3> atlas, blocks;
+    light = packedLightOnGL(*m.packed, s, &atlas, &blocks) ? m.packed->reconstructField(atlas, blocks)
+                                                           : computePackedLAO(m, s)->toLightVolume();
+    // (the light is resampled on the CT grid for the NRRD)
   } else {
     light = computeLAO(v.volume, s);
   }
@@ -488,9 +375,14 @@ int runRender(const std::vector<std::string>& args) {
     const Multires m(v.volume, s);
     std::cerr << m.summary() << "\n";
     std::unique_ptr<PackedLAO> packedLight;
-    if (needLight) packedLight = computePackedLAO(m, s);
+    std::vector<glm::vec3> atlas, blocks;
+    const bool onGL = needLight && packedLightOnGL(*m.packed, s, &atlas, &blocks);
+    if (needLight && !onGL) packedLight = computePackedLAO(m, s);
+    const PackedRenderer renderer =
+        onGL ? PackedRenderer(*m.packed, s.preset.volumeProperty, s.preset.lao, atlas, blocks)
+             : PackedRenderer(*m.packed, s.preset.volumeProperty, s.preset.lao, packedLight.get());
     const auto t0 = std::chrono::steady_clock::now();
-    img = renderPacked(*m.packed, s.preset.volumeProperty, s.preset.lao, packedLight.get(), cam, rs, &stats);
+    img = renderer.render(cam, rs, &stats);
     sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } else if (!a.has("--lao") && renderOnGL(v.volume, s, rs, cam, needLight, &img, &sec)) {
     stats.samples = 0; // not counted on the GPU

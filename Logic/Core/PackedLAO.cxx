@@ -262,19 +262,29 @@ HURange packedRange(const PackedVolume& pv) {
 
 PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
                                const PackedLAO* light)
-    : pv_(pv), vp_(vp), params_(params), light_(light), hu_(pv.reconstruct()) {
+    : pv_(pv), vp_(vp), params_(params), hasLight_(light != nullptr), hu_(pv.reconstruct()) {
   vp.validate();
   params.validate();
   if (light) lightCache_ = light->toLightVolume();
+}
+
+PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
+                               const std::vector<glm::vec3>& atlasLight,
+                               const std::vector<glm::vec3>& blockLight)
+    : pv_(pv), vp_(vp), params_(params), hasLight_(true), hu_(pv.reconstruct()),
+      lightCache_(pv.reconstructField(atlasLight, blockLight)) {
+  vp.validate();
+  params.validate();
 }
 
 RGBImage PackedRenderer::render(const Camera& camera, const RenderSettings& s, RenderStats* stats) const {
   camera.validate();
   s.validate();
   const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
-  if (useLAO && !light_) throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
+  if (useLAO && !hasLight_)
+    throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
   const RenderContext ctx(pv_.pyramid().geometry(), vp_, params_, packedRange(pv_), s);
-  return renderWith(PackedSource{pv_, light_, &hu_, light_ ? &lightCache_ : nullptr},
+  return renderWith(PackedSource{pv_, nullptr, &hu_, hasLight_ ? &lightCache_ : nullptr},
                     pv_.pyramid().geometry(), ctx, camera, s, stats);
 }
 

@@ -78,13 +78,16 @@ class PackedRenderer {
 public:
   PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
                  const PackedLAO* light);
+  // With a light computed elsewhere (the GL packed pass): per atlas texel and per block.
+  PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
+                 const std::vector<glm::vec3>& atlasLight, const std::vector<glm::vec3>& blockLight);
   RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr) const;
 
 private:
   const PackedVolume& pv_;
   VolumeProperty vp_;
   LAOParameters params_;
-  const PackedLAO* light_;
+  bool hasLight_;
   Volume hu_;
   LightVolume lightCache_;
 };

@@ -51,7 +51,10 @@ check render-gl 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/img-gl.png" -
 check progressive 0 "LAO \\(CPU\\): 2 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-p.nrrd" --backend cpu \
   --progressive 2
 check bad-backend 1 "--backend 'vulkan': expected gl, cpu or auto" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --backend vulkan
-check gl-packed 1 "packed \\(--lod auto\\) pass is CPU-only" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --backend gl --lod auto
+check gl-packed 0 "LAO \\(GL, packed\\): 6 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-glp.nrrd" \
+  --backend gl --lod auto --rays octahedron-vertices:0 --radius 6
+check render-gl-packed 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/img-glp.png" --backend gl --budget 1 \
+  --size 32x32 --rays octahedron-vertices:0 --radius 6
 check overwrite-input 1 "is the input" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/ph.nrrd"
 check bad-preset 1 "preset 'CT-Nothing' not found; available: .*ct-bone" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --preset CT-Nothing
 check bad-size 1 "--size '10': expected WxH" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --size 10
