@@ -5,6 +5,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 set(LAO_SHADER_FILES
   ${LAO_RESOURCES_DIR}/Shaders/lao_full.comp
   ${LAO_RESOURCES_DIR}/Shaders/lao_packed.comp
+  ${LAO_RESOURCES_DIR}/Shaders/packed_field.glsl
   ${LAO_RESOURCES_DIR}/Shaders/raycast_full.comp
   ${CMAKE_SOURCE_DIR}/Logic/Core/MultiresConstants.h
 )

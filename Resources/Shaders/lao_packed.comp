@@ -9,18 +9,13 @@
 
 layout(local_size_x = LAO_LAO_GROUP_X, local_size_y = LAO_LAO_GROUP_Y, local_size_z = LAO_LAO_GROUP_Z) in;
 
-layout(binding = 0) uniform isampler3D atlas;        // R16I HU samples
-layout(binding = 1) uniform usampler3D forwardIndex; // RGBA16UI per block: atlas offset, level value
-layout(binding = 2) uniform usampler3D reverseIndex; // RGBA16UI per 4^3 cell: block, packed level/cell
-layout(binding = 3) uniform isampler3D blockValues;  // R16I per block: constant of an unstored block
 layout(std430, binding = 0) readonly buffer Tau { float tau[]; };          // optical depth per Delta_0 per HU
 layout(std430, binding = 1) readonly buffer Emission { vec4 emission[]; }; // c_E per HU
 layout(rgba32f, binding = 0) uniform image3D atlasLight;
 layout(rgba32f, binding = 1) uniform image3D blockLight;
 
 uniform int mode;
-uniform ivec3 dims;        // CT grid
-uniform ivec3 blocks;      // block counts
+
 uniform int huLo;
 uniform int tableSize;     // entries in tau (HU range + 1 spare)
 uniform vec3 dir;          // index units per mm
@@ -29,78 +24,7 @@ uniform float weight, keep, add;
 uniform int clipCount;
 uniform vec4 clip[LAO_MAX_CLIP_PLANES];
 
-const int BS = LAO_BLOCK_SIZE;
-
-int levelValue(ivec3 b) { return int(texelFetch(forwardIndex, b, 0).a); }
-// Storage level 0..4, or LAO_EMPTY_LEVEL for a block that is not in the atlas.
-int storageLevel(int v) { return v == LAO_EMPTY_LEVEL ? LAO_EMPTY_LEVEL : (v & 15); }
-bool isEmptyLevel(int v) { return v == LAO_EMPTY_LEVEL || (v & LAO_EMPTY_FLAG) != 0; }
-float spacingOf(int L) { return float(BS) / float(BS >> (L == LAO_EMPTY_LEVEL ? LAO_LEVEL_COUNT - 1 : L)); }
-
-float atlasValue(ivec3 b, ivec3 s) { return float(texelFetch(atlas, ivec3(texelFetch(forwardIndex, b, 0).rgb) + s, 0).r); }
-
-float trilinearIn(ivec3 bc, int L, vec3 q) {
-  int n = BS >> L;
-  if (n == 1) return atlasValue(bc, ivec3(0));
-  float f = spacingOf(L);
-  vec3 s = (q - vec3(bc * BS) + 0.5) / f - 0.5;
-  ivec3 s0 = clamp(ivec3(floor(s)), ivec3(0), ivec3(n - 2));
-  vec3 fr = s - vec3(s0);
-  float v = 0.0;
-  for (int k = 0; k < 8; ++k) {
-    ivec3 o = ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-    float wk = (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y) * (o.z == 1 ? fr.z : 1.0 - fr.z);
-    if (wk != 0.0) v += wk * atlasValue(bc, s0 + o);
-  }
-  return v;
-}
-
-// PackedVolume::blend (general formula; its fast paths give the same values).
-float blend(vec3 pIn) {
-  vec3 p = clamp(pIn, vec3(0.0), vec3(dims - 1));
-  ivec3 b0 = ivec3(floor((p + 0.5) / float(BS) - 0.5));
-  ivec3 bc[8];
-  int lev[8];
-  for (int c = 0; c < 8; ++c) {
-    bc[c] = clamp(b0 + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), ivec3(0), blocks - 1);
-    lev[c] = storageLevel(levelValue(bc[c]));
-  }
-  float sum = 0.0, wsum = 0.0;
-  for (int c = 0; c < 8; ++c) {
-    float w = 1.0;
-    vec3 q;
-    float f = spacingOf(lev[c]);
-    for (int a = 0; a < 3; ++a) {
-      int bit = (c >> a) & 1, other = c ^ (1 << a);
-      float lo = float(bc[c][a] * BS) + 0.5 * f - 0.5, hi = float(bc[c][a] * BS + BS) - 0.5 * f - 0.5;
-      q[a] = clamp(p[a], lo, hi);
-      if (bc[c][a] == bc[other][a]) {
-        w *= bit == 1 ? 0.0 : 1.0;
-        continue;
-      }
-      float fo = spacingOf(lev[other]);
-      float gapLo = bit == 1 ? float(bc[other][a] * BS + BS) - 0.5 * fo - 0.5 : hi;
-      float gapHi = bit == 1 ? lo : float(bc[other][a] * BS) + 0.5 * fo - 0.5;
-      float t = clamp((p[a] - gapLo) / (gapHi - gapLo), 0.0, 1.0);
-      w *= bit == 1 ? t : 1.0 - t;
-    }
-    if (w <= 0.0) continue;
-    wsum += w;
-    if (lev[c] == LAO_EMPTY_LEVEL) sum += w * float(texelFetch(blockValues, bc[c], 0).r);
-    else sum += w * trilinearIn(bc[c], lev[c], q);
-  }
-  if (wsum <= 0.0) {
-    ivec3 b = clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1);
-    return float(texelFetch(blockValues, b, 0).r);
-  }
-  return sum / wsum;
-}
-
-int levelAt(vec3 p) {
-  ivec3 b = clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1);
-  int L = storageLevel(levelValue(b));
-  return L == LAO_EMPTY_LEVEL ? LAO_LEVEL_COUNT - 1 : L;
-}
+#include "packed_field.glsl"
 
 // A_k at voxel position x (PackedLAO::directionalLight).
 vec3 directionalLight(vec3 x) {

@@ -1,0 +1,138 @@
+// The packed multiresolution field in GLSL (included by lao_packed.comp and raycast.comp): PackedVolume's
+// textures and its interblock interpolation (PackedVolume::blend, general formula; the C++ fast paths give
+// the same values). Needs MultiresConstants.h included first.
+
+layout(binding = 0) uniform isampler3D atlas;        // R16I HU samples
+layout(binding = 1) uniform usampler3D forwardIndex; // RGBA16UI per block: atlas offset, level value
+layout(binding = 2) uniform usampler3D reverseIndex; // RGBA16UI per 4^3 cell: block, packed level/cell
+layout(binding = 3) uniform isampler3D blockValues;  // R16I per block: constant of an unstored block
+uniform ivec3 dims;   // CT grid
+uniform ivec3 blocks; // block counts
+
+const int BS = LAO_BLOCK_SIZE;
+
+int levelValue(ivec3 b) { return int(texelFetch(forwardIndex, b, 0).a); }
+// Storage level 0..4, or LAO_EMPTY_LEVEL for a block that is not in the atlas.
+int storageLevel(int v) { return v == LAO_EMPTY_LEVEL ? LAO_EMPTY_LEVEL : (v & 15); }
+bool isEmptyLevel(int v) { return v == LAO_EMPTY_LEVEL || (v & LAO_EMPTY_FLAG) != 0; }
+float spacingOf(int L) { return float(BS) / float(BS >> (L == LAO_EMPTY_LEVEL ? LAO_LEVEL_COUNT - 1 : L)); }
+
+float atlasValue(ivec3 b, ivec3 s) { return float(texelFetch(atlas, ivec3(texelFetch(forwardIndex, b, 0).rgb) + s, 0).r); }
+
+float trilinearIn(ivec3 bc, int L, vec3 q) {
+  int n = BS >> L;
+  if (n == 1) return atlasValue(bc, ivec3(0));
+  float f = spacingOf(L);
+  vec3 s = (q - vec3(bc * BS) + 0.5) / f - 0.5;
+  ivec3 s0 = clamp(ivec3(floor(s)), ivec3(0), ivec3(n - 2));
+  vec3 fr = s - vec3(s0);
+  float v = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    ivec3 o = ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    float wk = (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y) * (o.z == 1 ? fr.z : 1.0 - fr.z);
+    if (wk != 0.0) v += wk * atlasValue(bc, s0 + o);
+  }
+  return v;
+}
+
+// Weight of dual-cell corner c at p (per axis: 1 inside its hull, a ramp across the gap to the
+// neighbour's hull), and p clamped into the corner block's hull (q).
+float cornerWeight(vec3 p, int c, ivec3 bc[8], int lev[8], out vec3 q) {
+  float w = 1.0;
+  float f = spacingOf(lev[c]);
+  for (int a = 0; a < 3; ++a) {
+    int bit = (c >> a) & 1, other = c ^ (1 << a);
+    float lo = float(bc[c][a] * BS) + 0.5 * f - 0.5, hi = float(bc[c][a] * BS + BS) - 0.5 * f - 0.5;
+    q[a] = clamp(p[a], lo, hi);
+    if (bc[c][a] == bc[other][a]) {
+      w *= bit == 1 ? 0.0 : 1.0;
+      continue;
+    }
+    float fo = spacingOf(lev[other]);
+    float gapLo = bit == 1 ? float(bc[other][a] * BS + BS) - 0.5 * fo - 0.5 : hi;
+    float gapHi = bit == 1 ? lo : float(bc[other][a] * BS) + 0.5 * fo - 0.5;
+    float t = clamp((p[a] - gapLo) / (gapHi - gapLo), 0.0, 1.0);
+    w *= bit == 1 ? t : 1.0 - t;
+  }
+  return w;
+}
+
+// PackedVolume::blend (general formula; its fast paths give the same values).
+float blend(vec3 pIn) {
+  vec3 p = clamp(pIn, vec3(0.0), vec3(dims - 1));
+  ivec3 b0 = ivec3(floor((p + 0.5) / float(BS) - 0.5));
+  ivec3 bc[8];
+  int lev[8];
+  for (int c = 0; c < 8; ++c) {
+    bc[c] = clamp(b0 + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), ivec3(0), blocks - 1);
+    lev[c] = storageLevel(levelValue(bc[c]));
+  }
+  float sum = 0.0, wsum = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    vec3 q;
+    float w = cornerWeight(p, c, bc, lev, q);
+    if (w <= 0.0) continue;
+    wsum += w;
+    if (lev[c] == LAO_EMPTY_LEVEL) sum += w * float(texelFetch(blockValues, bc[c], 0).r);
+    else sum += w * trilinearIn(bc[c], lev[c], q);
+  }
+  if (wsum <= 0.0) {
+    ivec3 b = clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1);
+    return float(texelFetch(blockValues, b, 0).r);
+  }
+  return sum / wsum;
+}
+
+int levelAt(vec3 p) {
+  ivec3 b = clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1);
+  int L = storageLevel(levelValue(b));
+  return L == LAO_EMPTY_LEVEL ? LAO_LEVEL_COUNT - 1 : L;
+}
+
+
+#ifdef LAO_PACKED_LIGHT
+// The same blend over the light atlas (PackedVolume::sampleField).
+layout(binding = 4) uniform sampler3D atlasLightTex; // RGBA32F per atlas texel (texelFetch)
+layout(binding = 5) uniform sampler3D blockLightTex; // RGBA32F per block (blocks not in the atlas)
+
+vec3 lightValue(ivec3 b, ivec3 s) { return texelFetch(atlasLightTex, ivec3(texelFetch(forwardIndex, b, 0).rgb) + s, 0).rgb; }
+
+vec3 trilinearLightIn(ivec3 bc, int L, vec3 q) {
+  int n = BS >> L;
+  if (n == 1) return lightValue(bc, ivec3(0));
+  float f = spacingOf(L);
+  vec3 s = (q - vec3(bc * BS) + 0.5) / f - 0.5;
+  ivec3 s0 = clamp(ivec3(floor(s)), ivec3(0), ivec3(n - 2));
+  vec3 fr = s - vec3(s0);
+  vec3 v = vec3(0.0);
+  for (int k = 0; k < 8; ++k) {
+    ivec3 o = ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    float wk = (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y) * (o.z == 1 ? fr.z : 1.0 - fr.z);
+    if (wk != 0.0) v += wk * lightValue(bc, s0 + o);
+  }
+  return v;
+}
+
+vec3 blendLight(vec3 pIn) {
+  vec3 p = clamp(pIn, vec3(0.0), vec3(dims - 1));
+  ivec3 b0 = ivec3(floor((p + 0.5) / float(BS) - 0.5));
+  ivec3 bc[8];
+  int lev[8];
+  for (int c = 0; c < 8; ++c) {
+    bc[c] = clamp(b0 + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), ivec3(0), blocks - 1);
+    lev[c] = storageLevel(levelValue(bc[c]));
+  }
+  vec3 sum = vec3(0.0);
+  float wsum = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    vec3 q;
+    float w = cornerWeight(p, c, bc, lev, q);
+    if (w <= 0.0) continue;
+    wsum += w;
+    if (lev[c] == LAO_EMPTY_LEVEL) sum += w * texelFetch(blockLightTex, bc[c], 0).rgb;
+    else sum += w * trilinearLightIn(bc[c], lev[c], q);
+  }
+  if (wsum <= 0.0) return texelFetch(blockLightTex, clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1), 0).rgb;
+  return sum / wsum;
+}
+#endif
