@@ -6,7 +6,7 @@ set(LAO_SHADER_FILES
   ${LAO_RESOURCES_DIR}/Shaders/lao_full.comp
   ${LAO_RESOURCES_DIR}/Shaders/lao_packed.comp
   ${LAO_RESOURCES_DIR}/Shaders/packed_field.glsl
-  ${LAO_RESOURCES_DIR}/Shaders/raycast_full.comp
+  ${LAO_RESOURCES_DIR}/Shaders/raycast.comp
   ${CMAKE_SOURCE_DIR}/Logic/Core/MultiresConstants.h
 )
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedFiles.cxx)

@@ -24,6 +24,8 @@ public:
   int step(double seconds);
   // Light per atlas texel (atlas layout) and per block (meaningful for blocks not in the atlas).
   void download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const;
+  GLuint atlasLightTexture() const { return atlasLight_.id(); }
+  GLuint blockLightTexture() const { return blockLight_.id(); }
 
 private:
   const PackedVolume& pv_;

@@ -28,7 +28,7 @@ GLRenderPass::GLRenderPass(const Volume& ct, const VolumeProperty& vp, const LAO
   const HURange r = scalarRange(ct);
   huLo_ = r.lo;
   huHi_ = r.hi;
-  program_ = computeProgram("raycast_full.comp");
+  program_ = computeProgram("raycast.comp");
   volume_ = newTexture(GL_TEXTURE_3D);
   glTextureStorage3D(volume_.id(), 1, GL_R16I, d.x, d.y, d.z);
   glTextureParameteri(volume_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // integer textures: NEAREST only
@@ -37,11 +37,81 @@ GLRenderPass::GLRenderPass(const Volume& ct, const VolumeProperty& vp, const LAO
   glTextureSubImage3D(volume_.id(), 0, 0, 0, 0, d.x, d.y, d.z, GL_RED_INTEGER, GL_SHORT, ct.voxels.data());
 }
 
+namespace {
+Texture fetchTexture(GLenum format, const glm::ivec3& size, GLenum pixelFormat, GLenum type,
+                     const void* data) {
+  Texture t = newTexture(GL_TEXTURE_3D);
+  glTextureStorage3D(t.id(), 1, format, size.x, size.y, size.z);
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // integer textures: NEAREST only
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureSubImage3D(t.id(), 0, 0, 0, 0, size.x, size.y, size.z, pixelFormat, type, data);
+  return t;
+}
+} // namespace
+
+GLRenderPass::GLRenderPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p)
+    : geometry_(pv.pyramid().geometry()), vp_(vp), params_(p), packed_(true),
+      blocks_(pv.pyramid().blockCounts()) {
+  vp.validate();
+  p.validate();
+  if (p.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
+    throw Error(
+        cat(p.clipPlanes.size(), " clip planes: the GL renderer takes at most ", LAO_MAX_CLIP_PLANES));
+  const glm::ivec3 as = pv.atlasSize();
+  checkCapabilities(as.x, as.y, as.z);
+  huLo_ = 32767;
+  huHi_ = -32768;
+  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
+    huLo_ = std::min<int>(huLo_, pv.pyramid().minimum(b)),
+    huHi_ = std::max<int>(huHi_, pv.pyramid().maximum(b));
+  program_ = computeProgram("raycast.comp", {"LAO_PACKED 1"});
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  atlas_ = fetchTexture(GL_R16I, as, GL_RED_INTEGER, GL_SHORT, pv.atlas().data());
+  forward_ = fetchTexture(GL_RGBA16UI, blocks_, GL_RGBA_INTEGER, GL_UNSIGNED_SHORT, pv.forwardIndex().data());
+  reverse_ =
+      fetchTexture(GL_RGBA16UI, pv.cellCount(), GL_RGBA_INTEGER, GL_UNSIGNED_SHORT, pv.reverseIndex().data());
+  values_ = fetchTexture(GL_R16I, blocks_, GL_RED_INTEGER, GL_SHORT, pv.blockValues().data());
+}
+
 RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s, const GLLAOPass* light) const {
+  if (packed_) throw Error("GL render: a packed render pass needs the packed LAO pass's light");
+  glBindTextureUnit(0, volume_.id());
+  glUseProgram(program_.id());
+  glUniform1i(glGetUniformLocation(program_.id(), "volume"), 0);
+  if (light) {
+    glBindTextureUnit(1, light->lightTexture());
+    glUniform1i(glGetUniformLocation(program_.id(), "light"), 1);
+  }
+  return renderImpl(camera, s, light != nullptr);
+}
+
+RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s,
+                              const GLPackedLAOPass* light) const {
+  if (!packed_)
+    throw Error("GL render: a full-resolution render pass needs the full-resolution LAO pass's light");
+  const GLuint prog = program_.id();
+  glUseProgram(prog);
+  const GLuint textures[] = {atlas_.id(), forward_.id(), reverse_.id(), values_.id()};
+  const char* names[] = {"atlas", "forwardIndex", "reverseIndex", "blockValues"};
+  for (int u = 0; u < 4; ++u) {
+    glBindTextureUnit(u, textures[u]);
+    glUniform1i(glGetUniformLocation(prog, names[u]), u);
+  }
+  if (light) {
+    glBindTextureUnit(4, light->atlasLightTexture());
+    glUniform1i(glGetUniformLocation(prog, "atlasLightTex"), 4);
+    glBindTextureUnit(5, light->blockLightTexture());
+    glUniform1i(glGetUniformLocation(prog, "blockLightTex"), 5);
+  }
+  glUniform3i(glGetUniformLocation(prog, "blocks"), blocks_.x, blocks_.y, blocks_.z);
+  return renderImpl(camera, s, light != nullptr);
+}
+
+RGBImage GLRenderPass::renderImpl(const Camera& camera, const RenderSettings& s, bool haveLight) const {
   camera.validate();
   s.validate();
   const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
-  if (useLAO && !light) throw Error(cat("shading '", toString(s.shading), "' needs the GL LAO pass"));
+  if (useLAO && !haveLight) throw Error(cat("shading '", toString(s.shading), "' needs the GL LAO pass"));
   const RenderContext ctx(geometry_, vp_, params_, {huLo_, huHi_}, s); // the CPU renderer's tables
   std::vector<glm::vec4> table, emission;
   for (const RenderSample& e : ctx.table.values) {
@@ -59,12 +129,6 @@ RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s, con
   const GLuint prog = program_.id();
   glUseProgram(prog);
   auto loc = [&](const char* n) { return glGetUniformLocation(prog, n); };
-  glBindTextureUnit(0, volume_.id());
-  glUniform1i(loc("volume"), 0);
-  if (light) {
-    glBindTextureUnit(1, light->lightTexture());
-    glUniform1i(loc("light"), 1);
-  }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, tableBuf.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emissionBuf.id());
   glBindImageTexture(0, image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);

@@ -254,3 +254,34 @@ TEST(GLPackedLAOPass, MatchesCPUExactMethod) {
   for (const glm::vec3& a : atlas) occluded += a.x < 0.8f;
   EXPECT_GT(occluded, 1000);
 }
+
+// The packed GL ray caster against the CPU's exact packed renderer (per-sample blend, same adaptive steps
+// and empty-block skipping), with the light of the matching LAO passes; PSNR >= 45 dB.
+TEST(GLRenderPass, PackedMatchesCPUExactPackedRenderer) {
+  context();
+  const Volume v = blobs(40);
+  VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  vp.color.points = {{-1000, {0.2, 0.3, 0.9}}, {0, {0.9, 0.6, 0.4}}, {1000, {1, 1, 0.9}}};
+  const LAOParameters p = params();
+  const BlockPyramid py(v);
+  LODSettings st;
+  st.budgetBytes = 250000;
+  const PackedVolume pv(py, selectLOD(py, vp, p, st).level);
+  PackedLAO cpuLight(pv, vp, p, PackedLAOMethod::Exact);
+  ASSERT_TRUE(cpuLight.computeAll());
+  gl::GLPackedLAOPass glLight(pv, vp, p);
+  glLight.computeAll();
+  const gl::GLRenderPass glr(pv, vp, p);
+  RenderSettings rs;
+  rs.width = rs.height = 64;
+  for (Shading sh : {Shading::None, Shading::LAO, Shading::LAOPhong}) {
+    rs.shading = sh;
+    const Camera cam = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective);
+    const RGBImage a = renderPacked(pv, vp, p, &cpuLight, cam, rs, nullptr, true);
+    const RGBImage b = glr.render(cam, rs, &glLight);
+    const double db = psnr(a, b);
+    std::printf("packed %s: PSNR %.1f dB\n", toString(sh), db);
+    EXPECT_GT(meanLuminance(b, 0, 0, rs.width, rs.height), 3.0) << "empty image";
+    EXPECT_GE(db, 45.0) << toString(sh);
+  }
+}

@@ -1,19 +1,26 @@
 #version 430 core
-// Front-to-back ray casting of the full-resolution volume into an RGBA32F image, one invocation per pixel.
-// Mirrors renderWith() (Logic/Core/RendererCore.h) with FullResSource: same camera model, clip planes,
-// global sample grid, opacity correction, LAO as the ambient term (Eq. 2), emission, Blinn-Phong headlight,
-// early ray termination.
+// Front-to-back ray casting into an RGBA32F image, one invocation per pixel. Mirrors renderWith()
+// (Logic/Core/RendererCore.h): same camera model, clip planes, global sample grid, opacity correction, LAO
+// as the ambient term (Eq. 2), emission, Blinn-Phong headlight, early ray termination. With LAO_PACKED
+// (defined by the C++ side) it samples the packed multiresolution layout like PackedSource in exact mode:
+// interblock interpolation of CT and light, steps of 2^L base steps in a level-L block but never past the
+// next block's first grid sample, empty blocks skipped.
 #include "MultiresConstants.h"
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
+#ifdef LAO_PACKED
+#define LAO_PACKED_LIGHT 1
+#include "packed_field.glsl"
+#else
 layout(binding = 0) uniform isampler3D volume; // R16I HU
 layout(binding = 1) uniform sampler3D light;   // RGBA32F incident light (texelFetch, manual trilinear)
+uniform ivec3 dims;
+#endif
 layout(std430, binding = 0) readonly buffer Table { vec4 colorTau[]; };     // rgb, optical depth per step
 layout(std430, binding = 1) readonly buffer Emission { vec4 emission[]; };  // c_E per HU
 layout(rgba32f, binding = 0) uniform writeonly image2D image;
 
-uniform ivec3 dims;
 uniform int huLo;
 uniform int tableSize;
 uniform ivec2 size;
@@ -33,6 +40,24 @@ uniform int planeCount;
 uniform vec3 planeNormal[LAO_MAX_CLIP_PLANES];
 uniform vec3 planeOrigin[LAO_MAX_CLIP_PLANES];
 
+#ifdef LAO_PACKED
+float hu(vec3 p) { return blend(p); }
+vec3 lightAt(vec3 p) { return blendLight(p); }
+// PackedSource::advance: base-grid steps to the next sample, and whether this one is in an empty block.
+int advance(vec3 o, vec3 di, float t, float stepLen, out bool skip) {
+  vec3 p = o + t * di;
+  ivec3 b = clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1);
+  float exitT = 1e30;
+  for (int a = 0; a < 3; ++a) {
+    if (di[a] > 0.0) exitT = min(exitT, (float((b[a] + 1) * BS) - 0.5 - o[a]) / di[a]);
+    else if (di[a] < 0.0) exitT = min(exitT, (float(b[a] * BS) - 0.5 - o[a]) / di[a]);
+  }
+  int entry = int(floor(exitT / stepLen)) + 1, n = int(round(t / stepLen));
+  int toNext = max(1, entry - n);
+  skip = isEmptyLevel(levelValue(b));
+  return skip ? toNext : min(toNext, 1 << levelAt(p));
+}
+#else
 float fetch(ivec3 c) { return float(texelFetch(volume, c, 0).r); }
 float hu(vec3 p) {
   ivec3 c0 = min(ivec3(p), dims - 2);
@@ -52,6 +77,12 @@ vec3 lightAt(vec3 p) {
   vec3 c11 = mix(texelFetch(light, c0 + ivec3(0, 1, 1), 0).rgb, texelFetch(light, c0 + ivec3(1, 1, 1), 0).rgb, f.x);
   return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
 }
+int advance(vec3 o, vec3 di, float t, float stepLen, out bool skip) {
+  skip = false;
+  return 1;
+}
+#endif
+
 // LookupTable::lookup: clamp to the table, lerp between integer HU.
 void lookup(float h, out vec4 ct, out vec3 e) {
   float t = clamp(h - float(huLo), 0.0, float(tableSize - 1));
@@ -101,15 +132,18 @@ void main() {
   float alpha = 0.0;
   if (hit && t0 <= t1) {
     vec3 view = -dir;
-    for (float n = ceil(t0 / stepLength); n * stepLength <= t1; n += 1.0) {
+    for (float n = ceil(t0 / stepLength); n * stepLength <= t1;) {
       float t = n * stepLength;
       vec3 p = oi + t * di;
-      if (any(lessThan(p, vec3(0.0))) || any(greaterThan(p, vec3(dims - 1)))) continue;
+      bool skip;
+      int k = advance(oi, di, t, stepLength, skip);
+      n += float(k);
+      if (skip || any(lessThan(p, vec3(0.0))) || any(greaterThan(p, vec3(dims - 1)))) continue;
       vec4 ct;
       vec3 e;
       lookup(hu(p), ct, e);
       if (ct.a <= 0.0) continue;
-      float a = 1.0 - exp(-ct.a);
+      float a = 1.0 - exp(-ct.a * float(k)); // extent k steps
       vec3 c = ct.rgb, rgb = c, A = vec3(1.0);
       bool useLAO = shading == 1 || shading == 3;
       if (useLAO) A = exposure * lightAt(p);
