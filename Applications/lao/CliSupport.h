@@ -65,6 +65,9 @@ inline double secondsSince(std::chrono::steady_clock::time_point t0) {
 bool computeLAOOnGL(const Volume& ct, const Setup& s, LightVolume* out);
 bool renderOnGL(const Volume& ct, const Setup& s, const RenderSettings& rs, const Camera& cam, bool needLight,
                 RGBImage* img, double* seconds);
+// LAO and ray casting on the packed layout, both on GL.
+bool renderPackedOnGL(const PackedVolume& pv, const Setup& s, const RenderSettings& rs, const Camera& cam,
+                      bool needLight, RGBImage* img, double* seconds);
 // LAO on the packed layout on GL: light per atlas texel and per block.
 bool packedLightOnGL(const PackedVolume& pv, const Setup& s, std::vector<glm::vec3>* atlasLight,
                      std::vector<glm::vec3>* blockLight);

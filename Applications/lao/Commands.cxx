@@ -374,16 +374,14 @@ int runRender(const std::vector<std::string>& args) {
     if (a.has("--lao")) throw Error("--lao (a full-resolution light volume) works with --lod full only");
     const Multires m(v.volume, s);
     std::cerr << m.summary() << "\n";
-    std::unique_ptr<PackedLAO> packedLight;
-    std::vector<glm::vec3> atlas, blocks;
-    const bool onGL = needLight && packedLightOnGL(*m.packed, s, &atlas, &blocks);
-    if (needLight && !onGL) packedLight = computePackedLAO(m, s);
-    const PackedRenderer renderer =
-        onGL ? PackedRenderer(*m.packed, s.preset.volumeProperty, s.preset.lao, atlas, blocks)
-             : PackedRenderer(*m.packed, s.preset.volumeProperty, s.preset.lao, packedLight.get());
-    const auto t0 = std::chrono::steady_clock::now();
-    img = renderer.render(cam, rs, &stats);
-    sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!renderPackedOnGL(*m.packed, s, rs, cam, needLight, &img, &sec)) {
+      std::unique_ptr<PackedLAO> packedLight;
+      if (needLight) packedLight = computePackedLAO(m, s);
+      const PackedRenderer renderer(*m.packed, s.preset.volumeProperty, s.preset.lao, packedLight.get());
+      const auto t0 = std::chrono::steady_clock::now();
+      img = renderer.render(cam, rs, &stats);
+      sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
   } else if (!a.has("--lao") && renderOnGL(v.volume, s, rs, cam, needLight, &img, &sec)) {
     stats.samples = 0; // not counted on the GPU
   } else {

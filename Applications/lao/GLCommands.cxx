@@ -90,6 +90,25 @@ bool renderOnGL(const Volume& ct, const Setup& s, const RenderSettings& rs, cons
   return true;
 }
 
+bool renderPackedOnGL(const PackedVolume& pv, const Setup& s, const RenderSettings& rs, const Camera& cam,
+                      bool needLight, RGBImage* img, double* seconds) {
+  const auto context = contextFor(s);
+  if (!context) return false;
+  std::unique_ptr<gl::GLPackedLAOPass> light;
+  if (needLight) {
+    const auto t0 = std::chrono::steady_clock::now();
+    light = std::make_unique<gl::GLPackedLAOPass>(pv, s.preset.volumeProperty, s.preset.lao);
+    const int n = runDirections(*light, s, "LAO on GL, packed");
+    std::cerr << cat("LAO (GL, packed): ", n, " directions in ", secondsSince(t0), " s on ",
+                     context->info().renderer, "\n");
+  }
+  const gl::GLRenderPass pass(pv, s.preset.volumeProperty, s.preset.lao);
+  const auto t0 = std::chrono::steady_clock::now();
+  *img = pass.render(cam, rs, light.get());
+  *seconds = secondsSince(t0);
+  return true;
+}
+
 bool packedLightOnGL(const PackedVolume& pv, const Setup& s, std::vector<glm::vec3>* atlasLight,
                      std::vector<glm::vec3>* blockLight) {
   const auto context = contextFor(s);
