@@ -30,6 +30,17 @@ double emissionStrength(const LAOParameters& p, double hu, glm::dvec3* color) {
   return p.emission.gain * std::max(0.0, p.emission.strength.evaluate(hu));
 }
 
+std::vector<glm::vec4> laoClipPlanesInIndexSpace(const LAOParameters& p, const Geometry& g) {
+  std::vector<glm::vec4> out;
+  if (p.clipMode != ClipMode::Cropped) return out;
+  for (const ClipPlane& c : p.clipPlanes) {
+    const glm::dvec3 n = glm::normalize(c.normal);
+    out.emplace_back(glm::vec3(g.spacing * (glm::transpose(g.direction) * n)),
+                     static_cast<float>(glm::dot(n, g.origin - c.origin)));
+  }
+  return out;
+}
+
 void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi, std::vector<float>* tau,
                     std::vector<glm::vec3>* emission) {
   tau->clear();

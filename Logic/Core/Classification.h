@@ -47,6 +47,9 @@ LookupTable<RenderSample> makeRenderTable(const VolumeProperty& vp, const LAOPar
 void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi, std::vector<float>* tau,
                     std::vector<glm::vec3>* emission);
 
+// Clip planes of a cropped-mode LAO pass in index space: keep dot(xyz, ijk) + w >= 0 (none in context mode).
+std::vector<glm::vec4> laoClipPlanesInIndexSpace(const LAOParameters& p, const Geometry& g);
+
 // Opacity used inside the LAO pass: the absorption TF when enabled, else the main scalar opacity.
 double laoOpacity(const VolumeProperty& vp, const LAOParameters& p, double hu);
 double emissionStrength(const LAOParameters& p, double hu, glm::dvec3* color);

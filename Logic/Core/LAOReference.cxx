@@ -46,14 +46,7 @@ LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAO
 
   vp_ = vp;
 
-  if (p.clipMode == ClipMode::Cropped) {
-    const Geometry& g = ct.geometry;
-    for (const ClipPlane& c : p.clipPlanes) {
-      const glm::dvec3 n = glm::normalize(c.normal);
-      const glm::dvec3 ni = g.spacing * (glm::transpose(g.direction) * n);
-      clipIndex_.emplace_back(glm::vec3(ni), static_cast<float>(glm::dot(n, g.origin - c.origin)));
-    }
-  }
+  clipIndex_ = laoClipPlanesInIndexSpace(p, ct.geometry);
   if (allocateVolume)
     light_ = LightVolume(ct.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
 }

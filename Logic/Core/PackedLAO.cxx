@@ -13,31 +13,39 @@ namespace lao {
 
 using namespace multires;
 
+PackedLAOSetup::PackedLAOSetup(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p) {
+  vp.validate();
+  p.validate();
+  const Geometry& g = pv.pyramid().geometry();
+  dirs = rayDirections(p.rayFamily, p.subdivision);
+  weights = directionalWeights(dirs, p.weightDirection, p.weightBias);
+  const double length = p.radius - p.offset;
+  const double target = p.stepFactor * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
+  step = length / std::max(1, static_cast<int>(std::ceil(length / target - 1e-9)));
+  unit = opacityUnitDistance(p, g);
+  huLo = 32767;
+  huHi = -32768;
+  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
+    huLo = std::min<int>(huLo, pv.pyramid().minimum(b)), huHi = std::max<int>(huHi, pv.pyramid().maximum(b));
+  laoDepthTables(vp, p, huLo, huHi, &tau, &emission);
+  clipIndex = laoClipPlanesInIndexSpace(p, g);
+}
+
 PackedLAO::~PackedLAO() = default;
 
 PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
                      PackedLAOMethod method)
     : pv_(pv), params_(p), method_(method) {
-  vp.validate();
-  p.validate();
+  const PackedLAOSetup setup(pv, vp, p);
   const Geometry& g = pv.pyramid().geometry();
-  dirs_ = rayDirections(p.rayFamily, p.subdivision);
-  weights_ = directionalWeights(dirs_, p.weightDirection, p.weightBias);
-  const double length = p.radius - p.offset;
-  const double target = p.stepFactor * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
-  step_ = length / std::max(1, static_cast<int>(std::ceil(length / target - 1e-9)));
-  unit_ = opacityUnitDistance(p, g);
-  int lo = 32767, hi = -32768;
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
-    lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
-  huLo_ = lo;
-  laoDepthTables(vp, p, lo, hi, &tau_, &emission_);
-  if (p.clipMode == ClipMode::Cropped)
-    for (const ClipPlane& c : p.clipPlanes) {
-      const glm::dvec3 n = glm::normalize(c.normal);
-      clipIndex_.emplace_back(glm::vec3(g.spacing * (glm::transpose(g.direction) * n)),
-                              static_cast<float>(glm::dot(n, g.origin - c.origin)));
-    }
+  dirs_ = setup.dirs;
+  weights_ = setup.weights;
+  step_ = setup.step;
+  unit_ = setup.unit;
+  huLo_ = setup.huLo;
+  tau_ = setup.tau;
+  emission_ = setup.emission;
+  clipIndex_ = setup.clipIndex;
   const std::size_t atlasTexels = pv.atlas().size();
   atlasLight_.assign(atlasTexels, glm::vec3(1.0f));
   blockLight_.assign(pv.pyramid().blockCount(), glm::vec3(1.0f));

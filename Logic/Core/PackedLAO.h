@@ -22,6 +22,20 @@ namespace lao {
 //         trilinear weights). Same texel count, so the LOD reduction carries over to the LAO work.
 enum class PackedLAOMethod { Exact, Fast };
 
+// What every packed LAO pass (CPU exact and fast, GL) derives from the parameters, in one place so that
+// they discretise identically: directions and weights (Eq. 7), base step (at most stepFactor x the finest
+// spacing, R - a long exactly), Delta_0, the HU tables and the clip planes in index space.
+struct PackedLAOSetup {
+  PackedLAOSetup(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p);
+  std::vector<glm::dvec3> dirs;
+  std::vector<double> weights;
+  double step = 0.0, unit = 1.0;
+  int huLo = 0, huHi = 0;
+  std::vector<float> tau;           // optical depth per Delta_0, per HU from huLo (+1 spare)
+  std::vector<glm::vec3> emission;  // c_E per HU
+  std::vector<glm::vec4> clipIndex; // cropped mode only
+};
+
 class PackedLAO {
 public:
   // pv (and its pyramid) must outlive this object.

@@ -3,6 +3,7 @@
 #include "Classification.h"
 #include "Error.h"
 #include "GLContext.h"
+#include "GLPassUtil.h"
 #include "GLProgram.h"
 #include "MultiresConstants.h"
 #include "RayDirections.h"
@@ -44,12 +45,7 @@ GLLAOPass::GLLAOPass(const Volume& ct, const VolumeProperty& vp, const LAOParame
   }
   halfT.push_back(halfT.back()); // spare entry: interpolation at the top HU reads one past it
   emission.push_back(emission.back());
-  if (p.clipMode == ClipMode::Cropped)
-    for (const ClipPlane& c : p.clipPlanes) {
-      const glm::dvec3 n = glm::normalize(c.normal);
-      clip_.emplace_back(glm::vec3(ct.geometry.spacing * (glm::transpose(ct.geometry.direction) * n)),
-                         static_cast<float>(glm::dot(n, ct.geometry.origin - c.origin)));
-    }
+  clip_ = laoClipPlanesInIndexSpace(p, ct.geometry);
 
   program_ = computeProgram("lao_full.comp");
   // Uploads: HU as R16I (exact int16, fetched without filtering), the tables as storage buffers.
@@ -115,26 +111,12 @@ void GLLAOPass::addDirections(int n) {
 }
 
 int GLLAOPass::step(double seconds) {
-  const auto t0 = std::chrono::steady_clock::now();
-  int ran = 0;
-  while (done_ < directionCount()) {
-    addDirections(1);
-    glFinish(); // timing needs the work done, not queued
-    ++ran;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= seconds) break;
-  }
-  return ran;
+  return stepWithin(*this, seconds);
 }
 
 LightVolume GLLAOPass::download() const {
-  // Reads back what the dispatches wrote through image stores.
-  glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT);
-  const glm::ivec3 d = geometry_.dims;
-  std::vector<glm::vec4> rgba(static_cast<std::size_t>(d.x) * d.y * d.z);
-  glGetTextureImage(light_.id(), 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(rgba.size() * sizeof(glm::vec4)),
-                    rgba.data());
   LightVolume out(geometry_);
-  for (std::size_t i = 0; i < rgba.size(); ++i) out.voxels[i] = glm::vec3(rgba[i]);
+  out.voxels = readRGB(light_.id(), geometry_.voxelCount());
   return out;
 }
 

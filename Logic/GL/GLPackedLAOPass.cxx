@@ -3,8 +3,10 @@
 #include "Classification.h"
 #include "Error.h"
 #include "GLContext.h"
+#include "GLPassUtil.h"
 #include "GLProgram.h"
 #include "MultiresConstants.h"
+#include "PackedLAO.h"
 #include "RayDirections.h"
 
 #include <glm/gtc/type_ptr.hpp>
@@ -27,36 +29,21 @@ Texture texture3D(GLenum format, const glm::ivec3& size) {
 
 GLPackedLAOPass::GLPackedLAOPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p)
     : pv_(pv), params_(p) {
-  vp.validate();
-  p.validate();
-  if (p.clipMode == ClipMode::Cropped && p.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
+  const PackedLAOSetup setup(pv, vp, p); // the CPU passes' discretisation and tables
+  if (setup.clipIndex.size() > LAO_MAX_CLIP_PLANES)
     throw Error(cat(p.clipPlanes.size(), " clip planes: the GL pass takes at most ", LAO_MAX_CLIP_PLANES));
   const glm::ivec3 as = pv.atlasSize(), nb = pv.pyramid().blockCounts();
   checkCapabilities(as.x, as.y, as.z);
-  const Geometry& g = pv.pyramid().geometry();
-  dirs_ = rayDirections(p.rayFamily, p.subdivision);
-  weights_ = directionalWeights(dirs_, p.weightDirection, p.weightBias);
-  // PackedLAO's discretisation: base steps of at most stepFactor x the finest spacing, exactly R - a long.
-  const double length = p.radius - p.offset;
-  const double target = p.stepFactor * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
-  step_ = length / std::max(1, static_cast<int>(std::ceil(length / target - 1e-9)));
-  unit_ = opacityUnitDistance(p, g);
-  int lo = 32767, hi = -32768;
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
-    lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
-  huLo_ = lo;
-  std::vector<float> tau;
-  std::vector<glm::vec3> emission;
-  laoDepthTables(vp, p, lo, hi, &tau, &emission);
-  tableSize_ = static_cast<int>(tau.size());
+  dirs_ = setup.dirs;
+  weights_ = setup.weights;
+  step_ = setup.step;
+  unit_ = setup.unit;
+  huLo_ = setup.huLo;
+  tableSize_ = static_cast<int>(setup.tau.size());
+  clip_ = setup.clipIndex;
+  const std::vector<float>& tau = setup.tau;
   std::vector<glm::vec4> emission4;
-  for (const glm::vec3& e : emission) emission4.emplace_back(e, 0.0f);
-  if (p.clipMode == ClipMode::Cropped)
-    for (const ClipPlane& c : p.clipPlanes) {
-      const glm::dvec3 n = glm::normalize(c.normal);
-      clip_.emplace_back(glm::vec3(g.spacing * (glm::transpose(g.direction) * n)),
-                         static_cast<float>(glm::dot(n, g.origin - c.origin)));
-    }
+  for (const glm::vec3& e : setup.emission) emission4.emplace_back(e, 0.0f);
 
   program_ = computeProgram("lao_packed.comp");
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -138,28 +125,12 @@ void GLPackedLAOPass::addDirections(int n) {
 }
 
 int GLPackedLAOPass::step(double seconds) {
-  const auto t0 = std::chrono::steady_clock::now();
-  int ran = 0;
-  while (done_ < directionCount()) {
-    addDirections(1);
-    glFinish(); // timing needs the work done, not queued
-    ++ran;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= seconds) break;
-  }
-  return ran;
+  return stepWithin(*this, seconds);
 }
 
 void GLPackedLAOPass::download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const {
-  glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT); // reads back what the image stores wrote
-  auto read = [](GLuint tex, std::size_t count, std::vector<glm::vec3>* out) {
-    std::vector<glm::vec4> rgba(count);
-    glGetTextureImage(tex, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(rgba.size() * sizeof(glm::vec4)),
-                      rgba.data());
-    out->resize(count);
-    for (std::size_t i = 0; i < count; ++i) (*out)[i] = glm::vec3(rgba[i]);
-  };
-  read(atlasLight_.id(), pv_.atlas().size(), atlasLight);
-  read(blockLight_.id(), static_cast<std::size_t>(pv_.pyramid().blockCount()), blockLight);
+  *atlasLight = readRGB(atlasLight_.id(), pv_.atlas().size());
+  *blockLight = readRGB(blockLight_.id(), static_cast<std::size_t>(pv_.pyramid().blockCount()));
 }
 
 } // namespace lao::gl
