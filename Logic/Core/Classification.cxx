@@ -41,6 +41,17 @@ std::vector<glm::vec4> laoClipPlanesInIndexSpace(const LAOParameters& p, const G
   return out;
 }
 
+glm::vec3 projectToKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk) {
+  glm::vec3 p = ijk;
+  for (int pass = 0; pass < 3; ++pass)
+    for (const glm::vec4& c : planes) {
+      const glm::vec3 n(c);
+      const float at = glm::dot(n, p) + c.w;
+      if (at < 0.0f) p -= (at / glm::dot(n, n)) * n * 1.0001f;
+    }
+  return p;
+}
+
 void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi, std::vector<float>* tau,
                     std::vector<glm::vec3>* emission) {
   tau->clear();

@@ -50,6 +50,10 @@ void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, in
 // Clip planes of a cropped-mode LAO pass in index space: keep dot(xyz, ijk) + w >= 0 (none in context mode).
 std::vector<glm::vec4> laoClipPlanesInIndexSpace(const LAOParameters& p, const Geometry& g);
 
+// Where a point removed by those planes takes its light: its projection onto the kept region (alternating
+// projections for several planes), so light stays continuous across a cut face.
+glm::vec3 projectToKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk);
+
 // Opacity used inside the LAO pass: the absorption TF when enabled, else the main scalar opacity.
 double laoOpacity(const VolumeProperty& vp, const LAOParameters& p, double hu);
 double emissionStrength(const LAOParameters& p, double hu, glm::dvec3* color);

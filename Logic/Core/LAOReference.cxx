@@ -84,14 +84,7 @@ LAOReference::LAOReference(const Volume& field, const VolumeProperty& vp, const 
 }
 
 glm::vec3 LAOReference::projectToKept(const glm::vec3& ijk) const {
-  glm::vec3 p = ijk;
-  for (int pass = 0; pass < 3; ++pass) // alternating projections for several planes
-    for (const glm::vec4& c : clipIndex_) {
-      const glm::vec3 n(c);
-      const float at = glm::dot(n, p) + c.w;
-      if (at < 0.0f) p -= (at / glm::dot(n, n)) * n * 1.0001f;
-    }
-  return p;
+  return lao::projectToKept(clipIndex_, ijk);
 }
 
 bool LAOReference::nearKept(const glm::vec3& ijk, float reach) const {

@@ -129,8 +129,10 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
   engine_ = std::make_unique<LAOReference>(reconstructed_, vp, p, std::move(runs));
 }
 
-glm::vec3 PackedLAO::directionalLight(const glm::vec3& x, int k, long* count) const {
+glm::vec3 PackedLAO::directionalLight(const glm::vec3& texel, int k, long* count) const {
   const Geometry& g = pv_.pyramid().geometry();
+  // A removed texel takes the light of its projection onto the cut (as the fast method and the reference).
+  const glm::vec3 x = clipIndex_.empty() ? texel : projectToKept(clipIndex_, texel);
   const glm::vec3 dir(g.physicalToIndexVector(dirs_[k])); // index units per mm
   // The ray stays inside the volume and the kept half-spaces until tExit (convex region).
   float tExit = static_cast<float>(params_.radius);
@@ -142,7 +144,6 @@ glm::vec3 PackedLAO::directionalLight(const glm::vec3& x, int k, long* count) co
   }
   for (const glm::vec4& c : clipIndex_) {
     const float at0 = glm::dot(glm::vec3(c), x) + c.w, dn = glm::dot(glm::vec3(c), dir);
-    if (at0 < 0.0f) return glm::vec3(1.0f); // the voxel itself is removed: never rendered
     if (dn < 0.0f) tExit = std::min(tExit, -at0 / dn);
   }
   thread_local std::vector<AdaptiveSample> samples;

@@ -26,8 +26,20 @@ uniform vec4 clip[LAO_MAX_CLIP_PLANES];
 
 #include "packed_field.glsl"
 
+// PackedLAO: a removed texel takes the light of its projection onto the cut (projectToKept).
+vec3 projectToKept(vec3 p) {
+  for (int pass = 0; pass < 3; ++pass)
+    for (int i = 0; i < clipCount; ++i) {
+      vec3 n = clip[i].xyz;
+      float at = dot(n, p) + clip[i].w;
+      if (at < 0.0) p -= (at / dot(n, n)) * n * 1.0001;
+    }
+  return p;
+}
+
 // A_k at voxel position x (PackedLAO::directionalLight).
-vec3 directionalLight(vec3 x) {
+vec3 directionalLight(vec3 texel) {
+  vec3 x = projectToKept(texel);
   float tExit = radiusR;
   for (int a = 0; a < 3; ++a) {
     if (dir[a] > 0.0) tExit = min(tExit, (float(dims[a] - 1) - x[a]) / dir[a]);
@@ -35,7 +47,6 @@ vec3 directionalLight(vec3 x) {
   }
   for (int i = 0; i < clipCount; ++i) {
     float at0 = dot(clip[i].xyz, x) + clip[i].w, dn = dot(clip[i].xyz, dir);
-    if (at0 < 0.0) return vec3(1.0); // the voxel itself is removed
     if (dn < 0.0) tExit = min(tExit, -at0 / dn);
   }
   float inv = 1.0 / (radiusR - offsetA);

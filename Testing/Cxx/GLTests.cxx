@@ -229,6 +229,7 @@ TEST(GLPackedLAOPass, MatchesCPUExactMethod) {
   p.emission.enabled = true;
   p.emission.color.points = {{300, {1, 0.4, 0.1}}};
   p.emission.strength.points = {{300, 0}, {900, 0.8}};
+  p.clipPlanes = {{{0, 0, 21}, {0.1, 0.1, -1}}}; // removed texels take the cut's light on both sides
   const BlockPyramid py(v);
   LODSettings st;
   st.budgetBytes = 250000;
