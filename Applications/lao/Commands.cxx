@@ -393,7 +393,9 @@ int runRender(const std::vector<std::string>& args) {
                           light.geometry.dims.x, "x", light.geometry.dims.y, "x", light.geometry.dims.z,
                           "): compute it from the same input"));
       } else {
-        light = computeLAO(v.volume, s);
+        Setup cpu = s; // renderOnGL has already said why GL is not used
+        cpu.backend = "cpu";
+        light = computeLAO(v.volume, cpu);
       }
     }
     const auto t0 = std::chrono::steady_clock::now();
