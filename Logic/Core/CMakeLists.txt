@@ -12,8 +12,10 @@ add_library(LAOCore STATIC
   LAOParameters.cxx
   LAOReference.cxx
   LAOReferenceRows.cxx
+  LargeBuffer.cxx
   LODSelection.cxx
   PackedLAO.cxx
+  PackedLAOPlan.cxx
   PackedVolume.cxx
   Phantom.cxx
   RayDirections.cxx

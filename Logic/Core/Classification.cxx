@@ -52,6 +52,14 @@ glm::vec3 projectToKept(const std::vector<glm::vec4>& planes, const glm::vec3& i
   return p;
 }
 
+bool nearKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk, float reach) {
+  for (const glm::vec4& c : planes) {
+    const glm::vec3 n(c);
+    if (glm::dot(n, ijk) + c.w + reach * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) < 0.0f) return false;
+  }
+  return true;
+}
+
 void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi, std::vector<float>* tau,
                     std::vector<glm::vec3>* emission) {
   tau->clear();

@@ -53,6 +53,8 @@ std::vector<glm::vec4> laoClipPlanesInIndexSpace(const LAOParameters& p, const G
 // Where a point removed by those planes takes its light: its projection onto the kept region (alternating
 // projections for several planes), so light stays continuous across a cut face.
 glm::vec3 projectToKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk);
+// Whether the box of half-width `reach` (index units) around a point meets every kept half-space.
+bool nearKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk, float reach);
 
 // Opacity used inside the LAO pass: the absorption TF when enabled, else the main scalar opacity.
 double laoOpacity(const VolumeProperty& vp, const LAOParameters& p, double hu);

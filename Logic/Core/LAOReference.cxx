@@ -10,32 +10,74 @@
 
 namespace lao {
 
-LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p,
-                           bool allocateVolume)
-    : ct_(ct), params_(p) {
-  ct.geometry.validate("LAO input volume");
+PaddedField::PaddedField(const Geometry& g, HURange range) : geometry_(g), range_(range) {
+  const std::size_t n = static_cast<std::size_t>(g.dims.x + 2) * (g.dims.y + 2) * (g.dims.z + 2);
+  // calloc: large blocks come as untouched zero pages, so a field filled only near the work costs only that.
+  voxels_.reset(static_cast<std::int16_t*>(std::calloc(n, sizeof(std::int16_t))));
+  if (!voxels_) throw Error(cat("out of memory for a ", g.dims.x, "x", g.dims.y, "x", g.dims.z, " field"));
+  adviseHugePages(voxels_.get(), n * sizeof(std::int16_t));
+}
+
+PaddedField::PaddedField(const Volume& ct) : PaddedField(ct.geometry, scalarRange(ct)) {
   const glm::ivec3 d = ct.dims();
+  std::int16_t* out = data();
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y) std::copy_n(&ct.voxels[ct.index(0, y, z)], d.x, out + index(0, y, z));
+  replicateBorder();
+}
+
+void PaddedField::replicateBorder() {
+  const glm::ivec3 d = geometry_.dims;
+  std::int16_t* v = data();
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y) {
+      v[index(-1, y, z)] = v[index(0, y, z)];
+      v[index(d.x, y, z)] = v[index(d.x - 1, y, z)];
+    }
+  const std::size_t row = static_cast<std::size_t>(d.x) + 2;
+  for (int z = 0; z < d.z; ++z) {
+    std::copy_n(v + index(-1, 0, z), row, v + index(-1, -1, z));
+    std::copy_n(v + index(-1, d.y - 1, z), row, v + index(-1, d.y, z));
+  }
+  const std::size_t plane = row * (static_cast<std::size_t>(d.y) + 2);
+  std::copy_n(v + index(-1, -1, 0), plane, v + index(-1, -1, -1));
+  std::copy_n(v + index(-1, -1, d.z - 1), plane, v + index(-1, -1, d.z));
+}
+
+namespace {
+const Geometry& checkedGrid(const Geometry& g) {
+  g.validate("LAO input volume");
+  const glm::ivec3 d = g.dims;
   if (d.x < 2 || d.y < 2 || d.z < 2)
     throw Error(
         cat("LAO input volume is ", d.x, "x", d.y, "x", d.z, ": expected at least 2 voxels per axis"));
+  return g;
+}
+const Volume& checkedVolume(const Volume& ct) {
+  checkedGrid(ct.geometry);
   if (ct.voxels.size() != ct.geometry.voxelCount())
     throw Error(cat("LAO input volume holds ", ct.voxels.size(), " voxels, geometry says ",
                     ct.geometry.voxelCount()));
+  return ct;
+}
+} // namespace
+
+LAOReference::LAOReference(const Geometry& g, HURange range, const VolumeProperty& vp, const LAOParameters& p)
+    : geometry_(checkedGrid(g)), params_(p) {
   vp.validate();
   p.validate();
   dirs_ = rayDirections(p.rayFamily, p.subdivision);
   weights_ = directionalWeights(dirs_, p.weightDirection, p.weightBias);
 
   // Base step from the finest spacing; M samples with equal steps so that sum l_i = 1 exactly.
-  const glm::dvec3& sp = ct.geometry.spacing;
+  const glm::dvec3& sp = g.spacing;
   const double length = p.radius - p.offset;
   const double target = p.stepFactor * std::min({sp.x, sp.y, sp.z});
   samples_ = std::max(2, static_cast<int>(std::ceil(length / target - 1e-9)) + 1);
   step_ = length / (samples_ - 1);
 
-  const HURange range = scalarRange(ct);
   huLo_ = range.lo;
-  const LookupTable<LAOSample> table = makeLAOTable(vp, p, range, step_, opacityUnitDistance(p, ct.geometry));
+  const LookupTable<LAOSample> table = makeLAOTable(vp, p, range, step_, opacityUnitDistance(p, g));
   for (const LAOSample& e : table.values) {
     halfT_.push_back(e.halfT);
     emission_.push_back(e.emission);
@@ -45,15 +87,20 @@ LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAO
   emission_.push_back(emission_.back());
 
   vp_ = vp;
-
-  clipIndex_ = laoClipPlanesInIndexSpace(p, ct.geometry);
-  if (allocateVolume)
-    light_ = LightVolume(ct.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
+  clipIndex_ = laoClipPlanesInIndexSpace(p, g);
 }
 
-LAOReference::LAOReference(const Volume& field, const VolumeProperty& vp, const LAOParameters& p,
+LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
+    : LAOReference(checkedVolume(ct).geometry, scalarRange(checkedVolume(ct)), vp, p) {
+  ct_ = &ct;
+  padded_ = PaddedField(ct);
+  light_ = LightVolume(ct.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
+}
+
+LAOReference::LAOReference(PaddedField field, const VolumeProperty& vp, const LAOParameters& p,
                            std::vector<Run> points)
-    : LAOReference(field, vp, p, false) { // results go to pointLight_
+    : LAOReference(field.geometry(), field.range(), vp, p) { // results go to pointLight_
+  padded_ = std::move(field);
   pointMode_ = true;
   // Points removed by a clip plane take the light of their projection onto the cut (single-point runs);
   // the others keep their rows. Offsets follow the caller's point order.
@@ -80,7 +127,7 @@ LAOReference::LAOReference(const Volume& field, const VolumeProperty& vp, const 
       i = e;
     }
   }
-  pointLight_.assign(activeCount_, glm::vec3(0.0f));
+  assignLarge(pointLight_, activeCount_, glm::vec3(0.0f));
 }
 
 glm::vec3 LAOReference::projectToKept(const glm::vec3& ijk) const {
@@ -88,11 +135,7 @@ glm::vec3 LAOReference::projectToKept(const glm::vec3& ijk) const {
 }
 
 bool LAOReference::nearKept(const glm::vec3& ijk, float reach) const {
-  for (const glm::vec4& c : clipIndex_) {
-    const glm::vec3 n(c);
-    if (glm::dot(n, ijk) + c.w + reach * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) < 0.0f) return false;
-  }
-  return true;
+  return lao::nearKept(clipIndex_, ijk, reach);
 }
 
 bool LAOReference::voxelClipped(const glm::vec3& ijk) const {
@@ -104,7 +147,7 @@ bool LAOReference::voxelClipped(const glm::vec3& ijk) const {
 // Samples 0..n-1 of a ray lie inside the volume and the kept half-spaces; the region is convex and holds
 // the voxel itself, so once a ray leaves it, it never comes back.
 int LAOReference::insideCount(const Ray& ray, const glm::vec3& q) const {
-  const glm::ivec3 d = ct_.dims();
+  const glm::ivec3 d = geometry_.dims;
   float mMax = static_cast<float>(samples_ - 1);
   for (int a = 0; a < 3; ++a) {
     if (q[a] < 0.0f || q[a] > static_cast<float>(d[a] - 1)) return 0; // the first sample is already outside
@@ -134,9 +177,9 @@ template <bool Emission>
 glm::vec3 LAOReference::trace(const Ray& ray, const glm::vec3& start, long* samples) const {
   const glm::vec3 q = start + ray.firstOffset;
   const int n = insideCount(ray, q), M = samples_;
-  const glm::ivec3 d = ct_.dims();
-  const std::size_t sy = static_cast<std::size_t>(d.x), sz = sy * static_cast<std::size_t>(d.y);
-  const std::int16_t* vox = ct_.voxels.data();
+  const glm::ivec3 d = geometry_.dims;
+  const std::size_t sy = static_cast<std::size_t>(d.x) + 2, sz = sy * (static_cast<std::size_t>(d.y) + 2);
+  const std::int16_t* vox = padded_.data() + padded_.index(0, 0, 0);
   const float* halfT = halfT_.data();
   const glm::vec3* emis = emission_.data();
   const float lo = static_cast<float>(huLo_), l = ray.lInner;
@@ -149,7 +192,7 @@ glm::vec3 LAOReference::trace(const Ray& ray, const glm::vec3& start, long* samp
     const int x0 = std::min(static_cast<int>(p.x), d.x - 2), y0 = std::min(static_cast<int>(p.y), d.y - 2),
               z0 = std::min(static_cast<int>(p.z), d.z - 2);
     const float fx = p.x - x0, fy = p.y - y0, fz = p.z - z0;
-    const std::int16_t* c = vox + z0 * sz + y0 * sy + x0;
+    const std::int16_t* c = vox + static_cast<std::ptrdiff_t>(z0 * sz + y0 * sy + x0);
     const float c00 = c[0] + fx * (c[1] - c[0]), c10 = c[sy] + fx * (c[sy + 1] - c[sy]);
     const float c01 = c[sz] + fx * (c[sz + 1] - c[sz]), c11 = c[sz + sy] + fx * (c[sz + sy + 1] - c[sz + sy]);
     const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
@@ -181,7 +224,7 @@ glm::vec3 LAOReference::trace(const Ray& ray, const glm::vec3& start, long* samp
 glm::vec3 LAOReference::directionalLight(const glm::ivec3& v, int k) const {
   if (k < 0 || k >= directionCount())
     throw Error(cat("LAO direction ", k, ": expected 0 to ", directionCount() - 1));
-  const Geometry& g = ct_.geometry;
+  const Geometry& g = geometry_;
   const glm::dvec3 stepIdx = g.physicalToIndexVector(dirs_[k]);
   const Ray ray{glm::vec3(stepIdx * params_.offset), glm::vec3(stepIdx * step_),
                 static_cast<float>(step_ / (params_.radius - params_.offset))};
@@ -198,7 +241,7 @@ glm::vec3 LAOReference::incidentLight(const glm::ivec3& v) const {
 bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   n = std::clamp(n, 0, directionCount() - done_);
   if (n == 0) return true;
-  const Geometry& g = ct_.geometry;
+  const Geometry& g = geometry_;
   const double inv = 1.0 / (params_.radius - params_.offset);
   std::vector<Ray> rays;
   for (int q = 0; q < n; ++q) {
@@ -209,7 +252,6 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   const int k0 = done_, k1 = done_ + n;
   const float keep = static_cast<float>(k0) / k1;
 
-  if (padded_.empty()) buildPadded();
   if (activeFor_ == -1 && !pointMode_) buildActive(opt.skipEmpty);
   if (!pointMode_ && activeFor_ != static_cast<int>(opt.skipEmpty))
     throw Error("LAO: skipEmpty changed between addDirections calls; start a new LAOReference instead");
@@ -217,7 +259,10 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   for (int q = 0; q < n; ++q) w[q] = static_cast<float>(weights_[k0 + q]);
 
   // The new directions land in a compact buffer over the active voxels, committed only at the end.
-  std::vector<glm::vec3> scratch(activeCount_);
+  // Kept between calls: progressive callers add one direction at a time, and a fresh buffer would cost its
+  // page faults every time. Each run clears its own part below.
+  if (scratch_.size() != activeCount_) assignLarge(scratch_, activeCount_, glm::vec3(0.0f));
+  std::vector<glm::vec3>& scratch = scratch_;
   std::atomic<long> runsDone{0};
   std::atomic<long> samples{0};
   const long runs = static_cast<long>(runs_.size());
@@ -226,6 +271,7 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   parallelFor(runs, threads, opt.cancel, [&](long r) {
     const Run& run = runs_[r];
     long local = 0;
+    std::fill_n(scratch.data() + run.offset, run.count, glm::vec3(0.0f));
     traceRun(run, rays.data(), w.data(), n, scratch.data() + run.offset, &local);
     samples += local;
     const long doneNow = ++runsDone;

@@ -8,7 +8,9 @@
 #include "VolumeProperty.h"
 
 #include <atomic>
+#include <cstdlib>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace lao {
@@ -24,11 +26,43 @@ struct LAOComputeOptions {
 // neighbourhood's [min, max] has non-zero opacity under vp. Voxels outside it need no LAO.
 std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& vp);
 
+// A scalar field on a CT grid with one replicated voxel on every side: the layout the row kernel reads (the
+// far corner of a cell on the last plane and float rounding at the faces stay inside the buffer). Storage
+// starts zero and untouched, so a caller may fill only the part its rays read (the packed fast path).
+class PaddedField {
+public:
+  PaddedField() = default;
+  // Zero-filled; range must bound every value that will be stored (it sizes the LAO tables).
+  PaddedField(const Geometry& g, HURange range);
+  explicit PaddedField(const Volume& ct); // ct with replicated borders
+
+  const Geometry& geometry() const { return geometry_; }
+  HURange range() const { return range_; }
+  // Voxel (x, y, z), each in -1..dims: the padding layer is -1 and dims.
+  std::size_t index(int x, int y, int z) const {
+    const std::size_t px = static_cast<std::size_t>(geometry_.dims.x) + 2,
+                      py = static_cast<std::size_t>(geometry_.dims.y) + 2;
+    return (static_cast<std::size_t>(z + 1) * py + static_cast<std::size_t>(y + 1)) * px +
+           static_cast<std::size_t>(x + 1);
+  }
+  std::int16_t* data() { return voxels_.get(); }
+  const std::int16_t* data() const { return voxels_.get(); }
+  // Sets the padding layer to the nearest voxel (replicated border).
+  void replicateBorder();
+
+private:
+  struct Free {
+    void operator()(std::int16_t* p) const { std::free(p); }
+  };
+  Geometry geometry_;
+  HURange range_;
+  std::unique_ptr<std::int16_t[], Free> voxels_;
+};
+
 class LAOReference {
 public:
   // The volume must outlive this object. Throws lao::Error for invalid parameters or volumes < 2 voxels wide.
-  LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
-      : LAOReference(ct, vp, p, true) {}
+  LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p);
 
   int directionCount() const { return static_cast<int>(dirs_.size()); }
   int directionsDone() const { return done_; }
@@ -50,7 +84,7 @@ public:
   glm::vec3 incidentLight(const glm::ivec3& voxel) const;
 
 private:
-  LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p, bool allocateVolume);
+  LAOReference(const Geometry& g, HURange range, const VolumeProperty& vp, const LAOParameters& p);
   // One ray direction in index space, sampled M times from t = a to t = R.
   struct Ray {
     glm::vec3 firstOffset; // index-space offset of the first sample (t = a) from the voxel
@@ -76,15 +110,13 @@ public:
   glm::vec3 projectToKept(const glm::vec3& ijk) const;
   // Removed, but within `reach` voxels (per axis) of the kept region.
   bool nearKept(const glm::vec3& ijk, float reach) const;
-  // LAO at the given points only, on `field` (e.g. the packed volume reconstructed on the CT grid): the
-  // multiresolution fast path. Results in pointLight(), in run order.
-  LAOReference(const Volume& field, const VolumeProperty& vp, const LAOParameters& p,
-               std::vector<Run> points);
+  // LAO at the given points only, on `field` (e.g. the packed volume reconstructed on the CT grid where
+  // the rays read it): the multiresolution fast path. Results in pointLight(), in run order.
+  LAOReference(PaddedField field, const VolumeProperty& vp, const LAOParameters& p, std::vector<Run> points);
   const std::vector<glm::vec3>& pointLight() const { return pointLight_; }
 
 private:
   struct RowScratch;
-  void buildPadded();
   void buildActive(bool skipEmpty);
   void traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                 long* samples) const;
@@ -93,15 +125,16 @@ private:
                     long* samples, RowScratch& s) const;
   bool voxelClipped(const glm::vec3& ijk) const;
 
-  const Volume& ct_;
+  const Volume* ct_ = nullptr; // reference mode: the input (for the visibility mask)
+  Geometry geometry_;
   LAOParameters params_;
   std::vector<glm::dvec3> dirs_;
   std::vector<double> weights_;
   std::vector<float> halfT_;        // per HU from huLo_: transmittance over half a step (Eq. 6)
   std::vector<glm::vec3> emission_; // per HU: c_E (Eq. 8)
   bool emissionOn_ = false;
-  std::vector<std::int16_t> padded_; // the CT with one replicated voxel on every side (row pass)
-  std::vector<Run> runs_;            // the voxels the pass computes (visible and not clipped)
+  PaddedField padded_;    // the field every sample reads
+  std::vector<Run> runs_; // the voxels the pass computes (visible and not clipped)
   std::size_t activeCount_ = 0;
   int activeFor_ = -1; // skipEmpty value runs_ were built for
   VolumeProperty vp_;
@@ -113,6 +146,7 @@ private:
   LightVolume light_;
   bool pointMode_ = false;
   std::vector<glm::vec3> pointLight_;
+  std::vector<glm::vec3> scratch_; // the directions of one addDirections call, per active point
   double samplesTaken_ = 0.0;
 };
 

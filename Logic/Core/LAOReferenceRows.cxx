@@ -23,26 +23,13 @@ struct LAOReference::RowScratch {
   }
 };
 
-void LAOReference::buildPadded() {
-  // One voxel of replicated border on every side: interpolation at the last plane (weight 0 on the far
-  // corner) and float rounding at the box faces never read outside the buffer.
-  const glm::ivec3 d = ct_.dims();
-  const int px = d.x + 2, py = d.y + 2, pz = d.z + 2;
-  padded_.resize(static_cast<std::size_t>(px) * py * pz);
-  for (int z = 0; z < pz; ++z)
-    for (int y = 0; y < py; ++y)
-      for (int x = 0; x < px; ++x)
-        padded_[(static_cast<std::size_t>(z) * py + y) * px + x] = ct_.at(
-            std::clamp(x - 1, 0, d.x - 1), std::clamp(y - 1, 0, d.y - 1), std::clamp(z - 1, 0, d.z - 1));
-}
-
 // AVX2 + FMA where the CPU has them (chosen at load time), plain x86-64 otherwise.
 template <bool Emission>
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void
 LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                            long* samples, RowScratch& s) const {
   const int i0 = 0, i1 = run.count, st = run.stride;
-  const glm::ivec3 d = ct_.dims();
+  const glm::ivec3 d = geometry_.dims;
   const std::size_t px = static_cast<std::size_t>(d.x) + 2, py = static_cast<std::size_t>(d.y) + 2;
   const std::int16_t* vox = padded_.data();
   const float* halfT = halfT_.data();
@@ -114,7 +101,7 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
 void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                             long* samples) const {
   thread_local RowScratch s;
-  s.resize(static_cast<std::size_t>(std::max(ct_.dims().x, run.count)));
+  s.resize(static_cast<std::size_t>(std::max(geometry_.dims.x, run.count)));
   if (emissionOn_)
     traceRunImpl<true>(run, rays, weights, nRays, out, samples, s);
   else
@@ -131,7 +118,11 @@ std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& 
   std::vector<int> prefix(range.hi - range.lo + 2, 0);
   for (int hu = range.lo; hu <= range.hi; ++hu)
     prefix[hu - range.lo + 1] = prefix[hu - range.lo] + (vp.scalarOpacity.evaluate(hu) > 0.0 ? 1 : 0);
-  std::vector<std::int16_t> mn(N), mx(N);
+  std::vector<std::int16_t> mn, mx, mn2, mx2;
+  assignLarge(mn, N, std::int16_t(0));
+  assignLarge(mx, N, std::int16_t(0));
+  assignLarge(mn2, N, std::int16_t(0));
+  assignLarge(mx2, N, std::int16_t(0));
   const std::int16_t* v = ct.voxels.data();
   parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
     const std::size_t b = static_cast<std::size_t>(row) * sy;
@@ -144,7 +135,6 @@ std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& 
     }
   });
   // y then z: out-of-place over whole rows, so every access is contiguous.
-  std::vector<std::int16_t> mn2(N), mx2(N);
   auto pass = [&](const std::vector<std::int16_t>& lo, const std::vector<std::int16_t>& hi,
                   std::vector<std::int16_t>& lo2, std::vector<std::int16_t>& hi2, std::size_t stride, int n) {
     parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
@@ -159,7 +149,8 @@ std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& 
   };
   pass(mn, mx, mn2, mx2, sy, d.y);
   pass(mn2, mx2, mn, mx, sz, d.z);
-  std::vector<std::uint8_t> visible(N);
+  std::vector<std::uint8_t> visible;
+  assignLarge(visible, N, std::uint8_t(0));
   parallelFor(static_cast<long>(d.z), defaultThreadCount(), nullptr, [&](long k) {
     for (std::size_t i = k * sz; i < (k + 1) * sz; ++i)
       visible[i] = prefix[mx[i] - range.lo + 1] - prefix[mn[i] - range.lo] > 0;
@@ -168,8 +159,9 @@ std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& 
 }
 
 void LAOReference::buildActive(bool skipEmpty) {
-  const glm::ivec3 d = ct_.dims();
-  const std::vector<std::uint8_t> visible = skipEmpty ? visibleVoxels(ct_, vp_) : std::vector<std::uint8_t>();
+  const glm::ivec3 d = geometry_.dims;
+  const std::vector<std::uint8_t> visible =
+      skipEmpty ? visibleVoxels(*ct_, vp_) : std::vector<std::uint8_t>();
   runs_.clear();
   activeCount_ = 0;
   for (int k = 0; k < d.z; ++k)

@@ -1,6 +1,7 @@
 #include "PackedLAO.h"
 
 #include "Classification.h"
+#include "PackedLAOPlan.h"
 #include "Parallel.h"
 #include "RayDirections.h"
 #include "RendererCore.h"
@@ -37,7 +38,6 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
                      PackedLAOMethod method)
     : pv_(pv), params_(p), method_(method) {
   const PackedLAOSetup setup(pv, vp, p);
-  const Geometry& g = pv.pyramid().geometry();
   dirs_ = setup.dirs;
   weights_ = setup.weights;
   step_ = setup.step;
@@ -47,7 +47,7 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
   emission_ = setup.emission;
   clipIndex_ = setup.clipIndex;
   const std::size_t atlasTexels = pv.atlas().size();
-  atlasLight_.assign(atlasTexels, glm::vec3(1.0f));
+  assignLarge(atlasLight_, atlasTexels, glm::vec3(1.0f));
   blockLight_.assign(pv.pyramid().blockCount(), glm::vec3(1.0f));
   if (method == PackedLAOMethod::Exact) {
     // Work items: every used atlas texel, then the centre of every block that is not in the atlas.
@@ -65,68 +65,11 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
         items_.push_back({glm::vec3(pv.pyramid().blockCoord(b) * kBlockSize) + 7.5f, atlasTexels + b});
   }
   if (method != PackedLAOMethod::Fast) return;
-  // One run per texel row of each stored block (texels 2^L voxels apart), one point per unstored block.
-  reconstructed_ = pv.reconstruct();
-  visible_ = visibleVoxels(reconstructed_, vp);
-  std::vector<LAOReference::Run> runs;
-  const glm::ivec3 as = pv.atlasSize();
-  const glm::ivec3 nb = pv.pyramid().blockCounts();
-  auto isolatedEmpty = [&](int b) { // empty with only empty neighbours: no visible sample reads its light
-    if (!pv.empty(b)) return false;
-    const glm::ivec3 c = pv.pyramid().blockCoord(b);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          if (!pv.empty(
-                  pv.pyramid().blockIndex(glm::clamp(c + glm::ivec3(dx, dy, dz), glm::ivec3(0), nb - 1))))
-            return false;
-    return true;
-  };
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b) {
-    if (isolatedEmpty(b)) continue; // keeps 1, like the skipped voxels of the reference
-    const glm::vec3 origin(pv.pyramid().blockCoord(b) * kBlockSize);
-    const int L = pv.level(b);
-    if (L == kEmptyLevel) {
-      runs.push_back({origin + 7.5f, 1, kBlockSize, 0});
-      pointSlots_.push_back(atlasTexels + b);
-      continue;
-    }
-    const int n = samplesPerEdge(L), f = kBlockSize / n;
-    const glm::ivec3 at = pv.atlasOffset(b);
-    const glm::vec3 last(g.dims - 1);
-    auto slot = [&](int x, int y, int z) {
-      return (static_cast<std::size_t>(at.z + z) * as.y + at.y + y) * as.x + at.x + x;
-    };
-    for (int z = 0; z < n; ++z)
-      for (int y = 0; y < n; ++y) {
-        const glm::vec3 start =
-            origin + glm::vec3(0.5f * f - 0.5f, (y + 0.5f) * f - 0.5f, (z + 0.5f) * f - 0.5f);
-        if (f == 1) { // full resolution: texels are voxels, skipped where no visible cell touches them
-          if (start.y > last.y || start.z > last.z) continue;
-          const std::size_t row =
-              (static_cast<std::size_t>(start.z) * g.dims.y + static_cast<std::size_t>(start.y)) * g.dims.x;
-          for (int x = 0; x < n;) {
-            auto visible = [&](int i) {
-              return start.x + i <= last.x && visible_[row + static_cast<std::size_t>(start.x) + i];
-            };
-            while (x < n && !visible(x)) ++x;
-            const int x0 = x;
-            while (x < n && visible(x)) ++x;
-            if (x > x0) runs.push_back({start + glm::vec3(x0, 0, 0), x - x0, 1, 0});
-            for (int i = x0; i < x; ++i) pointSlots_.push_back(slot(i, y, z));
-          }
-          continue;
-        }
-        // Coarse texels: all of them; those of edge blocks past the volume take the light at the nearest
-        // point inside it.
-        const glm::vec3 s0(start.x, std::min(start.y, last.y), std::min(start.z, last.z));
-        const int inside = std::clamp(static_cast<int>(std::floor((last.x - s0.x) / f)) + 1, 0, n);
-        if (inside > 0) runs.push_back({s0, inside, f, 0});
-        for (int x = inside; x < n; ++x) runs.push_back({glm::vec3(last.x, s0.y, s0.z), 1, f, 0});
-        for (int x = 0; x < n; ++x) pointSlots_.push_back(slot(x, y, z));
-      }
-  }
-  engine_ = std::make_unique<LAOReference>(reconstructed_, vp, p, std::move(runs));
+  PackedLAOPlan plan = planPackedLAO(pv, vp, p, setup);
+  runSlots_.reserve(plan.runs.size());
+  for (std::size_t r = 0; r < plan.runs.size(); ++r)
+    runSlots_.emplace_back(plan.slots[r], plan.runs[r].count);
+  engine_ = std::make_unique<LAOReference>(std::move(plan.field), vp, p, std::move(plan.runs));
 }
 
 glm::vec3 PackedLAO::directionalLight(const glm::vec3& texel, int k, long* count) const {
@@ -180,9 +123,13 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
     if (!engine_->addDirections(n, opt)) return false;
     const std::vector<glm::vec3>& light = engine_->pointLight();
     const std::size_t atlasTexels = atlasLight_.size();
-    for (std::size_t i = 0; i < light.size(); ++i) {
-      const std::size_t slot = pointSlots_[i];
-      (slot < atlasTexels ? atlasLight_[slot] : blockLight_[slot - atlasTexels]) = light[i];
+    std::size_t i = 0;
+    for (const auto& [slot, count] : runSlots_) {
+      if (slot < atlasTexels)
+        std::copy_n(&light[i], count, &atlasLight_[slot]);
+      else
+        blockLight_[slot - atlasTexels] = light[i];
+      i += static_cast<std::size_t>(count);
     }
     done_ += n;
     samples_ += engine_->raySamples() - before;
@@ -217,6 +164,15 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
   samples_ += static_cast<double>(samples.load());
   if (opt.progress) opt.progress(1.0);
   return true;
+}
+
+std::vector<std::uint8_t> PackedLAO::computedMask() const {
+  const std::size_t atlasTexels = atlasLight_.size();
+  std::vector<std::uint8_t> mask(atlasTexels + blockLight_.size(), 0);
+  for (const Item& it : items_) mask[it.slot] = 1;
+  for (const auto& [slot, count] : runSlots_)
+    std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>(slot), slot < atlasTexels ? count : 1, 1);
+  return mask;
 }
 
 LightVolume PackedLAO::toLightVolume() const {

@@ -17,9 +17,9 @@ namespace lao {
 // How the packed LAO samples its rays:
 //  Exact: the interblock-interpolated field at every sample, adaptive steps (Sec. 4.2): the reference the
 //         GL pass follows; slow on the CPU (an 8-block blend per sample).
-//  Fast:  the field reconstructed once on the CT grid, then the row-coherent reference kernel with base
-//         steps over the texel rows of each block (texels of a row are 2^L voxels apart, so they share
-//         trilinear weights). Same texel count, so the LOD reduction carries over to the LAO work.
+//  Fast:  the field reconstructed on the CT grid where the rays read it, then the row-coherent reference
+//         kernel with base steps over the texel rows of each block (texels of a row are 2^L voxels apart,
+//         so they share trilinear weights), for the texels a visible cell can read (PackedLAOPlan.h).
 enum class PackedLAOMethod { Exact, Fast };
 
 // What every packed LAO pass (CPU exact and fast, GL) derives from the parameters, in one place so that
@@ -53,7 +53,12 @@ public:
   const std::vector<glm::vec3>& atlasLight() const { return atlasLight_; } // atlas layout
   const std::vector<glm::vec3>& blockLight() const { return blockLight_; } // per block (empty blocks)
   double raySamples() const { return samples_; }
-  std::size_t texelCount() const { return engine_ ? pointSlots_.size() : items_.size(); } // texels computed
+  // Per slot (atlas texels, then blocks): 1 where the pass computes light; the others keep 1
+  // (PackedLAOPlan.h).
+  std::vector<std::uint8_t> computedMask() const;
+  std::size_t texelCount() const {
+    return engine_ ? engine_->pointLight().size() : items_.size();
+  } // computed
 
   // A_k (Eq. 6 with Eq. 8) at a voxel position for one direction, on the packed field with adaptive steps.
   glm::vec3 directionalLight(const glm::vec3& voxel, int direction, long* samples = nullptr) const;
@@ -77,10 +82,8 @@ private:
   std::vector<Item> items_;
   std::vector<glm::vec3> atlasLight_, blockLight_;
   PackedLAOMethod method_;
-  Volume reconstructed_;                 // Fast: the packed field on the CT grid
-  std::vector<std::uint8_t> visible_;    // Fast: visibleVoxels() of it
-  std::unique_ptr<LAOReference> engine_; // Fast: row kernel over the texel rows
-  std::vector<std::size_t> pointSlots_;  // Fast: slot of each engine point (see Item::slot)
+  std::unique_ptr<LAOReference> engine_;              // Fast: row kernel over the texel rows
+  std::vector<std::pair<std::size_t, int>> runSlots_; // Fast: per engine run, first slot and point count
   int done_ = 0;
   double samples_ = 0.0;
 };

@@ -60,7 +60,7 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
     throw Error(
         cat("packing: atlas of ", atlas_.x, "x", atlas_.y, "x", atlas_.z, " texels exceeds 16-bit offsets"));
 
-  data_.assign(static_cast<std::size_t>(atlas_.x) * atlas_.y * atlas_.z, 0);
+  assignLarge(data_, static_cast<std::size_t>(atlas_.x) * atlas_.y * atlas_.z, std::int16_t(0));
   forward_.assign(nb, {0, 0, 0, static_cast<std::uint16_t>(kEmptyLevel)});
   blockValue_.resize(nb);
   const glm::ivec3 cg = cellCount();
@@ -236,19 +236,28 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
 }
 
 // The blend() above evaluated at every voxel of the CT grid, block octant by block octant: within an
-// octant the 8 dual-cell blocks are fixed, so their per-axis ramps and clamped coordinates are tabulated
-// once for the 8 positions along each axis, and a voxel costs the weight products and the trilinear
-// reads of the blocks that weigh. Same formula as blend(), so the same values.
+// octant the 8 dual-cell blocks are fixed, so per axis and position their ramp weight, clamped sample index
+// and fraction are tabulated once, and a voxel costs the weight products and one trilinear read per block
+// that weighs. Same formula as blend(), so the same values up to float rounding. get(i): atlas texel i.
 template <typename T, typename Get, typename Put>
-void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Put put) const {
+void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Put put,
+                                   const std::vector<std::uint8_t>* mask,
+                                   const std::function<bool(int, int)>* inert) const {
   const glm::ivec3 nb = pyramid_->blockCounts();
   const glm::ivec3 d = pyramid_->geometry().dims;
   constexpr int H = kBlockSize / 2;
+  const std::size_t ax = static_cast<std::size_t>(atlas_.x), axy = ax * static_cast<std::size_t>(atlas_.y);
   auto spacing = [](int L) {
     return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
   };
+  auto texel = [&](int b, const glm::ivec3& s) {
+    const glm::ivec3 t = atlasOffset(b) + s;
+    return static_cast<std::size_t>(t.z) * axy + static_cast<std::size_t>(t.y) * ax +
+           static_cast<std::size_t>(t.x);
+  };
   parallelFor(static_cast<long>(pyramid_->blockCount()) * 8, defaultThreadCount(), nullptr, [&](long item) {
     const int block = static_cast<int>(item / 8), o = static_cast<int>(item % 8);
+    if (mask && !(*mask)[block]) return;
     const glm::ivec3 oct(o & 1, (o >> 1) & 1, (o >> 2) & 1);
     const glm::ivec3 start = pyramid_->blockCoord(block) * kBlockSize + oct * H;
     if (glm::any(glm::greaterThanEqual(start, d))) return;
@@ -261,17 +270,39 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
       idx[c] = pyramid_->blockIndex(bc[c]);
       lev[c] = level(idx[c]);
     }
+    if (inert && *inert) {
+      int lo = 32767, hi = -32768;
+      for (int c = 0; c < 8; ++c)
+        lo = std::min<int>(lo, pyramid_->minimum(idx[c])), hi = std::max<int>(hi, pyramid_->maximum(idx[c]));
+      if ((*inert)(lo, hi)) {
+        for (int z = start.z; z < end.z; ++z)
+          for (int y = start.y; y < end.y; ++y)
+            for (int x = start.x; x < end.x; ++x) put(x, y, z, static_cast<T>(lo));
+        return;
+      }
+    }
     if (std::all_of(lev, lev + 8, [](int l) { return l == 0; })) { // full resolution all around: the voxels
       const int own = (1 - oct.x) | (1 - oct.y) << 1 | (1 - oct.z) << 2;
       for (int z = start.z; z < end.z; ++z)
-        for (int y = start.y; y < end.y; ++y)
+        for (int y = start.y; y < end.y; ++y) {
+          const std::size_t row = texel(idx[own], glm::ivec3(start.x, y, z) - bc[own] * kBlockSize);
           for (int x = start.x; x < end.x; ++x)
-            put(x, y, z, get(idx[own], glm::ivec3(x, y, z) - bc[own] * kBlockSize));
+            put(x, y, z, get(row + static_cast<std::size_t>(x - start.x)));
+        }
       return;
     }
-    float w[8][3][H], q[8][3][H];
+    float w[8][3][H], fr[8][3][H];
+    std::size_t off[8][3][H];
+    std::size_t base[8];
+    bool constant[8]; // one value: an unstored empty block, or a 1^3 level
+    T value[8];
     for (int c = 0; c < 8; ++c) {
       const float f = spacing(lev[c]);
+      const int n = lev[c] == kEmptyLevel ? 1 : samplesPerEdge(lev[c]);
+      constant[c] = n == 1;
+      base[c] = lev[c] == kEmptyLevel ? 0 : texel(idx[c], glm::ivec3(0));
+      if (constant[c]) value[c] = lev[c] == kEmptyLevel ? blockField[idx[c]] : get(base[c]);
+      const std::size_t stride[3] = {1, ax, axy};
       for (int a = 0; a < 3; ++a) {
         const int bit = (c >> a) & 1, other = c ^ (1 << a);
         const float lo = bc[c][a] * kBlockSize + 0.5f * f - 0.5f,
@@ -281,13 +312,17 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
         const float gapHi = bit ? lo : bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
         for (int t = 0; t < H; ++t) {
           const float p = static_cast<float>(start[a] + t);
-          q[c][a][t] = std::clamp(p, lo, hi);
           if (bc[c][a] == bc[other][a])
             w[c][a][t] = bit ? 0.0f : 1.0f;
           else {
             const float r = std::clamp((p - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
             w[c][a][t] = bit ? r : 1.0f - r;
           }
+          if (constant[c]) continue;
+          const float sp = (std::clamp(p, lo, hi) - bc[c][a] * kBlockSize + 0.5f) / f - 0.5f;
+          const int s0 = std::clamp(static_cast<int>(std::floor(sp)), 0, n - 2);
+          fr[c][a][t] = sp - s0;
+          off[c][a][t] = static_cast<std::size_t>(s0) * stride[a];
         }
       }
     }
@@ -301,29 +336,18 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
             const float wc = w[c][0][tx] * w[c][1][ty] * w[c][2][tz];
             if (wc <= 0.0f) continue;
             wsum += wc;
-            if (lev[c] == kEmptyLevel) {
-              sum += wc * blockField[idx[c]];
+            if (constant[c]) {
+              sum += wc * value[c];
               continue;
             }
-            const int n = samplesPerEdge(lev[c]);
-            if (n == 1) {
-              sum += wc * get(idx[c], glm::ivec3(0));
-              continue;
-            }
-            const float f = spacing(lev[c]);
-            const glm::vec3 s =
-                (glm::vec3(q[c][0][tx], q[c][1][ty], q[c][2][tz]) - glm::vec3(bc[c] * kBlockSize) + 0.5f) /
-                    f -
-                0.5f;
-            const glm::ivec3 s0 = glm::clamp(glm::ivec3(glm::floor(s)), glm::ivec3(0), glm::ivec3(n - 2));
-            const glm::vec3 fr = s - glm::vec3(s0);
-            T v{};
-            for (int k = 0; k < 8; ++k) {
-              const glm::ivec3 e(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-              const float wk = (e.x ? fr.x : 1 - fr.x) * (e.y ? fr.y : 1 - fr.y) * (e.z ? fr.z : 1 - fr.z);
-              if (wk != 0.0f) v += wk * get(idx[c], s0 + e);
-            }
-            sum += wc * v;
+            const std::size_t i = base[c] + off[c][0][tx] + off[c][1][ty] + off[c][2][tz];
+            const float fx = fr[c][0][tx], fy = fr[c][1][ty], fz = fr[c][2][tz];
+            const T c00 = get(i) + fx * (get(i + 1) - get(i)),
+                    c10 = get(i + ax) + fx * (get(i + ax + 1) - get(i + ax));
+            const T c01 = get(i + axy) + fx * (get(i + axy + 1) - get(i + axy)),
+                    c11 = get(i + axy + ax) + fx * (get(i + axy + ax + 1) - get(i + axy + ax));
+            const T c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+            sum += wc * (c0 + fz * (c1 - c0));
           }
           put(x, y, z, wsum > 0.0f ? sum / wsum : blockField[block]);
         }
@@ -333,24 +357,31 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
 Volume PackedVolume::reconstruct() const {
   Volume out(pyramid_->geometry());
   reconstructWith<float>(
-      blockValueF_,
-      [&](int b, const glm::ivec3& s) {
-        const glm::ivec3 t = atlasOffset(b) + s;
-        return static_cast<float>(data_[(static_cast<std::size_t>(t.z) * atlas_.y + t.y) * atlas_.x + t.x]);
-      },
+      blockValueF_, [&](std::size_t i) { return static_cast<float>(data_[i]); },
       [&](int x, int y, int z, float v) { out.at(x, y, z) = static_cast<std::int16_t>(std::lround(v)); });
   return out;
+}
+
+void PackedVolume::reconstructBlocks(const std::vector<std::uint8_t>& mask, std::int16_t* origin,
+                                     std::size_t rowStride, std::size_t planeStride,
+                                     const std::function<bool(int, int)>& inert) const {
+  if (static_cast<int>(mask.size()) != pyramid_->blockCount())
+    throw Error(
+        cat("reconstructBlocks: mask of ", mask.size(), " blocks, expected ", pyramid_->blockCount()));
+  reconstructWith<float>(
+      blockValueF_, [&](std::size_t i) { return static_cast<float>(data_[i]); },
+      [&](int x, int y, int z, float v) {
+        origin[static_cast<std::size_t>(x) + y * rowStride + z * planeStride] =
+            static_cast<std::int16_t>(std::lround(v));
+      },
+      &mask, &inert);
 }
 
 LightVolume PackedVolume::reconstructField(const std::vector<glm::vec3>& field,
                                            const std::vector<glm::vec3>& blockField) const {
   LightVolume out(pyramid_->geometry());
   reconstructWith<glm::vec3>(
-      blockField,
-      [&](int b, const glm::ivec3& s) {
-        const glm::ivec3 t = atlasOffset(b) + s;
-        return field[(static_cast<std::size_t>(t.z) * atlas_.y + t.y) * atlas_.x + t.x];
-      },
+      blockField, [&](std::size_t i) { return field[i]; },
       [&](int x, int y, int z, const glm::vec3& v) { out.at(x, y, z) = v; });
   return out;
 }

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace lao {
@@ -52,6 +53,12 @@ public:
 
   // The interblock-interpolated field sampled at every voxel of the CT grid (rounded to int16).
   Volume reconstruct() const;
+  // The same at the voxels of the blocks whose mask entry is set, voxel (x, y, z) written to
+  // origin[x + y * rowStride + z * planeStride]; the other voxels are left as they are. inert(lo, hi): the
+  // caller cannot tell values in [lo, hi] apart (e.g. all transparent), so a block octant whose blend can
+  // only give such values (the union of its 8 blocks' [min, max]) is filled with lo instead.
+  void reconstructBlocks(const std::vector<std::uint8_t>& mask, std::int16_t* origin, std::size_t rowStride,
+                         std::size_t planeStride, const std::function<bool(int, int)>& inert = {}) const;
   // The same for a per-texel field (the light atlas), on the CT grid.
   LightVolume reconstructField(const std::vector<glm::vec3>& atlasField,
                                const std::vector<glm::vec3>& blockField) const;
@@ -63,7 +70,9 @@ private:
   template <typename T, typename Get>
   T blend(const glm::vec3& p, const std::vector<T>& blockField, Get get) const;
   template <typename T, typename Get, typename Put>
-  void reconstructWith(const std::vector<T>& blockField, Get get, Put put) const;
+  void reconstructWith(const std::vector<T>& blockField, Get get, Put put,
+                       const std::vector<std::uint8_t>* mask = nullptr,
+                       const std::function<bool(int, int)>* inert = nullptr) const;
 
   const BlockPyramid* pyramid_;
   glm::ivec3 atlas_{0};

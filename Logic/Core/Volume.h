@@ -3,6 +3,7 @@
 // physical = origin + direction * (spacing .* index), in LPS patient coordinates (mm). Slicer shows RAS:
 // RAS = diag(-1,-1,1) * LPS; the NRRD writer records "space: left-posterior-superior" so Slicer converts.
 #include "Error.h"
+#include "LargeBuffer.h"
 
 #include <glm/glm.hpp>
 
@@ -41,7 +42,9 @@ template <typename T> struct Image {
   std::vector<T> voxels; // i fastest, then j, then k
 
   Image() = default;
-  explicit Image(const Geometry& g, const T& fill = T{}) : geometry(g), voxels(g.voxelCount(), fill) {}
+  explicit Image(const Geometry& g, const T& fill = T{}) : geometry(g) {
+    assignLarge(voxels, g.voxelCount(), fill);
+  }
 
   std::size_t index(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * geometry.dims.y + j) * geometry.dims.x + i;

@@ -265,3 +265,21 @@ TEST(LAOReference, RemovedVoxelsNextToTheCutTakeTheCutsLight) {
   EXPECT_NEAR(removed.x, kept.x, 0.15);                   // close to its kept neighbour (one voxel apart)
   EXPECT_EQ(lao.result().at(3, 12, 12), glm::vec3(1.0f)); // far from the cut: never read
 }
+
+// The row kernel's padded copy: every voxel in place, the padding layer the nearest voxel, the range kept.
+TEST(PaddedField, CopiesVoxelsAndReplicatesTheBorder) {
+  Geometry g;
+  g.dims = {5, 4, 3};
+  const Volume v = test::makeVolume(g, [](const glm::dvec3& p) { return p.x + 10 * p.y + 100 * p.z - 50; });
+  const PaddedField f(v);
+  EXPECT_EQ(f.range().lo, -50);
+  EXPECT_EQ(f.range().hi, 4 + 30 + 200 - 50);
+  for (int z = -1; z <= g.dims.z; ++z)
+    for (int y = -1; y <= g.dims.y; ++y)
+      for (int x = -1; x <= g.dims.x; ++x)
+        ASSERT_EQ(f.data()[f.index(x, y, z)],
+                  v.at(std::clamp(x, 0, 4), std::clamp(y, 0, 3), std::clamp(z, 0, 2)))
+            << x << "," << y << "," << z;
+  const PaddedField empty(g, {0, 0});
+  for (std::size_t i = 0; i < 7 * 6 * 5; ++i) ASSERT_EQ(empty.data()[i], 0);
+}

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
 
 using namespace lao;
@@ -246,5 +247,43 @@ TEST(InterblockInterpolation, ReconstructionEqualsSamplingAtVoxels) {
           worst =
               std::max(worst, std::abs(r.at(i, j, k) - static_cast<double>(pv.sample(glm::vec3(i, j, k)))));
     EXPECT_LE(worst, 0.5 + 1e-3) << "seed " << seed; // int16 rounding only
+  }
+}
+
+// Partial reconstruction (the LAO fast path): the masked blocks get exactly the full reconstruction, the
+// others stay untouched; an octant the caller calls inert may be filled instead, but only with a value of
+// the inert set where the blend would have given one too.
+TEST(InterblockInterpolation, PartialReconstructionFillsOnlyMaskedBlocks) {
+  Volume v = smoothVolume();
+  for (int k = 0; k < v.dims().z; ++k) // a low region (air-like) over the first blocks along x
+    for (int j = 0; j < v.dims().y; ++j)
+      for (int i = 0; i < 20; ++i) v.at(i, j, k) = static_cast<std::int16_t>(v.at(i, j, k) / 4 - 1000);
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, randomLevels(py, 31, true));
+  const Volume full = pv.reconstruct();
+  std::vector<std::uint8_t> mask(py.blockCount(), 0);
+  for (int b = 0; b < py.blockCount(); b += 2) mask[b] = 1;
+  const glm::ivec3 d = v.dims();
+  const auto blockOf = [&](int i, int j, int k) { return py.blockIndex(glm::ivec3(i, j, k) / kBlockSize); };
+  const auto inertSet = [](int lo, int hi) { return hi <= -150; }; // say: values up to -150 look alike
+  for (bool useInert : {false, true}) {
+    std::vector<std::int16_t> out(v.voxels.size(), 12345);
+    const std::function<bool(int, int)> inert = useInert ? std::function<bool(int, int)>(inertSet) : nullptr;
+    pv.reconstructBlocks(mask, out.data(), static_cast<std::size_t>(d.x), static_cast<std::size_t>(d.x) * d.y,
+                         inert);
+    long filled = 0;
+    for (int k = 0; k < d.z; ++k)
+      for (int j = 0; j < d.y; ++j)
+        for (int i = 0; i < d.x; ++i) {
+          const std::int16_t got = out[v.index(i, j, k)], want = full.at(i, j, k);
+          if (!mask[blockOf(i, j, k)]) {
+            ASSERT_EQ(got, 12345) << "voxel " << i << "," << j << "," << k << " outside the mask was written";
+          } else if (got != want) {
+            ASSERT_TRUE(useInert) << "voxel " << i << "," << j << "," << k;
+            ASSERT_TRUE(got <= -150 && want <= -150) << "voxel " << i << "," << j << "," << k;
+            ++filled;
+          }
+        }
+    if (useInert) EXPECT_GT(filled, 0) << "no octant was inert: the case is not exercised";
   }
 }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 using namespace lao;
@@ -184,4 +185,56 @@ TEST(PackedRender, ReducedLODStaysCloseAndTakesFewerSamples) {
   EXPECT_GE(psnr(renderPacked(reduced, vp, p, nullptr, cam, rs, nullptr, true), b), 40.0);
   EXPECT_LT(sr.samples, sf.samples);
   EXPECT_LE(sf.samples, sv.samples);
+}
+
+// The fast method computes light only for the texels a visible cell can read (PackedLAOPlan.h): setting
+// every other texel to black changes no pixel, for TF-driven and random block levels, with and without a
+// cropping clip plane, from several views. Sparse isolated dots make every visible cell stand alone, so a
+// texel window one voxel too short shows.
+TEST(PackedLAO, SkippedTexelsAreNeverSeen) {
+  std::mt19937 dots(3);
+  const Volume v = test::makeVolume(test::cube(40), [&](const glm::dvec3& q) {
+    const double blob = 1000.0 * std::clamp(7.0 - glm::length(q - glm::dvec3(14, 18, 20)), -1.0, 1.0);
+    return dots() % 100 == 0 ? 1000.0 : blob;
+  });
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const BlockPyramid py(v);
+  for (int variant = 0; variant < 4; ++variant) {
+    LAOParameters p = params();
+    if (variant & 1) p.clipPlanes.push_back({glm::dvec3(15.5, 0, 0), glm::dvec3(1, 0, 0)}); // keep x >= 15.5
+    std::vector<std::uint8_t> levels;
+    if (variant < 2) {
+      LODSettings st;
+      st.budgetBytes = selectLOD(py, vp, p, {}).bytes / 3;
+      levels = selectLOD(py, vp, p, st).level;
+    } else {
+      std::mt19937 rng(7u + variant);
+      for (int b = 0; b < py.blockCount(); ++b) levels.push_back(static_cast<std::uint8_t>(rng() % 3));
+    }
+    const PackedVolume pv(py, levels);
+    PackedLAO lao(pv, vp, p);
+    ASSERT_TRUE(lao.computeAll());
+    const std::vector<std::uint8_t> computed = lao.computedMask();
+    std::vector<glm::vec3> atlas = lao.atlasLight(), block = lao.blockLight();
+    const std::size_t used = static_cast<std::size_t>(std::count(computed.begin(), computed.end(), 1));
+    ASSERT_GT(used, 0u);
+    std::size_t dark = 0;
+    for (std::size_t i = 0; i < computed.size(); ++i)
+      if (!computed[i]) {
+        (i < atlas.size() ? atlas[i] : block[i - atlas.size()]) = glm::vec3(0.0f);
+        ++dark;
+      }
+    ASSERT_GT(dark, 0u) << "variant " << variant << ": nothing skipped, the test would prove nothing";
+    RenderSettings rs;
+    rs.width = rs.height = 48;
+    rs.shading = Shading::LAO;
+    const PackedRenderer a(pv, vp, p, lao.atlasLight(), lao.blockLight()), b(pv, vp, p, atlas, block);
+    for (ViewPreset view : {ViewPreset::Anterior, ViewPreset::Left, ViewPreset::Superior})
+      for (Projection proj : {Projection::Orthographic, Projection::Perspective}) {
+        const Camera cam = Camera::fromView(view, v.geometry, proj);
+        const RGBImage ia = a.render(cam, rs), ib = b.render(cam, rs);
+        EXPECT_EQ(ia.rgb, ib.rgb) << "variant " << variant << ", view " << toString(view);
+        EXPECT_GT(std::count_if(ia.rgb.begin(), ia.rgb.end(), [](std::uint8_t c) { return c > 0; }), 30);
+      }
+  }
 }

@@ -1,0 +1,276 @@
+#include "PackedLAOPlan.h"
+
+#include "Classification.h"
+#include "Parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lao {
+
+using namespace multires;
+
+namespace {
+
+// Distance between a block's samples in voxels (an empty, unstored block stands for one constant).
+float spacingOf(const PackedVolume& pv, int b) {
+  const int L = pv.level(b);
+  return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
+}
+
+std::vector<std::uint8_t> dilate(const BlockPyramid& py, const std::vector<std::uint8_t>& in,
+                                 const glm::ivec3& reach) {
+  const glm::ivec3 nb = py.blockCounts();
+  std::vector<std::uint8_t> out(in.size(), 0);
+  for (int b = 0; b < py.blockCount(); ++b) {
+    if (!in[b]) continue;
+    const glm::ivec3 c = py.blockCoord(b), lo = glm::max(c - reach, glm::ivec3(0)),
+                     hi = glm::min(c + reach, nb - 1);
+    for (int z = lo.z; z <= hi.z; ++z)
+      for (int y = lo.y; y <= hi.y; ++y)
+        for (int x = lo.x; x <= hi.x; ++x) out[py.blockIndex({x, y, z})] = 1;
+  }
+  return out;
+}
+
+// Per texel along one axis of a block: where it sits, and the voxels whose cells it weighs in. Inside a
+// block a texel weighs in within one sample spacing f; the first and last texel also across the gap to the
+// neighbour's hull, (f + f_neighbour) / 2 (the coarsest neighbour of that side, diagonals included).
+struct AxisWindows {
+  std::vector<float> centre;
+  std::vector<int> lo, hi; // voxel window, empty when lo > hi
+  float reach = 0.0f;      // largest reach on this axis
+};
+
+AxisWindows axisWindows(const PackedVolume& pv, int block, int axis, int n, float f) {
+  const BlockPyramid& py = pv.pyramid();
+  const glm::ivec3 nb = py.blockCounts(), bc = py.blockCoord(block);
+  const int d = py.geometry().dims[axis];
+  auto sideSpacing = [&](int side) { // coarsest spacing of the 9 blocks on that side, 0 at the volume edge
+    const int at = bc[axis] + side;
+    if (at < 0 || at >= nb[axis]) return 0.0f;
+    float s = 0.0f;
+    for (int u = -1; u <= 1; ++u)
+      for (int v = -1; v <= 1; ++v) {
+        glm::ivec3 q = bc;
+        q[axis] = at;
+        q[(axis + 1) % 3] += u;
+        q[(axis + 2) % 3] += v;
+        q = glm::clamp(q, glm::ivec3(0), nb - 1);
+        s = std::max(s, spacingOf(pv, py.blockIndex(q)));
+      }
+    return s;
+  };
+  const float below = sideSpacing(-1), above = sideSpacing(1);
+  AxisWindows w;
+  const float o = static_cast<float>(bc[axis] * kBlockSize);
+  for (int j = 0; j < n; ++j) {
+    const float c = o + (j + 0.5f) * f - 0.5f;
+    const float rlo = j > 0 || below == 0.0f ? f : 0.5f * (f + below);
+    const float rhi = j < n - 1 || above == 0.0f ? f : 0.5f * (f + above);
+    // Cells [v, v + 1] inside the volume that meet the open interval (c - rlo, c + rhi), as voxel corners.
+    const int cellLo = std::max(0, static_cast<int>(std::floor(c - rlo - 1.0f)) + 1);
+    const int cellHi = std::min(d - 2, static_cast<int>(std::ceil(c + rhi)) - 1);
+    w.centre.push_back(c);
+    w.lo.push_back(cellLo);
+    w.hi.push_back(cellLo > cellHi ? cellLo - 1 : cellHi + 1);
+    w.reach = std::max({w.reach, rlo, rhi});
+  }
+  return w;
+}
+
+struct BlockPlan {
+  std::vector<LAOReference::Run> runs;
+  std::vector<std::size_t> slots;
+  glm::vec3 lo{1e30f}, hi{-1e30f}; // bounding box of the points
+};
+
+} // namespace
+
+PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
+                            const PackedLAOSetup& setup) {
+  const BlockPyramid& py = pv.pyramid();
+  const Geometry& g = py.geometry();
+  const glm::ivec3 d = g.dims, nb = py.blockCounts();
+  const int blocks = py.blockCount();
+  PackedLAOPlan plan;
+  plan.field = PaddedField(g, {setup.huLo, setup.huHi});
+  const std::size_t px = static_cast<std::size_t>(d.x) + 2, pxy = px * (static_cast<std::size_t>(d.y) + 2);
+  std::int16_t* origin = plan.field.data() + plan.field.index(0, 0, 0);
+
+  // Per HU: visible (main opacity > 0), and active (visible, or optical depth or emission in the LAO pass).
+  const int span = setup.huHi - setup.huLo;
+  std::vector<int> visiblePrefix(static_cast<std::size_t>(span) + 2, 0), activePrefix = visiblePrefix;
+  for (int hu = setup.huLo; hu <= setup.huHi; ++hu) {
+    const int i = hu - setup.huLo;
+    const bool visible = vp.scalarOpacity.evaluate(hu) > 0.0;
+    visiblePrefix[i + 1] = visiblePrefix[i] + visible;
+    activePrefix[i + 1] =
+        activePrefix[i] + (visible || setup.tau[i] > 0.0f || setup.emission[i] != glm::vec3(0.0f));
+  }
+  auto any = [&](const std::vector<int>& prefix, int lo, int hi) {
+    lo = std::clamp(lo - setup.huLo, 0, span);
+    hi = std::clamp(hi - setup.huLo, 0, span);
+    return lo <= hi && prefix[hi + 1] - prefix[lo] > 0;
+  };
+
+  // Blocks whose texels may need light: not empty with only empty neighbours, and visible values near
+  // them. A texel's window stays within its block's 26 neighbours, whose voxels blend samples of their own
+  // neighbours: the values there lie in the union of [min, max] over the 5^3 blocks around.
+  std::vector<std::uint8_t> traced(blocks, 0);
+  for (int b = 0; b < blocks; ++b) {
+    const glm::ivec3 c = py.blockCoord(b);
+    bool nonEmptyNear = false;
+    int lo = 32767, hi = -32768;
+    for (int dz = -2; dz <= 2; ++dz)
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const glm::ivec3 q = c + glm::ivec3(dx, dy, dz);
+          if (glm::any(glm::lessThan(q, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(q, nb))) continue;
+          const int o = py.blockIndex(q);
+          lo = std::min<int>(lo, py.minimum(o));
+          hi = std::max<int>(hi, py.maximum(o));
+          nonEmptyNear =
+              nonEmptyNear || (std::abs(dx) <= 1 && std::abs(dy) <= 1 && std::abs(dz) <= 1 && !pv.empty(o));
+        }
+    traced[b] = nonEmptyNear && any(visiblePrefix, lo, hi);
+  }
+  // The visibility windows reach at most 17 voxels past a block: the field of its neighbours. Octants that
+  // can only hold inert values (no opacity, depth or emission) need no blend: any of those values will do.
+  const std::function<bool(int, int)> inert = [&](int lo, int hi) { return !any(activePrefix, lo, hi); };
+  plan.reconstructed = dilate(py, traced, glm::ivec3(1));
+  pv.reconstructBlocks(plan.reconstructed, origin, px, pxy, inert);
+  const std::vector<glm::vec4>& clip = setup.clipIndex;
+  const std::size_t atlasTexels = pv.atlas().size();
+  const glm::ivec3 as = pv.atlasSize();
+  const glm::vec3 last(d - 1);
+
+  std::vector<int> tracedList;
+  for (int b = 0; b < blocks; ++b)
+    if (traced[b]) tracedList.push_back(b);
+  std::vector<BlockPlan> perBlock(tracedList.size());
+  parallelFor(static_cast<long>(tracedList.size()), defaultThreadCount(), nullptr, [&](long item) {
+    const int b = tracedList[item];
+    const int L = pv.level(b);
+    const int n = samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
+    const float f = static_cast<float>(kBlockSize) / n;
+    const AxisWindows w[3] = {axisWindows(pv, b, 0, n, f), axisWindows(pv, b, 1, n, f),
+                              axisWindows(pv, b, 2, n, f)};
+    // Separable min/max of the field over each texel's window box: x, then y, then z.
+    const int y0 = *std::min_element(w[1].lo.begin(), w[1].lo.end()),
+              y1 = *std::max_element(w[1].hi.begin(), w[1].hi.end());
+    const int z0 = *std::min_element(w[2].lo.begin(), w[2].lo.end()),
+              z1 = *std::max_element(w[2].hi.begin(), w[2].hi.end());
+    if (y1 < y0 || z1 < z0) return;
+    const int ny = y1 - y0 + 1, nz = z1 - z0 + 1;
+    thread_local std::vector<std::int16_t> lo1, hi1, lo2, hi2;
+    lo1.assign(static_cast<std::size_t>(n) * ny * nz, 32767);
+    hi1.assign(lo1.size(), -32768);
+    for (int z = z0; z <= z1; ++z)
+      for (int y = y0; y <= y1; ++y) {
+        const std::int16_t* row =
+            origin + static_cast<std::size_t>(z) * pxy + static_cast<std::size_t>(y) * px;
+        for (int j = 0; j < n; ++j) {
+          std::int16_t mn = 32767, mx = -32768;
+          for (int x = w[0].lo[j]; x <= w[0].hi[j]; ++x) mn = std::min(mn, row[x]), mx = std::max(mx, row[x]);
+          const std::size_t at = (static_cast<std::size_t>(z - z0) * ny + (y - y0)) * n + j;
+          lo1[at] = mn;
+          hi1[at] = mx;
+        }
+      }
+    lo2.assign(static_cast<std::size_t>(n) * n * nz, 32767);
+    hi2.assign(lo2.size(), -32768);
+    for (int z = 0; z < nz; ++z)
+      for (int k = 0; k < n; ++k)
+        for (int y = w[1].lo[k]; y <= w[1].hi[k]; ++y)
+          for (int j = 0; j < n; ++j) {
+            const std::size_t from = (static_cast<std::size_t>(z) * ny + (y - y0)) * n + j,
+                              to = (static_cast<std::size_t>(z) * n + k) * n + j;
+            lo2[to] = std::min(lo2[to], lo1[from]);
+            hi2[to] = std::max(hi2[to], hi1[from]);
+          }
+    BlockPlan& out = perBlock[item];
+    const bool stored = L != kEmptyLevel;
+    const glm::ivec3 at = stored ? pv.atlasOffset(b) : glm::ivec3(0);
+    auto addPoint = [&](const glm::vec3& pt, int count, std::size_t slot0) {
+      out.runs.push_back({pt, count, static_cast<int>(f), 0});
+      out.slots.push_back(slot0);
+      out.lo = glm::min(out.lo, pt);
+      out.hi = glm::max(out.hi, pt + glm::vec3(f * (count - 1), 0.0f, 0.0f));
+    };
+    const float reach = std::max({w[0].reach, w[1].reach, w[2].reach});
+    for (int l = 0; l < n; ++l)
+      for (int k = 0; k < n; ++k) {
+        int runStart = -1;
+        auto flush = [&](int end) {
+          if (runStart < 0) return;
+          const std::size_t slot =
+              stored ? (static_cast<std::size_t>(at.z + l) * as.y + at.y + k) * as.x + at.x + runStart
+                     : atlasTexels + b;
+          addPoint(glm::vec3(w[0].centre[runStart], std::min(w[1].centre[k], last.y),
+                             std::min(w[2].centre[l], last.z)),
+                   end - runStart, slot);
+          runStart = -1;
+        };
+        for (int j = 0; j < n; ++j) {
+          std::int16_t mn = 32767, mx = -32768;
+          for (int z = w[2].lo[l]; z <= w[2].hi[l]; ++z) {
+            const std::size_t from = (static_cast<std::size_t>(z - z0) * n + k) * n + j;
+            mn = std::min(mn, lo2[from]);
+            mx = std::max(mx, hi2[from]);
+          }
+          const bool needed = mn <= mx && any(visiblePrefix, mn, mx);
+          const glm::vec3 c(w[0].centre[j], w[1].centre[k], w[2].centre[l]);
+          const glm::vec3 pt = glm::min(c, last); // edge-block texels past the volume: nearest point inside
+          bool removed = false;
+          for (const glm::vec4& q : clip) removed = removed || glm::dot(glm::vec3(q), pt) + q.w < 0.0f;
+          if (!needed || removed || pt.x != c.x) {
+            flush(j);
+            if (!needed) continue;
+            const std::size_t slot =
+                stored ? (static_cast<std::size_t>(at.z + l) * as.y + at.y + k) * as.x + at.x + j
+                       : atlasTexels + b;
+            if (!removed)
+              addPoint(pt, 1, slot);
+            else if (nearKept(clip, pt, reach))
+              addPoint(projectToKept(clip, pt), 1, slot);
+            continue;
+          }
+          if (runStart < 0) runStart = j;
+        }
+        flush(n);
+      }
+  });
+
+  // The rays read the field up to R from each point (plus the far corner of the last cell).
+  std::vector<std::uint8_t> rays(blocks, 0);
+  std::size_t runCount = 0;
+  for (const BlockPlan& bp : perBlock) runCount += bp.runs.size();
+  plan.runs.reserve(runCount);
+  plan.slots.reserve(runCount);
+  const glm::vec3 rayReach = glm::vec3(glm::dvec3(p.radius) / g.spacing) + 1.0f;
+  for (std::size_t i = 0; i < tracedList.size(); ++i) {
+    BlockPlan& bp = perBlock[i];
+    if (bp.runs.empty()) continue;
+    const glm::ivec3 lo =
+        glm::clamp(glm::ivec3(glm::floor(glm::max(bp.lo - rayReach, glm::vec3(0.0f)))) / kBlockSize,
+                   glm::ivec3(0), nb - 1);
+    const glm::ivec3 hi = glm::clamp(glm::ivec3(glm::ceil(glm::min(bp.hi + rayReach, last))) / kBlockSize,
+                                     glm::ivec3(0), nb - 1);
+    for (int z = lo.z; z <= hi.z; ++z)
+      for (int y = lo.y; y <= hi.y; ++y)
+        for (int x = lo.x; x <= hi.x; ++x) {
+          const int q = py.blockIndex({x, y, z});
+          if (!plan.reconstructed[q]) rays[q] = 1;
+        }
+    plan.runs.insert(plan.runs.end(), bp.runs.begin(), bp.runs.end()); // offsets: set by the engine
+    plan.slots.insert(plan.slots.end(), bp.slots.begin(), bp.slots.end());
+    bp = BlockPlan();
+  }
+  pv.reconstructBlocks(rays, origin, px, pxy, inert);
+  for (int b = 0; b < blocks; ++b) plan.reconstructed[b] |= rays[b];
+  plan.field.replicateBorder();
+  return plan;
+}
+
+} // namespace lao

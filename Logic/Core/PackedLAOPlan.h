@@ -1,0 +1,27 @@
+#pragma once
+// The work of the packed LAO fast method (PackedLAOMethod::Fast): which texels need light, and the
+// interblock field their rays read, reconstructed on the CT grid only where they read it.
+#include "LAOReference.h"
+#include "PackedLAO.h"
+
+#include <vector>
+
+namespace lao {
+
+struct PackedLAOPlan {
+  PaddedField field;                   // interblock field, filled in the blocks of `reconstructed`
+  std::vector<LAOReference::Run> runs; // texel rows (points 2^L voxels apart) and single points
+  // Per run: the slot of its first point (atlas texel, or atlas size + block for an unstored block); the
+  // points of a row are consecutive texels of the atlas.
+  std::vector<std::size_t> slots;
+  std::vector<std::uint8_t> reconstructed; // per block: the field was reconstructed there
+};
+
+// A texel needs light when some visible cell (a cell whose corner range has non-zero opacity: what the
+// renderer can see) lies where the texel weighs in the interblock interpolation; the others keep 1, like
+// the voxels the reference skips. Removed texels (cropped mode) within that reach of the kept region take
+// the light of their projection onto the cut; farther ones are skipped.
+PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
+                            const PackedLAOSetup& setup);
+
+} // namespace lao
