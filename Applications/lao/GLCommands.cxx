@@ -75,18 +75,20 @@ bool renderOnGL(const Volume& ct, const Setup& s, const RenderSettings& rs, cons
                 RGBImage* img, double* seconds) {
   const auto context = contextFor(s);
   if (!context) return false;
+  const gl::GLVolumeTexture volume(ct); // one upload, read by both passes
   std::unique_ptr<gl::GLLAOPass> light;
   if (needLight) {
     const auto t0 = std::chrono::steady_clock::now();
-    light = std::make_unique<gl::GLLAOPass>(ct, s.preset.volumeProperty, s.preset.lao);
+    light = std::make_unique<gl::GLLAOPass>(volume, s.preset.volumeProperty, s.preset.lao);
     const int n = runDirections(*light, s, "LAO on GL");
     std::cerr << cat("LAO (GL): ", n, " directions in ", secondsSince(t0), " s on ", context->info().renderer,
                      "\n");
   }
-  const gl::GLRenderPass pass(ct, s.preset.volumeProperty, s.preset.lao);
+  const gl::GLRenderPass pass(volume, s.preset.volumeProperty, s.preset.lao);
   const auto t0 = std::chrono::steady_clock::now();
   *img = pass.render(cam, rs, light.get());
   *seconds = secondsSince(t0);
+  if (s.verbose) std::cerr << cat("GL: ", gl::uploadedBytes() / 1048576.0, " MiB uploaded\n");
   return true;
 }
 
@@ -94,18 +96,20 @@ bool renderPackedOnGL(const PackedVolume& pv, const Setup& s, const RenderSettin
                       bool needLight, RGBImage* img, double* seconds) {
   const auto context = contextFor(s);
   if (!context) return false;
+  const gl::GLPackedTextures textures(pv); // one upload, read by both passes
   std::unique_ptr<gl::GLPackedLAOPass> light;
   if (needLight) {
     const auto t0 = std::chrono::steady_clock::now();
-    light = std::make_unique<gl::GLPackedLAOPass>(pv, s.preset.volumeProperty, s.preset.lao);
+    light = std::make_unique<gl::GLPackedLAOPass>(textures, s.preset.volumeProperty, s.preset.lao);
     const int n = runDirections(*light, s, "LAO on GL, packed");
     std::cerr << cat("LAO (GL, packed): ", n, " directions in ", secondsSince(t0), " s on ",
                      context->info().renderer, "\n");
   }
-  const gl::GLRenderPass pass(pv, s.preset.volumeProperty, s.preset.lao);
+  const gl::GLRenderPass pass(textures, s.preset.volumeProperty, s.preset.lao);
   const auto t0 = std::chrono::steady_clock::now();
   *img = pass.render(cam, rs, light.get());
   *seconds = secondsSince(t0);
+  if (s.verbose) std::cerr << cat("GL: ", gl::uploadedBytes() / 1048576.0, " MiB uploaded\n");
   return true;
 }
 

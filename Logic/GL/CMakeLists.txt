@@ -23,6 +23,7 @@ add_library(LAOGL STATIC
   GLLAOPass.cxx
   GLPackedLAOPass.cxx
   GLRenderPass.cxx
+  GLVolumeTextures.cxx
   ${embedded}
 )
 target_include_directories(LAOGL PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

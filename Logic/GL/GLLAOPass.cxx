@@ -15,28 +15,31 @@
 namespace lao::gl {
 
 GLLAOPass::GLLAOPass(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
-    : geometry_(ct.geometry), params_(p) {
-  ct.geometry.validate("GL LAO input volume");
-  const glm::ivec3 d = ct.dims();
-  if (d.x < 2 || d.y < 2 || d.z < 2)
-    throw Error(
-        cat("GL LAO input volume is ", d.x, "x", d.y, "x", d.z, ": expected at least 2 voxels per axis"));
+    : GLLAOPass(std::make_unique<GLVolumeTexture>(ct), vp, p) {}
+
+GLLAOPass::GLLAOPass(std::unique_ptr<GLVolumeTexture> owned, const VolumeProperty& vp, const LAOParameters& p)
+    : GLLAOPass(*owned, vp, p) {
+  owned_ = std::move(owned);
+}
+
+GLLAOPass::GLLAOPass(const GLVolumeTexture& ct, const VolumeProperty& vp, const LAOParameters& p)
+    : ct_(&ct), geometry_(ct.geometry()), params_(p) {
+  const glm::ivec3 d = geometry_.dims;
   vp.validate();
   p.validate();
   if (p.clipMode == ClipMode::Cropped && p.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
     throw Error(cat(p.clipPlanes.size(), " clip planes: the GL pass takes at most ", LAO_MAX_CLIP_PLANES));
-  checkCapabilities(d.x, d.y, d.z);
   dirs_ = rayDirections(p.rayFamily, p.subdivision);
   weights_ = directionalWeights(dirs_, p.weightDirection, p.weightBias);
   // Same discretisation as LAOReference: M equal steps of at most stepFactor x the finest spacing.
   const double length = p.radius - p.offset;
-  const double target =
-      p.stepFactor * std::min({ct.geometry.spacing.x, ct.geometry.spacing.y, ct.geometry.spacing.z});
+  const glm::dvec3& sp = geometry_.spacing;
+  const double target = p.stepFactor * std::min({sp.x, sp.y, sp.z});
   samples_ = std::max(2, static_cast<int>(std::ceil(length / target - 1e-9)) + 1);
   step_ = length / (samples_ - 1);
-  const HURange range = scalarRange(ct);
+  const HURange range = ct.range();
   huLo_ = range.lo;
-  const LookupTable<LAOSample> table = makeLAOTable(vp, p, range, step_, opacityUnitDistance(p, ct.geometry));
+  const LookupTable<LAOSample> table = makeLAOTable(vp, p, range, step_, opacityUnitDistance(p, geometry_));
   std::vector<float> halfT;
   std::vector<glm::vec4> emission;
   for (const LAOSample& e : table.values) {
@@ -45,22 +48,12 @@ GLLAOPass::GLLAOPass(const Volume& ct, const VolumeProperty& vp, const LAOParame
   }
   halfT.push_back(halfT.back()); // spare entry: interpolation at the top HU reads one past it
   emission.push_back(emission.back());
-  clip_ = laoClipPlanesInIndexSpace(p, ct.geometry);
+  clip_ = laoClipPlanesInIndexSpace(p, geometry_);
 
   program_ = computeProgram("lao_full.comp");
-  // Uploads: HU as R16I (exact int16, fetched without filtering), the tables as storage buffers.
-  volume_ = newTexture(GL_TEXTURE_3D);
-  glTextureStorage3D(volume_.id(), 1, GL_R16I, d.x, d.y, d.z);
-  // Integer textures are complete only with NEAREST filtering; texelFetch ignores it otherwise.
-  glTextureParameteri(volume_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(volume_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage3D(volume_.id(), 0, 0, 0, 0, d.x, d.y, d.z, GL_RED_INTEGER, GL_SHORT, ct.voxels.data());
-  halfT_ = newBuffer();
-  glNamedBufferStorage(halfT_.id(), static_cast<GLsizeiptr>(halfT.size() * sizeof(float)), halfT.data(), 0);
-  emission_ = newBuffer();
-  glNamedBufferStorage(emission_.id(), static_cast<GLsizeiptr>(emission.size() * sizeof(glm::vec4)),
-                       emission.data(), 0);
+  // The tables as storage buffers; the volume is the shared texture.
+  halfT_ = uploadBuffer(halfT.data(), halfT.size() * sizeof(float));
+  emission_ = uploadBuffer(emission.data(), emission.size() * sizeof(glm::vec4));
   light_ = newTexture(GL_TEXTURE_3D);
   glTextureStorage3D(light_.id(), 1, GL_RGBA32F, d.x, d.y, d.z);
   glTextureParameteri(light_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // complete without mipmaps
@@ -78,7 +71,7 @@ void GLLAOPass::addDirections(int n) {
   const glm::ivec3 d = geometry_.dims;
   const GLuint prog = program_.id();
   glUseProgram(prog);
-  glBindTextureUnit(0, volume_.id());
+  glBindTextureUnit(0, ct_->id());
   glBindImageTexture(0, light_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, halfT_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());

@@ -18,17 +18,28 @@
 namespace lao::gl {
 
 namespace {
-Texture texture3D(GLenum format, const glm::ivec3& size) {
+Texture lightTexture(const glm::ivec3& size) {
   Texture t = newTexture(GL_TEXTURE_3D);
-  glTextureStorage3D(t.id(), 1, format, size.x, size.y, size.z);
-  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // integer / fetched textures: NEAREST
+  glTextureStorage3D(t.id(), 1, GL_RGBA32F, size.x, size.y, size.z);
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // fetched, never filtered
   glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   return t;
 }
 } // namespace
 
 GLPackedLAOPass::GLPackedLAOPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p)
-    : pv_(pv), params_(p) {
+    : GLPackedLAOPass(std::make_unique<GLPackedTextures>(pv), vp, p) {}
+
+GLPackedLAOPass::GLPackedLAOPass(std::unique_ptr<GLPackedTextures> owned, const VolumeProperty& vp,
+                                 const LAOParameters& p)
+    : GLPackedLAOPass(*owned, vp, p) {
+  owned_ = std::move(owned);
+}
+
+GLPackedLAOPass::GLPackedLAOPass(const GLPackedTextures& textures, const VolumeProperty& vp,
+                                 const LAOParameters& p)
+    : tex_(&textures), pv_(textures.volume()), params_(p) {
+  const PackedVolume& pv = pv_;
   const PackedLAOSetup setup(pv, vp, p); // the CPU passes' discretisation and tables
   if (setup.clipIndex.size() > LAO_MAX_CLIP_PLANES)
     throw Error(cat(p.clipPlanes.size(), " clip planes: the GL pass takes at most ", LAO_MAX_CLIP_PLANES));
@@ -46,26 +57,10 @@ GLPackedLAOPass::GLPackedLAOPass(const PackedVolume& pv, const VolumeProperty& v
   for (const glm::vec3& e : setup.emission) emission4.emplace_back(e, 0.0f);
 
   program_ = computeProgram("lao_packed.comp");
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  atlas_ = texture3D(GL_R16I, as);
-  glTextureSubImage3D(atlas_.id(), 0, 0, 0, 0, as.x, as.y, as.z, GL_RED_INTEGER, GL_SHORT, pv.atlas().data());
-  forward_ = texture3D(GL_RGBA16UI, nb);
-  glTextureSubImage3D(forward_.id(), 0, 0, 0, 0, nb.x, nb.y, nb.z, GL_RGBA_INTEGER, GL_UNSIGNED_SHORT,
-                      pv.forwardIndex().data());
-  const glm::ivec3 cells = pv.cellCount();
-  reverse_ = texture3D(GL_RGBA16UI, cells);
-  glTextureSubImage3D(reverse_.id(), 0, 0, 0, 0, cells.x, cells.y, cells.z, GL_RGBA_INTEGER,
-                      GL_UNSIGNED_SHORT, pv.reverseIndex().data());
-  blockValues_ = texture3D(GL_R16I, nb);
-  glTextureSubImage3D(blockValues_.id(), 0, 0, 0, 0, nb.x, nb.y, nb.z, GL_RED_INTEGER, GL_SHORT,
-                      pv.blockValues().data());
-  tau_ = newBuffer();
-  glNamedBufferStorage(tau_.id(), static_cast<GLsizeiptr>(tau.size() * sizeof(float)), tau.data(), 0);
-  emission_ = newBuffer();
-  glNamedBufferStorage(emission_.id(), static_cast<GLsizeiptr>(emission4.size() * sizeof(glm::vec4)),
-                       emission4.data(), 0);
-  atlasLight_ = texture3D(GL_RGBA32F, as);
-  blockLight_ = texture3D(GL_RGBA32F, nb);
+  tau_ = uploadBuffer(tau.data(), tau.size() * sizeof(float));
+  emission_ = uploadBuffer(emission4.data(), emission4.size() * sizeof(glm::vec4));
+  atlasLight_ = lightTexture(as);
+  blockLight_ = lightTexture(nb);
   const float one[4] = {1, 1, 1, 1}; // unused texels and stored blocks keep 1, as in PackedLAO
   glClearTexImage(atlasLight_.id(), 0, GL_RGBA, GL_FLOAT, one);
   glClearTexImage(blockLight_.id(), 0, GL_RGBA, GL_FLOAT, one);
@@ -82,10 +77,10 @@ void GLPackedLAOPass::addDirections(int n) {
   const GLuint prog = program_.id();
   auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
   glUseProgram(prog);
-  const Texture* inputs[] = {&atlas_, &forward_, &reverse_, &blockValues_};
+  const GLuint inputs[] = {tex_->atlas(), tex_->forwardIndex(), tex_->reverseIndex(), tex_->blockValues()};
   const char* names[] = {"atlas", "forwardIndex", "reverseIndex", "blockValues"};
   for (int u = 0; u < 4; ++u) {
-    glBindTextureUnit(u, inputs[u]->id());
+    glBindTextureUnit(u, inputs[u]);
     glUniform1i(loc(names[u]), u);
   }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, tau_.id());

@@ -5,16 +5,21 @@
 // the atlas), Eq. 9 in RGBA32F images of the atlas and block-grid sizes. Same equations as PackedLAO's
 // exact method; needs a current OpenGL >= 4.3 core context.
 #include "GLObjects.h"
+#include "GLVolumeTextures.h"
 #include "LAOParameters.h"
 #include "PackedVolume.h"
 #include "VolumeProperty.h"
 
+#include <memory>
 #include <vector>
 
 namespace lao::gl {
 
 class GLPackedLAOPass {
 public:
+  // On textures shared with other passes (they must outlive this pass): uploads only the LAO tables.
+  GLPackedLAOPass(const GLPackedTextures& textures, const VolumeProperty& vp, const LAOParameters& p);
+  // Uploading its own copy of pv's textures.
   GLPackedLAOPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p);
 
   int directionCount() const { return static_cast<int>(dirs_.size()); }
@@ -28,6 +33,9 @@ public:
   GLuint blockLightTexture() const { return blockLight_.id(); }
 
 private:
+  GLPackedLAOPass(std::unique_ptr<GLPackedTextures> owned, const VolumeProperty& vp, const LAOParameters& p);
+  std::unique_ptr<GLPackedTextures> owned_;
+  const GLPackedTextures* tex_;
   const PackedVolume& pv_;
   LAOParameters params_;
   std::vector<glm::dvec3> dirs_;
@@ -36,7 +44,7 @@ private:
   int huLo_ = 0, tableSize_ = 0;
   std::vector<glm::vec4> clip_;
   Program program_;
-  Texture atlas_, forward_, reverse_, blockValues_, atlasLight_, blockLight_;
+  Texture atlasLight_, blockLight_;
   Buffer tau_, emission_;
   int done_ = 0;
 };

@@ -12,70 +12,52 @@
 
 namespace lao::gl {
 
-GLRenderPass::GLRenderPass(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
-    : geometry_(ct.geometry), vp_(vp), params_(p) {
-  ct.geometry.validate("GL render input volume");
-  vp.validate();
-  p.validate();
-  const glm::ivec3 d = ct.dims();
-  if (d.x < 2 || d.y < 2 || d.z < 2)
-    throw Error(
-        cat("GL render input volume is ", d.x, "x", d.y, "x", d.z, ": expected at least 2 voxels per axis"));
-  if (p.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
-    throw Error(
-        cat(p.clipPlanes.size(), " clip planes: the GL renderer takes at most ", LAO_MAX_CLIP_PLANES));
-  checkCapabilities(d.x, d.y, d.z);
-  const HURange r = scalarRange(ct);
-  huLo_ = r.lo;
-  huHi_ = r.hi;
+GLRenderPass::GLRenderPass(const GLVolumeTexture& ct, const VolumeProperty& vp, const LAOParameters& p)
+    : ct_(&ct), geometry_(ct.geometry()), vp_(vp), params_(p) {
+  huLo_ = ct.range().lo;
+  huHi_ = ct.range().hi;
+  init();
   program_ = computeProgram("raycast.comp");
-  volume_ = newTexture(GL_TEXTURE_3D);
-  glTextureStorage3D(volume_.id(), 1, GL_R16I, d.x, d.y, d.z);
-  glTextureParameteri(volume_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // integer textures: NEAREST only
-  glTextureParameteri(volume_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage3D(volume_.id(), 0, 0, 0, 0, d.x, d.y, d.z, GL_RED_INTEGER, GL_SHORT, ct.voxels.data());
 }
 
-namespace {
-Texture fetchTexture(GLenum format, const glm::ivec3& size, GLenum pixelFormat, GLenum type,
-                     const void* data) {
-  Texture t = newTexture(GL_TEXTURE_3D);
-  glTextureStorage3D(t.id(), 1, format, size.x, size.y, size.z);
-  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // integer textures: NEAREST only
-  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTextureSubImage3D(t.id(), 0, 0, 0, 0, size.x, size.y, size.z, pixelFormat, type, data);
-  return t;
+GLRenderPass::GLRenderPass(const GLPackedTextures& textures, const VolumeProperty& vp, const LAOParameters& p)
+    : packedTex_(&textures), geometry_(textures.volume().pyramid().geometry()), vp_(vp), params_(p),
+      packed_(true), blocks_(textures.volume().pyramid().blockCounts()) {
+  huLo_ = textures.range().lo;
+  huHi_ = textures.range().hi;
+  init();
+  program_ = computeProgram("raycast.comp", {"LAO_PACKED 1"});
 }
-} // namespace
+
+GLRenderPass::GLRenderPass(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
+    : GLRenderPass(std::make_shared<GLVolumeTexture>(ct), vp, p) {}
 
 GLRenderPass::GLRenderPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p)
-    : geometry_(pv.pyramid().geometry()), vp_(vp), params_(p), packed_(true),
-      blocks_(pv.pyramid().blockCounts()) {
-  vp.validate();
-  p.validate();
-  if (p.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
+    : GLRenderPass(std::make_shared<GLPackedTextures>(pv), vp, p) {}
+
+GLRenderPass::GLRenderPass(std::shared_ptr<GLVolumeTexture> own, const VolumeProperty& vp,
+                           const LAOParameters& p)
+    : GLRenderPass(*own, vp, p) {
+  owned_ = std::move(own);
+}
+
+GLRenderPass::GLRenderPass(std::shared_ptr<GLPackedTextures> own, const VolumeProperty& vp,
+                           const LAOParameters& p)
+    : GLRenderPass(*own, vp, p) {
+  owned_ = std::move(own);
+}
+
+void GLRenderPass::init() {
+  vp_.validate();
+  params_.validate();
+  if (params_.clipPlanes.size() > LAO_MAX_CLIP_PLANES)
     throw Error(
-        cat(p.clipPlanes.size(), " clip planes: the GL renderer takes at most ", LAO_MAX_CLIP_PLANES));
-  const glm::ivec3 as = pv.atlasSize();
-  checkCapabilities(as.x, as.y, as.z);
-  huLo_ = 32767;
-  huHi_ = -32768;
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
-    huLo_ = std::min<int>(huLo_, pv.pyramid().minimum(b)),
-    huHi_ = std::max<int>(huHi_, pv.pyramid().maximum(b));
-  program_ = computeProgram("raycast.comp", {"LAO_PACKED 1"});
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  atlas_ = fetchTexture(GL_R16I, as, GL_RED_INTEGER, GL_SHORT, pv.atlas().data());
-  forward_ = fetchTexture(GL_RGBA16UI, blocks_, GL_RGBA_INTEGER, GL_UNSIGNED_SHORT, pv.forwardIndex().data());
-  reverse_ =
-      fetchTexture(GL_RGBA16UI, pv.cellCount(), GL_RGBA_INTEGER, GL_UNSIGNED_SHORT, pv.reverseIndex().data());
-  values_ = fetchTexture(GL_R16I, blocks_, GL_RED_INTEGER, GL_SHORT, pv.blockValues().data());
+        cat(params_.clipPlanes.size(), " clip planes: the GL renderer takes at most ", LAO_MAX_CLIP_PLANES));
 }
 
 RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s, const GLLAOPass* light) const {
   if (packed_) throw Error("GL render: a packed render pass needs the packed LAO pass's light");
-  glBindTextureUnit(0, volume_.id());
+  glBindTextureUnit(0, ct_->id());
   glUseProgram(program_.id());
   glUniform1i(glGetUniformLocation(program_.id(), "volume"), 0);
   if (light) {
@@ -91,7 +73,8 @@ RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s,
     throw Error("GL render: a full-resolution render pass needs the full-resolution LAO pass's light");
   const GLuint prog = program_.id();
   glUseProgram(prog);
-  const GLuint textures[] = {atlas_.id(), forward_.id(), reverse_.id(), values_.id()};
+  const GLuint textures[] = {packedTex_->atlas(), packedTex_->forwardIndex(), packedTex_->reverseIndex(),
+                             packedTex_->blockValues()};
   const char* names[] = {"atlas", "forwardIndex", "reverseIndex", "blockValues"};
   for (int u = 0; u < 4; ++u) {
     glBindTextureUnit(u, textures[u]);
@@ -113,29 +96,34 @@ RGBImage GLRenderPass::renderImpl(const Camera& camera, const RenderSettings& s,
   const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
   if (useLAO && !haveLight) throw Error(cat("shading '", toString(s.shading), "' needs the GL LAO pass"));
   const RenderContext ctx(geometry_, vp_, params_, {huLo_, huHi_}, s); // the CPU renderer's tables
-  std::vector<glm::vec4> table, emission;
-  for (const RenderSample& e : ctx.table.values) {
-    table.push_back(e.colorOpacity);
-    emission.emplace_back(e.emission, 0.0f);
+  if (s.stepFactor != tableStepFactor_) { // optical depth per step: the tables follow the step factor
+    std::vector<glm::vec4> table, emission;
+    for (const RenderSample& e : ctx.table.values) {
+      table.push_back(e.colorOpacity);
+      emission.emplace_back(e.emission, 0.0f);
+    }
+    table_ = uploadBuffer(table.data(), table.size() * sizeof(glm::vec4));
+    emission_ = uploadBuffer(emission.data(), emission.size() * sizeof(glm::vec4));
+    tableSize_ = static_cast<int>(table.size());
+    tableStepFactor_ = s.stepFactor;
   }
-  Buffer tableBuf = newBuffer(), emissionBuf = newBuffer();
-  glNamedBufferStorage(tableBuf.id(), static_cast<GLsizeiptr>(table.size() * sizeof(glm::vec4)), table.data(),
-                       0);
-  glNamedBufferStorage(emissionBuf.id(), static_cast<GLsizeiptr>(emission.size() * sizeof(glm::vec4)),
-                       emission.data(), 0);
-  Texture image = newTexture(GL_TEXTURE_2D);
-  glTextureStorage2D(image.id(), 1, GL_RGBA32F, s.width, s.height);
+  if (imageSize_ != glm::ivec2(s.width, s.height)) {
+    image_ = newTexture(GL_TEXTURE_2D);
+    glTextureStorage2D(image_.id(), 1, GL_RGBA32F, s.width, s.height);
+    imageSize_ = {s.width, s.height};
+  }
+  const Texture& image = image_;
 
   const GLuint prog = program_.id();
   glUseProgram(prog);
   auto loc = [&](const char* n) { return glGetUniformLocation(prog, n); };
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, tableBuf.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emissionBuf.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, table_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());
   glBindImageTexture(0, image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   const Geometry& g = geometry_;
   glUniform3i(loc("dims"), g.dims.x, g.dims.y, g.dims.z);
   glUniform1i(loc("huLo"), huLo_);
-  glUniform1i(loc("tableSize"), static_cast<int>(table.size()));
+  glUniform1i(loc("tableSize"), tableSize_);
   glUniform2i(loc("size"), s.width, s.height);
   // Camera::ray's frame, in float.
   const glm::dvec3 forward = glm::normalize(camera.focalPoint - camera.position);

@@ -286,3 +286,65 @@ TEST(GLRenderPass, PackedMatchesCPUExactPackedRenderer) {
     EXPECT_GE(db, 45.0) << toString(sh);
   }
 }
+
+// Invalidation levels: a camera change uploads nothing; an LAO-parameter change only the new LAO pass's
+// tables; a TF change the new tables plus the new LOD's atlas and indices, into the shared textures, after
+// which both passes match the CPU on the new layout.
+TEST(GLVolumeTextures, EachChangeUploadsOnlyWhatItInvalidates) {
+  context();
+  const Volume v = blobs(40);
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const LAOParameters p = params();
+  const BlockPyramid py(v);
+  LODSettings st;
+  st.budgetBytes = 250000;
+  const PackedVolume pv(py, selectLOD(py, vp, p, st).level);
+  gl::GLPackedTextures tex(pv);
+  gl::GLPackedLAOPass lao(tex, vp, p);
+  lao.computeAll();
+  const gl::GLRenderPass render(tex, vp, p);
+  RenderSettings rs;
+  rs.width = rs.height = 48;
+  rs.shading = Shading::LAO;
+  render.render(Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective), rs, &lao);
+
+  std::size_t before = gl::uploadedBytes();
+  render.render(Camera::fromView(ViewPreset::Left, v.geometry, Projection::Orthographic), rs, &lao);
+  EXPECT_EQ(gl::uploadedBytes() - before, 0u) << "a camera change uploaded data";
+
+  const std::size_t tableEntries = static_cast<std::size_t>(tex.range().hi - tex.range().lo) + 2;
+  LAOParameters p2 = p;
+  p2.radius = 4.0;
+  before = gl::uploadedBytes();
+  gl::GLPackedLAOPass lao2(tex, vp, p2);
+  EXPECT_EQ(gl::uploadedBytes() - before, tableEntries * (sizeof(float) + 4 * sizeof(float)))
+      << "an LAO-parameter change uploads its depth and emission tables only";
+  lao2.computeAll();
+  before = gl::uploadedBytes();
+  render.render(Camera::fromView(ViewPreset::Left, v.geometry, Projection::Orthographic), rs, &lao2);
+  EXPECT_EQ(gl::uploadedBytes() - before, 0u);
+
+  const VolumeProperty vp2 = test::stepOpacity(950.0, 40.0); // a TF change: only the cores, a new LOD
+  const PackedVolume pv2(py, selectLOD(py, vp2, p, st).level);
+  ASSERT_NE(pv2.forwardIndex(), pv.forwardIndex()) << "the TF change should change the LOD";
+  before = gl::uploadedBytes();
+  tex.update(pv2);
+  EXPECT_EQ(gl::uploadedBytes() - before, pv2.atlas().size() * 2 + pv2.forwardIndex().size() * 8 +
+                                              pv2.reverseIndex().size() * 8 + pv2.blockValues().size() * 2);
+  gl::GLPackedLAOPass lao3(tex, vp2, p);
+  lao3.computeAll();
+  const gl::GLRenderPass render3(tex, vp2, p);
+  PackedLAO cpu(pv2, vp2, p, PackedLAOMethod::Exact);
+  ASSERT_TRUE(cpu.computeAll());
+  std::vector<glm::vec3> atlas, blocks;
+  lao3.download(&atlas, &blocks);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < atlas.size(); ++i)
+    worst = std::max(worst, static_cast<double>(glm::length(atlas[i] - cpu.atlasLight()[i])));
+  EXPECT_LE(worst, 1e-3);
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective);
+  const RGBImage a = renderPacked(pv2, vp2, p, &cpu, cam, rs, nullptr, true),
+                 b = render3.render(cam, rs, &lao3);
+  EXPECT_GT(meanLuminance(b, 0, 0, rs.width, rs.height), 3.0) << "empty image";
+  EXPECT_GE(psnr(a, b), 45.0);
+}

@@ -3,7 +3,12 @@
 // (packed, fast method) against the full-resolution reference, render time per frame (512x512) of both
 // (the packed renderer's caches are built once per LAO update and not counted), the light
 // difference |dA| on the CT grid and the PSNR of the packed render against the full-resolution one.
-// Usage: lao-bench-multires [--input DIR|FILE] [--presets a,b] [--budgets 1,0.25,0.1] [--size N] [--slices N]
+// Then the progressive update an interactive caller sees after a TF change (auto LOD under the CLI's
+// default 256 MiB budget, 42 directions, one direction per call): time to the first direction (setup
+// included) and to all 42, packed fast method beside the full-resolution reference. Each runs twice: the
+// first TF change of the process, and a later one (buffers the OS has handed out before are cheap again).
+// Usage: lao-bench-multires [--input DIR|FILE] [--presets a,b] [--budgets 1,0.25,0.1] [--size N]
+//                           [--progressive-presets a,b]
 #include "ImageMetrics.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
@@ -32,7 +37,7 @@ std::vector<std::string> split(const std::string& s) {
 
 int main(int argc, char** argv) {
   std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001",
-              presets = "ct-bone,ct-soft-tissue", budgets = "1,0.25,0.1";
+              presets = "ct-bone,ct-soft-tissue", budgets = "1,0.25,0.1", progressive = "ct-bone";
   int size = 512;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -42,6 +47,8 @@ int main(int argc, char** argv) {
       presets = v;
     else if (a == "--budgets")
       budgets = v;
+    else if (a == "--progressive-presets")
+      progressive = v == "none" ? "" : v;
     else if (a == "--size")
       size = std::stoi(v);
     else {
@@ -100,6 +107,41 @@ int main(int argc, char** argv) {
             name.c_str(), 100.0 * std::stod(b), sel.reduction, lodTime, sel.error, laoFull, laoPacked,
             laoFull / laoPacked, renderFull, renderPackedTime, renderFull / renderPackedTime,
             n ? sum / n : 0.0, psnr(full, img));
+        std::fflush(stdout);
+      }
+    }
+    std::printf(
+        "\nprogressive update after a TF change: auto LOD, 256 MiB budget, 42 directions, one per call\n");
+    std::printf("%-15s %-24s %-6s %9s %11s %9s %9s\n", "preset", "path", "change", "setup_s", "first_dir_s",
+                "all_s", "texels");
+    for (const std::string& name : split(progressive)) {
+      Preset p = findPreset(name);
+      p.lao.rayFamily = RayFamily::IcosahedronVertices;
+      p.lao.subdivision = 1;
+      LODSettings st;
+      st.budgetBytes = std::size_t(256) << 20;
+      for (const char* change : {"first", "later"}) {
+        auto t0 = std::chrono::steady_clock::now();
+        const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
+        const PackedVolume pv(pyramid, sel.level);
+        PackedLAO lao(pv, p.volumeProperty, p.lao);
+        const double setup = since(t0);
+        lao.addDirections(1);
+        const double first = since(t0);
+        while (lao.directionsDone() < lao.directionCount()) lao.addDirections(1);
+        std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %8.2fs %9zu\n", name.c_str(), "packed fast, auto LOD",
+                    change, setup, first, since(t0), lao.texelCount());
+        std::fflush(stdout);
+      }
+      for (const char* change : {"first", "later"}) {
+        auto t0 = std::chrono::steady_clock::now();
+        LAOReference ref(ct, p.volumeProperty, p.lao);
+        const double setup = since(t0);
+        ref.addDirections(1);
+        const double first = since(t0);
+        while (ref.directionsDone() < ref.directionCount()) ref.addDirections(1);
+        std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %8.2fs %9s\n", name.c_str(), "reference, full res",
+                    change, setup, first, since(t0), "-");
         std::fflush(stdout);
       }
     }
