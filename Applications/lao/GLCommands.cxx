@@ -41,16 +41,24 @@ std::unique_ptr<gl::HeadlessContext> contextFor(const Setup& s) {
   }
 }
 
-// Runs the first --progressive (or all) directions of a GL pass, one finished dispatch at a time.
+// Runs the first --progressive (or all) directions of a GL pass: one direction, then as many per call as
+// take about a quarter second (the packed pass stores once per call into its half-float atlas).
 template <typename Pass> int runDirections(Pass& pass, const Setup& s, const std::string& what) {
   const int n = s.progressive ? std::min(s.progressive, pass.directionCount()) : pass.directionCount();
   ProgressBar bar(
       cat(what, " (", n, " of ", pass.directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
-  for (int k = 0; k < n; ++k) {
+  int chunk = 1;
+  while (pass.directionsDone() < n) {
+    const int count = std::min(chunk, n - pass.directionsDone());
     const auto tk = std::chrono::steady_clock::now();
-    pass.step(0.0);
-    if (s.verbose) std::cerr << cat("GL: direction ", k + 1, " in ", secondsSince(tk), " s\n");
-    bar(static_cast<double>(k + 1) / n);
+    pass.addDirections(count);
+    glFinish(); // timing needs the work done, not queued
+    const double seconds = secondsSince(tk);
+    if (s.verbose)
+      std::cerr << cat("GL: directions ", pass.directionsDone() - count + 1, "-", pass.directionsDone(),
+                       " in ", seconds, " s\n");
+    bar(static_cast<double>(pass.directionsDone()) / n);
+    chunk = std::max(1, static_cast<int>(0.25 / std::max(seconds / count, 1e-9)));
   }
   return n;
 }

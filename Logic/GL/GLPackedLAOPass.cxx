@@ -20,8 +20,8 @@ namespace lao::gl {
 namespace {
 Texture lightTexture(const glm::ivec3& size) {
   Texture t = newTexture(GL_TEXTURE_3D);
-  glTextureStorage3D(t.id(), 1, GL_RGBA32F, size.x, size.y, size.z);
-  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST); // fetched, never filtered
+  glTextureStorage3D(t.id(), 1, GL_RGBA16F, size.x, size.y, size.z); // 8 bytes: LODSelection's budget
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);    // fetched, never filtered
   glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   return t;
 }
@@ -58,6 +58,11 @@ GLPackedLAOPass::GLPackedLAOPass(const GLPackedTextures& textures, const VolumeP
 
   program_ = computeProgram("lao_packed.comp");
   tau_ = uploadBuffer(tau.data(), tau.size() * sizeof(float));
+  std::vector<glm::vec4> dirWeight;
+  for (std::size_t k = 0; k < dirs_.size(); ++k)
+    dirWeight.emplace_back(glm::vec3(pv.pyramid().geometry().physicalToIndexVector(dirs_[k])),
+                           static_cast<float>(weights_[k]));
+  directions_ = uploadBuffer(dirWeight.data(), dirWeight.size() * sizeof(glm::vec4));
   emission_ = uploadBuffer(emission4.data(), emission4.size() * sizeof(glm::vec4));
   atlasLight_ = lightTexture(as);
   blockLight_ = lightTexture(nb);
@@ -85,8 +90,9 @@ void GLPackedLAOPass::addDirections(int n) {
   }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, tau_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());
-  glBindImageTexture(0, atlasLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
-  glBindImageTexture(1, blockLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, directions_.id());
+  glBindImageTexture(0, atlasLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA16F);
+  glBindImageTexture(1, blockLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA16F);
   glUniform3i(loc("dims"), g.dims.x, g.dims.y, g.dims.z);
   glUniform3i(loc("blocks"), nb.x, nb.y, nb.z);
   glUniform1i(loc("huLo"), huLo_);
@@ -97,12 +103,12 @@ void GLPackedLAOPass::addDirections(int n) {
   glUniform1f(loc("invUnit"), static_cast<float>(1.0 / unit_));
   glUniform1i(loc("clipCount"), static_cast<int>(clip_.size()));
   if (!clip_.empty()) glUniform4fv(loc("clip"), static_cast<GLsizei>(clip_.size()), glm::value_ptr(clip_[0]));
-  for (int q = 0; q < n; ++q) {
-    const int k = done_ + 1; // Eq. 9
-    glUniform3fv(loc("dir"), 1, glm::value_ptr(glm::vec3(g.physicalToIndexVector(dirs_[done_]))));
-    glUniform1f(loc("weight"), static_cast<float>(weights_[done_]));
-    glUniform1f(loc("keep"), static_cast<float>(k - 1) / k);
-    glUniform1f(loc("add"), 1.0f / k);
+  while (n > 0) {
+    const int count = std::min(n, LAO_MAX_DIRECTIONS_PER_DISPATCH), k0 = done_, k1 = done_ + count;
+    glUniform1i(loc("firstDir"), k0);
+    glUniform1i(loc("dirCount"), count);
+    glUniform1f(loc("keep"), static_cast<float>(k0) / k1); // Eq. 9 over the dispatch's directions
+    glUniform1f(loc("add"), 1.0f / k1);
     glUniform1i(loc("mode"), 0);
     glDispatchCompute((as.x + LAO_LAO_GROUP_X - 1) / LAO_LAO_GROUP_X,
                       (as.y + LAO_LAO_GROUP_Y - 1) / LAO_LAO_GROUP_Y,
@@ -111,16 +117,33 @@ void GLPackedLAOPass::addDirections(int n) {
     glDispatchCompute((nb.x + LAO_LAO_GROUP_X - 1) / LAO_LAO_GROUP_X,
                       (nb.y + LAO_LAO_GROUP_Y - 1) / LAO_LAO_GROUP_Y,
                       (nb.z + LAO_LAO_GROUP_Z - 1) / LAO_LAO_GROUP_Z);
-    // The next direction reads what this one stored (Eq. 9 accumulates in place).
+    // The next dispatch reads what this one stored (Eq. 9 accumulates in place).
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-    ++done_;
+    done_ = k1;
+    n -= count;
   }
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     throw Error(cat("GL packed LAO dispatch failed (GL error 0x", std::hex, e, ")"));
 }
 
 int GLPackedLAOPass::step(double seconds) {
-  return stepWithin(*this, seconds);
+  // Directions per dispatch from the last dispatch's time per direction, so that few half-float stores
+  // are made and the budget is kept (at least one direction while any remain).
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  int ran = 0, count = 1;
+  while (done_ < directionCount()) {
+    const double before = elapsed();
+    addDirections(count);
+    glFinish(); // timing needs the work done, not queued
+    ran += count;
+    const double perDirection = (elapsed() - before) / count, left = seconds - elapsed();
+    if (left <= 0.0) break;
+    count =
+        std::clamp(static_cast<int>(left / std::max(perDirection, 1e-9)), 1, LAO_MAX_DIRECTIONS_PER_DISPATCH);
+    if (count * perDirection > left) break;
+  }
+  return ran;
 }
 
 void GLPackedLAOPass::download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const {

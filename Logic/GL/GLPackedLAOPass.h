@@ -1,9 +1,10 @@
 #pragma once
 // The LAO pass on the GPU over the packed multiresolution layout (LAO-method.md, Sec. 4.1-4.2): the atlas,
 // forward index, reverse index and block constants uploaded as PackedVolume lays them out (R16I, RGBA16UI,
-// RGBA16UI, R16I), one direction per dispatch over the atlas texels (and over the blocks that are not in
-// the atlas), Eq. 9 in RGBA32F images of the atlas and block-grid sizes. Same equations as PackedLAO's
-// exact method; needs a current OpenGL >= 4.3 core context.
+// RGBA16UI, R16I), up to LAO_MAX_DIRECTIONS_PER_DISPATCH directions per dispatch over the atlas texels (and
+// over the blocks that are not in the atlas), summed in float and stored by Eq. 9 into RGBA16F images of
+// the atlas and block-grid sizes (8 bytes per texel, as LODSelection budgets). Same equations as
+// PackedLAO's exact method; needs a current OpenGL >= 4.3 core context.
 #include "GLObjects.h"
 #include "GLVolumeTextures.h"
 #include "LAOParameters.h"
@@ -45,7 +46,7 @@ private:
   std::vector<glm::vec4> clip_;
   Program program_;
   Texture atlasLight_, blockLight_;
-  Buffer tau_, emission_;
+  Buffer tau_, emission_, directions_;
   int done_ = 0;
 };
 

@@ -22,7 +22,7 @@ template <typename Pass> int stepWithin(Pass& pass, double seconds) {
   return ran;
 }
 
-// RGB of an RGBA32F texture's texels, after the image stores that wrote them.
+// RGB of a float (RGBA32F or RGBA16F) texture's texels, after the image stores that wrote them.
 inline std::vector<glm::vec3> readRGB(GLuint texture, std::size_t texels) {
   glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT);
   std::vector<glm::vec4> rgba(texels);

@@ -1,5 +1,6 @@
 #version 430 core
-// LAO on the packed multiresolution layout, one ray direction per dispatch, accumulated with Eq. 9.
+// LAO on the packed multiresolution layout, directions firstDir .. firstDir + dirCount - 1 per dispatch,
+// summed in float and stored once into the RGBA16F light atlas with Eq. 9.
 // Mirrors PackedLAO's exact method (Logic/Core/PackedLAO.cxx, PackedVolume::blend, adaptiveSamples):
 // interblock interpolation at every sample, steps of 2^L base steps in a level-L block, blocks entered at
 // their first base-grid sample, extents split at the sample (Eq. 6), emission (Eq. 8).
@@ -11,16 +12,17 @@ layout(local_size_x = LAO_LAO_GROUP_X, local_size_y = LAO_LAO_GROUP_Y, local_siz
 
 layout(std430, binding = 0) readonly buffer Tau { float tau[]; };          // optical depth per Delta_0 per HU
 layout(std430, binding = 1) readonly buffer Emission { vec4 emission[]; }; // c_E per HU
-layout(rgba32f, binding = 0) uniform image3D atlasLight;
-layout(rgba32f, binding = 1) uniform image3D blockLight;
+layout(std430, binding = 2) readonly buffer Directions { vec4 dirWeight[]; }; // index units per mm, w_k
+layout(rgba16f, binding = 0) uniform image3D atlasLight;
+layout(rgba16f, binding = 1) uniform image3D blockLight;
 
 uniform int mode;
 
 uniform int huLo;
 uniform int tableSize;     // entries in tau (HU range + 1 spare)
-uniform vec3 dir;          // index units per mm
+uniform int firstDir, dirCount;
 uniform float offsetA, radiusR, delta, invUnit;
-uniform float weight, keep, add;
+uniform float keep, add; // Eq. 9 over the whole dispatch: k0 / k1 and 1 / k1
 uniform int clipCount;
 uniform vec4 clip[LAO_MAX_CLIP_PLANES];
 
@@ -38,7 +40,7 @@ vec3 projectToKept(vec3 p) {
 }
 
 // A_k at voxel position x (PackedLAO::directionalLight).
-vec3 directionalLight(vec3 texel) {
+vec3 directionalLight(vec3 texel, vec3 dir) {
   vec3 x = projectToKept(texel);
   float tExit = radiusR;
   for (int a = 0; a < 3; ++a) {
@@ -90,6 +92,14 @@ vec3 directionalLight(vec3 texel) {
   return vec3(ambient + T * max(0.0, 1.0 - lsum)) + glow;
 }
 
+// sum_k w_k A_k over this dispatch's directions.
+vec3 weightedLight(vec3 x) {
+  vec3 sum = vec3(0.0);
+  for (int k = firstDir; k < firstDir + dirCount; ++k)
+    sum += dirWeight[k].w * directionalLight(x, dirWeight[k].xyz);
+  return sum;
+}
+
 void main() {
   ivec3 id = ivec3(gl_GlobalInvocationID);
   if (mode == 0) {
@@ -103,12 +113,12 @@ void main() {
     if (any(greaterThanEqual(local, ivec3(BS >> L)))) return; // 2^3 / 1^3 blocks fill part of a cell
     vec3 x = vec3(ivec3(r.rgb) * BS) + (vec3(local) + 0.5) * spacingOf(L) - 0.5;
     vec4 old = imageLoad(atlasLight, id);
-    imageStore(atlasLight, id, vec4(keep * old.rgb + add * weight * directionalLight(x), 1.0));
+    imageStore(atlasLight, id, vec4(keep * old.rgb + add * weightedLight(x), 1.0));
   } else {
     if (any(greaterThanEqual(id, blocks))) return;
     if (levelValue(id) != LAO_EMPTY_LEVEL) return;
     vec3 x = vec3(id * BS) + 7.5;
     vec4 old = imageLoad(blockLight, id);
-    imageStore(blockLight, id, vec4(keep * old.rgb + add * weight * directionalLight(x), 1.0));
+    imageStore(blockLight, id, vec4(keep * old.rgb + add * weightedLight(x), 1.0));
   }
 }

@@ -44,6 +44,11 @@ LAOParameters params() {
   return p;
 }
 
+float channelDifference(const glm::vec3& a, const glm::vec3& b) {
+  const glm::vec3 d = glm::abs(a - b);
+  return std::max({d.x, d.y, d.z});
+}
+
 double maxDifference(const LightVolume& a, const LightVolume& b) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.voxels.size(); ++i)
@@ -245,11 +250,13 @@ TEST(GLPackedLAOPass, MatchesCPUExactMethod) {
   glPass.download(&atlas, &blocks);
   double worst = 0.0;
   for (std::size_t i = 0; i < atlas.size(); ++i)
-    worst = std::max(worst, static_cast<double>(glm::length(atlas[i] - cpuPass.atlasLight()[i])));
+    worst = std::max(worst, static_cast<double>(channelDifference(atlas[i], cpuPass.atlasLight()[i])));
   for (int b = 0; b < py.blockCount(); ++b)
     if (pv.level(b) == kEmptyLevel)
-      worst = std::max(worst, static_cast<double>(glm::length(blocks[b] - cpuPass.blockLight()[b])));
+      worst = std::max(worst, static_cast<double>(channelDifference(blocks[b], cpuPass.blockLight()[b])));
   std::printf("packed 40^3, mixed levels: max |GL - CPU exact| = %.2e\n", worst);
+  // Bound: the RGBA16F atlas rounds each store to 2^-12 relative, 4.9e-4 for light below 2 (18 directions:
+  // one store); float arithmetic on both sides adds about 1e-6.
   EXPECT_LE(worst, 1e-3);
   long occluded = 0; // the comparison is not between untouched images: many texels are really shadowed
   for (const glm::vec3& a : atlas) occluded += a.x < 0.8f;
@@ -317,8 +324,9 @@ TEST(GLVolumeTextures, EachChangeUploadsOnlyWhatItInvalidates) {
   p2.radius = 4.0;
   before = gl::uploadedBytes();
   gl::GLPackedLAOPass lao2(tex, vp, p2);
-  EXPECT_EQ(gl::uploadedBytes() - before, tableEntries * (sizeof(float) + 4 * sizeof(float)))
-      << "an LAO-parameter change uploads its depth and emission tables only";
+  EXPECT_EQ(gl::uploadedBytes() - before,
+            tableEntries * (sizeof(float) + 4 * sizeof(float)) + lao2.directionCount() * 4 * sizeof(float))
+      << "an LAO-parameter change uploads its depth and emission tables and its directions only";
   lao2.computeAll();
   before = gl::uploadedBytes();
   render.render(Camera::fromView(ViewPreset::Left, v.geometry, Projection::Orthographic), rs, &lao2);
@@ -340,11 +348,42 @@ TEST(GLVolumeTextures, EachChangeUploadsOnlyWhatItInvalidates) {
   lao3.download(&atlas, &blocks);
   double worst = 0.0;
   for (std::size_t i = 0; i < atlas.size(); ++i)
-    worst = std::max(worst, static_cast<double>(glm::length(atlas[i] - cpu.atlasLight()[i])));
+    worst = std::max(worst, static_cast<double>(channelDifference(atlas[i], cpu.atlasLight()[i])));
   EXPECT_LE(worst, 1e-3);
   const Camera cam = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective);
   const RGBImage a = renderPacked(pv2, vp2, p, &cpu, cam, rs, nullptr, true),
                  b = render3.render(cam, rs, &lao3);
   EXPECT_GT(meanLuminance(b, 0, 0, rs.width, rs.height), 3.0) << "empty image";
   EXPECT_GE(psnr(a, b), 45.0);
+}
+
+// Progressive on the packed layout: after k directions the GL atlas is the CPU's Eq. 9 mean of the same k
+// directions (each addDirections call is one half-float store: three stores of at most 2.4e-4 here, where
+// the light stays below 1), and a zero time budget still makes progress.
+TEST(GLPackedLAOPass, ProgressiveMatchesCPUAfterEachStep) {
+  context();
+  const Volume v = blobs(24);
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const LAOParameters p = params();
+  const BlockPyramid py(v);
+  LODSettings st;
+  st.budgetBytes = 60000;
+  const PackedVolume pv(py, selectLOD(py, vp, p, st).level);
+  gl::GLPackedLAOPass gpu(pv, vp, p);
+  PackedLAO cpu(pv, vp, p, PackedLAOMethod::Exact);
+  for (int k : {1, 3, gpu.directionCount()}) {
+    gpu.addDirections(k - gpu.directionsDone());
+    ASSERT_TRUE(cpu.addDirections(k - cpu.directionsDone()));
+    ASSERT_EQ(gpu.directionsDone(), k);
+    std::vector<glm::vec3> atlas, blocks;
+    gpu.download(&atlas, &blocks);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < atlas.size(); ++i)
+      worst = std::max(worst, static_cast<double>(channelDifference(atlas[i], cpu.atlasLight()[i])));
+    EXPECT_LE(worst, 1e-3) << "after " << k << " directions";
+  }
+  gl::GLPackedLAOPass fresh(pv, vp, p);
+  EXPECT_GE(fresh.step(0.0), 1);
+  EXPECT_LE(fresh.step(1e9), fresh.directionCount());
+  EXPECT_EQ(fresh.directionsDone(), fresh.directionCount());
 }
