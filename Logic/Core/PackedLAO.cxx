@@ -66,9 +66,7 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
   }
   if (method != PackedLAOMethod::Fast) return;
   PackedLAOPlan plan = planPackedLAO(pv, vp, p, setup);
-  runSlots_.reserve(plan.runs.size());
-  for (std::size_t r = 0; r < plan.runs.size(); ++r)
-    runSlots_.emplace_back(plan.slots[r], plan.runs[r].count);
+  runSlots_ = std::move(plan.segments);
   engine_ = std::make_unique<LAOReference>(std::move(plan.field), vp, p, std::move(plan.runs));
 }
 

@@ -83,7 +83,7 @@ private:
   std::vector<glm::vec3> atlasLight_, blockLight_;
   PackedLAOMethod method_;
   std::unique_ptr<LAOReference> engine_;              // Fast: row kernel over the texel rows
-  std::vector<std::pair<std::size_t, int>> runSlots_; // Fast: per engine run, first slot and point count
+  std::vector<std::pair<std::size_t, int>> runSlots_; // Fast: the engine's points as (first slot, count)
   int done_ = 0;
   double samples_ = 0.0;
 };

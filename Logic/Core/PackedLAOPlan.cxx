@@ -244,14 +244,19 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
 
   // The rays read the field up to R from each point (plus the far corner of the last cell).
   std::vector<std::uint8_t> rays(blocks, 0);
+  struct Piece {
+    LAOReference::Run run;
+    std::size_t slot;
+  };
+  std::vector<Piece> pieces;
   std::size_t runCount = 0;
   for (const BlockPlan& bp : perBlock) runCount += bp.runs.size();
-  plan.runs.reserve(runCount);
-  plan.slots.reserve(runCount);
+  pieces.reserve(runCount);
   const glm::vec3 rayReach = glm::vec3(glm::dvec3(p.radius) / g.spacing) + 1.0f;
   for (std::size_t i = 0; i < tracedList.size(); ++i) {
     BlockPlan& bp = perBlock[i];
     if (bp.runs.empty()) continue;
+    for (std::size_t r = 0; r < bp.runs.size(); ++r) pieces.push_back({bp.runs[r], bp.slots[r]});
     const glm::ivec3 lo =
         glm::clamp(glm::ivec3(glm::floor(glm::max(bp.lo - rayReach, glm::vec3(0.0f)))) / kBlockSize,
                    glm::ivec3(0), nb - 1);
@@ -263,9 +268,24 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
           const int q = py.blockIndex({x, y, z});
           if (!plan.reconstructed[q]) rays[q] = 1;
         }
-    plan.runs.insert(plan.runs.end(), bp.runs.begin(), bp.runs.end()); // offsets: set by the engine
-    plan.slots.insert(plan.slots.end(), bp.slots.begin(), bp.slots.end());
     bp = BlockPlan();
+  }
+  // Row order (z, y, x), then join full-resolution runs that continue each other.
+  std::stable_sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
+    const glm::vec3 &p = a.run.start, &q = b.run.start;
+    return p.z != q.z ? p.z < q.z : p.y != q.y ? p.y < q.y : p.x < q.x;
+  });
+  plan.runs.reserve(pieces.size());
+  plan.segments.reserve(pieces.size());
+  for (const Piece& piece : pieces) {
+    plan.segments.emplace_back(piece.slot, piece.run.count);
+    LAOReference::Run* last = plan.runs.empty() ? nullptr : &plan.runs.back();
+    if (last && last->stride == 1 && piece.run.stride == 1 && last->start.y == piece.run.start.y &&
+        last->start.z == piece.run.start.z &&
+        last->start.x + static_cast<float>(last->count) == piece.run.start.x)
+      last->count += piece.run.count;
+    else
+      plan.runs.push_back(piece.run); // offsets: set by the engine
   }
   pv.reconstructBlocks(rays, origin, px, pxy, inert);
   for (int b = 0; b < blocks; ++b) plan.reconstructed[b] |= rays[b];

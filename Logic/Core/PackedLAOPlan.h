@@ -9,11 +9,13 @@
 namespace lao {
 
 struct PackedLAOPlan {
-  PaddedField field;                   // interblock field, filled in the blocks of `reconstructed`
-  std::vector<LAOReference::Run> runs; // texel rows (points 2^L voxels apart) and single points
-  // Per run: the slot of its first point (atlas texel, or atlas size + block for an unstored block); the
-  // points of a row are consecutive texels of the atlas.
-  std::vector<std::size_t> slots;
+  PaddedField field; // interblock field, filled in the blocks of `reconstructed`
+  // Texel rows (points 2^L voxels apart) and single points; full-resolution rows of neighbouring blocks
+  // are joined, so the row kernel's per-sample work is shared by more points.
+  std::vector<LAOReference::Run> runs;
+  // The points in run order as (slot of the first, count): slots are atlas texels, or atlas size + block
+  // for an unstored block; the points of a block row are consecutive texels of the atlas.
+  std::vector<std::pair<std::size_t, int>> segments;
   std::vector<std::uint8_t> reconstructed; // per block: the field was reconstructed there
 };
 
