@@ -270,7 +270,7 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
         }
     bp = BlockPlan();
   }
-  // Row order (z, y, x), then join full-resolution runs that continue each other.
+  // Row order (z, y, x), then join runs that continue each other (same stride: blocks of one level).
   std::stable_sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
     const glm::vec3 &p = a.run.start, &q = b.run.start;
     return p.z != q.z ? p.z < q.z : p.y != q.y ? p.y < q.y : p.x < q.x;
@@ -280,9 +280,9 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
   for (const Piece& piece : pieces) {
     plan.segments.emplace_back(piece.slot, piece.run.count);
     LAOReference::Run* last = plan.runs.empty() ? nullptr : &plan.runs.back();
-    if (last && last->stride == 1 && piece.run.stride == 1 && last->start.y == piece.run.start.y &&
+    if (last && last->stride == piece.run.stride && last->start.y == piece.run.start.y &&
         last->start.z == piece.run.start.z &&
-        last->start.x + static_cast<float>(last->count) == piece.run.start.x)
+        last->start.x + static_cast<float>(last->count * last->stride) == piece.run.start.x)
       last->count += piece.run.count;
     else
       plan.runs.push_back(piece.run); // offsets: set by the engine

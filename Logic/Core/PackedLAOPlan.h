@@ -10,8 +10,8 @@ namespace lao {
 
 struct PackedLAOPlan {
   PaddedField field; // interblock field, filled in the blocks of `reconstructed`
-  // Texel rows (points 2^L voxels apart) and single points; full-resolution rows of neighbouring blocks
-  // are joined, so the row kernel's per-sample work is shared by more points.
+  // Texel rows (points 2^L voxels apart) and single points; rows of neighbouring blocks of one level are
+  // joined, so the row kernel's per-sample work is shared by more points.
   std::vector<LAOReference::Run> runs;
   // The points in run order as (slot of the first, count): slots are atlas texels, or atlas size + block
   // for an unstored block; the points of a block row are consecutive texels of the atlas.
