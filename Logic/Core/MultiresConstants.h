@@ -26,7 +26,8 @@
 // Most clip planes a pass takes (uniform array size).
 #define LAO_MAX_CLIP_PLANES 8
 // Most ray directions one packed LAO dispatch sums before it stores into the half-float light atlas: each
-// store rounds to 2^-12 relative, so fewer stores keep the result within 1e-3 of the CPU's.
+// store is off by up to one half-float ulp (2^-11 relative), so fewer stores keep the result within 1e-3
+// of the CPU's.
 #define LAO_MAX_DIRECTIONS_PER_DISPATCH 32
 
 #endif

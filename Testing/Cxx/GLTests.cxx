@@ -150,6 +150,43 @@ TEST(GLLAOPass, HeadCTMatchesCPUReference) {
   EXPECT_LE(d, 1e-3);
 }
 
+// The packed GL pass on the real head CT under a budget that mixes levels, against the CPU exact method on
+// the same layout. Bound as in MatchesCPUExactMethod: one half-float store (4.9e-4 for light below 1).
+TEST(GLPackedLAOPass, HeadCTMatchesCPUExactMethod) {
+  const fs::path head = fs::path(LAO_SHARED_DATA) / "ct" / "slicer_ctheadaxial_64";
+  if (!fs::is_directory(head))
+    GTEST_SKIP() << "head CT not found at '" << head.string() << "' (set LAO_SHARED_DATA)";
+  context();
+  const Volume v = readVolume(head.string()).volume;
+  VolumeProperty vp;
+  vp.color.points = {{0, {1, 1, 1}}, {4000, {1, 1, 1}}};
+  vp.scalarOpacity.points = {{0, 0}, {500, 0}, {1200, 0.6}, {4000, 0.8}};
+  LAOParameters p;
+  p.radius = 8.0;
+  const BlockPyramid py(v);
+  LODSettings st;
+  st.budgetBytes = selectLOD(py, vp, p, {}).bytes / 3;
+  const LODSelection sel = selectLOD(py, vp, p, st);
+  ASSERT_GT(sel.histogram[1] + sel.histogram[2], 0) << "the budget should mix levels";
+  const PackedVolume pv(py, sel.level);
+  PackedLAO cpuPass(pv, vp, p, PackedLAOMethod::Exact);
+  ASSERT_TRUE(cpuPass.computeAll());
+  gl::GLPackedLAOPass glPass(pv, vp, p);
+  glPass.computeAll();
+  std::vector<glm::vec3> atlas, blocks;
+  glPass.download(&atlas, &blocks);
+  double worst = 0.0;
+  long occluded = 0;
+  for (std::size_t i = 0; i < atlas.size(); ++i) {
+    worst = std::max(worst, static_cast<double>(channelDifference(atlas[i], cpuPass.atlasLight()[i])));
+    occluded += atlas[i].x < 0.8f;
+  }
+  std::printf("head CT 64x64x93, packed (%.1fx reduction): max |GL - CPU exact| = %.2e\n", sel.reduction,
+              worst);
+  EXPECT_LE(worst, 1e-3);
+  EXPECT_GT(occluded, 1000) << "the comparison should include shadowed texels";
+}
+
 TEST(GLProgram, CompileErrorsNameFileAndLine) {
   context();
   try {
@@ -255,8 +292,9 @@ TEST(GLPackedLAOPass, MatchesCPUExactMethod) {
     if (pv.level(b) == kEmptyLevel)
       worst = std::max(worst, static_cast<double>(channelDifference(blocks[b], cpuPass.blockLight()[b])));
   std::printf("packed 40^3, mixed levels: max |GL - CPU exact| = %.2e\n", worst);
-  // Bound: the RGBA16F atlas rounds each store to 2^-12 relative, 4.9e-4 for light below 2 (18 directions:
-  // one store); float arithmetic on both sides adds about 1e-6.
+  // Bound: each store into the RGBA16F atlas is off by at most one half-float ulp (GL lets the conversion
+  // truncate; llvmpipe does): 2^-11 relative, 9.8e-4 for light below 2. 18 directions are one store; float
+  // arithmetic on both sides adds about 1e-6.
   EXPECT_LE(worst, 1e-3);
   long occluded = 0; // the comparison is not between untouched images: many texels are really shadowed
   for (const glm::vec3& a : atlas) occluded += a.x < 0.8f;
@@ -358,8 +396,8 @@ TEST(GLVolumeTextures, EachChangeUploadsOnlyWhatItInvalidates) {
 }
 
 // Progressive on the packed layout: after k directions the GL atlas is the CPU's Eq. 9 mean of the same k
-// directions (each addDirections call is one half-float store: three stores of at most 2.4e-4 here, where
-// the light stays below 1), and a zero time budget still makes progress.
+// directions (each addDirections call is one half-float store of at most 4.9e-4 here, where the light stays
+// below 1; Eq. 9 scales the earlier stores' errors by k0 / k), and a zero time budget still makes progress.
 TEST(GLPackedLAOPass, ProgressiveMatchesCPUAfterEachStep) {
   context();
   const Volume v = blobs(24);
