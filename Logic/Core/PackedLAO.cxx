@@ -223,21 +223,49 @@ HURange packedRange(const PackedVolume& pv) {
 }
 } // namespace
 
-PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
-                               const PackedLAO* light)
-    : pv_(pv), vp_(vp), params_(params), hasLight_(light != nullptr), hu_(pv.reconstruct()) {
+PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params)
+    : pv_(pv), vp_(vp), params_(params) {
   vp.validate();
   params.validate();
-  if (light) lightCache_ = light->toLightVolume();
+  // Samples are taken in non-empty blocks only; their cells and gradient stencils reach one voxel into the
+  // neighbours.
+  const BlockPyramid& py = pv.pyramid();
+  const glm::ivec3 nb = py.blockCounts();
+  read_.assign(py.blockCount(), 0);
+  for (int b = 0; b < py.blockCount(); ++b) {
+    if (pv.empty(b)) continue;
+    const glm::ivec3 c = py.blockCoord(b), lo = glm::max(c - 1, glm::ivec3(0)), hi = glm::min(c + 1, nb - 1);
+    for (int z = lo.z; z <= hi.z; ++z)
+      for (int y = lo.y; y <= hi.y; ++y)
+        for (int x = lo.x; x <= hi.x; ++x) read_[py.blockIndex({x, y, z})] = 1;
+  }
+  hu_ = Volume(py.geometry());
+  const std::size_t dx = static_cast<std::size_t>(py.geometry().dims.x);
+  pv.reconstructBlocks(read_, hu_.voxels.data(), dx, dx * py.geometry().dims.y);
+}
+
+PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
+                               const PackedLAO* light)
+    : PackedRenderer(pv, vp, params) {
+  if (light) updateLight(*light);
 }
 
 PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
                                const std::vector<glm::vec3>& atlasLight,
                                const std::vector<glm::vec3>& blockLight)
-    : pv_(pv), vp_(vp), params_(params), hasLight_(true), hu_(pv.reconstruct()),
-      lightCache_(pv.reconstructField(atlasLight, blockLight)) {
-  vp.validate();
-  params.validate();
+    : PackedRenderer(pv, vp, params) {
+  updateLight(atlasLight, blockLight);
+}
+
+void PackedRenderer::updateLight(const std::vector<glm::vec3>& atlasLight,
+                                 const std::vector<glm::vec3>& blockLight) {
+  if (atlasLight.size() != pv_.atlas().size() ||
+      static_cast<int>(blockLight.size()) != pv_.pyramid().blockCount())
+    throw Error(cat("packed renderer: light for ", atlasLight.size(), " texels and ", blockLight.size(),
+                    " blocks, expected ", pv_.atlas().size(), " and ", pv_.pyramid().blockCount()));
+  if (!hasLight_) lightCache_ = LightVolume(pv_.pyramid().geometry());
+  pv_.reconstructField(atlasLight, blockLight, read_, &lightCache_);
+  hasLight_ = true;
 }
 
 RGBImage PackedRenderer::render(const Camera& camera, const RenderSettings& s, RenderStats* stats) const {

@@ -89,8 +89,10 @@ private:
 };
 
 // Renders the packed volume with its light: the CPU renderer's shading, with adaptive sampling (steps follow
-// block levels) and empty-block skipping. The field is the interblock interpolation, read from caches
-// reconstructed on the CT grid once per LOD / LAO change (a CPU strategy: the GL pass samples the atlas).
+// block levels) and empty-block skipping. The field is the interblock interpolation, read from caches on
+// the CT grid (a CPU strategy: the GL pass samples the atlas), reconstructed only where samples read them:
+// the non-empty blocks and their neighbours. One renderer per LOD (TF); updateLight() after each
+// progressive LAO step refreshes the light cache in place.
 class PackedRenderer {
 public:
   PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
@@ -98,13 +100,17 @@ public:
   // With a light computed elsewhere (the GL packed pass): per atlas texel and per block.
   PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
                  const std::vector<glm::vec3>& atlasLight, const std::vector<glm::vec3>& blockLight);
+  void updateLight(const PackedLAO& light) { updateLight(light.atlasLight(), light.blockLight()); }
+  void updateLight(const std::vector<glm::vec3>& atlasLight, const std::vector<glm::vec3>& blockLight);
   RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr) const;
 
 private:
+  PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params);
   const PackedVolume& pv_;
   VolumeProperty vp_;
   LAOParameters params_;
-  bool hasLight_;
+  bool hasLight_ = false;
+  std::vector<std::uint8_t> read_; // blocks whose voxels samples read
   Volume hu_;
   LightVolume lightCache_;
 };

@@ -386,6 +386,17 @@ LightVolume PackedVolume::reconstructField(const std::vector<glm::vec3>& field,
   return out;
 }
 
+void PackedVolume::reconstructField(const std::vector<glm::vec3>& field,
+                                    const std::vector<glm::vec3>& blockField,
+                                    const std::vector<std::uint8_t>& mask, LightVolume* out) const {
+  if (static_cast<int>(mask.size()) != pyramid_->blockCount() ||
+      !out->geometry.sameGrid(pyramid_->geometry()) || out->voxels.size() != out->geometry.voxelCount())
+    throw Error("reconstructField: mask or output does not match the packed volume's grid");
+  reconstructWith<glm::vec3>(
+      blockField, [&](std::size_t i) { return field[i]; },
+      [&](int x, int y, int z, const glm::vec3& v) { out->at(x, y, z) = v; }, &mask);
+}
+
 float PackedVolume::sample(const glm::vec3& p) const {
   return blend<float>(p, blockValueF_, [&](int b, const glm::ivec3& s) {
     const glm::ivec3 t = atlasOffset(b) + s;

@@ -59,9 +59,12 @@ public:
   // only give such values (the union of its 8 blocks' [min, max]) is filled with lo instead.
   void reconstructBlocks(const std::vector<std::uint8_t>& mask, std::int16_t* origin, std::size_t rowStride,
                          std::size_t planeStride, const std::function<bool(int, int)>& inert = {}) const;
-  // The same for a per-texel field (the light atlas), on the CT grid.
+  // The same for a per-texel field (the light atlas), on the CT grid; with a mask, only at the voxels of
+  // the masked blocks of *out (which must be on the CT grid), the others left as they are.
   LightVolume reconstructField(const std::vector<glm::vec3>& atlasField,
                                const std::vector<glm::vec3>& blockField) const;
+  void reconstructField(const std::vector<glm::vec3>& atlasField, const std::vector<glm::vec3>& blockField,
+                        const std::vector<std::uint8_t>& mask, LightVolume* out) const;
 
   // Level of the block holding voxel position p (for adaptive sampling).
   int levelAt(const glm::vec3& p) const;

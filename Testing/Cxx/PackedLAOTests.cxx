@@ -238,3 +238,33 @@ TEST(PackedLAO, SkippedTexelsAreNeverSeen) {
       }
   }
 }
+
+// The renderer's caches hold the field only where samples read it (non-empty blocks and their neighbours).
+// A box of bone in air under a TF that makes 0 HU visible: a cache left unfilled (0 HU) anywhere a sample's
+// cell reaches would show as a sheet at the box's block faces. Against the per-sample blend (no caches).
+TEST(PackedRender, CachesCoverEverythingSamplesRead) {
+  const Volume v = test::makeVolume(test::cube(40), [](const glm::dvec3& q) {
+    const bool inBox = q.x >= 10 && q.x <= 20 && q.y >= 10 && q.y <= 30 && q.z >= 10 && q.z <= 30;
+    return inBox ? 1000.0 : -1000.0;
+  });
+  const VolumeProperty vp = test::stepOpacity(-500.0, 100.0);
+  const LAOParameters p = params();
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, selectLOD(py, vp, p, {}).level);
+  int empty = 0;
+  for (int b = 0; b < py.blockCount(); ++b) empty += pv.empty(b);
+  ASSERT_GT(empty, 0) << "the case needs empty blocks beside the box";
+  PackedLAO lao(pv, vp, p);
+  ASSERT_TRUE(lao.computeAll());
+  PackedRenderer renderer(pv, vp, p, nullptr);
+  renderer.updateLight(lao);
+  RenderSettings rs;
+  rs.width = rs.height = 64;
+  for (ViewPreset view : {ViewPreset::Left, ViewPreset::Anterior, ViewPreset::Superior})
+    for (Shading sh : {Shading::None, Shading::LAOPhong}) {
+      rs.shading = sh;
+      const Camera cam = Camera::fromView(view, v.geometry, Projection::Perspective);
+      const double db = psnr(renderPacked(pv, vp, p, &lao, cam, rs, nullptr, true), renderer.render(cam, rs));
+      EXPECT_GE(db, 40.0) << toString(view) << ", " << toString(sh);
+    }
+}

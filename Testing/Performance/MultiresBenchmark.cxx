@@ -5,10 +5,11 @@
 // difference |dA| on the CT grid and the PSNR of the packed render against the full-resolution one.
 // Then the progressive update an interactive caller sees after a TF change (auto LOD under the CLI's
 // default 256 MiB budget, 42 directions, one direction per call): time to the first direction (setup
-// included) and to all 42, packed fast method beside the full-resolution reference. Each runs twice: the
+// included), to the first LAO-shaded frame (renderer caches and one frame) and to all 42, packed fast
+// method beside the full-resolution reference. Each runs twice: the
 // first TF change of the process, and a later one (buffers the OS has handed out before are cheap again).
 // Usage: lao-bench-multires [--input DIR|FILE] [--presets a,b] [--budgets 1,0.25,0.1] [--size N]
-//                           [--progressive-presets a,b]
+//                           [--progressive-presets a,b]   (none: skip that part)
 #include "ImageMetrics.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
     if (a == "--input")
       input = v;
     else if (a == "--presets")
-      presets = v;
+      presets = v == "none" ? "" : v;
     else if (a == "--budgets")
       budgets = v;
     else if (a == "--progressive-presets")
@@ -112,10 +113,14 @@ int main(int argc, char** argv) {
     }
     std::printf(
         "\nprogressive update after a TF change: auto LOD, 256 MiB budget, 42 directions, one per call\n");
-    std::printf("%-15s %-24s %-6s %9s %11s %9s %9s\n", "preset", "path", "change", "setup_s", "first_dir_s",
-                "all_s", "texels");
+    std::printf("%-15s %-24s %-6s %9s %11s %13s %9s %9s\n", "preset", "path", "change", "setup_s",
+                "first_dir_s", "first_image_s", "all_s", "texels");
     for (const std::string& name : split(progressive)) {
       Preset p = findPreset(name);
+      RenderSettings rs;
+      rs.width = rs.height = size;
+      rs.shading = Shading::LAO;
+      const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Orthographic);
       p.lao.rayFamily = RayFamily::IcosahedronVertices;
       p.lao.subdivision = 1;
       LODSettings st;
@@ -128,9 +133,12 @@ int main(int argc, char** argv) {
         const double setup = since(t0);
         lao.addDirections(1);
         const double first = since(t0);
+        PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // then updateLight() per step
+        renderer.render(cam, rs);
+        const double image = since(t0);
         while (lao.directionsDone() < lao.directionCount()) lao.addDirections(1);
-        std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %8.2fs %9zu\n", name.c_str(), "packed fast, auto LOD",
-                    change, setup, first, since(t0), lao.texelCount());
+        std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %12.3fs %8.2fs %9zu\n", name.c_str(),
+                    "packed fast, auto LOD", change, setup, first, image, since(t0), lao.texelCount());
         std::fflush(stdout);
       }
       for (const char* change : {"first", "later"}) {
@@ -139,9 +147,11 @@ int main(int argc, char** argv) {
         const double setup = since(t0);
         ref.addDirections(1);
         const double first = since(t0);
+        renderVolume(ct, p.volumeProperty, p.lao, &ref.result(), cam, rs);
+        const double image = since(t0);
         while (ref.directionsDone() < ref.directionCount()) ref.addDirections(1);
-        std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %8.2fs %9s\n", name.c_str(), "reference, full res",
-                    change, setup, first, since(t0), "-");
+        std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %12.3fs %8.2fs %9s\n", name.c_str(),
+                    "reference, full res", change, setup, first, image, since(t0), "-");
         std::fflush(stdout);
       }
     }
