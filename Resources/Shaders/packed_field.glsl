@@ -19,18 +19,28 @@ float spacingOf(int L) { return float(BS) / float(BS >> (L == LAO_EMPTY_LEVEL ? 
 
 float atlasValue(ivec3 b, ivec3 s) { return float(texelFetch(atlas, ivec3(texelFetch(forwardIndex, b, 0).rgb) + s, 0).r); }
 
-float trilinearIn(ivec3 bc, int L, vec3 q) {
-  int n = BS >> L;
-  if (n == 1) return atlasValue(bc, ivec3(0));
+// Trilinear interpolation inside a block of n > 1 samples per edge: the first of the 8 samples around q and
+// the fractions; cornerProduct(k, fr) is corner k's weight (k: x bit 0, y bit 1, z bit 2).
+void sampleCell(ivec3 bc, int L, vec3 q, out ivec3 s0, out vec3 fr) {
   float f = spacingOf(L);
   vec3 s = (q - vec3(bc * BS) + 0.5) / f - 0.5;
-  ivec3 s0 = clamp(ivec3(floor(s)), ivec3(0), ivec3(n - 2));
-  vec3 fr = s - vec3(s0);
+  s0 = clamp(ivec3(floor(s)), ivec3(0), ivec3((BS >> L) - 2));
+  fr = s - vec3(s0);
+}
+float cornerProduct(int k, vec3 fr) {
+  return ((k & 1) == 1 ? fr.x : 1.0 - fr.x) * ((k & 2) == 2 ? fr.y : 1.0 - fr.y) * ((k & 4) == 4 ? fr.z : 1.0 - fr.z);
+}
+ivec3 cornerOffset(int k) { return ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1); }
+
+float trilinearIn(ivec3 bc, int L, vec3 q) {
+  if ((BS >> L) == 1) return atlasValue(bc, ivec3(0));
+  ivec3 s0;
+  vec3 fr;
+  sampleCell(bc, L, q, s0, fr);
   float v = 0.0;
   for (int k = 0; k < 8; ++k) {
-    ivec3 o = ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-    float wk = (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y) * (o.z == 1 ? fr.z : 1.0 - fr.z);
-    if (wk != 0.0) v += wk * atlasValue(bc, s0 + o);
+    float wk = cornerProduct(k, fr);
+    if (wk != 0.0) v += wk * atlasValue(bc, s0 + cornerOffset(k));
   }
   return v;
 }
@@ -57,30 +67,41 @@ float cornerWeight(vec3 p, int c, ivec3 bc[8], int lev[8], out vec3 q) {
   return w;
 }
 
-// PackedVolume::blend (general formula; its fast paths give the same values).
-float blend(vec3 pIn) {
+// PackedVolume::blend's weights at p (general formula; its fast paths give the same values): the 8 blocks
+// of p's dual cell with their storage levels, each one's normalised weight and p clamped into its hull.
+// Returns false where no weight is positive (cannot happen with hulls inside blocks; guards the division).
+bool blendWeights(vec3 pIn, out ivec3 bc[8], out int lev[8], out float w[8], out vec3 q[8]) {
   vec3 p = clamp(pIn, vec3(0.0), vec3(dims - 1));
   ivec3 b0 = ivec3(floor((p + 0.5) / float(BS) - 0.5));
-  ivec3 bc[8];
-  int lev[8];
   for (int c = 0; c < 8; ++c) {
-    bc[c] = clamp(b0 + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), ivec3(0), blocks - 1);
+    bc[c] = clamp(b0 + cornerOffset(c), ivec3(0), blocks - 1);
     lev[c] = storageLevel(levelValue(bc[c]));
   }
-  float sum = 0.0, wsum = 0.0;
+  float wsum = 0.0;
   for (int c = 0; c < 8; ++c) {
-    vec3 q;
-    float w = cornerWeight(p, c, bc, lev, q);
-    if (w <= 0.0) continue;
-    wsum += w;
-    if (lev[c] == LAO_EMPTY_LEVEL) sum += w * float(texelFetch(blockValues, bc[c], 0).r);
-    else sum += w * trilinearIn(bc[c], lev[c], q);
+    w[c] = max(0.0, cornerWeight(p, c, bc, lev, q[c]));
+    wsum += w[c];
   }
-  if (wsum <= 0.0) {
-    ivec3 b = clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1);
-    return float(texelFetch(blockValues, b, 0).r);
+  if (wsum <= 0.0) return false;
+  for (int c = 0; c < 8; ++c) w[c] /= wsum;
+  return true;
+}
+
+ivec3 ownBlock(vec3 p) { return clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1); }
+
+float blend(vec3 p) {
+  ivec3 bc[8];
+  int lev[8];
+  float w[8];
+  vec3 q[8];
+  if (!blendWeights(p, bc, lev, w, q)) return float(texelFetch(blockValues, ownBlock(p), 0).r);
+  float sum = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    if (w[c] <= 0.0) continue;
+    if (lev[c] == LAO_EMPTY_LEVEL) sum += w[c] * float(texelFetch(blockValues, bc[c], 0).r);
+    else sum += w[c] * trilinearIn(bc[c], lev[c], q[c]);
   }
-  return sum / wsum;
+  return sum;
 }
 
 int levelAt(vec3 p) {
@@ -92,47 +113,36 @@ int levelAt(vec3 p) {
 
 #ifdef LAO_PACKED_LIGHT
 // The same blend over the light atlas (PackedVolume::sampleField).
-layout(binding = 4) uniform sampler3D atlasLightTex; // RGBA32F per atlas texel (texelFetch)
-layout(binding = 5) uniform sampler3D blockLightTex; // RGBA32F per block (blocks not in the atlas)
+layout(binding = 4) uniform sampler3D atlasLightTex; // RGBA16F per atlas texel (texelFetch)
+layout(binding = 5) uniform sampler3D blockLightTex; // RGBA16F per block (blocks not in the atlas)
 
 vec3 lightValue(ivec3 b, ivec3 s) { return texelFetch(atlasLightTex, ivec3(texelFetch(forwardIndex, b, 0).rgb) + s, 0).rgb; }
 
 vec3 trilinearLightIn(ivec3 bc, int L, vec3 q) {
-  int n = BS >> L;
-  if (n == 1) return lightValue(bc, ivec3(0));
-  float f = spacingOf(L);
-  vec3 s = (q - vec3(bc * BS) + 0.5) / f - 0.5;
-  ivec3 s0 = clamp(ivec3(floor(s)), ivec3(0), ivec3(n - 2));
-  vec3 fr = s - vec3(s0);
+  if ((BS >> L) == 1) return lightValue(bc, ivec3(0));
+  ivec3 s0;
+  vec3 fr;
+  sampleCell(bc, L, q, s0, fr);
   vec3 v = vec3(0.0);
   for (int k = 0; k < 8; ++k) {
-    ivec3 o = ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-    float wk = (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y) * (o.z == 1 ? fr.z : 1.0 - fr.z);
-    if (wk != 0.0) v += wk * lightValue(bc, s0 + o);
+    float wk = cornerProduct(k, fr);
+    if (wk != 0.0) v += wk * lightValue(bc, s0 + cornerOffset(k));
   }
   return v;
 }
 
-vec3 blendLight(vec3 pIn) {
-  vec3 p = clamp(pIn, vec3(0.0), vec3(dims - 1));
-  ivec3 b0 = ivec3(floor((p + 0.5) / float(BS) - 0.5));
+vec3 blendLight(vec3 p) {
   ivec3 bc[8];
   int lev[8];
-  for (int c = 0; c < 8; ++c) {
-    bc[c] = clamp(b0 + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), ivec3(0), blocks - 1);
-    lev[c] = storageLevel(levelValue(bc[c]));
-  }
+  float w[8];
+  vec3 q[8];
+  if (!blendWeights(p, bc, lev, w, q)) return texelFetch(blockLightTex, ownBlock(p), 0).rgb;
   vec3 sum = vec3(0.0);
-  float wsum = 0.0;
   for (int c = 0; c < 8; ++c) {
-    vec3 q;
-    float w = cornerWeight(p, c, bc, lev, q);
-    if (w <= 0.0) continue;
-    wsum += w;
-    if (lev[c] == LAO_EMPTY_LEVEL) sum += w * texelFetch(blockLightTex, bc[c], 0).rgb;
-    else sum += w * trilinearLightIn(bc[c], lev[c], q);
+    if (w[c] <= 0.0) continue;
+    if (lev[c] == LAO_EMPTY_LEVEL) sum += w[c] * texelFetch(blockLightTex, bc[c], 0).rgb;
+    else sum += w[c] * trilinearLightIn(bc[c], lev[c], q[c]);
   }
-  if (wsum <= 0.0) return texelFetch(blockLightTex, clamp(ivec3(floor((p + 0.5) / float(BS))), ivec3(0), blocks - 1), 0).rgb;
-  return sum / wsum;
+  return sum;
 }
 #endif
