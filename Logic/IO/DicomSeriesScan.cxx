@@ -98,6 +98,23 @@ std::string joinSome(const std::vector<std::string>& items, std::size_t shown = 
   return s;
 }
 
+// A DICOM Part 10 file: "DICM" after the 128-byte preamble.
+bool hasPart10Magic(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  char magic[4] = {};
+  in.seekg(128);
+  return in.read(magic, 4) && std::string(magic, 4) == "DICM";
+}
+
+// Turns ITK's warnings off for a scope (they are process-wide) and restores the previous setting.
+struct QuietITK {
+  bool was = itk::Object::GetGlobalWarningDisplay();
+  explicit QuietITK(bool quiet) {
+    if (quiet) itk::Object::GlobalWarningDisplayOff();
+  }
+  ~QuietITK() { itk::Object::SetGlobalWarningDisplay(was); }
+};
+
 } // namespace
 
 std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
@@ -119,6 +136,9 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
   names->SetLoadSequences(false);
   names->SetLoadPrivateTags(false);
   std::vector<std::vector<std::string>> groups;
+  // Without a single Part 10 file the folder most likely holds no DICOM at all: ITK would print "No Series
+  // were found" before our own error says the same. (Files without the preamble are still scanned.)
+  const QuietITK quiet(std::none_of(allFiles.begin(), allFiles.end(), hasPart10Magic));
   try {
     names->SetDirectory(folder);
     for (const std::string& uid : names->GetSeriesUIDs()) groups.push_back(names->GetFileNames(uid));

@@ -265,9 +265,13 @@ TEST(DicomSeries, FolderWithoutDicomFilesIsRefused) {
   TempDir dir;
   std::ofstream(dir / "notes.txt") << "not a DICOM file\n";
   std::ofstream(dir / "fake.dcm") << "also not DICOM";
+  testing::internal::CaptureStderr();
   const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  const std::string printed = testing::internal::GetCapturedStderr();
   EXPECT_CONTAINS(m, dir.str());
   EXPECT_CONTAINS(m, "no DICOM files among the 2 files");
+  EXPECT_EQ(printed, "") << "only our error should say it, not an ITK warning before it";
+  EXPECT_TRUE(itk::Object::GetGlobalWarningDisplay()) << "ITK's warning switch must be restored";
 }
 
 TEST(DicomSeries, MissingSliceReportsGapPositionsAndNeighbours) {
