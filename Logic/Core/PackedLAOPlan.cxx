@@ -157,10 +157,15 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
     const AxisWindows w[3] = {axisWindows(pv, b, 0, n, f), axisWindows(pv, b, 1, n, f),
                               axisWindows(pv, b, 2, n, f)};
     // Separable min/max of the field over each texel's window box: x, then y, then z.
-    const int y0 = *std::min_element(w[1].lo.begin(), w[1].lo.end()),
-              y1 = *std::max_element(w[1].hi.begin(), w[1].hi.end());
-    const int z0 = *std::min_element(w[2].lo.begin(), w[2].lo.end()),
-              z1 = *std::max_element(w[2].hi.begin(), w[2].hi.end());
+    auto span = [](const AxisWindows& a, int* lo, int* hi) { // union of the non-empty windows
+      *lo = 1 << 30;
+      *hi = -1;
+      for (std::size_t j = 0; j < a.lo.size(); ++j)
+        if (a.lo[j] <= a.hi[j]) *lo = std::min(*lo, a.lo[j]), *hi = std::max(*hi, a.hi[j]);
+    };
+    int y0, y1, z0, z1;
+    span(w[1], &y0, &y1);
+    span(w[2], &z0, &z1);
     if (y1 < y0 || z1 < z0) return;
     const int ny = y1 - y0 + 1, nz = z1 - z0 + 1;
     thread_local std::vector<std::int16_t> lo1, hi1, lo2, hi2;
