@@ -32,6 +32,12 @@ struct Setup {
 };
 
 // A progress bar on a terminal; a line per quarter otherwise (logs stay readable).
+// Whether a progress bar left the terminal line unfinished (an error message then starts a new line).
+inline bool& progressLineOpen() {
+  static bool open = false;
+  return open;
+}
+
 class ProgressBar {
 public:
   explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(isatty(STDERR_FILENO)) {}
@@ -42,6 +48,7 @@ public:
       const int w = 30, filled = pct * w / 100;
       std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(), std::string(filled, '#').c_str(),
                    std::string(w - filled, '.').c_str(), pct);
+      progressLineOpen() = pct < 100;
       if (pct >= 100) std::fputc('\n', stderr);
     } else if (pct / 25 != last_ / 25 || last_ < 0) {
       std::fprintf(stderr, "%s %d%%\n", label_.c_str(), pct);

@@ -1,4 +1,5 @@
 // `lao`: Local Ambient Occlusion for CT volume rendering, from the command line.
+#include "CliSupport.h"
 #include "Commands.h"
 #include "Error.h"
 
@@ -40,10 +41,10 @@ int main(int argc, char** argv) {
               << "' (expected info, compute, render, presets or phantom)\n";
     return 2;
   } catch (const lao::Error& e) {
-    std::cerr << "\nlao: error: " << e.what() << "\n";
+    std::cerr << (lao::cli::progressLineOpen() ? "\n" : "") << "lao: error: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "\nlao: internal error: " << e.what() << "\n";
+    std::cerr << (lao::cli::progressLineOpen() ? "\n" : "") << "lao: internal error: " << e.what() << "\n";
     return 3;
   }
 }
