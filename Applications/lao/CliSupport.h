@@ -26,6 +26,7 @@ struct Setup {
   unsigned threads = 0;
   bool lodAuto = false;
   LODSettings lod;
+  LightLOD lightLOD;
   std::string backend = "auto";
   int progressive = 0; // 0: all directions
   bool verbose = false;

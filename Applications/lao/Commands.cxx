@@ -51,6 +51,9 @@ const std::vector<OptionSpec> kLAOOptions = {
      "multiresolution: auto picks block levels under --budget from the TF (default full)"},
     {"--budget", "MB",
      "memory for the packed CT + LAO atlases with --lod auto (default 256); implies --lod auto"},
+    {"--light-lod", "CONTRAST|off",
+     "with --lod auto: light on every second voxel, interpolated, in 16^3 blocks whose LAO opacity varies "
+     "by at most CONTRAST in 0..1 (0.7: about 2.5x fewer rays, 41-45 dB on the pancreas CT; default off)"},
     {"--backend", "gl|cpu|auto",
      "LAO engine: gl (headless OpenGL 4.3), cpu, or auto: gl when the capability check "
      "passes, else cpu (default auto; --lod auto runs on the cpu)"},
@@ -192,6 +195,11 @@ Setup setup(const ParsedArgs& a, const Geometry& g) {
   if (lod != "auto" && lod != "full") throw Error(cat("--lod '", lod, "': expected auto or full"));
   s.lodAuto = lod == "auto";
   if (a.has("--budget") && !s.lodAuto) throw Error("--budget needs --lod auto");
+  const std::string light = a.get("--light-lod", "off");
+  if (light != "off") {
+    if (!s.lodAuto) throw Error("--light-lod needs --lod auto");
+    s.lightLOD.contrast = toDouble("--light-lod", light, 0, 1);
+  }
 
   s.lod.budgetBytes =
       static_cast<std::size_t>(toDouble("--budget", a.get("--budget", "256"), 1, 1 << 20) * 1024 * 1024);
@@ -201,15 +209,18 @@ Setup setup(const ParsedArgs& a, const Geometry& g) {
 
 std::unique_ptr<PackedLAO> computePackedLAO(const Multires& m, const Setup& s) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto lao = std::make_unique<PackedLAO>(*m.packed, s.preset.volumeProperty, s.preset.lao);
+  auto lao = std::make_unique<PackedLAO>(*m.packed, s.preset.volumeProperty, s.preset.lao,
+                                         PackedLAOMethod::Fast, s.lightLOD);
   ProgressBar bar(cat("LAO, packed (", lao->directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
   LAOComputeOptions o;
   o.threads = s.threads;
   o.progress = [&](double f) { bar(f); };
   lao->computeAll(o);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cerr << cat("LAO: ", lao->directionCount(), " directions over ", lao->texelCount(), " packed texels, ",
-                   lao->raySamples() / 1e6, " M ray samples in ", sec, " s\n");
+  std::cerr << cat("LAO: ", lao->directionCount(), " directions over ", lao->texelCount(), " points",
+                   lao->lightLODBlocks() ? cat(" (", lao->lightLODBlocks(), " blocks on the light-LOD grid)")
+                                         : "",
+                   ", ", lao->raySamples() / 1e6, " M ray samples in ", sec, " s\n");
   return lao;
 }
 

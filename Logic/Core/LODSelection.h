@@ -44,4 +44,14 @@ std::vector<float> significanceTable(const VolumeProperty& vp, const LAOParamete
 LODSelection selectLOD(const BlockPyramid& pyramid, const VolumeProperty& vp, const LAOParameters& p,
                        const LODSettings& settings);
 
+// Light LOD of the packed LAO fast method (PackedLAO.h). The incident light is an integral over R (Eq. 6-7),
+// so where the absorption barely varies it is smooth even where the CT needs full resolution. A 16^3 block
+// whose LAO opacity (and emission) varies by at most `contrast` over its [min, max] gets light traced on
+// every second voxel (a 9^3 grid reaching the next block's first plane) and interpolated trilinearly into its
+// texels; other blocks, and blocks touching the far volume faces, trace every texel. Negative contrast: off.
+struct LightLOD {
+  double contrast = -1.0;
+  bool on() const { return contrast >= 0.0; }
+};
+
 } // namespace lao

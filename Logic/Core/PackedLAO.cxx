@@ -35,7 +35,7 @@ PackedLAOSetup::PackedLAOSetup(const PackedVolume& pv, const VolumeProperty& vp,
 PackedLAO::~PackedLAO() = default;
 
 PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
-                     PackedLAOMethod method)
+                     PackedLAOMethod method, LightLOD lightLOD)
     : pv_(pv), params_(p), method_(method) {
   const PackedLAOSetup setup(pv, vp, p);
   dirs_ = setup.dirs;
@@ -65,8 +65,10 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
         items_.push_back({glm::vec3(pv.pyramid().blockCoord(b) * kBlockSize) + 7.5f, atlasTexels + b});
   }
   if (method != PackedLAOMethod::Fast) return;
-  PackedLAOPlan plan = planPackedLAO(pv, vp, p, setup);
+  PackedLAOPlan plan = planPackedLAO(pv, vp, p, setup, lightLOD);
   runSlots_ = std::move(plan.segments);
+  coarse_ = std::move(plan.coarse);
+  gridLight_.assign(plan.gridPoints, glm::vec3(1.0f));
   engine_ = std::make_unique<LAOReference>(std::move(plan.field), vp, p, std::move(plan.runs));
 }
 
@@ -120,15 +122,18 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
     const double before = engine_->raySamples();
     if (!engine_->addDirections(n, opt)) return false;
     const std::vector<glm::vec3>& light = engine_->pointLight();
-    const std::size_t atlasTexels = atlasLight_.size();
+    const std::size_t atlasTexels = atlasLight_.size(), gridSlots = atlasTexels + blockLight_.size();
     std::size_t i = 0;
     for (const auto& [slot, count] : runSlots_) {
       if (slot < atlasTexels)
         std::copy_n(&light[i], count, &atlasLight_[slot]);
-      else
+      else if (slot < gridSlots)
         blockLight_[slot - atlasTexels] = light[i];
+      else
+        std::copy_n(&light[i], count, &gridLight_[slot - gridSlots]);
       i += static_cast<std::size_t>(count);
     }
+    interpolateCoarseLight();
     done_ += n;
     samples_ += engine_->raySamples() - before;
     return true;
@@ -164,12 +169,51 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
   return true;
 }
 
+// Light LOD: trilinear interpolation of the 9^3 grid (points 2 voxels apart) at the block's texels. Eq. 9 is
+// linear, so interpolating the running means equals the mean of the interpolated directions.
+void PackedLAO::interpolateCoarseLight() {
+  constexpr int G = kBlockSize / 2 + 1;
+  const glm::ivec3 as = pv_.atlasSize();
+  parallelFor(static_cast<long>(coarse_.size()), defaultThreadCount(), nullptr, [&](long c) {
+    const LightLODBlock& cb = coarse_[c];
+    const glm::ivec3 o = pv_.atlasOffset(cb.block);
+    auto at = [&](int gx, int gy, int gz) {
+      const int k = (gx == G - 1) | (gy == G - 1) << 1 | (gz == G - 1) << 2;
+      if (k && cb.grids[k] != cb.grids[0]) { // a neighbour's point: the far coordinates become 0
+        gx = k & 1 ? 0 : gx;
+        gy = k & 2 ? 0 : gy;
+        gz = k & 4 ? 0 : gz;
+      }
+      return gridLight_[cb.grids[k] + static_cast<std::size_t>((gz * G + gy) * G + gx)];
+    };
+    for (const std::uint16_t t : cb.texels) {
+      const int x = t % kBlockSize, y = (t / kBlockSize) % kBlockSize, z = t / (kBlockSize * kBlockSize);
+      glm::vec3 v(0.0f);
+      float w = 0.0f; // 1, 2, 4 or 8 points at equal weights: texels sit on grid points or midway
+      for (int gz = z / 2; gz <= (z + 1) / 2; ++gz)
+        for (int gy = y / 2; gy <= (y + 1) / 2; ++gy)
+          for (int gx = x / 2; gx <= (x + 1) / 2; ++gx, w += 1.0f) v += at(gx, gy, gz);
+      atlasLight_[(static_cast<std::size_t>(o.z + z) * as.y + o.y + y) * as.x + o.x + x] = v / w;
+    }
+  });
+}
+
 std::vector<std::uint8_t> PackedLAO::computedMask() const {
-  const std::size_t atlasTexels = atlasLight_.size();
-  std::vector<std::uint8_t> mask(atlasTexels + blockLight_.size(), 0);
+  const std::size_t atlasTexels = atlasLight_.size(), gridSlots = atlasTexels + blockLight_.size();
+  const glm::ivec3 as = pv_.atlasSize();
+  std::vector<std::uint8_t> mask(gridSlots, 0);
   for (const Item& it : items_) mask[it.slot] = 1;
   for (const auto& [slot, count] : runSlots_)
-    std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>(slot), slot < atlasTexels ? count : 1, 1);
+    if (slot < gridSlots)
+      std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>(slot), slot < atlasTexels ? count : 1, 1);
+  for (const LightLODBlock& cb : coarse_) {
+    const glm::ivec3 at = pv_.atlasOffset(cb.block);
+    for (const std::uint16_t t : cb.texels)
+      mask[(static_cast<std::size_t>(at.z + t / (kBlockSize * kBlockSize)) * as.y + at.y +
+            (t / kBlockSize) % kBlockSize) *
+               as.x +
+           at.x + t % kBlockSize] = 1;
+  }
   return mask;
 }
 

@@ -9,6 +9,7 @@
 #include "Renderer.h"
 #include "VolumeProperty.h"
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -36,11 +37,21 @@ struct PackedLAOSetup {
   std::vector<glm::vec4> clipIndex; // cropped mode only
 };
 
+// A block whose light comes from a 9^3 grid of points 2 voxels apart (LightLOD). Points on its far planes
+// may live in a gridded neighbour's grid: grids[k] is the start (in the grid light, (z * 9 + y) * 9 + x) of
+// the grid holding the points whose far-plane pattern is k (x = 8: 1, y = 8: 2, z = 8: 4), grids[0] its own;
+// a point's place there has those coordinates set to 0. `texels` (x + 16 y + 256 z) are the texels it fills.
+struct LightLODBlock {
+  int block = 0;
+  std::array<std::size_t, 8> grids{};
+  std::vector<std::uint16_t> texels;
+};
+
 class PackedLAO {
 public:
   // pv (and its pyramid) must outlive this object.
   PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
-            PackedLAOMethod method = PackedLAOMethod::Fast);
+            PackedLAOMethod method = PackedLAOMethod::Fast, LightLOD lightLOD = {});
   ~PackedLAO();
 
   int directionCount() const { return static_cast<int>(dirs_.size()); }
@@ -56,9 +67,9 @@ public:
   // Per slot (atlas texels, then blocks): 1 where the pass computes light; the others keep 1
   // (PackedLAOPlan.h).
   std::vector<std::uint8_t> computedMask() const;
-  std::size_t texelCount() const {
-    return engine_ ? engine_->pointLight().size() : items_.size();
-  } // computed
+  // Points traced: needed texels, or light-LOD grid points in their blocks.
+  std::size_t texelCount() const { return engine_ ? engine_->pointLight().size() : items_.size(); }
+  int lightLODBlocks() const { return static_cast<int>(coarse_.size()); } // blocks with light on the 9^3 grid
 
   // A_k (Eq. 6 with Eq. 8) at a voxel position for one direction, on the packed field with adaptive steps.
   glm::vec3 directionalLight(const glm::vec3& voxel, int direction, long* samples = nullptr) const;
@@ -84,6 +95,9 @@ private:
   PackedLAOMethod method_;
   std::unique_ptr<LAOReference> engine_;              // Fast: row kernel over the texel rows
   std::vector<std::pair<std::size_t, int>> runSlots_; // Fast: the engine's points as (first slot, count)
+  std::vector<LightLODBlock> coarse_;                 // Fast with light LOD: blocks interpolated from grids
+  std::vector<glm::vec3> gridLight_;                  // their 9^3 grid points
+  void interpolateCoarseLight();
   int done_ = 0;
   double samples_ = 0.0;
 };

@@ -4,6 +4,7 @@
 #include "Parallel.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace lao {
@@ -82,13 +83,51 @@ AxisWindows axisWindows(const PackedVolume& pv, int block, int axis, int n, floa
 struct BlockPlan {
   std::vector<LAOReference::Run> runs;
   std::vector<std::size_t> slots;
-  glm::vec3 lo{1e30f}, hi{-1e30f}; // bounding box of the points
+  glm::vec3 lo{1e30f}, hi{-1e30f};       // bounding box of the points
+  std::vector<std::uint16_t> gridTexels; // light LOD: the texels its grid fills
 };
+
+constexpr int kGrid = kBlockSize / 2 + 1; // light-LOD grid points per block edge
+
+// Light LOD (PackedLAO.h): 16^3 blocks whose grid's far plane is inside the volume and whose LAO opacity
+// and emission vary by at most the contrast over the block's [min, max].
+std::vector<std::uint8_t> lightLODBlocks(const PackedVolume& pv, const PackedLAOSetup& setup, LightLOD lod) {
+  const BlockPyramid& py = pv.pyramid();
+  std::vector<std::uint8_t> coarse(py.blockCount(), 0);
+  if (!lod.on()) return coarse;
+  std::vector<float> alpha, emission;
+  for (std::size_t i = 0; i < setup.tau.size(); ++i) {
+    alpha.push_back(1.0f - std::exp(-setup.tau[i]));
+    const glm::vec3& e = setup.emission[i];
+    emission.push_back(std::max({e.x, e.y, e.z}));
+  }
+  const glm::ivec3 d = py.geometry().dims;
+  for (int b = 0; b < py.blockCount(); ++b) {
+    if (pv.level(b) != 0 || glm::any(glm::greaterThan((py.blockCoord(b) + 1) * kBlockSize, d - 1))) continue;
+    const int i0 = py.minimum(b) - setup.huLo, i1 = py.maximum(b) - setup.huLo;
+    const auto [aLo, aHi] = std::minmax_element(alpha.begin() + i0, alpha.begin() + i1 + 1);
+    const auto [eLo, eHi] = std::minmax_element(emission.begin() + i0, emission.begin() + i1 + 1);
+    coarse[b] = *aHi - *aLo <= lod.contrast && *eHi - *eLo <= lod.contrast;
+  }
+  return coarse;
+}
+
+// The grid points a block's texels interpolate from: texel j reads grid points j / 2 and (j + 1) / 2.
+std::vector<std::uint8_t> gridSupport(const std::vector<std::uint16_t>& texels) {
+  std::vector<std::uint8_t> grid(kGrid * kGrid * kGrid, 0);
+  for (const std::uint16_t t : texels) {
+    const int x = t % kBlockSize, y = (t / kBlockSize) % kBlockSize, z = t / (kBlockSize * kBlockSize);
+    for (int gz = z / 2; gz <= (z + 1) / 2; ++gz)
+      for (int gy = y / 2; gy <= (y + 1) / 2; ++gy)
+        for (int gx = x / 2; gx <= (x + 1) / 2; ++gx) grid[(gz * kGrid + gy) * kGrid + gx] = 1;
+  }
+  return grid;
+}
 
 } // namespace
 
 PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
-                            const PackedLAOSetup& setup) {
+                            const PackedLAOSetup& setup, LightLOD lightLOD) {
   const BlockPyramid& py = pv.pyramid();
   const Geometry& g = py.geometry();
   const glm::ivec3 d = g.dims, nb = py.blockCounts();
@@ -148,6 +187,11 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
   std::vector<int> tracedList;
   for (int b = 0; b < blocks; ++b)
     if (traced[b]) tracedList.push_back(b);
+  const std::vector<std::uint8_t> coarse = lightLODBlocks(pv, setup, lightLOD);
+  std::vector<std::size_t> gridBase(tracedList.size(), 0); // light LOD: first grid slot of the block
+  std::size_t grids = 0;
+  for (std::size_t i = 0; i < tracedList.size(); ++i)
+    if (coarse[tracedList[i]]) gridBase[i] = atlasTexels + blocks + kGrid * kGrid * kGrid * grids++;
   std::vector<BlockPlan> perBlock(tracedList.size());
   parallelFor(static_cast<long>(tracedList.size()), defaultThreadCount(), nullptr, [&](long item) {
     const int b = tracedList[item];
@@ -197,6 +241,7 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
     BlockPlan& out = perBlock[item];
     const bool stored = L != kEmptyLevel;
     const glm::ivec3 at = stored ? pv.atlasOffset(b) : glm::ivec3(0);
+    const bool gridded = coarse[b] != 0; // its texels only say which grid points they read
     auto addPoint = [&](const glm::vec3& pt, int count, std::size_t slot0) {
       out.runs.push_back({pt, count, static_cast<int>(f), 0});
       out.slots.push_back(slot0);
@@ -229,6 +274,11 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
           const glm::vec3 pt = glm::min(c, last); // edge-block texels past the volume: nearest point inside
           bool removed = false;
           for (const glm::vec4& q : clip) removed = removed || glm::dot(glm::vec3(q), pt) + q.w < 0.0f;
+          if (gridded) { // traced on the grid (the engine projects removed grid points onto the cut)
+            if (needed && (!removed || nearKept(clip, pt, reach)))
+              out.gridTexels.push_back(static_cast<std::uint16_t>((l * kBlockSize + k) * kBlockSize + j));
+            continue;
+          }
           if (!needed || removed || pt.x != c.x) {
             flush(j);
             if (!needed) continue;
@@ -247,6 +297,62 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
       }
   });
 
+  // Light-LOD grids: the points a block's texels read. A point on a far plane (x, y or z = 8) is a point of
+  // the neighbour's grid across those planes when that block is gridded too, so blocks share their faces
+  // (8^3 points per block instead of 9^3) and the grid rows of a line of blocks join into one run.
+  std::vector<int> itemOf(blocks, -1);
+  for (std::size_t i = 0; i < tracedList.size(); ++i) itemOf[tracedList[i]] = static_cast<int>(i);
+  auto owners = [&](int b) { // per far-plane pattern (x = 1, y = 2, z = 4): the item whose grid holds it
+    std::array<int, 8> o;
+    const glm::ivec3 c = py.blockCoord(b);
+    for (int k = 0; k < 8; ++k) {
+      const glm::ivec3 q = c + glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+      const int qb = glm::all(glm::lessThan(q, nb)) ? py.blockIndex(q) : -1;
+      o[k] = qb >= 0 && coarse[qb] && itemOf[qb] >= 0 ? itemOf[qb] : itemOf[b];
+    }
+    return o;
+  };
+  std::vector<std::vector<std::uint8_t>> support(tracedList.size());
+  for (std::size_t i = 0; i < tracedList.size(); ++i)
+    if (!perBlock[i].gridTexels.empty()) support[i] = gridSupport(perBlock[i].gridTexels);
+  for (std::size_t i = 0; i < tracedList.size(); ++i) {
+    if (support[i].empty()) continue;
+    const std::array<int, 8> o = owners(tracedList[i]);
+    for (int z = 0; z < kGrid; ++z)
+      for (int y = 0; y < kGrid; ++y)
+        for (int x = 0; x < kGrid; ++x) {
+          const int k = (x == kGrid - 1) | (y == kGrid - 1) << 1 | (z == kGrid - 1) << 2;
+          std::uint8_t& own = support[i][(z * kGrid + y) * kGrid + x];
+          if (!k || !own || o[k] == static_cast<int>(i)) continue;
+          const int g = kGrid - 1;
+          std::vector<std::uint8_t>& to = support[o[k]];
+          if (to.empty()) to.assign(kGrid * kGrid * kGrid, 0);
+          to[((z - (k >> 2 & 1) * g) * kGrid + y - (k >> 1 & 1) * g) * kGrid + x - (k & 1) * g] = 1;
+          own = 0;
+        }
+  }
+  for (std::size_t i = 0; i < tracedList.size(); ++i) {
+    if (support[i].empty()) continue;
+    BlockPlan& bp = perBlock[i];
+    const glm::vec3 o(py.blockCoord(tracedList[i]) * kBlockSize);
+    for (int z = 0; z < kGrid; ++z)
+      for (int y = 0; y < kGrid; ++y)
+        for (int x = 0; x < kGrid;) {
+          const std::size_t row = (static_cast<std::size_t>(z) * kGrid + y) * kGrid;
+          if (!support[i][row + x]) {
+            ++x;
+            continue;
+          }
+          const int x0 = x;
+          while (x < kGrid && support[i][row + x]) ++x;
+          const glm::vec3 pt = o + 2.0f * glm::vec3(x0, y, z);
+          bp.runs.push_back({pt, x - x0, 2, 0});
+          bp.slots.push_back(gridBase[i] + row + x0);
+          bp.lo = glm::min(bp.lo, pt);
+          bp.hi = glm::max(bp.hi, pt + glm::vec3(2.0f * (x - x0 - 1), 0.0f, 0.0f));
+        }
+  }
+
   // The rays read the field up to R from each point (plus the far corner of the last cell).
   std::vector<std::uint8_t> rays(blocks, 0);
   struct Piece {
@@ -262,6 +368,12 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
     BlockPlan& bp = perBlock[i];
     if (bp.runs.empty()) continue;
     for (std::size_t r = 0; r < bp.runs.size(); ++r) pieces.push_back({bp.runs[r], bp.slots[r]});
+    if (!bp.gridTexels.empty()) {
+      const std::array<int, 8> o = owners(tracedList[i]);
+      LightLODBlock cb{tracedList[i], {}, std::move(bp.gridTexels)};
+      for (int k = 0; k < 8; ++k) cb.grids[k] = gridBase[o[k]] - atlasTexels - blocks;
+      plan.coarse.push_back(std::move(cb));
+    }
     const glm::ivec3 lo =
         glm::clamp(glm::ivec3(glm::floor(glm::max(bp.lo - rayReach, glm::vec3(0.0f)))) / kBlockSize,
                    glm::ivec3(0), nb - 1);
@@ -292,6 +404,7 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
     else
       plan.runs.push_back(piece.run); // offsets: set by the engine
   }
+  plan.gridPoints = static_cast<std::size_t>(kGrid) * kGrid * kGrid * grids;
   pv.reconstructBlocks(rays, origin, px, pxy, inert);
   for (int b = 0; b < blocks; ++b) plan.reconstructed[b] |= rays[b];
   plan.field.replicateBorder();

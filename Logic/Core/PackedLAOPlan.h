@@ -17,6 +17,9 @@ struct PackedLAOPlan {
   // for an unstored block; the points of a block row are consecutive texels of the atlas.
   std::vector<std::pair<std::size_t, int>> segments;
   std::vector<std::uint8_t> reconstructed; // per block: the field was reconstructed there
+  // Light LOD: slots from atlas size + block count on are grid points, coarse[i].grid + (z * 9 + y) * 9 + x.
+  std::vector<LightLODBlock> coarse;
+  std::size_t gridPoints = 0;
 };
 
 // A texel needs light when some visible cell (a cell whose corner range has non-zero opacity: what the
@@ -24,6 +27,6 @@ struct PackedLAOPlan {
 // the voxels the reference skips. Removed texels (cropped mode) within that reach of the kept region take
 // the light of their projection onto the cut; farther ones are skipped.
 PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
-                            const PackedLAOSetup& setup);
+                            const PackedLAOSetup& setup, LightLOD lightLOD = {});
 
 } // namespace lao

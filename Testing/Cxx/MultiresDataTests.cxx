@@ -52,9 +52,11 @@ Fixture& fixture() {
 
 struct Comparison {
   double mean = 0.0, max = 0.0, psnr = 0.0, reduction = 0.0;
+  std::size_t traced = 0; // points the LAO pass traced
 };
 
-Comparison compare(double budgetFraction, int emptyLevel = multires::kCoarsestNonEmpty) {
+Comparison compare(double budgetFraction, int emptyLevel = multires::kCoarsestNonEmpty,
+                   LightLOD lightLOD = {}) {
   Fixture& f = fixture();
   const BlockPyramid py(f.ct);
   LODSettings st;
@@ -63,7 +65,7 @@ Comparison compare(double budgetFraction, int emptyLevel = multires::kCoarsestNo
       budgetFraction * selectLOD(py, f.preset.volumeProperty, f.preset.lao, {}).fullBytes);
   const LODSelection sel = selectLOD(py, f.preset.volumeProperty, f.preset.lao, st);
   const PackedVolume pv(py, sel.level);
-  PackedLAO lao(pv, f.preset.volumeProperty, f.preset.lao);
+  PackedLAO lao(pv, f.preset.volumeProperty, f.preset.lao, PackedLAOMethod::Fast, lightLOD);
   lao.computeAll();
   const LightVolume light = lao.toLightVolume();
   Comparison c;
@@ -78,6 +80,7 @@ Comparison compare(double budgetFraction, int emptyLevel = multires::kCoarsestNo
   c.mean /= std::max(1L, n);
   c.psnr = psnr(f.refImage, renderPacked(pv, f.preset.volumeProperty, f.preset.lao, &lao, f.cam, f.rs));
   c.reduction = sel.reduction;
+  c.traced = lao.texelCount();
   return c;
 }
 } // namespace
@@ -102,4 +105,15 @@ TEST(MultiresData, TenPercentBudgetStaysClose) {
   EXPECT_GE(c.reduction, 9.0);
   EXPECT_LE(c.mean, 0.02);
   EXPECT_GE(c.psnr, 33.0);
+}
+
+TEST(MultiresData, LightLODTracesFewerPointsAndStaysClose) {
+  REQUIRE_DATA();
+  const Comparison plain = compare(1.0), lod = compare(1.0, multires::kCoarsestNonEmpty, LightLOD{0.7});
+  std::printf("light LOD 0.7: %zu points traced (without: %zu), mean |dA| %.4f, max |dA| %.3f, PSNR %.2f dB "
+              "(without: %.2f dB)\n",
+              lod.traced, plain.traced, lod.mean, lod.max, lod.psnr, plain.psnr);
+  EXPECT_LT(static_cast<double>(lod.traced), 0.9 * static_cast<double>(plain.traced));
+  EXPECT_LE(lod.mean, 0.01);
+  EXPECT_GE(lod.psnr, 40.0);
 }

@@ -284,6 +284,8 @@ TEST(InterblockInterpolation, PartialReconstructionFillsOnlyMaskedBlocks) {
             ++filled;
           }
         }
-    if (useInert) EXPECT_GT(filled, 0) << "no octant was inert: the case is not exercised";
+    if (useInert) {
+      EXPECT_GT(filled, 0) << "no octant was inert: the case is not exercised";
+    }
   }
 }

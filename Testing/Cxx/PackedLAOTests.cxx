@@ -191,6 +191,81 @@ TEST(PackedRender, ReducedLODStaysCloseAndTakesFewerSamples) {
 // every other texel to black changes no pixel, for TF-driven and random block levels, with and without a
 // cropping clip plane, from several views. Sparse isolated dots make every visible cell stand alone, so a
 // texel window one voxel too short shows.
+// Light LOD at full CT resolution: where the field is the CT, a gridded block's texel must be the mean of the
+// reference light at its 1, 2, 4 or 8 grid voxels (2 voxels apart, from the block's corner) and any other
+// texel the reference light at its voxel. Opacity rises linearly with HU; y < 20 holds a gentle HU ramp
+// along x, y and z (block opacity range 0.14), y >= 20 a steep one (0.49): with contrast 0.2 only the blocks
+// below y = 16 whose grid stays inside the volume are gridded. They share their x and z faces.
+TEST(PackedLAO, LightLODInterpolatesTheGridAndOnlyInQuietBlocks) {
+  const Volume v =
+      test::makeVolume({{48, 40, 40}, glm::dvec3(1.0), glm::dvec3(0.0)}, [](const glm::dvec3& q) {
+        return q.y < 20.0 ? 10.0 * q.x + 4.0 * q.y + 5.0 * q.z - 200.0 : 60.0 * q.x + 5.0 * q.z - 1000.0;
+      });
+  const VolumeProperty vp = test::stepOpacity(-1000.0, 2000.0);
+  const LAOParameters p = params();
+  LAOReference ref(v, vp, p);
+  LAOComputeOptions all;
+  all.skipEmpty = false; // light at every voxel, grid points included
+  ASSERT_TRUE(ref.computeAll(all));
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, std::vector<std::uint8_t>(py.blockCount(), 0));
+  PackedLAO plain(pv, vp, p), lod(pv, vp, p, PackedLAOMethod::Fast, LightLOD{0.2});
+  ASSERT_TRUE(plain.computeAll());
+  ASSERT_TRUE(lod.computeAll());
+  int expectGridded = 0;
+  for (int b = 0; b < py.blockCount(); ++b) {
+    const glm::ivec3 c = py.blockCoord(b);
+    const double range = (py.maximum(b) - py.minimum(b)) / 2000.0;
+    expectGridded += c.y == 0 && c.x <= 1 && c.z <= 1 && range <= 0.2;
+  }
+  ASSERT_EQ(expectGridded, 4); // x, z in {0, 1}, y = 0
+  EXPECT_EQ(lod.lightLODBlocks(), expectGridded);
+  EXPECT_LT(lod.texelCount(), plain.texelCount());
+  const std::vector<std::uint8_t> computed = lod.computedMask();
+  const glm::ivec3 as = pv.atlasSize(), d = v.geometry.dims;
+  auto refAt = [&](const glm::ivec3& q) { return ref.result().voxels[ref.result().index(q.x, q.y, q.z)]; };
+  double worstGrid = 0.0, worstOther = 0.0, worstPlain = 0.0;
+  long gridTexels = 0;
+  for (int b = 0; b < py.blockCount(); ++b) {
+    const glm::ivec3 c = py.blockCoord(b), at = pv.atlasOffset(b);
+    const bool gridded = c.y == 0 && c.x <= 1 && c.z <= 1;
+    for (int z = 0; z < 16; ++z)
+      for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+          const glm::ivec3 t(x, y, z), voxel = c * 16 + t;
+          if (glm::any(glm::greaterThanEqual(voxel, d))) continue;
+          const std::size_t slot = (static_cast<std::size_t>(at.z + z) * as.y + at.y + y) * as.x + at.x + x;
+          ASSERT_TRUE(computed[slot]) << "every voxel is visible here";
+          glm::vec3 expect(0.0f);
+          float n = 0.0f;
+          if (gridded) {
+            for (int gz = z / 2; gz <= (z + 1) / 2; ++gz)
+              for (int gy = y / 2; gy <= (y + 1) / 2; ++gy)
+                for (int gx = x / 2; gx <= (x + 1) / 2; ++gx, n += 1.0f)
+                  expect += refAt(c * 16 + 2 * glm::ivec3(gx, gy, gz));
+            expect /= n;
+            ++gridTexels;
+          } else {
+            expect = refAt(voxel);
+          }
+          const double e = glm::length(lod.atlasLight()[slot] - expect);
+          (gridded ? worstGrid : worstOther) = std::max(gridded ? worstGrid : worstOther, e);
+          worstPlain =
+              std::max(worstPlain, static_cast<double>(glm::length(plain.atlasLight()[slot] - refAt(voxel))));
+        }
+  }
+  EXPECT_EQ(gridTexels, 4 * 4096);
+  EXPECT_LT(worstGrid, 1e-4);
+  EXPECT_LT(worstOther, 1e-4);
+  EXPECT_LT(worstPlain, 1e-4);
+  // The light does vary inside the gridded blocks, so interpolating it is not trivially exact.
+  double worstDiff = 0.0;
+  for (std::size_t i = 0; i < computed.size() && i < plain.atlasLight().size(); ++i)
+    worstDiff =
+        std::max(worstDiff, static_cast<double>(glm::length(lod.atlasLight()[i] - plain.atlasLight()[i])));
+  EXPECT_GT(worstDiff, 1e-3);
+}
+
 TEST(PackedLAO, SkippedTexelsAreNeverSeen) {
   std::mt19937 dots(3);
   const Volume v = test::makeVolume(test::cube(40), [&](const glm::dvec3& q) {
@@ -199,11 +274,11 @@ TEST(PackedLAO, SkippedTexelsAreNeverSeen) {
   });
   const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
   const BlockPyramid py(v);
-  for (int variant = 0; variant < 4; ++variant) {
+  for (int variant = 0; variant < 8; ++variant) { // bit 2: light LOD (every quiet 16^3 block gridded)
     LAOParameters p = params();
     if (variant & 1) p.clipPlanes.push_back({glm::dvec3(15.5, 0, 0), glm::dvec3(1, 0, 0)}); // keep x >= 15.5
     std::vector<std::uint8_t> levels;
-    if (variant < 2) {
+    if ((variant & 3) < 2) {
       LODSettings st;
       st.budgetBytes = selectLOD(py, vp, p, {}).bytes / 3;
       levels = selectLOD(py, vp, p, st).level;
@@ -212,8 +287,11 @@ TEST(PackedLAO, SkippedTexelsAreNeverSeen) {
       for (int b = 0; b < py.blockCount(); ++b) levels.push_back(static_cast<std::uint8_t>(rng() % 3));
     }
     const PackedVolume pv(py, levels);
-    PackedLAO lao(pv, vp, p);
+    PackedLAO lao(pv, vp, p, PackedLAOMethod::Fast, LightLOD{variant & 4 ? 1.0 : -1.0});
     ASSERT_TRUE(lao.computeAll());
+    if (variant & 4) {
+      ASSERT_GT(lao.lightLODBlocks(), 0) << "variant " << variant;
+    }
     const std::vector<std::uint8_t> computed = lao.computedMask();
     std::vector<glm::vec3> atlas = lao.atlasLight(), block = lao.blockLight();
     const std::size_t used = static_cast<std::size_t>(std::count(computed.begin(), computed.end(), 1));

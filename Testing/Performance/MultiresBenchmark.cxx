@@ -2,14 +2,15 @@
 // for each preset and budget (fraction of the full 16^3 size), LOD selection time, data reduction, LAO time
 // (packed, fast method) against the full-resolution reference, render time per frame (512x512) of both
 // (the packed renderer's caches are built once per LAO update and not counted), the light
-// difference |dA| on the CT grid and the PSNR of the packed render against the full-resolution one.
+// difference |dA| on the CT grid and the PSNR of the packed render against the full-resolution one; each
+// budget without and with the light LOD (PackedLAO.h) at the contrasts given.
 // Then the progressive update an interactive caller sees after a TF change (auto LOD under the CLI's
 // default 256 MiB budget, 42 directions, one direction per call): time to the first direction (setup
 // included), to the first LAO-shaded frame (renderer caches and one frame) and to all 42, packed fast
 // method beside the full-resolution reference. Each runs twice: the
 // first TF change of the process, and a later one (buffers the OS has handed out before are cheap again).
 // Usage: lao-bench-multires [--input DIR|FILE] [--presets a,b] [--budgets 1,0.25,0.1] [--size N]
-//                           [--progressive-presets a,b]   (none: skip that part)
+//                           [--light-lod off,0.7] [--progressive-presets a,b]   (none: skip that part)
 #include "ImageMetrics.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
@@ -38,7 +39,8 @@ std::vector<std::string> split(const std::string& s) {
 
 int main(int argc, char** argv) {
   std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001",
-              presets = "ct-bone,ct-soft-tissue", budgets = "1,0.25,0.1", progressive = "ct-bone";
+              presets = "ct-bone,ct-soft-tissue", budgets = "1,0.25,0.1", progressive = "ct-bone",
+              lights = "off,0.7";
   int size = 512;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -52,6 +54,8 @@ int main(int argc, char** argv) {
       progressive = v == "none" ? "" : v;
     else if (a == "--size")
       size = std::stoi(v);
+    else if (a == "--light-lod")
+      lights = v;
     else {
       std::fprintf(stderr, "lao-bench-multires: unknown option %s\n", a.c_str());
       return 2;
@@ -63,9 +67,9 @@ int main(int argc, char** argv) {
     const BlockPyramid pyramid(ct);
     std::printf("input %s: %dx%dx%d; block pyramid built in %.2f s (once per volume)\n", input.c_str(),
                 ct.dims().x, ct.dims().y, ct.dims().z, since(t0));
-    std::printf("%-15s %7s %9s %8s %10s %9s %9s %8s %9s %9s %8s %9s %9s\n", "preset", "budget", "reduction",
-                "lod_s", "tf_error", "lao_full", "lao_pack", "lao_x", "rend_full", "rend_pack", "rend_x",
-                "mean|dA|", "PSNR_dB");
+    std::printf("%-15s %7s %6s %9s %8s %10s %9s %9s %8s %9s %9s %8s %9s %9s %9s\n", "preset", "budget",
+                "light", "reduction", "lod_s", "tf_error", "lao_full", "lao_pack", "lao_x", "rend_full",
+                "rend_pack", "rend_x", "mean|dA|", "PSNR_dB", "points");
     for (const std::string& name : split(presets)) {
       const Preset p = findPreset(name);
       RenderSettings rs;
@@ -86,35 +90,38 @@ int main(int argc, char** argv) {
         const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
         const PackedVolume pv(pyramid, sel.level);
         const double lodTime = since(t0);
-        t0 = std::chrono::steady_clock::now();
-        PackedLAO lao(pv, p.volumeProperty, p.lao);
-        lao.computeAll();
-        const double laoPacked = since(t0);
-        const PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // caches: once per LAO update
-        t0 = std::chrono::steady_clock::now();
-        const RGBImage img = renderer.render(cam, rs);
-        const double renderPackedTime = since(t0);
-        // |dA| over the voxels the reference computed (the others hold 1 in both by construction).
-        const LightVolume light = lao.toLightVolume();
-        double sum = 0.0;
-        long n = 0;
-        for (std::size_t i = 0; i < light.voxels.size(); ++i)
-          if (ref.result().voxels[i] != glm::vec3(1.0f)) {
-            sum += std::abs(light.voxels[i].x - ref.result().voxels[i].x);
-            ++n;
-          }
-        std::printf(
-            "%-15s %6.0f%% %8.2fx %8.3f %10.2e %8.2fs %8.2fs %7.2fx %8.2fs %8.2fs %7.2fx %9.4f %9.2f\n",
-            name.c_str(), 100.0 * std::stod(b), sel.reduction, lodTime, sel.error, laoFull, laoPacked,
-            laoFull / laoPacked, renderFull, renderPackedTime, renderFull / renderPackedTime,
-            n ? sum / n : 0.0, psnr(full, img));
-        std::fflush(stdout);
+        for (const std::string& lightName : split(lights)) {
+          const LightLOD lightLOD{lightName == "off" ? -1.0 : std::stod(lightName)};
+          t0 = std::chrono::steady_clock::now();
+          PackedLAO lao(pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, lightLOD);
+          lao.computeAll();
+          const double laoPacked = since(t0);
+          const PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // caches: once per LAO update
+          t0 = std::chrono::steady_clock::now();
+          const RGBImage img = renderer.render(cam, rs);
+          const double renderPackedTime = since(t0);
+          // |dA| over the voxels the reference computed (the others hold 1 in both by construction).
+          const LightVolume light = lao.toLightVolume();
+          double sum = 0.0;
+          long n = 0;
+          for (std::size_t i = 0; i < light.voxels.size(); ++i)
+            if (ref.result().voxels[i] != glm::vec3(1.0f)) {
+              sum += std::abs(light.voxels[i].x - ref.result().voxels[i].x);
+              ++n;
+            }
+          std::printf("%-15s %6.0f%% %6s %8.2fx %8.3f %10.2e %8.2fs %8.2fs %7.2fx %8.2fs %8.2fs %7.2fx %9.4f "
+                      "%9.2f %9zu\n",
+                      name.c_str(), 100.0 * std::stod(b), lightName.c_str(), sel.reduction, lodTime,
+                      sel.error, laoFull, laoPacked, laoFull / laoPacked, renderFull, renderPackedTime,
+                      renderFull / renderPackedTime, n ? sum / n : 0.0, psnr(full, img), lao.texelCount());
+          std::fflush(stdout);
+        }
       }
     }
     std::printf(
         "\nprogressive update after a TF change: auto LOD, 256 MiB budget, 42 directions, one per call\n");
     std::printf("%-15s %-24s %-6s %9s %11s %13s %9s %9s\n", "preset", "path", "change", "setup_s",
-                "first_dir_s", "first_image_s", "all_s", "texels");
+                "first_dir_s", "first_image_s", "all_s", "points");
     for (const std::string& name : split(progressive)) {
       Preset p = findPreset(name);
       RenderSettings rs;
@@ -125,22 +132,24 @@ int main(int argc, char** argv) {
       p.lao.subdivision = 1;
       LODSettings st;
       st.budgetBytes = std::size_t(256) << 20;
-      for (const char* change : {"first", "later"}) {
-        auto t0 = std::chrono::steady_clock::now();
-        const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
-        const PackedVolume pv(pyramid, sel.level);
-        PackedLAO lao(pv, p.volumeProperty, p.lao);
-        const double setup = since(t0);
-        lao.addDirections(1);
-        const double first = since(t0);
-        PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // then updateLight() per step
-        renderer.render(cam, rs);
-        const double image = since(t0);
-        while (lao.directionsDone() < lao.directionCount()) lao.addDirections(1);
-        std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %12.3fs %8.2fs %9zu\n", name.c_str(),
-                    "packed fast, auto LOD", change, setup, first, image, since(t0), lao.texelCount());
-        std::fflush(stdout);
-      }
+      for (const double contrast : {-1.0, 0.7})
+        for (const char* change : {"first", "later"}) {
+          auto t0 = std::chrono::steady_clock::now();
+          const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
+          const PackedVolume pv(pyramid, sel.level);
+          PackedLAO lao(pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, LightLOD{contrast});
+          const double setup = since(t0);
+          lao.addDirections(1);
+          const double first = since(t0);
+          PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // then updateLight() per step
+          renderer.render(cam, rs);
+          const double image = since(t0);
+          while (lao.directionsDone() < lao.directionCount()) lao.addDirections(1);
+          std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %12.3fs %8.2fs %9zu\n", name.c_str(),
+                      contrast < 0 ? "packed fast, auto LOD" : "+ light LOD 0.7", change, setup, first, image,
+                      since(t0), lao.texelCount());
+          std::fflush(stdout);
+        }
       for (const char* change : {"first", "later"}) {
         auto t0 = std::chrono::steady_clock::now();
         LAOReference ref(ct, p.volumeProperty, p.lao);
