@@ -94,6 +94,7 @@ private:
   glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
   template <bool Emission> glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
   int insideCount(const Ray& ray, const glm::vec3& q) const;
+  void insideCounts(const Ray& ray, const glm::vec3& q0, int stride, int count, int* out) const;
 
 public:
   // Points start + (i * stride, 0, 0), i < count, in voxel index coordinates (stride: whole voxels), so the
@@ -120,7 +121,7 @@ private:
   void buildActive(bool skipEmpty);
   void traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                 long* samples) const;
-  template <bool Emission>
+  template <bool Emission, int Stride>
   void traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                     long* samples, RowScratch& s) const;
   bool voxelClipped(const glm::vec3& ijk) const;

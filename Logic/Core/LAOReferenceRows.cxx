@@ -23,12 +23,43 @@ struct LAOReference::RowScratch {
   }
 };
 
-// AVX2 + FMA where the CPU has them (chosen at load time), plain x86-64 otherwise.
-template <bool Emission>
+namespace {
+// One sample index m over the points [a, b) of a row: trilinear field sample, Eq. 6's transmittance over the
+// half steps before and after it, and its light (Eq. 8's emission when Emission). Branch-free over restrict
+// pointers, so that without emission and with a compile-time stride S it vectorises (8 points per AVX2 step,
+// the same arithmetic, so the same results; needs -fno-trapping-math, see CMakeLists.txt). S = 0: stride st.
+template <int S, bool Emission>
+inline void sampleRow(const std::int16_t* r00, const std::int16_t* r10, const std::int16_t* r01,
+                      const std::int16_t* r11, const float* __restrict halfT, const glm::vec3* emis,
+                      float* __restrict T, float* __restrict amb, glm::vec3* __restrict em,
+                      const int* __restrict inside, int a, int b, int st, float fx, float fy, float fz,
+                      float lo, float w, int m, bool before, bool after) {
+  for (int i = a; i < b; ++i) {
+    const int x = i * (S ? S : st); // points of a run are whole voxels apart: they share fx, fy, fz
+    const float c00 = r00[x] + fx * (r00[x + 1] - r00[x]), c10 = r10[x] + fx * (r10[x + 1] - r10[x]);
+    const float c01 = r01[x] + fx * (r01[x + 1] - r01[x]), c11 = r11[x] + fx * (r11[x + 1] - r11[x]);
+    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+    const float t = c0 + fz * (c1 - c0) - lo;
+    const int e = static_cast<int>(t);
+    const float f = t - e;
+    const float h = halfT[e] + f * (halfT[e + 1] - halfT[e]);
+    const bool active = m < inside[i];
+    const float Ti = T[i], Tb = before ? Ti * h : Ti;
+    amb[i] += active ? w * Tb : 0.0f;
+    if constexpr (Emission)
+      if (active) em[i] += (w * Tb) * (emis[e] + f * (emis[e + 1] - emis[e]));
+    T[i] = active ? (after ? Tb * h : Tb) : Ti;
+  }
+}
+} // namespace
+
+// AVX2 + FMA where the CPU has them (chosen at load time), plain x86-64 otherwise. Stride: the points'
+// spacing when known at compile time (1: CT rows and 16^3 blocks, 2: 8^3 blocks and light-LOD grids), or 0.
+template <bool Emission, int Stride>
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void
 LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                            long* samples, RowScratch& s) const {
-  const int i0 = 0, i1 = run.count, st = run.stride;
+  const int i0 = 0, i1 = run.count, st = Stride ? Stride : run.stride;
   const glm::ivec3 d = geometry_.dims;
   const std::size_t px = static_cast<std::size_t>(d.x) + 2, py = static_cast<std::size_t>(d.y) + 2;
   const std::int16_t* vox = padded_.data();
@@ -36,17 +67,17 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
   const glm::vec3* emis = emission_.data();
   const float lo = static_cast<float>(huLo_);
   const int M = samples_;
-  float* T = s.T.data();
-  float* amb = s.ambient.data();
-  glm::vec3* em = s.emission.data();
+  float* __restrict T = s.T.data(); // the scratch rows alias nothing the loop reads
+  float* __restrict amb = s.ambient.data();
+  glm::vec3* __restrict em = s.emission.data();
   int* inside = s.inside.data();
   for (int r = 0; r < nRays; ++r) {
     const Ray& ray = rays[r];
     const float l = ray.lInner;
     const glm::vec3 q0 = run.start + ray.firstOffset;
+    insideCounts(ray, q0, st, i1, inside);
     int maxInside = 0;
     for (int i = i0; i < i1; ++i) {
-      inside[i] = insideCount(ray, q0 + glm::vec3(static_cast<float>(i * st), 0.0f, 0.0f));
       maxInside = std::max(maxInside, inside[i]);
       T[i] = 1.0f;
       amb[i] = 0.0f;
@@ -69,22 +100,8 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
       const std::int16_t* r11 = base + px * py + px;
       const float w = (m == 0 || m == M - 1) ? 0.5f * l : l;
       const bool before = m > 0, after = m < M - 1;
-      for (int i = a; i < b; ++i) {
-        const int x = i * st; // points of a run are whole voxels apart: they share fx, fy, fz
-        const float c00 = r00[x] + fx * (r00[x + 1] - r00[x]), c10 = r10[x] + fx * (r10[x + 1] - r10[x]);
-        const float c01 = r01[x] + fx * (r01[x + 1] - r01[x]), c11 = r11[x] + fx * (r11[x + 1] - r11[x]);
-        const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-        const float t = c0 + fz * (c1 - c0) - lo;
-        const int e = static_cast<int>(t);
-        const float f = t - e;
-        const float h = halfT[e] + f * (halfT[e + 1] - halfT[e]);
-        const bool active = m < inside[i];
-        const float Tb = before ? T[i] * h : T[i];
-        amb[i] += active ? w * Tb : 0.0f;
-        if constexpr (Emission)
-          if (active) em[i] += (w * Tb) * (emis[e] + f * (emis[e + 1] - emis[e]));
-        T[i] = active ? (after ? Tb * h : Tb) : T[i];
-      }
+      sampleRow<Stride, Emission>(r00, r10, r01, r11, halfT, emis, T, amb, em, inside, a, b, st, fx, fy, fz,
+                                  lo, w, m, before, after);
     }
     const float wr = weights[r];
     for (int i = i0; i < i1; ++i) {
@@ -98,14 +115,51 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
   }
 }
 
+// insideCount() at the points q0 + (i * stride, 0, 0) of a row, i < count, with the same float expressions
+// (so the same counts): the y and z bounds are the row's, only x and the clip planes vary along it.
+void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride, int count, int* out) const {
+  const glm::ivec3 d = geometry_.dims;
+  float mYZ = static_cast<float>(samples_ - 1);
+  for (int a = 1; a < 3; ++a) {
+    const float q = q0[a], v = ray.step[a];
+    if (q < 0.0f || q > static_cast<float>(d[a] - 1)) return void(std::fill_n(out, count, 0));
+    if (v > 0.0f)
+      mYZ = std::min(mYZ, (static_cast<float>(d[a] - 1) - q) / v);
+    else if (v < 0.0f)
+      mYZ = std::min(mYZ, -q / v);
+  }
+  const float vx = ray.step.x, last = static_cast<float>(d.x - 1);
+  for (int i = 0; i < count; ++i) {
+    const glm::vec3 q = q0 + glm::vec3(static_cast<float>(i * stride), 0.0f, 0.0f);
+    float mMax = mYZ;
+    bool outside = q.x < 0.0f || q.x > last;
+    if (vx > 0.0f)
+      mMax = std::min(mMax, (last - q.x) / vx);
+    else if (vx < 0.0f)
+      mMax = std::min(mMax, -q.x / vx);
+    for (const glm::vec4& c : clipIndex_) {
+      const float at0 = glm::dot(glm::vec3(c), q) + c.w, dn = glm::dot(glm::vec3(c), ray.step);
+      if (dn < 0.0f)
+        mMax = std::min(mMax, -at0 / dn);
+      else
+        outside = outside || at0 < 0.0f;
+    }
+    out[i] = outside || mMax < 0.0f ? 0 : static_cast<int>(mMax) + 1;
+  }
+}
+
 void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                             long* samples) const {
   thread_local RowScratch s;
   s.resize(static_cast<std::size_t>(std::max(geometry_.dims.x, run.count)));
   if (emissionOn_)
-    traceRunImpl<true>(run, rays, weights, nRays, out, samples, s);
+    traceRunImpl<true, 0>(run, rays, weights, nRays, out, samples, s);
+  else if (run.stride == 1)
+    traceRunImpl<false, 1>(run, rays, weights, nRays, out, samples, s);
+  else if (run.stride == 2)
+    traceRunImpl<false, 2>(run, rays, weights, nRays, out, samples, s);
   else
-    traceRunImpl<false>(run, rays, weights, nRays, out, samples, s);
+    traceRunImpl<false, 0>(run, rays, weights, nRays, out, samples, s);
 }
 
 // Visible voxels: the renderer reads a voxel's light only through the 8 cells around it, and a cell can be
