@@ -53,7 +53,7 @@ const std::vector<OptionSpec> kLAOOptions = {
      "memory for the packed CT + LAO atlases with --lod auto (default 256); implies --lod auto"},
     {"--light-lod", "CONTRAST|off",
      "with --lod auto: light on every second voxel, interpolated, in 16^3 blocks whose LAO opacity varies "
-     "by at most CONTRAST in 0..1 (0.7: about 2.5x fewer rays, 41-45 dB on the pancreas CT; default off)"},
+     "by at most CONTRAST in 0..1 (0.7: 1.3-3.9x fewer rays, 41-46 dB on the pancreas CT; default off)"},
     {"--backend", "gl|cpu|auto",
      "LAO engine: gl (headless OpenGL 4.3), cpu, or auto: gl when the capability check "
      "passes, else cpu (default auto; --lod auto runs on the cpu)"},
