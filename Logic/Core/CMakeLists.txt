@@ -29,5 +29,5 @@ target_link_libraries(LAOCore PUBLIC glm::glm Threads::Threads)
 # Static, but linked into Slicer's shared module libraries in Slicer mode.
 set_target_properties(LAOCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The row kernel's hot loop selects on comparisons around a float-to-int conversion; GCC vectorises it only
-# when it may assume no floating-point traps (we never enable them). Rounding is unchanged.
+# when it may assume no floating-point traps (we never enable them); the flag itself changes no rounding.
 set_source_files_properties(LAOReferenceRows.cxx PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

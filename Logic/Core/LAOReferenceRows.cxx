@@ -26,8 +26,9 @@ struct LAOReference::RowScratch {
 namespace {
 // One sample index m over the points [a, b) of a row: trilinear field sample, Eq. 6's transmittance over the
 // half steps before and after it, and its light (Eq. 8's emission when Emission). Branch-free over restrict
-// pointers, so that without emission and with a compile-time stride S it vectorises (8 points per AVX2 step,
-// the same arithmetic, so the same results; needs -fno-trapping-math, see CMakeLists.txt). S = 0: stride st.
+// pointers, so that without emission and with a compile-time stride S it vectorises (8 points per AVX2 step;
+// the same arithmetic, though the compiler may fuse multiply-adds differently than in scalar code: 1-2 ulp;
+// needs -fno-trapping-math, see CMakeLists.txt). S = 0: stride st.
 template <int S, bool Emission>
 inline void sampleRow(const std::int16_t* r00, const std::int16_t* r10, const std::int16_t* r01,
                       const std::int16_t* r11, const float* __restrict halfT, const glm::vec3* emis,
