@@ -1,8 +1,9 @@
 // Packed multiresolution LAO and rendering against the full-resolution reference on the real pancreas CT
 // (bone preset), on its 32 central slices to keep the run short. Tolerances (measured values in
 // BENCHMARKS.md): at full LOD (empty blocks too) the packed path is the reference (|dA| <= 2e-3, PSNR >= 45
-// dB); at a 10%
-// budget mean |dA| <= 0.02 over the voxels the reference computes and the render keeps PSNR >= 33 dB.
+// dB); at a 10% budget mean |dA| <= 0.02 over the voxels the reference computes and the render keeps PSNR >=
+// 33 dB; with the light LOD (contrast 0.7) fewer than 90% of the points are traced, mean |dA| <= 0.01 and the
+// render keeps PSNR >= 40 dB (measured 85%, 0.0057, 49.2 dB).
 #include "ImageMetrics.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
