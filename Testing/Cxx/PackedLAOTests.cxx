@@ -127,11 +127,17 @@ TEST(PackedLAO, ProgressiveEqualsFullAndCancelKeepsResult) {
   LODSettings st;
   st.budgetBytes = 200000;
   const PackedVolume pv(py, selectLOD(py, vp, params(), st).level);
-  PackedLAO all(pv, vp, params()), steps(pv, vp, params());
-  ASSERT_TRUE(all.computeAll());
-  for (int k = 0; k < steps.directionCount(); ++k) ASSERT_TRUE(steps.addDirections(1));
-  for (std::size_t i = 0; i < all.atlasLight().size(); ++i)
-    ASSERT_LT(glm::length(all.atlasLight()[i] - steps.atlasLight()[i]), 1e-5);
+  for (const double contrast : {-1.0, 1.0}) { // without and with the light LOD (interpolated per step)
+    PackedLAO all(pv, vp, params(), PackedLAOMethod::Fast, LightLOD{contrast}),
+        steps(pv, vp, params(), PackedLAOMethod::Fast, LightLOD{contrast});
+    ASSERT_TRUE(all.computeAll());
+    if (contrast > 0.0) {
+      ASSERT_GT(all.lightLODBlocks(), 0);
+    }
+    for (int k = 0; k < steps.directionCount(); ++k) ASSERT_TRUE(steps.addDirections(1));
+    for (std::size_t i = 0; i < all.atlasLight().size(); ++i)
+      ASSERT_LT(glm::length(all.atlasLight()[i] - steps.atlasLight()[i]), 1e-5) << "contrast " << contrast;
+  }
   std::atomic<bool> cancel{true};
   LAOComputeOptions o;
   o.cancel = &cancel;
