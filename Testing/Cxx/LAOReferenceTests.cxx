@@ -125,6 +125,37 @@ TEST(LAOReference, ProgressiveEqualsFullSum) {
   EXPECT_LT(maxErr, 1e-5);
 }
 
+// The row kernel (rows sharing their trilinear weights) against the per-voxel trace(), with emission and a
+// cropping plane: every kept voxel, all three channels.
+TEST(LAOReference, RowKernelMatchesPerVoxelTraceWithEmissionAndClip) {
+  const Volume v = test::makeVolume(test::cube(14), [](const glm::dvec3& q) {
+    return 60.0 * q.x - 35.0 * q.y + 20.0 * q.z + 150.0 * std::sin(q.x * q.y / 9.0);
+  });
+  VolumeProperty vp = test::constantOpacity(0.0);
+  vp.scalarOpacity.points = {{-400, 0.0}, {600, 0.5}};
+  LAOParameters p = params(4.0, 0.5);
+  p.emission.enabled = true;
+  p.emission.color.points = {{-400, {1.0, 0.2, 0.1}}, {800, {0.1, 0.4, 1.0}}};
+  p.emission.strength.points = {{-400, 0.0}, {200, 1.0}, {800, 0.3}};
+  p.clipPlanes.push_back({glm::dvec3(0, 0, 4.5), glm::dvec3(0, 0.6, 0.8)});
+  LAOReference lao(v, vp, p);
+  ASSERT_TRUE(lao.computeAll(exhaustive()));
+  double maxErr = 0.0, maxEmission = 0.0;
+  int kept = 0;
+  for (int k = 0; k < 14; ++k)
+    for (int j = 0; j < 14; ++j)
+      for (int i = 0; i < 14; ++i) {
+        if (0.6 * j + 0.8 * (k - 4.5) < 0.0) continue; // removed: it takes its projection's light instead
+        ++kept;
+        const glm::vec3 row = lao.result().at(i, j, k), voxel = lao.incidentLight({i, j, k});
+        maxErr = std::max(maxErr, static_cast<double>(glm::length(row - voxel)));
+        maxEmission = std::max(maxEmission, static_cast<double>(voxel.b - voxel.r));
+      }
+  ASSERT_GT(kept, 1000);
+  EXPECT_GT(maxEmission, 0.01) << "the emission colour must show, or the test proves little";
+  EXPECT_LT(maxErr, 1e-5);
+}
+
 TEST(LAOReference, PartialResultIsRunningMean) {
   const Volume v = test::makeVolume(test::cube(10), [](const glm::dvec3& p) { return 50.0 * p.x; });
   VolumeProperty vp = test::constantOpacity(0.0);
