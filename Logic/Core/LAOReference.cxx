@@ -85,6 +85,8 @@ LAOReference::LAOReference(const Geometry& g, HURange range, const VolumePropert
   }
   halfT_.push_back(halfT_.back()); // spare entry: interpolation at the top HU reads one past it
   emission_.push_back(emission_.back());
+  for (const glm::vec3& e : emission_)
+    for (int c = 0; c < 3; ++c) emissionPlanar_[c].push_back(e[c]);
 
   vp_ = vp;
   clipIndex_ = laoClipPlanesInIndexSpace(p, g);

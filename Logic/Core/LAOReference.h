@@ -116,8 +116,10 @@ public:
   LAOReference(PaddedField field, const VolumeProperty& vp, const LAOParameters& p, std::vector<Run> points);
   const std::vector<glm::vec3>& pointLight() const { return pointLight_; }
 
+public:
+  struct RowScratch; // the row kernel's per-thread buffers (LAOReferenceRows.cxx)
+
 private:
-  struct RowScratch;
   void buildActive(bool skipEmpty);
   void traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                 long* samples) const;
@@ -131,8 +133,9 @@ private:
   LAOParameters params_;
   std::vector<glm::dvec3> dirs_;
   std::vector<double> weights_;
-  std::vector<float> halfT_;        // per HU from huLo_: transmittance over half a step (Eq. 6)
-  std::vector<glm::vec3> emission_; // per HU: c_E (Eq. 8)
+  std::vector<float> halfT_;             // per HU from huLo_: transmittance over half a step (Eq. 6)
+  std::vector<glm::vec3> emission_;      // per HU: c_E (Eq. 8)
+  std::vector<float> emissionPlanar_[3]; // the same per channel (the row kernel)
   bool emissionOn_ = false;
   PaddedField padded_;    // the field every sample reads
   std::vector<Run> runs_; // the voxels the pass computes (visible and not clipped)

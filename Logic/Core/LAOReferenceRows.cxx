@@ -13,28 +13,33 @@ namespace lao {
 
 struct LAOReference::RowScratch {
   std::vector<float> T, ambient;
-  std::vector<glm::vec3> emission;
-  std::vector<int> inside;
+  // Emission per channel, and each sample's table entry, fraction and light weight, so that its three
+  // channel loops vectorise (a loop with all six table reads does not).
+  std::vector<float> emission[3], frac, gain;
+  std::vector<int> inside, entry;
   void resize(std::size_t n) {
-    T.resize(n);
-    ambient.resize(n);
-    emission.resize(n);
+    for (std::vector<float>* v : {&T, &ambient, &emission[0], &emission[1], &emission[2], &frac, &gain})
+      v->resize(n);
     inside.resize(n);
+    entry.resize(n);
   }
 };
 
 namespace {
 // One sample index m over the points [a, b) of a row: trilinear field sample, Eq. 6's transmittance over the
-// half steps before and after it, and its light (Eq. 8's emission when Emission). Branch-free over restrict
-// pointers, so that without emission and with a compile-time stride S it vectorises (8 points per AVX2 step;
-// the same arithmetic, though the compiler may fuse multiply-adds differently than in scalar code: 1-2 ulp;
-// needs -fno-trapping-math, see CMakeLists.txt). S = 0: stride st.
+// half steps before and after it, and its light (Eq. 8's emission when Emission, per channel after the
+// loop). Branch-free over restrict pointers, so that with a compile-time stride S it vectorises (8 points
+// per AVX2 step; the same arithmetic, though the compiler may fuse multiply-adds differently than in scalar
+// code: 1-2 ulp; needs -fno-trapping-math, see CMakeLists.txt). S = 0: stride st.
 template <int S, bool Emission>
 inline void sampleRow(const std::int16_t* r00, const std::int16_t* r10, const std::int16_t* r01,
-                      const std::int16_t* r11, const float* __restrict halfT, const glm::vec3* emis,
-                      float* __restrict T, float* __restrict amb, glm::vec3* __restrict em,
+                      const std::int16_t* r11, const float* __restrict halfT, const float* const* emis,
+                      float* __restrict T, float* __restrict amb, LAOReference::RowScratch& s,
                       const int* __restrict inside, int a, int b, int st, float fx, float fy, float fz,
                       float lo, float w, int m, bool before, bool after) {
+  int* __restrict entry = s.entry.data();
+  float* __restrict frac = s.frac.data();
+  float* __restrict gain = s.gain.data();
   for (int i = a; i < b; ++i) {
     const int x = i * (S ? S : st); // points of a run are whole voxels apart: they share fx, fy, fz
     const float c00 = r00[x] + fx * (r00[x + 1] - r00[x]), c10 = r10[x] + fx * (r10[x + 1] - r10[x]);
@@ -47,10 +52,18 @@ inline void sampleRow(const std::int16_t* r00, const std::int16_t* r10, const st
     const bool active = m < inside[i];
     const float Ti = T[i], Tb = before ? Ti * h : Ti;
     amb[i] += active ? w * Tb : 0.0f;
-    if constexpr (Emission)
-      if (active) em[i] += (w * Tb) * (emis[e] + f * (emis[e + 1] - emis[e]));
+    if constexpr (Emission) entry[i] = e, frac[i] = f, gain[i] = active ? w * Tb : 0.0f;
     T[i] = active ? (after ? Tb * h : Tb) : Ti;
   }
+  if constexpr (Emission)
+    for (int c = 0; c < 3; ++c) {
+      const float* __restrict t = emis[c];
+      float* __restrict em = s.emission[c].data();
+      for (int i = a; i < b; ++i) {
+        const int e = entry[i];
+        em[i] += gain[i] * (t[e] + frac[i] * (t[e + 1] - t[e]));
+      }
+    }
 }
 } // namespace
 
@@ -65,12 +78,13 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
   const std::size_t px = static_cast<std::size_t>(d.x) + 2, py = static_cast<std::size_t>(d.y) + 2;
   const std::int16_t* vox = padded_.data();
   const float* halfT = halfT_.data();
-  const glm::vec3* emis = emission_.data();
+  const float* emis[3] = {emissionPlanar_[0].data(), emissionPlanar_[1].data(), emissionPlanar_[2].data()};
   const float lo = static_cast<float>(huLo_);
   const int M = samples_;
   float* __restrict T = s.T.data(); // the scratch rows alias nothing the loop reads
   float* __restrict amb = s.ambient.data();
-  glm::vec3* __restrict em = s.emission.data();
+  float *__restrict eR = s.emission[0].data(), *__restrict eG = s.emission[1].data(),
+                    *__restrict eB = s.emission[2].data();
   int* inside = s.inside.data();
   for (int r = 0; r < nRays; ++r) {
     const Ray& ray = rays[r];
@@ -82,7 +96,7 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
       maxInside = std::max(maxInside, inside[i]);
       T[i] = 1.0f;
       amb[i] = 0.0f;
-      if constexpr (Emission) em[i] = glm::vec3(0.0f);
+      if constexpr (Emission) eR[i] = eG[i] = eB[i] = 0.0f;
     }
     int a = i0, b = i1; // voxels whose rays are still inside; the set only shrinks as m grows
     for (int m = 0; m < maxInside; ++m) {
@@ -101,7 +115,7 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
       const std::int16_t* r11 = base + px * py + px;
       const float w = (m == 0 || m == M - 1) ? 0.5f * l : l;
       const bool before = m > 0, after = m < M - 1;
-      sampleRow<Stride, Emission>(r00, r10, r01, r11, halfT, emis, T, amb, em, inside, a, b, st, fx, fy, fz,
+      sampleRow<Stride, Emission>(r00, r10, r01, r11, halfT, emis, T, amb, s, inside, a, b, st, fx, fy, fz,
                                   lo, w, m, before, after);
     }
     const float wr = weights[r];
@@ -110,7 +124,7 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
       // Light of the samples past the exit: empty space, sum of their l_i = 1 - (those taken).
       const float taken = n == 0 ? 0.0f : (n >= M ? 1.0f : 0.5f * l + static_cast<float>(n - 1) * l);
       const float A = amb[i] + T[i] * std::max(0.0f, 1.0f - taken);
-      out[i] += wr * (Emission ? glm::vec3(A) + em[i] : glm::vec3(A));
+      out[i] += wr * (Emission ? glm::vec3(A) + glm::vec3(eR[i], eG[i], eB[i]) : glm::vec3(A));
       *samples += n;
     }
   }
@@ -153,7 +167,11 @@ void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weight
                             long* samples) const {
   thread_local RowScratch s;
   s.resize(static_cast<std::size_t>(std::max(geometry_.dims.x, run.count)));
-  if (emissionOn_)
+  if (emissionOn_ && run.stride == 1)
+    traceRunImpl<true, 1>(run, rays, weights, nRays, out, samples, s);
+  else if (emissionOn_ && run.stride == 2)
+    traceRunImpl<true, 2>(run, rays, weights, nRays, out, samples, s);
+  else if (emissionOn_)
     traceRunImpl<true, 0>(run, rays, weights, nRays, out, samples, s);
   else if (run.stride == 1)
     traceRunImpl<false, 1>(run, rays, weights, nRays, out, samples, s);
