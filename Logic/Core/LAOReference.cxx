@@ -11,7 +11,8 @@
 namespace lao {
 
 PaddedField::PaddedField(const Geometry& g, HURange range) : geometry_(g), range_(range) {
-  const std::size_t n = static_cast<std::size_t>(g.dims.x + 2) * (g.dims.y + 2) * (g.dims.z + 2);
+  // Slack past the last voxel: the row kernel's padding lanes read up to 7 strides past a row's end.
+  const std::size_t n = static_cast<std::size_t>(g.dims.x + 2) * (g.dims.y + 2) * (g.dims.z + 2) + kSlack;
   // calloc: large blocks come as untouched zero pages, so a field filled only near the work costs only that.
   voxels_.reset(static_cast<std::int16_t*>(std::calloc(n, sizeof(std::int16_t))));
   if (!voxels_) throw Error(cat("out of memory for a ", g.dims.x, "x", g.dims.y, "x", g.dims.z, " field"));

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace lao {
 
@@ -16,9 +17,11 @@ struct LAOReference::RowScratch {
   // Emission per channel, and each sample's table entry, fraction and light weight, so that its three
   // channel loops vectorise (a loop with all six table reads does not).
   std::vector<float> emission[3], frac, gain;
+  std::vector<float> sum[4]; // per point over the rays: weighted light, then emission per channel
   std::vector<int> inside, entry;
   void resize(std::size_t n) {
-    for (std::vector<float>* v : {&T, &ambient, &emission[0], &emission[1], &emission[2], &frac, &gain})
+    for (std::vector<float>* v : {&T, &ambient, &emission[0], &emission[1], &emission[2], &frac, &gain,
+                                  &sum[0], &sum[1], &sum[2], &sum[3]})
       v->resize(n);
     inside.resize(n);
     entry.resize(n);
@@ -26,34 +29,92 @@ struct LAOReference::RowScratch {
 };
 
 namespace {
+// The sample loop works on 8 points at a time in GCC vector types (AVX2: one register each; plain x86-64:
+// two), so every run, however short, takes the vector path: a row's last vector is filled with inactive
+// lanes (inside = 0, so they change nothing), and its field reads past the row's end stay in the field's
+// slack (PaddedField::kSlack).
+constexpr int kLanes = 8;
+typedef float F8 __attribute__((vector_size(32)));
+typedef int I8 __attribute__((vector_size(32)));
+typedef unsigned U8 __attribute__((vector_size(32)));
+typedef std::int16_t H8 __attribute__((vector_size(16)));
+
+int padded(int a, int b) {
+  return a + ((b - a + kLanes - 1) & -kLanes);
+}
+// Unaligned vector loads and stores (by reference: vector returns would trip -Wpsabi in the plain clone).
+template <typename V, typename T> [[gnu::always_inline]] inline void load(V& v, const T* p) {
+  std::memcpy(&v, p, sizeof v);
+}
+template <typename V, typename T> [[gnu::always_inline]] inline void store(T* p, const V& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+// The field at x + k * stride (v0) and one voxel further (v1), k < 8.
+template <int S>
+[[gnu::always_inline]] inline void loadPair(const std::int16_t* r, int x, int st, F8& v0, F8& v1) {
+  if constexpr (S == 1) {
+    H8 a, b;
+    load(a, r + x);
+    load(b, r + x + 1);
+    v0 = __builtin_convertvector(__builtin_convertvector(a, I8), F8);
+    v1 = __builtin_convertvector(__builtin_convertvector(b, I8), F8);
+  } else if constexpr (S == 2) { // 8 (even, odd) pairs as little-endian 32-bit words: shifts split them
+    I8 pairs;
+    load(pairs, r + x);
+    v0 = __builtin_convertvector(reinterpret_cast<I8>(reinterpret_cast<U8>(pairs) << 16) >> 16, F8);
+    v1 = __builtin_convertvector(pairs >> 16, F8);
+  } else {
+    for (int k = 0; k < kLanes; ++k) v0[k] = r[x + k * st], v1[k] = r[x + k * st + 1];
+  }
+}
+
 // One sample index m over the points [a, b) of a row: trilinear field sample, Eq. 6's transmittance over the
 // half steps before and after it, and its light (Eq. 8's emission when Emission, per channel after the
-// loop). Branch-free over restrict pointers, so that with a compile-time stride S it vectorises (8 points
-// per AVX2 step; the same arithmetic, though the compiler may fuse multiply-adds differently than in scalar
-// code: 1-2 ulp; needs -fno-trapping-math, see CMakeLists.txt). S = 0: stride st.
+// loop). Points of a run are whole voxels apart, so they share fx, fy, fz. Same arithmetic as trace(), up
+// to fused multiply-adds (1-2 ulp). S = 0: stride st.
 template <int S, bool Emission>
 inline void sampleRow(const std::int16_t* r00, const std::int16_t* r10, const std::int16_t* r01,
                       const std::int16_t* r11, const float* __restrict halfT, const float* const* emis,
                       float* __restrict T, float* __restrict amb, LAOReference::RowScratch& s,
                       const int* __restrict inside, int a, int b, int st, float fx, float fy, float fz,
-                      float lo, float w, int m, bool before, bool after) {
+                      float lo, float tMax, float w, int m, bool before, bool after) {
   int* __restrict entry = s.entry.data();
   float* __restrict frac = s.frac.data();
   float* __restrict gain = s.gain.data();
-  for (int i = a; i < b; ++i) {
-    const int x = i * (S ? S : st); // points of a run are whole voxels apart: they share fx, fy, fz
-    const float c00 = r00[x] + fx * (r00[x + 1] - r00[x]), c10 = r10[x] + fx * (r10[x + 1] - r10[x]);
-    const float c01 = r01[x] + fx * (r01[x + 1] - r01[x]), c11 = r11[x] + fx * (r11[x + 1] - r11[x]);
-    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-    const float t = c0 + fz * (c1 - c0) - lo;
-    const int e = static_cast<int>(t);
-    const float f = t - e;
-    const float h = halfT[e] + f * (halfT[e + 1] - halfT[e]);
-    const bool active = m < inside[i];
-    const float Ti = T[i], Tb = before ? Ti * h : Ti;
-    amb[i] += active ? w * Tb : 0.0f;
-    if constexpr (Emission) entry[i] = e, frac[i] = f, gain[i] = active ? w * Tb : 0.0f;
-    T[i] = active ? (after ? Tb * h : Tb) : Ti;
+  b = padded(a, b);
+  const F8 zero = {};
+  for (int i = a; i < b; i += kLanes) {
+    const int x = i * (S ? S : st);
+    F8 v0, v1, c00, c10, c01, c11;
+    loadPair<S>(r00, x, st, v0, v1);
+    c00 = v0 + fx * (v1 - v0);
+    loadPair<S>(r10, x, st, v0, v1);
+    c10 = v0 + fx * (v1 - v0);
+    loadPair<S>(r01, x, st, v0, v1);
+    c01 = v0 + fx * (v1 - v0);
+    loadPair<S>(r11, x, st, v0, v1);
+    c11 = v0 + fx * (v1 - v0);
+    const F8 c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+    // Clamped for the padding lanes only (they may read any field value): the others lie in [0, tMax].
+    F8 t = c0 + fz * (c1 - c0) - lo;
+    t = t > zero ? t : zero;
+    t = t < tMax ? t : zero + tMax;
+    const I8 e = __builtin_convertvector(t, I8);
+    const F8 f = t - __builtin_convertvector(e, F8);
+    F8 h0, h1;
+    for (int k = 0; k < kLanes; ++k) h0[k] = halfT[e[k]], h1[k] = halfT[e[k] + 1];
+    const F8 h = h0 + f * (h1 - h0);
+    I8 in;
+    F8 Ti, Ai;
+    load(in, inside + i);
+    load(Ti, T + i);
+    load(Ai, amb + i);
+    const I8 active = in > m;
+    const F8 Tb = before ? Ti * h : Ti, g = active ? w * Tb : zero;
+    store(amb + i, Ai + g);
+    if constexpr (Emission) store(entry + i, e), store(frac + i, f), store(gain + i, g);
+    store(T + i, active ? (after ? Tb * h : Tb) : Ti);
   }
   if constexpr (Emission)
     for (int c = 0; c < 3; ++c) {
@@ -80,19 +141,26 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
   const float* halfT = halfT_.data();
   const float* emis[3] = {emissionPlanar_[0].data(), emissionPlanar_[1].data(), emissionPlanar_[2].data()};
   const float lo = static_cast<float>(huLo_);
+  const float tMax = static_cast<float>(halfT_.size() - 2) + 0.5f; // the spare entry is read at the top
   const int M = samples_;
   float* __restrict T = s.T.data(); // the scratch rows alias nothing the loop reads
   float* __restrict amb = s.ambient.data();
   float *__restrict eR = s.emission[0].data(), *__restrict eG = s.emission[1].data(),
                     *__restrict eB = s.emission[2].data();
   int* inside = s.inside.data();
+  float *__restrict sA = s.sum[0].data(), *__restrict sR = s.sum[1].data(), *__restrict sG = s.sum[2].data(),
+                    *__restrict sB = s.sum[3].data();
+  std::fill_n(sA, i1, 0.0f);
+  if constexpr (Emission) std::fill_n(sR, i1, 0.0f), std::fill_n(sG, i1, 0.0f), std::fill_n(sB, i1, 0.0f);
+  long taken = 0;
   for (int r = 0; r < nRays; ++r) {
     const Ray& ray = rays[r];
     const float l = ray.lInner;
     const glm::vec3 q0 = run.start + ray.firstOffset;
     insideCounts(ray, q0, st, i1, inside);
     int maxInside = 0;
-    for (int i = i0; i < i1; ++i) {
+    std::fill_n(inside + i1, kLanes, 0);
+    for (int i = i0; i < i1 + kLanes; ++i) {
       maxInside = std::max(maxInside, inside[i]);
       T[i] = 1.0f;
       amb[i] = 0.0f;
@@ -116,18 +184,22 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
       const float w = (m == 0 || m == M - 1) ? 0.5f * l : l;
       const bool before = m > 0, after = m < M - 1;
       sampleRow<Stride, Emission>(r00, r10, r01, r11, halfT, emis, T, amb, s, inside, a, b, st, fx, fy, fz,
-                                  lo, w, m, before, after);
+                                  lo, tMax, w, m, before, after);
     }
     const float wr = weights[r];
     for (int i = i0; i < i1; ++i) {
       const int n = inside[i];
       // Light of the samples past the exit: empty space, sum of their l_i = 1 - (those taken).
-      const float taken = n == 0 ? 0.0f : (n >= M ? 1.0f : 0.5f * l + static_cast<float>(n - 1) * l);
-      const float A = amb[i] + T[i] * std::max(0.0f, 1.0f - taken);
-      out[i] += wr * (Emission ? glm::vec3(A) + glm::vec3(eR[i], eG[i], eB[i]) : glm::vec3(A));
-      *samples += n;
+      const float lit = n == 0 ? 0.0f : (n >= M ? 1.0f : 0.5f * l + static_cast<float>(n - 1) * l);
+      const float rest = 1.0f - lit;
+      sA[i] += wr * (amb[i] + T[i] * (rest > 0.0f ? rest : 0.0f));
+      if constexpr (Emission) sR[i] += wr * eR[i], sG[i] += wr * eG[i], sB[i] += wr * eB[i];
+      taken += n;
     }
   }
+  for (int i = i0; i < i1; ++i)
+    out[i] += Emission ? glm::vec3(sA[i]) + glm::vec3(sR[i], sG[i], sB[i]) : glm::vec3(sA[i]);
+  *samples += taken;
 }
 
 // insideCount() at the points q0 + (i * stride, 0, 0) of a row, i < count, with the same float expressions
@@ -166,7 +238,7 @@ void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride,
 void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                             long* samples) const {
   thread_local RowScratch s;
-  s.resize(static_cast<std::size_t>(std::max(geometry_.dims.x, run.count)));
+  s.resize(static_cast<std::size_t>(std::max(geometry_.dims.x, run.count)) + kLanes);
   if (emissionOn_ && run.stride == 1)
     traceRunImpl<true, 1>(run, rays, weights, nRays, out, samples, s);
   else if (emissionOn_ && run.stride == 2)

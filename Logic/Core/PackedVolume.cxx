@@ -281,8 +281,19 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
         return;
       }
     }
-    if (std::all_of(lev, lev + 8, [](int l) { return l == 0; })) { // full resolution all around: the voxels
-      const int own = (1 - oct.x) | (1 - oct.y) << 1 | (1 - oct.z) << 2;
+    // A full-resolution block's hull reaches its faces, so in its octant the blend is its own voxels when
+    // every other dual-cell block c has zero weight there: it does when, along some axis where c differs
+    // from the own block, the block next to c on the own side is at full resolution too (that pair's ramp
+    // starts past the own block's face). Octants clamped at the volume faces take the general path.
+    const int own = (1 - oct.x) | (1 - oct.y) << 1 | (1 - oct.z) << 2;
+    bool copy = lev[own] == 0 && glm::all(glm::greaterThanEqual(b0, glm::ivec3(0))) &&
+                glm::all(glm::lessThan(b0 + 1, nb));
+    for (int c = 0; c < 8 && copy; ++c) {
+      bool zero = c == own;
+      for (int a = 0; a < 3 && !zero; ++a) zero = ((c ^ own) >> a & 1) && lev[c ^ (1 << a)] == 0;
+      copy = zero;
+    }
+    if (copy) {
       for (int z = start.z; z < end.z; ++z)
         for (int y = start.y; y < end.y; ++y) {
           const std::size_t row = texel(idx[own], glm::ivec3(start.x, y, z) - bc[own] * kBlockSize);
