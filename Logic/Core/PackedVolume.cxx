@@ -10,6 +10,14 @@ namespace lao {
 using namespace multires;
 
 namespace {
+// std::lround for values of int16 range, inline (the libm call dominated the field reconstruction): half away
+// from zero.
+inline std::int16_t roundToInt16(float v) {
+  const int t = static_cast<int>(v); // towards zero; the rest is exact in float
+  const float rest = v - static_cast<float>(t);
+  return static_cast<std::int16_t>(t + (rest >= 0.5f) - (rest <= -0.5f));
+}
+
 constexpr int kSlotCells = (kBlockSize / kCellSize) * (kBlockSize / kCellSize) * (kBlockSize / kCellSize);
 
 // Morton code (2 bits per axis) -> cell position inside a 16^3 slot.
@@ -337,28 +345,40 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
         }
       }
     }
+    auto trilinear = [&](int c, int tx, int ty, int tz) {
+      const std::size_t i = base[c] + off[c][0][tx] + off[c][1][ty] + off[c][2][tz];
+      const float fx = fr[c][0][tx], fy = fr[c][1][ty], fz = fr[c][2][tz];
+      const T c00 = get(i) + fx * (get(i + 1) - get(i)),
+              c10 = get(i + ax) + fx * (get(i + ax + 1) - get(i + ax));
+      const T c01 = get(i + axy) + fx * (get(i + axy + 1) - get(i + axy)),
+              c11 = get(i + axy + ax) + fx * (get(i + axy + ax + 1) - get(i + axy + ax));
+      const T c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+      return c0 + fz * (c1 - c0);
+    };
+    // Per axis, the positions where the own block's ramp is 1 and every block across that axis has 0: in
+    // their product only the own block weighs, and the blend is its trilinear value (the same float).
+    bool ownOnly[3][H];
+    for (int a = 0; a < 3; ++a)
+      for (int t = 0; t < H; ++t) {
+        ownOnly[a][t] = w[own][a][t] == 1.0f;
+        for (int c = 0; c < 8; ++c)
+          if ((c ^ own) >> a & 1) ownOnly[a][t] = ownOnly[a][t] && w[c][a][t] == 0.0f;
+      }
     for (int z = start.z; z < end.z; ++z)
       for (int y = start.y; y < end.y; ++y)
         for (int x = start.x; x < end.x; ++x) {
           const int tx = x - start.x, ty = y - start.y, tz = z - start.z;
+          if (ownOnly[0][tx] && ownOnly[1][ty] && ownOnly[2][tz]) {
+            put(x, y, z, constant[own] ? value[own] : trilinear(own, tx, ty, tz));
+            continue;
+          }
           T sum{};
           float wsum = 0.0f;
           for (int c = 0; c < 8; ++c) {
             const float wc = w[c][0][tx] * w[c][1][ty] * w[c][2][tz];
             if (wc <= 0.0f) continue;
             wsum += wc;
-            if (constant[c]) {
-              sum += wc * value[c];
-              continue;
-            }
-            const std::size_t i = base[c] + off[c][0][tx] + off[c][1][ty] + off[c][2][tz];
-            const float fx = fr[c][0][tx], fy = fr[c][1][ty], fz = fr[c][2][tz];
-            const T c00 = get(i) + fx * (get(i + 1) - get(i)),
-                    c10 = get(i + ax) + fx * (get(i + ax + 1) - get(i + ax));
-            const T c01 = get(i + axy) + fx * (get(i + axy + 1) - get(i + axy)),
-                    c11 = get(i + axy + ax) + fx * (get(i + axy + ax + 1) - get(i + axy + ax));
-            const T c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-            sum += wc * (c0 + fz * (c1 - c0));
+            sum += wc * (constant[c] ? value[c] : trilinear(c, tx, ty, tz));
           }
           put(x, y, z, wsum > 0.0f ? sum / wsum : blockField[block]);
         }
@@ -369,7 +389,7 @@ Volume PackedVolume::reconstruct() const {
   Volume out(pyramid_->geometry());
   reconstructWith<float>(
       blockValueF_, [&](std::size_t i) { return static_cast<float>(data_[i]); },
-      [&](int x, int y, int z, float v) { out.at(x, y, z) = static_cast<std::int16_t>(std::lround(v)); });
+      [&](int x, int y, int z, float v) { out.at(x, y, z) = roundToInt16(v); });
   return out;
 }
 
@@ -382,8 +402,7 @@ void PackedVolume::reconstructBlocks(const std::vector<std::uint8_t>& mask, std:
   reconstructWith<float>(
       blockValueF_, [&](std::size_t i) { return static_cast<float>(data_[i]); },
       [&](int x, int y, int z, float v) {
-        origin[static_cast<std::size_t>(x) + y * rowStride + z * planeStride] =
-            static_cast<std::int16_t>(std::lround(v));
+        origin[static_cast<std::size_t>(x) + y * rowStride + z * planeStride] = roundToInt16(v);
       },
       &mask, &inert);
 }
