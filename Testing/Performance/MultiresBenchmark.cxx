@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
       RenderSettings rs;
       rs.width = rs.height = size;
       const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Orthographic);
+      // Timed on its second run: the first in a process pays the VM's first-touch page faults for its
+      // buffers (the packed runs after it reuse those pages).
+      LAOReference(ct, p.volumeProperty, p.lao).computeAll();
       t0 = std::chrono::steady_clock::now();
       LAOReference ref(ct, p.volumeProperty, p.lao);
       ref.computeAll();
