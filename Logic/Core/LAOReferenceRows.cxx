@@ -216,6 +216,22 @@ void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride,
       mYZ = std::min(mYZ, -q / v);
   }
   const float vx = ray.step.x, last = static_cast<float>(d.x - 1);
+  if (clipIndex_.empty()) { // the loop below without planes, branch-free per sign of vx (vectorises)
+    auto counts = [&](auto xLimit) {
+      for (int i = 0; i < count; ++i) {
+        const float x = q0.x + static_cast<float>(i * stride), l = xLimit(x), m = l < mYZ ? l : mYZ;
+        const float mc = m > -1.0f ? m : -1.0f; // keeps the conversion in range in every lane
+        out[i] = x < 0.0f || x > last || mc < 0.0f ? 0 : static_cast<int>(mc) + 1;
+      }
+    };
+    if (vx > 0.0f)
+      counts([&](float x) { return (last - x) / vx; });
+    else if (vx < 0.0f)
+      counts([&](float x) { return -x / vx; });
+    else
+      counts([&](float) { return mYZ; });
+    return;
+  }
   for (int i = 0; i < count; ++i) {
     const glm::vec3 q = q0 + glm::vec3(static_cast<float>(i * stride), 0.0f, 0.0f);
     float mMax = mYZ;

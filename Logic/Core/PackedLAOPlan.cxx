@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 namespace lao {
 
@@ -313,8 +314,9 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
     return o;
   };
   std::vector<std::vector<std::uint8_t>> support(tracedList.size());
-  for (std::size_t i = 0; i < tracedList.size(); ++i)
+  parallelFor(static_cast<long>(tracedList.size()), defaultThreadCount(), nullptr, [&](long i) {
     if (!perBlock[i].gridTexels.empty()) support[i] = gridSupport(perBlock[i].gridTexels);
+  });
   for (std::size_t i = 0; i < tracedList.size(); ++i) {
     if (support[i].empty()) continue;
     const std::array<int, 8> o = owners(tracedList[i]);
@@ -387,14 +389,23 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
         }
     bp = BlockPlan();
   }
-  // Row order (z, y, x), then join runs that continue each other (same stride: blocks of one level).
-  std::stable_sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
-    const glm::vec3 &p = a.run.start, &q = b.run.start;
-    return p.z != q.z ? p.z < q.z : p.y != q.y ? p.y < q.y : p.x < q.x;
-  });
+  // Row order (z, y, x), then join runs that continue each other (same stride: blocks of one level). Sorted
+  // as integer keys (floats mapped to order-preserving integers; ties keep the block order).
+  auto ordered = [](float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    return u & 0x80000000u ? ~u : u | 0x80000000u;
+  };
+  std::vector<std::array<std::uint32_t, 4>> order(pieces.size());
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const glm::vec3& q = pieces[i].run.start;
+    order[i] = {ordered(q.z), ordered(q.y), ordered(q.x), static_cast<std::uint32_t>(i)};
+  }
+  std::sort(order.begin(), order.end());
   plan.runs.reserve(pieces.size());
   plan.segments.reserve(pieces.size());
-  for (const Piece& piece : pieces) {
+  for (const auto& o : order) {
+    const Piece& piece = pieces[o[3]];
     plan.segments.emplace_back(piece.slot, piece.run.count);
     LAOReference::Run* last = plan.runs.empty() ? nullptr : &plan.runs.back();
     if (last && last->stride == piece.run.stride && last->start.y == piece.run.start.y &&

@@ -11,6 +11,7 @@
 // first TF change of the process, and a later one (buffers the OS has handed out before are cheap again).
 // Usage: lao-bench-multires [--input DIR|FILE] [--presets a,b] [--budgets 1,0.25,0.1] [--size N]
 //                           [--light-lod off,0.7] [--progressive-presets a,b]   (none: skip that part)
+//                           [--reps N]   (LAO timings: the fastest of N interleaved runs, default 3)
 #include "ImageMetrics.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
@@ -20,6 +21,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -41,7 +43,7 @@ int main(int argc, char** argv) {
   std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001",
               presets = "ct-bone,ct-soft-tissue", budgets = "1,0.25,0.1", progressive = "ct-bone",
               lights = "off,0.7";
-  int size = 512;
+  int size = 512, reps = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--input")
@@ -56,6 +58,8 @@ int main(int argc, char** argv) {
       size = std::stoi(v);
     else if (a == "--light-lod")
       lights = v;
+    else if (a == "--reps")
+      reps = std::max(1, std::stoi(v));
     else {
       std::fprintf(stderr, "lao-bench-multires: unknown option %s\n", a.c_str());
       return 2;
@@ -75,50 +79,67 @@ int main(int argc, char** argv) {
       RenderSettings rs;
       rs.width = rs.height = size;
       const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Orthographic);
-      // Timed on its second run: the first in a process pays the VM's first-touch page faults for its
-      // buffers (the packed runs after it reuse those pages).
-      LAOReference(ct, p.volumeProperty, p.lao).computeAll();
-      t0 = std::chrono::steady_clock::now();
-      LAOReference ref(ct, p.volumeProperty, p.lao);
-      ref.computeAll();
-      const double laoFull = since(t0);
-      t0 = std::chrono::steady_clock::now();
-      const RGBImage full = renderVolume(ct, p.volumeProperty, p.lao, &ref.result(), cam, rs);
-      const double renderFull = since(t0);
       const std::size_t fullBytes = selectLOD(pyramid, p.volumeProperty, p.lao, {}).fullBytes;
+      struct Config {
+        std::string budget, light;
+        LODSelection sel;
+        std::shared_ptr<const PackedVolume> pv; // shared by the light settings of one budget
+        double lodTime = 0.0, lao = 1e30;
+      };
+      std::vector<Config> configs;
       for (const std::string& b : split(budgets)) {
         LODSettings st;
         st.budgetBytes = static_cast<std::size_t>(std::stod(b) * fullBytes);
         t0 = std::chrono::steady_clock::now();
         const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
-        const PackedVolume pv(pyramid, sel.level);
+        const auto pv = std::make_shared<const PackedVolume>(pyramid, sel.level);
         const double lodTime = since(t0);
-        for (const std::string& lightName : split(lights)) {
-          const LightLOD lightLOD{lightName == "off" ? -1.0 : std::stod(lightName)};
+        for (const std::string& l : split(lights)) configs.push_back({b, l, sel, pv, lodTime});
+      }
+      auto lightOf = [](const Config& c) { return LightLOD{c.light == "off" ? -1.0 : std::stod(c.light)}; };
+      // Each path keeps its fastest of `reps` runs (the VM's speed drifts by tens of percent within a minute,
+      // and the first run of a process pays its first-touch page faults): the reference's runs back to back,
+      // then the packed configurations' runs interleaved. A slowdown after the reference counts against
+      // the packed path.
+      double laoFull = 1e30;
+      for (int r = 0; r < reps; ++r) {
+        t0 = std::chrono::steady_clock::now();
+        LAOReference(ct, p.volumeProperty, p.lao).computeAll();
+        laoFull = std::min(laoFull, since(t0));
+      }
+      for (int r = 0; r < reps; ++r)
+        for (Config& c : configs) {
           t0 = std::chrono::steady_clock::now();
-          PackedLAO lao(pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, lightLOD);
-          lao.computeAll();
-          const double laoPacked = since(t0);
-          const PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // caches: once per LAO update
-          t0 = std::chrono::steady_clock::now();
-          const RGBImage img = renderer.render(cam, rs);
-          const double renderPackedTime = since(t0);
-          // |dA| over the voxels the reference computed (the others hold 1 in both by construction).
-          const LightVolume light = lao.toLightVolume();
-          double sum = 0.0;
-          long n = 0;
-          for (std::size_t i = 0; i < light.voxels.size(); ++i)
-            if (ref.result().voxels[i] != glm::vec3(1.0f)) {
-              sum += std::abs(light.voxels[i].x - ref.result().voxels[i].x);
-              ++n;
-            }
-          std::printf("%-15s %6.0f%% %6s %8.2fx %8.3f %10.2e %8.2fs %8.2fs %7.2fx %8.2fs %8.2fs %7.2fx %9.4f "
-                      "%9.2f %9zu\n",
-                      name.c_str(), 100.0 * std::stod(b), lightName.c_str(), sel.reduction, lodTime,
-                      sel.error, laoFull, laoPacked, laoFull / laoPacked, renderFull, renderPackedTime,
-                      renderFull / renderPackedTime, n ? sum / n : 0.0, psnr(full, img), lao.texelCount());
-          std::fflush(stdout);
+          PackedLAO(*c.pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, lightOf(c)).computeAll();
+          c.lao = std::min(c.lao, since(t0));
         }
+      LAOReference ref(ct, p.volumeProperty, p.lao);
+      ref.computeAll();
+      t0 = std::chrono::steady_clock::now();
+      const RGBImage full = renderVolume(ct, p.volumeProperty, p.lao, &ref.result(), cam, rs);
+      const double renderFull = since(t0);
+      for (const Config& c : configs) {
+        PackedLAO lao(*c.pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, lightOf(c));
+        lao.computeAll();
+        const PackedRenderer renderer(*c.pv, p.volumeProperty, p.lao, &lao); // caches: once per LAO update
+        t0 = std::chrono::steady_clock::now();
+        const RGBImage img = renderer.render(cam, rs);
+        const double renderPackedTime = since(t0);
+        // |dA| over the voxels the reference computed (the others hold 1 in both by construction).
+        const LightVolume light = lao.toLightVolume();
+        double sum = 0.0;
+        long n = 0;
+        for (std::size_t i = 0; i < light.voxels.size(); ++i)
+          if (ref.result().voxels[i] != glm::vec3(1.0f)) {
+            sum += std::abs(light.voxels[i].x - ref.result().voxels[i].x);
+            ++n;
+          }
+        std::printf("%-15s %6.0f%% %6s %8.2fx %8.3f %10.2e %8.2fs %8.2fs %7.2fx %8.2fs %8.2fs %7.2fx %9.4f "
+                    "%9.2f %9zu\n",
+                    name.c_str(), 100.0 * std::stod(c.budget), c.light.c_str(), c.sel.reduction, c.lodTime,
+                    c.sel.error, laoFull, c.lao, laoFull / c.lao, renderFull, renderPackedTime,
+                    renderFull / renderPackedTime, n ? sum / n : 0.0, psnr(full, img), lao.texelCount());
+        std::fflush(stdout);
       }
     }
     std::printf(
