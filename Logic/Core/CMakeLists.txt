@@ -28,6 +28,7 @@ target_include_directories(LAOCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(LAOCore PUBLIC glm::glm Threads::Threads)
 # Static, but linked into Slicer's shared module libraries in Slicer mode.
 set_target_properties(LAOCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# The row kernel's hot loop selects on comparisons around a float-to-int conversion; GCC vectorises it only
-# when it may assume no floating-point traps (we never enable them); the flag itself changes no rounding.
+# The row kernel's auto-vectorised loops (emission per channel, the per-ray sums) select on comparisons;
+# GCC vectorises them only when it may assume no floating-point traps (we never enable them); the flag
+# itself changes no rounding.
 set_source_files_properties(LAOReferenceRows.cxx PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

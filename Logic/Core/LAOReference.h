@@ -45,7 +45,7 @@ public:
     return (static_cast<std::size_t>(z + 1) * py + static_cast<std::size_t>(y + 1)) * px +
            static_cast<std::size_t>(x + 1);
   }
-  static constexpr std::size_t kSlack = 8 * 16 + 2; // elements after the padded volume (row kernel)
+  static constexpr std::size_t kSlack = 16; // elements after the padded volume: the row kernel's vector reads
   std::int16_t* data() { return voxels_.get(); }
   const std::int16_t* data() const { return voxels_.get(); }
   // Sets the padding layer to the nearest voxel (replicated border).

@@ -32,7 +32,7 @@ namespace {
 // The sample loop works on 8 points at a time in GCC vector types (AVX2: one register each; plain x86-64:
 // two), so every run, however short, takes the vector path: a row's last vector is filled with inactive
 // lanes (inside = 0, so they change nothing), and its field reads past the row's end stay in the field's
-// slack (PaddedField::kSlack).
+// slack (PaddedField::kSlack) or repeat a valid point (loadPair).
 constexpr int kLanes = 8;
 typedef float F8 __attribute__((vector_size(32)));
 typedef int I8 __attribute__((vector_size(32)));
@@ -50,9 +50,11 @@ template <typename V, typename T> [[gnu::always_inline]] inline void store(T* p,
   std::memcpy(p, &v, sizeof v);
 }
 
-// The field at x + k * stride (v0) and one voxel further (v1), k < 8.
+// The field at x + k * stride (v0) and one voxel further (v1), k < 8. Strides 1 and 2 read whole vectors
+// (at most 15 elements past the last point: PaddedField::kSlack); other strides read the first `valid`
+// lanes and repeat lane 0 in the rest.
 template <int S>
-[[gnu::always_inline]] inline void loadPair(const std::int16_t* r, int x, int st, F8& v0, F8& v1) {
+[[gnu::always_inline]] inline void loadPair(const std::int16_t* r, int x, int st, int valid, F8& v0, F8& v1) {
   if constexpr (S == 1) {
     H8 a, b;
     load(a, r + x);
@@ -65,7 +67,10 @@ template <int S>
     v0 = __builtin_convertvector(reinterpret_cast<I8>(reinterpret_cast<U8>(pairs) << 16) >> 16, F8);
     v1 = __builtin_convertvector(pairs >> 16, F8);
   } else {
-    for (int k = 0; k < kLanes; ++k) v0[k] = r[x + k * st], v1[k] = r[x + k * st + 1];
+    for (int k = 0; k < kLanes; ++k) {
+      const int at = x + (k < valid ? k : 0) * st;
+      v0[k] = r[at], v1[k] = r[at + 1];
+    }
   }
 }
 
@@ -82,18 +87,19 @@ inline void sampleRow(const std::int16_t* r00, const std::int16_t* r10, const st
   int* __restrict entry = s.entry.data();
   float* __restrict frac = s.frac.data();
   float* __restrict gain = s.gain.data();
+  const int end = b;
   b = padded(a, b);
   const F8 zero = {};
   for (int i = a; i < b; i += kLanes) {
     const int x = i * (S ? S : st);
     F8 v0, v1, c00, c10, c01, c11;
-    loadPair<S>(r00, x, st, v0, v1);
+    loadPair<S>(r00, x, st, end - i, v0, v1);
     c00 = v0 + fx * (v1 - v0);
-    loadPair<S>(r10, x, st, v0, v1);
+    loadPair<S>(r10, x, st, end - i, v0, v1);
     c10 = v0 + fx * (v1 - v0);
-    loadPair<S>(r01, x, st, v0, v1);
+    loadPair<S>(r01, x, st, end - i, v0, v1);
     c01 = v0 + fx * (v1 - v0);
-    loadPair<S>(r11, x, st, v0, v1);
+    loadPair<S>(r11, x, st, end - i, v0, v1);
     c11 = v0 + fx * (v1 - v0);
     const F8 c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
     // Clamped for the padding lanes only (they may read any field value): the others lie in [0, tMax].
