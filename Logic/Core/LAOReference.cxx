@@ -271,14 +271,20 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   const long runs = static_cast<long>(runs_.size());
   const std::thread::id caller = std::this_thread::get_id();
   const unsigned threads = opt.threads ? opt.threads : defaultThreadCount();
-  parallelFor(runs, threads, opt.cancel, [&](long r) {
-    const Run& run = runs_[r];
+  // Runs go out in chunks of neighbours: fewer shared counters to bounce between cores (the packed path
+  // has 10^5 short runs), and a core's consecutive runs read nearby field.
+  constexpr long kChunk = 16;
+  parallelFor((runs + kChunk - 1) / kChunk, threads, opt.cancel, [&](long c) {
     long local = 0;
-    std::fill_n(scratch.data() + run.offset, run.count, glm::vec3(0.0f));
-    traceRun(run, rays.data(), w.data(), n, scratch.data() + run.offset, &local);
+    const long r1 = std::min(runs, (c + 1) * kChunk);
+    for (long r = c * kChunk; r < r1; ++r) {
+      const Run& run = runs_[r];
+      std::fill_n(scratch.data() + run.offset, run.count, glm::vec3(0.0f));
+      traceRun(run, rays.data(), w.data(), n, scratch.data() + run.offset, &local);
+    }
     samples += local;
-    const long doneNow = ++runsDone;
-    if (opt.progress && std::this_thread::get_id() == caller && doneNow % 64 == 0)
+    const long doneNow = runsDone += r1 - c * kChunk;
+    if (opt.progress && std::this_thread::get_id() == caller && c % 4 == 0)
       opt.progress(static_cast<double>(doneNow) / runs);
   });
   if (opt.cancel && opt.cancel->load()) return false;
