@@ -245,8 +245,9 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
 
 // The blend() above evaluated at every voxel of the CT grid, block octant by block octant: within an
 // octant the 8 dual-cell blocks are fixed, so per axis and position their ramp weight, clamped sample index
-// and fraction are tabulated once, and a voxel costs the weight products and one trilinear read per block
-// that weighs. Same formula as blend(), so the same values up to float rounding. get(i): atlas texel i.
+// and fraction are tabulated once, each block's trilinear samples are computed separably over the box where
+// it weighs, and a voxel costs the weight products. Same formula as blend(), so the same values up to float
+// rounding. get(i): atlas texel i.
 template <typename T, typename Get, typename Put>
 void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Put put,
                                    const std::vector<std::uint8_t>* mask,
@@ -310,10 +311,13 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
         }
       return;
     }
+    // Per block c and axis: ramp weight, clamped sample index (s0) and fraction at each octant position,
+    // and the positions where c weighs (its ramp is separable, so its support is a box).
+    const glm::ivec3 size = end - start;
     float w[8][3][H], fr[8][3][H];
-    std::size_t off[8][3][H];
+    int s0[8][3][H], from[8][3], to[8][3];
     std::size_t base[8];
-    bool constant[8]; // one value: an unstored empty block, or a 1^3 level
+    bool constant[8], weighs[8]; // constant: one value (an unstored empty block, or a 1^3 level)
     T value[8];
     for (int c = 0; c < 8; ++c) {
       const float f = spacing(lev[c]);
@@ -321,7 +325,7 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
       constant[c] = n == 1;
       base[c] = lev[c] == kEmptyLevel ? 0 : texel(idx[c], glm::ivec3(0));
       if (constant[c]) value[c] = lev[c] == kEmptyLevel ? blockField[idx[c]] : get(base[c]);
-      const std::size_t stride[3] = {1, ax, axy};
+      weighs[c] = true;
       for (int a = 0; a < 3; ++a) {
         const int bit = (c >> a) & 1, other = c ^ (1 << a);
         const float lo = bc[c][a] * kBlockSize + 0.5f * f - 0.5f,
@@ -329,7 +333,9 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
         const float fo = spacing(lev[other]);
         const float gapLo = bit ? bc[other][a] * kBlockSize + kBlockSize - 0.5f * fo - 0.5f : hi;
         const float gapHi = bit ? lo : bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
-        for (int t = 0; t < H; ++t) {
+        from[c][a] = H;
+        to[c][a] = -1;
+        for (int t = 0; t < size[a]; ++t) {
           const float p = static_cast<float>(start[a] + t);
           if (bc[c][a] == bc[other][a])
             w[c][a][t] = bit ? 0.0f : 1.0f;
@@ -337,50 +343,90 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
             const float r = std::clamp((p - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
             w[c][a][t] = bit ? r : 1.0f - r;
           }
-          if (constant[c]) continue;
+          if (w[c][a][t] > 0.0f) from[c][a] = std::min(from[c][a], t), to[c][a] = t;
           const float sp = (std::clamp(p, lo, hi) - bc[c][a] * kBlockSize + 0.5f) / f - 0.5f;
-          const int s0 = std::clamp(static_cast<int>(std::floor(sp)), 0, n - 2);
-          fr[c][a][t] = sp - s0;
-          off[c][a][t] = static_cast<std::size_t>(s0) * stride[a];
+          s0[c][a][t] = constant[c] ? 0 : std::clamp(static_cast<int>(std::floor(sp)), 0, n - 2);
+          fr[c][a][t] = sp - s0[c][a][t];
         }
+        weighs[c] = weighs[c] && to[c][a] >= 0;
       }
     }
-    auto trilinear = [&](int c, int tx, int ty, int tz) {
-      const std::size_t i = base[c] + off[c][0][tx] + off[c][1][ty] + off[c][2][tz];
-      const float fx = fr[c][0][tx], fy = fr[c][1][ty], fz = fr[c][2][tz];
-      const T c00 = get(i) + fx * (get(i + 1) - get(i)),
-              c10 = get(i + ax) + fx * (get(i + ax + 1) - get(i + ax));
-      const T c01 = get(i + axy) + fx * (get(i + axy + 1) - get(i + axy)),
-              c11 = get(i + axy + ax) + fx * (get(i + axy + ax + 1) - get(i + axy + ax));
-      const T c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-      return c0 + fz * (c1 - c0);
-    };
     // Per axis, the positions where the own block's ramp is 1 and every block across that axis has 0: in
     // their product only the own block weighs, and the blend is its trilinear value (the same float).
     bool ownOnly[3][H];
     for (int a = 0; a < 3; ++a)
-      for (int t = 0; t < H; ++t) {
+      for (int t = 0; t < size[a]; ++t) {
         ownOnly[a][t] = w[own][a][t] == 1.0f;
         for (int c = 0; c < 8; ++c)
           if ((c ^ own) >> a & 1) ownOnly[a][t] = ownOnly[a][t] && w[c][a][t] == 0.0f;
       }
-    for (int z = start.z; z < end.z; ++z)
-      for (int y = start.y; y < end.y; ++y)
-        for (int x = start.x; x < end.x; ++x) {
-          const int tx = x - start.x, ty = y - start.y, tz = z - start.z;
-          if (ownOnly[0][tx] && ownOnly[1][ty] && ownOnly[2][tz]) {
-            put(x, y, z, constant[own] ? value[own] : trilinear(own, tx, ty, tz));
-            continue;
+    // Each weighing block's trilinear samples over its support, separably: along x for the sample rows
+    // (y, z) the support reads, then y, then z. The same lerps as one trilinear read per voxel, so the same
+    // floats, at a fraction of the reads.
+    constexpr int kRows = H + 2; // sample indices an axis' support reads: at most H + 1 distinct
+    thread_local std::vector<T> sampled, rowsX, rowsY, sum;
+    thread_local std::vector<float> wsum;
+    sampled.resize(8 * H * H * H);
+    rowsX.resize(kRows * kRows * H);
+    rowsY.resize(kRows * H * H);
+    auto at = [&](int z, int y, int x) { return (z * H + y) * H + x; };
+    for (int c = 0; c < 8; ++c) {
+      if (!weighs[c] || constant[c]) continue;
+      const int x0 = from[c][0], x1 = to[c][0], y0 = from[c][1], y1 = to[c][1], z0 = from[c][2],
+                z1 = to[c][2];
+      const int jy0 = s0[c][1][y0], jy1 = s0[c][1][y1] + 1, jz0 = s0[c][2][z0], jz1 = s0[c][2][z1] + 1;
+      for (int jz = jz0; jz <= jz1; ++jz)
+        for (int jy = jy0; jy <= jy1; ++jy) {
+          const std::size_t row =
+              base[c] + static_cast<std::size_t>(jz) * axy + static_cast<std::size_t>(jy) * ax;
+          T* out = &rowsX[((jz - jz0) * kRows + (jy - jy0)) * H];
+          for (int x = x0; x <= x1; ++x) {
+            const std::size_t i = row + static_cast<std::size_t>(s0[c][0][x]);
+            out[x] = get(i) + fr[c][0][x] * (get(i + 1) - get(i));
           }
-          T sum{};
-          float wsum = 0.0f;
-          for (int c = 0; c < 8; ++c) {
-            const float wc = w[c][0][tx] * w[c][1][ty] * w[c][2][tz];
+        }
+      for (int jz = jz0; jz <= jz1; ++jz)
+        for (int y = y0; y <= y1; ++y) {
+          const T* r0 = &rowsX[((jz - jz0) * kRows + (s0[c][1][y] - jy0)) * H];
+          const T* r1 = r0 + H;
+          T* out = &rowsY[((jz - jz0) * H + y) * H];
+          const float fy = fr[c][1][y];
+          for (int x = x0; x <= x1; ++x) out[x] = r0[x] + fy * (r1[x] - r0[x]);
+        }
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y) {
+          const T* r0 = &rowsY[((s0[c][2][z] - jz0) * H + y) * H];
+          const T* r1 = r0 + H * H;
+          T* out = &sampled[c * H * H * H + at(z, y, 0)];
+          const float fz = fr[c][2][z];
+          for (int x = x0; x <= x1; ++x) out[x] = r0[x] + fz * (r1[x] - r0[x]);
+        }
+    }
+    auto sample = [&](int c, int i) { return constant[c] ? value[c] : sampled[c * H * H * H + i]; };
+    // The normalised blend, block by block in the order of blend() (zero weights add nothing).
+    sum.assign(H * H * H, T{});
+    wsum.assign(H * H * H, 0.0f);
+    for (int c = 0; c < 8; ++c) {
+      if (!weighs[c]) continue;
+      for (int z = from[c][2]; z <= to[c][2]; ++z)
+        for (int y = from[c][1]; y <= to[c][1]; ++y) {
+          for (int x = from[c][0]; x <= to[c][0]; ++x) {
+            const float wc = w[c][0][x] * w[c][1][y] * w[c][2][z];
             if (wc <= 0.0f) continue;
-            wsum += wc;
-            sum += wc * (constant[c] ? value[c] : trilinear(c, tx, ty, tz));
+            const int i = at(z, y, x);
+            wsum[i] += wc;
+            sum[i] += wc * sample(c, i);
           }
-          put(x, y, z, wsum > 0.0f ? sum / wsum : blockField[block]);
+        }
+    }
+    for (int z = 0; z < size.z; ++z)
+      for (int y = 0; y < size.y; ++y)
+        for (int x = 0; x < size.x; ++x) {
+          const int i = at(z, y, x);
+          if (ownOnly[0][x] && ownOnly[1][y] && ownOnly[2][z])
+            put(start.x + x, start.y + y, start.z + z, sample(own, i));
+          else
+            put(start.x + x, start.y + y, start.z + z, wsum[i] > 0.0f ? sum[i] / wsum[i] : blockField[block]);
         }
   });
 }
