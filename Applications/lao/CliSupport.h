@@ -1,7 +1,8 @@
 #pragma once
-// Pieces the `lao` subcommands share: the parsed LAO set-up, progress output, GL back-end selection.
+// Pieces the `lao` subcommands share: the parsed LAO set-up and progress output.
 #include "LAOParameters.h"
 #include "LODSelection.h"
+#include "Pipeline.h"
 #include "Presets.h"
 #include "RGBImage.h"
 #include "Renderer.h"
@@ -21,13 +22,12 @@ class PackedVolume;
 
 namespace lao::cli {
 
+// What the options ask of the pipeline (lao::Pipeline does the work).
 struct Setup {
   Preset preset;
   unsigned threads = 0;
-  bool lodAuto = false;
-  LODSettings lod;
-  LightLOD lightLOD;
-  std::string backend = "auto";
+  LODOptions lod;
+  Engine engine = Engine::Auto;
   int progressive = 0; // 0: all directions
   bool verbose = false;
 };
@@ -67,17 +67,5 @@ private:
 inline double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-
-// The GL back end (GLCommands.cxx). Each returns false when the CPU should do the work: --backend cpu, or
-// --backend auto with no usable or only software OpenGL (reported on stderr); --backend gl throws instead.
-bool computeLAOOnGL(const Volume& ct, const Setup& s, LightVolume* out);
-bool renderOnGL(const Volume& ct, const Setup& s, const RenderSettings& rs, const Camera& cam, bool needLight,
-                RGBImage* img, double* seconds);
-// LAO and ray casting on the packed layout, both on GL.
-bool renderPackedOnGL(const PackedVolume& pv, const Setup& s, const RenderSettings& rs, const Camera& cam,
-                      bool needLight, RGBImage* img, double* seconds);
-// LAO on the packed layout on GL: light per atlas texel and per block.
-bool packedLightOnGL(const PackedVolume& pv, const Setup& s, std::vector<glm::vec3>* atlasLight,
-                     std::vector<glm::vec3>* blockLight);
 
 } // namespace lao::cli

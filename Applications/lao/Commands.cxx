@@ -8,6 +8,7 @@
 #include "LAOReference.h"
 #include "PackedLAO.h"
 #include "Phantom.h"
+#include "Pipeline.h"
 #include "Presets.h"
 #include "Renderer.h"
 #include "VolumeIO.h"
@@ -141,28 +142,6 @@ ClipPlane parseClip(const std::string& spec, const Geometry& g) {
   return c;
 }
 
-// The multiresolution representation for --lod auto: pyramid (once per volume), LOD selection and packing
-// (once per TF / crop change), with a line on what was chosen.
-struct Multires {
-  Multires(const Volume& ct, const Setup& s) : pyramid(ct) {
-    const auto t0 = std::chrono::steady_clock::now();
-    selection = selectLOD(pyramid, s.preset.volumeProperty, s.preset.lao, s.lod);
-    packed = std::make_unique<PackedVolume>(pyramid, selection.level);
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  std::string summary() const {
-    const auto& h = selection.histogram;
-    return cat("LOD: blocks 16^3 ", h[0], ", 8^3 ", h[1], ", 4^3 ", h[2], ", 2^3 ", h[3], ", 1^3 ", h[4],
-               ", empty ", h[5], "; ", selection.bytes / 1048576.0, " of ", selection.fullBytes / 1048576.0,
-               " MiB (reduction ", selection.reduction, "x), estimated TF error ", selection.error,
-               "; selected and packed in ", seconds, " s");
-  }
-  BlockPyramid pyramid;
-  LODSelection selection;
-  std::unique_ptr<PackedVolume> packed;
-  double seconds = 0.0;
-};
-
 Setup setup(const ParsedArgs& a, const Geometry& g) {
   Setup s;
   PresetSearch search;
@@ -186,65 +165,67 @@ Setup setup(const ParsedArgs& a, const Geometry& g) {
     for (const std::string& c : a.values.at("--clip")) l.clipPlanes.push_back(parseClip(c, g));
   if (a.has("--clip-mode")) l.clipMode = parseClipMode(a.get("--clip-mode"));
   if (a.has("--threads")) s.threads = static_cast<unsigned>(toInt("--threads", a.get("--threads"), 1, 1024));
-  s.backend = a.get("--backend", "auto");
-  if (s.backend != "gl" && s.backend != "cpu" && s.backend != "auto")
-    throw Error(cat("--backend '", s.backend, "': expected gl, cpu or auto"));
+  const std::string backend = a.get("--backend", "auto");
+  if (backend != "gl" && backend != "cpu" && backend != "auto")
+    throw Error(cat("--backend '", backend, "': expected gl, cpu or auto"));
+  s.engine = parseEngine(backend);
   if (a.has("--progressive")) s.progressive = toInt("--progressive", a.get("--progressive"), 1, 100000);
   s.verbose = a.has("--verbose");
   const std::string lod = a.get("--lod", a.has("--budget") ? "auto" : "full");
   if (lod != "auto" && lod != "full") throw Error(cat("--lod '", lod, "': expected auto or full"));
-  s.lodAuto = lod == "auto";
-  if (a.has("--budget") && !s.lodAuto) throw Error("--budget needs --lod auto");
+  s.lod.mode = lod == "auto" ? LODMode::Auto : LODMode::Full;
+  if (a.has("--budget") && s.lod.mode != LODMode::Auto) throw Error("--budget needs --lod auto");
   const std::string light = a.get("--light-lod", "off");
   if (light != "off") {
-    if (!s.lodAuto) throw Error("--light-lod needs --lod auto");
-    s.lightLOD.contrast = toDouble("--light-lod", light, 0, 1);
+    if (s.lod.mode != LODMode::Auto) throw Error("--light-lod needs --lod auto");
+    s.lod.light.contrast = toDouble("--light-lod", light, 0, 1);
+    if (s.engine == Engine::GL)
+      throw Error("--light-lod runs on the CPU engine only: use --backend cpu or auto, or leave it off");
   }
-
-  s.lod.budgetBytes =
+  s.lod.settings.budgetBytes =
       static_cast<std::size_t>(toDouble("--budget", a.get("--budget", "256"), 1, 1 << 20) * 1024 * 1024);
   l.validate();
   return s;
 }
 
-std::unique_ptr<PackedLAO> computePackedLAO(const Multires& m, const Setup& s) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto lao = std::make_unique<PackedLAO>(*m.packed, s.preset.volumeProperty, s.preset.lao,
-                                         PackedLAOMethod::Fast, s.lightLOD);
-  ProgressBar bar(cat("LAO, packed (", lao->directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
-  LAOComputeOptions o;
-  o.threads = s.threads;
-  o.progress = [&](double f) { bar(f); };
-  lao->computeAll(o);
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cerr << cat("LAO: ", lao->directionCount(), " directions over ", lao->texelCount(), " points",
-                   lao->lightLODBlocks() ? cat(" (", lao->lightLODBlocks(), " blocks on the light-LOD grid)")
-                                         : "",
-                   ", ", lao->raySamples() / 1e6, " M ray samples in ", sec, " s\n");
-  return lao;
+std::string lodSummary(const LODSelection& sel) {
+  const auto& h = sel.histogram;
+  return cat("LOD: blocks 16^3 ", h[0], ", 8^3 ", h[1], ", 4^3 ", h[2], ", 2^3 ", h[3], ", 1^3 ", h[4],
+             ", empty ", h[5], "; ", sel.bytes / 1048576.0, " of ", sel.fullBytes / 1048576.0,
+             " MiB (reduction ", sel.reduction, "x), estimated TF error ", sel.error);
 }
 
-LightVolume computeLAO(const Volume& ct, const Setup& s) {
-  if (s.backend != "cpu") {
-    try {
-      LightVolume light;
-      if (computeLAOOnGL(ct, s, &light)) return light;
-    } catch (const Error& e) {
-      if (s.backend == "gl") throw;
-      std::cerr << "lao: GL unavailable (" << e.what() << "); using the CPU engine\n";
-    }
-  }
+// The pipeline for one command: the volume, the preset's TFs, the LAO and LOD settings and the engine.
+void configure(Pipeline& p, std::shared_ptr<const Volume> ct, const Setup& s) {
+  p.setThreads(s.threads);
+  p.setEngine(s.engine);
+  p.setLOD(s.lod);
+  p.setVolume(std::move(ct));
+  p.setVolumeProperty(s.preset.volumeProperty);
+  p.setParameters(s.preset.lao);
   const auto t0 = std::chrono::steady_clock::now();
-  LAOReference lao(ct, s.preset.volumeProperty, s.preset.lao);
-  const int n = s.progressive ? std::min(s.progressive, lao.directionCount()) : lao.directionCount();
-  ProgressBar bar(cat("LAO (", n, " of ", lao.directionCount(), " rays, R ", s.preset.lao.radius, " mm)"));
-  LAOComputeOptions o;
-  o.threads = s.threads;
-  o.progress = [&](double f) { bar(f); };
-  lao.addDirections(n, o);
-  std::cerr << cat("LAO (CPU): ", n, " directions x ", lao.samplesPerRay(), " samples, ",
-                   lao.raySamples() / 1e6, " M ray samples in ", secondsSince(t0), " s\n");
-  return lao.result();
+  p.prepare();
+  if (p.engine() == Engine::CPU && s.engine != Engine::CPU) std::cerr << "lao: " << p.engineReason() << "\n";
+  if (s.verbose) std::cerr << "engine: " << p.engineReason() << "\n";
+  if (p.lodSelection())
+    std::cerr << lodSummary(*p.lodSelection()) << "; selected and packed in " << secondsSince(t0) << " s\n";
+}
+
+// Runs the LAO pass (all directions, or the first --progressive), with a progress bar and a summary line.
+void computeLAO(Pipeline& p, const Setup& s) {
+  const bool packed = s.lod.mode == LODMode::Auto, gl = p.engine() == Engine::GL;
+  const std::string what = cat(gl ? "GL" : "CPU", packed ? ", packed" : "");
+  auto t0 = std::chrono::steady_clock::now();
+  const int total = p.directionCount();
+  const int n = s.progressive ? std::min(s.progressive, total) : total;
+  ProgressBar bar(cat("LAO, ", what, " (", n, " of ", total, " rays, R ", s.preset.lao.radius, " mm)"));
+  p.setProgressCallback([&](double f) { bar(f); });
+  PipelineProgress done = p.computeAll(n);
+  bar(1.0);
+  p.setProgressCallback({});
+  std::cerr << cat("LAO (", what, "): ", done.done, " directions over ", p.pointsTraced(), " points",
+                   p.raySamples() > 0 ? cat(", ", p.raySamples() / 1e6, " M ray samples") : std::string(),
+                   " in ", secondsSince(t0), " s on ", p.renderer(), "\n");
 }
 
 bool wantsHelp(const std::vector<std::string>& args) {
@@ -287,10 +268,15 @@ int runInfo(const std::vector<std::string>& args) {
     std::cout << cat(c == 0 ? "direction:  " : "            ", "axis ", "ijk"[c], " = (", g.direction[c].x,
                      ", ", g.direction[c].y, ", ", g.direction[c].z, ") LPS\n");
   std::cout << cat("HU range:   ", r.lo, " .. ", r.hi, "\n");
-  const Setup s = setup(a, g);
-  const Multires m(v.volume, s);
+  Setup s = setup(a, g);
+  s.lod.mode = LODMode::Auto; // the summary of what --lod auto would choose
+  s.lod.light = {};
+  s.engine = Engine::CPU;
+  Pipeline p;
+  configure(p, std::make_shared<const Volume>(v.volume), s);
   std::cout << cat("preset:     ", s.preset.name, " (", s.preset.source, ")\n");
-  std::cout << m.summary() << " (budget " << s.lod.budgetBytes / 1048576.0 << " MiB)\n";
+  std::cout << lodSummary(*p.lodSelection()) << " (budget " << s.lod.settings.budgetBytes / 1048576.0
+            << " MiB)\n";
   return 0;
 }
 
@@ -308,19 +294,12 @@ int runCompute(const std::vector<std::string>& args) {
   const ParsedArgs a = parse(args, specs);
   if (!a.has("-o")) throw Error("compute needs -o FILE for the incident-light volume");
   if (a.positional.size() == 1) refuseOverwritingInput(a.positional[0], a.get("-o"));
-  const LoadedVolume v = load(a);
+  LoadedVolume v = load(a);
   const Setup s = setup(a, v.volume.geometry);
-  LightVolume light;
-  if (s.lodAuto) {
-    const Multires m(v.volume, s);
-    std::cerr << m.summary() << "\n";
-    std::vector<glm::vec3> atlas, blocks;
-    light = packedLightOnGL(*m.packed, s, &atlas, &blocks) ? m.packed->reconstructField(atlas, blocks)
-                                                           : computePackedLAO(m, s)->toLightVolume();
-    // (the light is resampled on the CT grid for the NRRD)
-  } else {
-    light = computeLAO(v.volume, s);
-  }
+  Pipeline p;
+  configure(p, std::make_shared<const Volume>(std::move(v.volume)), s);
+  computeLAO(p, s);
+  const LightVolume& light = *p.light().light; // on the CT grid (packed: interblock interpolation)
   writeLightVolume(light, a.get("-o"));
   std::cerr << "wrote " << a.get("-o") << "\n";
   return 0;
@@ -370,50 +349,33 @@ int runRender(const std::vector<std::string>& args) {
   const std::string proj = a.get("--projection", "orthographic");
   if (proj != "orthographic" && proj != "perspective")
     throw Error(cat("--projection '", proj, "': expected orthographic or perspective"));
-  const LoadedVolume v = load(a);
+  LoadedVolume v = load(a);
   const Setup s = setup(a, v.volume.geometry);
   rs.threads = s.threads;
   rs.validate();
-  LightVolume light;
   const bool needLight = rs.shading == Shading::LAO || rs.shading == Shading::LAOPhong;
   const Camera cam = Camera::fromView(
       view, v.volume.geometry, proj == "perspective" ? Projection::Perspective : Projection::Orthographic);
   RenderStats stats;
   RGBImage img;
-  double sec = 0.0;
-  if (s.lodAuto) {
-    if (a.has("--lao")) throw Error("--lao (a full-resolution light volume) works with --lod full only");
-    const Multires m(v.volume, s);
-    std::cerr << m.summary() << "\n";
-    if (!renderPackedOnGL(*m.packed, s, rs, cam, needLight, &img, &sec)) {
-      std::unique_ptr<PackedLAO> packedLight;
-      if (needLight) packedLight = computePackedLAO(m, s);
-      const PackedRenderer renderer(*m.packed, s.preset.volumeProperty, s.preset.lao, packedLight.get());
-      const auto t0 = std::chrono::steady_clock::now();
-      img = renderer.render(cam, rs, &stats);
-      sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-  } else if (!a.has("--lao") && renderOnGL(v.volume, s, rs, cam, needLight, &img, &sec)) {
-    stats.samples = 0; // not counted on the GPU
-  } else {
-    if (needLight) {
-      if (a.has("--lao")) {
-        light = readLightVolume(a.get("--lao"));
-        if (!light.geometry.sameGrid(v.volume.geometry, 1e-4))
-          throw Error(cat("--lao '", a.get("--lao"), "' is on another grid than the CT (",
-                          light.geometry.dims.x, "x", light.geometry.dims.y, "x", light.geometry.dims.z,
-                          "): compute it from the same input"));
-      } else {
-        Setup cpu = s; // renderOnGL has already said why GL is not used
-        cpu.backend = "cpu";
-        light = computeLAO(v.volume, cpu);
-      }
-    }
-    const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
+  if (a.has("--lao")) { // a precomputed light: the CPU renderer on the full-resolution CT
+    if (s.lod.mode == LODMode::Auto)
+      throw Error("--lao (a full-resolution light volume) works with --lod full only");
+    const LightVolume light = readLightVolume(a.get("--lao"));
+    if (!light.geometry.sameGrid(v.volume.geometry, 1e-4))
+      throw Error(cat("--lao '", a.get("--lao"), "' is on another grid than the CT (", light.geometry.dims.x,
+                      "x", light.geometry.dims.y, "x", light.geometry.dims.z,
+                      "): compute it from the same input"));
     img = renderVolume(v.volume, s.preset.volumeProperty, s.preset.lao, needLight ? &light : nullptr, cam, rs,
                        &stats);
-    sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else {
+    Pipeline p;
+    configure(p, std::make_shared<const Volume>(std::move(v.volume)), s);
+    if (needLight) computeLAO(p, s);
+    img = p.render(cam, rs, &stats);
   }
+  const double sec = secondsSince(t0);
   std::cerr << cat("render: ", rs.width, "x", rs.height, " ", toString(rs.shading), ", ", stats.samples / 1e6,
                    " M samples in ", sec, " s\n");
   writePng(img, a.get("-o"));

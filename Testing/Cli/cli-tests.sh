@@ -55,8 +55,12 @@ check gl-packed 0 "LAO \\(GL, packed\\): 6 directions" -- "$lao" compute "$tmp/p
   --backend gl --lod auto --rays octahedron-vertices:0 --radius 6
 check render-gl-packed 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/img-glp.png" --backend gl --budget 1 \
   --size 32x32 --rays octahedron-vertices:0 --radius 6
-check light-lod 0 "LAO: 6 directions over [0-9]+ points" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-ll.nrrd" \
+check light-lod 0 "LAO \\(CPU, packed\\): 6 directions over [0-9]+ points" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-ll.nrrd" \
   --backend cpu --lod auto --light-lod 0.7 --rays octahedron-vertices:0 --radius 6
+check progressive-packed 0 "LAO \\(CPU, packed\\): 2 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-pp.nrrd" \
+  --backend cpu --lod auto --progressive 2 --rays octahedron-vertices:0 --radius 6
+check light-lod-gl 1 "--light-lod runs on the CPU engine only" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --backend gl \
+  --lod auto --light-lod 0.5
 check bad-light-lod 1 "--light-lod 2: expected a value in" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --lod auto \
   --light-lod 2
 check light-lod-needs-auto 1 "--light-lod needs --lod auto" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --light-lod 0.5

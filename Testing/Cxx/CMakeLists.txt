@@ -10,6 +10,10 @@ add_executable(LAOCoreTests
   RendererTests.cxx
 )
 target_link_libraries(LAOCoreTests PRIVATE LAOCore GTest::gtest_main)
+
+add_executable(LAOPipelineTests PipelineTests.cxx)
+target_link_libraries(LAOPipelineTests PRIVATE LAOPipeline GTest::gtest_main)
+gtest_discover_tests(LAOPipelineTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(LAOCoreTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/IOTests.cmake)
@@ -40,3 +44,7 @@ add_executable(LAOGLTests GLTests.cxx)
 target_compile_definitions(LAOGLTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(LAOGLTests PRIVATE LAOGL LAOIO GTest::gtest_main)
 gtest_discover_tests(LAOGLTests TEST_PREFIX "GL." PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)
+add_executable(LAOPipelineGLTests PipelineGLTests.cxx)
+target_link_libraries(LAOPipelineGLTests PRIVATE LAOPipeline GTest::gtest_main)
+gtest_discover_tests(LAOPipelineGLTests PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)
+

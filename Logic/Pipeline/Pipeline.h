@@ -1,0 +1,138 @@
+#pragma once
+// lao::Pipeline: the one object every front end drives (the `lao` CLI, the viewer, the Slicer logic). It owns
+// the CT, the main TF, the LAO parameters, the multiresolution settings and the engine, and knows what each
+// change invalidates (docs/ARCHITECTURE.md, "Invalidation levels"):
+//   camera                      -> render only (no LAO work; the pipeline is not even told)
+//   main TF                     -> LOD reselect (auto LOD) + LAO restart
+//   LAO parameter               -> LAO restart; LOD reselect only when the absorption or emission TF changes
+//                                  what is significant (LODSelection's significance table)
+//   clip planes / clip mode     -> LAO restart (LOD selection does not read them)
+//   LOD settings, engine        -> LOD reselect + LAO restart
+//   data (a new volume)         -> everything
+// Progressive LAO (Eq. 9): step(seconds) runs as many ray directions as fit and reports k of K; whatever
+// step() has published is a usable partial result.
+//
+// Thread rules. Two roles:
+//  - any thread (the UI): the set*() calls, cancel(), generation(), counters(), the state getters. A set*()
+//    records the change, bumps generation() and cancels a running step; it never computes.
+//  - the worker thread (one at a time; the CLI's main thread, the viewer's worker): step(), light(),
+//    render() and the engine getters. Changes take effect at the next step(). GL engines make their own
+//    headless context current on this thread.
+// A change made between or during steps never lets light computed for the old state be shown: light()
+// returns nothing when the state changed after the light was computed, and every LightSnapshot carries
+// the generation it belongs to, so a consumer on another thread compares it with generation().
+#include "Camera.h"
+#include "LAOParameters.h"
+#include "LODSelection.h"
+#include "RGBImage.h"
+#include "Renderer.h"
+#include "Volume.h"
+#include "VolumeProperty.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace lao {
+
+// cpu: the CPU engine; gl: OpenGL 4.3 compute (headless EGL); auto: gl unless the OpenGL is a software
+// rasterizer (the CPU engine is faster there) or the capability check fails.
+enum class Engine { Auto, CPU, GL };
+const char* toString(Engine e);
+Engine parseEngine(const std::string& s); // throws lao::Error naming the value and the choices
+
+enum class LODMode { Full, Auto };
+
+struct LODOptions {
+  LODMode mode = LODMode::Full;
+  LODSettings settings; // budget (auto only)
+  LightLOD light;       // CPU engine with auto LOD only
+  bool operator==(const LODOptions& o) const;
+};
+
+// What the pipeline did, counted since construction; each counter moves only at its invalidation level.
+struct PipelineCounters {
+  long volumes = 0;       // data changes applied (pyramid and everything below rebuilt)
+  long lodSelections = 0; // LODs selected and packed
+  long laoRestarts = 0;   // LAO passes started from zero directions
+  long directions = 0;    // LAO ray directions computed (Eq. 9 steps)
+  long renders = 0;       // frames rendered by render()
+};
+
+struct PipelineProgress {
+  int done = 0;           // k: directions in the current light
+  int total = 0;          // K: directions of the ray set
+  bool cancelled = false; // the step stopped early: a change or cancel()
+  bool complete() const { return total > 0 && done >= total; }
+};
+
+// The incident light (RGB, on the CT grid) of the state `generation` after `done` of `total` directions.
+struct LightSnapshot {
+  std::shared_ptr<const LightVolume> light; // null: no light for the current state yet
+  int done = 0, total = 0;
+  std::uint64_t generation = 0;
+};
+
+class Pipeline {
+public:
+  Pipeline();
+  ~Pipeline(); // on the worker thread (GL objects are released there)
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  // ---- any thread ----
+  void setVolume(std::shared_ptr<const Volume> ct);
+  void setVolumeProperty(const VolumeProperty& vp); // validated (throws lao::Error)
+  void setParameters(const LAOParameters& p);       // validated (throws lao::Error)
+  void setLOD(const LODOptions& lod);               // validated; light LOD needs auto LOD
+  void setEngine(Engine e);
+  void setThreads(unsigned threads); // 0 = all cores
+  // Called on the worker thread with the fraction of the current step's work done (a progress bar).
+  void setProgressCallback(std::function<void(double)> f);
+  void cancel(); // stops a running step within one work chunk; the light stays at its last full step
+  std::uint64_t generation() const;
+  PipelineCounters counters() const;
+  std::shared_ptr<const Volume> volume() const;
+  VolumeProperty volumeProperty() const;
+  LAOParameters parameters() const;
+  LODOptions lod() const;
+
+  // ---- the worker thread ----
+  // Applies pending changes, then runs directions for about `seconds` (at least one while any remain),
+  // stopping at maxDirections in all (0: the whole ray set). Throws lao::Error (no volume, forced GL
+  // missing).
+  PipelineProgress step(double seconds, int maxDirections = 0);
+  void prepare(); // applies pending changes (engine, LOD selection), builds no LAO pass, traces nothing
+  PipelineProgress computeAll(int maxDirections = 0) { return step(1e30, maxDirections); }
+  LightSnapshot light(); // empty when the state changed since the light was computed
+  // One frame of the project's own ray caster (CPU or GL, as the engine): LAO light as it stands.
+  RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr);
+  int directionCount();  // K of the current ray set (applies pending changes, builds the pass)
+  Engine engine() const; // resolved: CPU or GL (after the first step)
+  const std::string& engineReason() const;  // why that engine, in words
+  std::string renderer() const;             // "CPU" or the GL renderer string
+  const LODSelection* lodSelection() const; // null with full LOD
+  double raySamples() const;                // samples of the current LAO pass so far (statistics)
+  std::size_t pointsTraced() const;         // voxels or atlas points the LAO pass lights
+
+private:
+  struct State;
+  struct Work;
+  enum Dirty : unsigned { kDirtyLAO = 1, kDirtyLOD = 2, kDirtyData = 4, kDirtyEngine = 8 };
+  void markDirty(unsigned level); // with mutex_ held
+  void sync();                    // the worker's apply step (pending changes stay pending if it throws)
+  void apply(unsigned* taken);
+  void ensurePass(); // the LAO pass of the applied state, at 0 directions when new
+  mutable std::mutex mutex_;
+  std::unique_ptr<State> wanted_; // what the set*() calls asked for (mutex_)
+  unsigned dirty_ = kDirtyData | kDirtyEngine;
+  std::uint64_t generation_ = 1;
+  PipelineCounters counters_;
+  std::atomic<bool> cancel_{false};
+  std::unique_ptr<Work> work_; // the worker's state: data, LOD, LAO pass, engine
+};
+
+} // namespace lao

@@ -1,0 +1,251 @@
+// lao::Pipeline: invalidation levels (counted), progressive stepping, the stale-light guard and its
+// thread rules. CPU engine throughout (no GL needed); the GL engine has its own tests in GLTests.cxx.
+#include "Error.h"
+#include "LAOReference.h"
+#include "Phantom.h"
+#include "Pipeline.h"
+#include "TestVolumes.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+using namespace lao;
+
+namespace {
+// Bone-like TF over the head phantom: skull opaque, soft tissue faint.
+VolumeProperty boneTF() {
+  VolumeProperty vp;
+  vp.color.points = {{-1000, {0.8, 0.6, 0.5}}, {1500, {1, 1, 0.9}}};
+  vp.scalarOpacity.points = {{-1000, 0.0}, {100, 0.0}, {300, 0.6}, {1500, 0.9}};
+  return vp;
+}
+
+LAOParameters smallLAO() {
+  LAOParameters p;
+  p.radius = 12.0;
+  p.subdivision = 0; // 6 rays: quick, and enough for several progressive steps
+  return p;
+}
+
+std::shared_ptr<const Volume> phantom(int n = 32) {
+  return std::make_shared<const Volume>(makeHeadPhantom(n));
+}
+
+void configure(Pipeline& p, LODMode mode = LODMode::Full) {
+  LODOptions lod;
+  lod.mode = mode;
+  lod.settings.budgetBytes = 1 << 20;
+  p.setEngine(Engine::CPU);
+  p.setLOD(lod);
+  p.setVolume(phantom());
+  p.setVolumeProperty(boneTF());
+  p.setParameters(smallLAO());
+}
+
+double maxDifference(const LightVolume& a, const LightVolume& b) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < a.voxels.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      m = std::max(m, static_cast<double>(std::abs(a.voxels[i][c] - b.voxels[i][c])));
+  return m;
+}
+} // namespace
+
+TEST(Pipeline, StepWithoutVolumeSaysSo) {
+  Pipeline p;
+  try {
+    p.step(1.0);
+    FAIL() << "expected lao::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no volume"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Pipeline, CameraChangeCostsNoLAOWork) {
+  Pipeline p;
+  configure(p);
+  ASSERT_TRUE(p.computeAll().complete());
+  const PipelineCounters before = p.counters();
+  EXPECT_EQ(before.directions, 6);
+  RenderSettings rs;
+  rs.width = rs.height = 24;
+  const Geometry& g = p.volume()->geometry;
+  const RGBImage a = p.render(Camera::fromView(ViewPreset::Anterior, g, Projection::Orthographic), rs);
+  const RGBImage b = p.render(Camera::fromView(ViewPreset::Left, g, Projection::Perspective), rs);
+  const PipelineCounters after = p.counters();
+  EXPECT_EQ(after.directions, before.directions);
+  EXPECT_EQ(after.laoRestarts, before.laoRestarts);
+  EXPECT_EQ(after.renders, before.renders + 2);
+  EXPECT_NE(a.rgb, b.rgb); // the two cameras really saw different things
+}
+
+TEST(Pipeline, MainTFChangeReselectsLODAndRestartsLAO) {
+  Pipeline p;
+  configure(p, LODMode::Auto);
+  ASSERT_TRUE(p.computeAll().complete());
+  const PipelineCounters before = p.counters();
+  VolumeProperty vp = boneTF();
+  vp.scalarOpacity.points[2].y = 0.3;
+  p.setVolumeProperty(vp);
+  const PipelineProgress first = p.step(0.0);
+  const PipelineCounters after = p.counters();
+  EXPECT_EQ(after.lodSelections, before.lodSelections + 1);
+  EXPECT_EQ(after.laoRestarts, before.laoRestarts + 1);
+  EXPECT_EQ(after.volumes, before.volumes);
+  EXPECT_EQ(first.done, 1); // restarted from zero: one direction in a zero-second step
+}
+
+TEST(Pipeline, RadiusChangeRestartsLAOWithoutLODReselect) {
+  Pipeline p;
+  configure(p, LODMode::Auto);
+  ASSERT_TRUE(p.computeAll().complete());
+  const PipelineCounters before = p.counters();
+  LAOParameters l = smallLAO();
+  l.radius = 20.0;
+  p.setParameters(l);
+  ASSERT_TRUE(p.computeAll().complete());
+  const PipelineCounters after = p.counters();
+  EXPECT_EQ(after.lodSelections, before.lodSelections);
+  EXPECT_EQ(after.laoRestarts, before.laoRestarts + 1);
+  EXPECT_EQ(after.directions, before.directions + 6);
+}
+
+TEST(Pipeline, AbsorptionReselectsLODOnlyWhenSignificanceChanges) {
+  Pipeline p;
+  configure(p, LODMode::Auto);
+  p.prepare();
+  const long selections = p.counters().lodSelections;
+  // Occludes only where the main TF is opaque already: same significance, no reselect.
+  LAOParameters l = smallLAO();
+  l.absorption.enabled = true;
+  l.absorption.opacity.points = {{-1000, 0.0}, {100, 0.0}, {300, 0.2}, {1500, 0.5}};
+  p.setParameters(l);
+  p.prepare();
+  EXPECT_EQ(p.counters().lodSelections, selections);
+  // Soft tissue (about 40 HU in the phantom) now occludes: it becomes significant.
+  l.absorption.opacity.points = {{-1000, 0.0}, {-200, 0.0}, {0, 0.3}, {1500, 0.5}};
+  p.setParameters(l);
+  p.prepare();
+  EXPECT_EQ(p.counters().lodSelections, selections + 1);
+}
+
+TEST(Pipeline, ProgressiveStepsEqualComputeAll) {
+  for (LODMode mode : {LODMode::Full, LODMode::Auto}) {
+    Pipeline all, steps;
+    configure(all, mode);
+    configure(steps, mode);
+    ASSERT_TRUE(all.computeAll().complete());
+    int calls = 0;
+    while (!steps.step(0.0).complete()) ++calls; // one direction per zero-second step
+    EXPECT_EQ(calls, 5);
+    const LightSnapshot a = all.light(), b = steps.light();
+    ASSERT_TRUE(a.light && b.light);
+    EXPECT_EQ(b.done, 6);
+    EXPECT_LE(maxDifference(*a.light, *b.light), 1e-5) << "LOD mode " << static_cast<int>(mode);
+  }
+}
+
+TEST(Pipeline, PartialLightIsEquationNineAfterKDirections) {
+  Pipeline p;
+  configure(p);
+  ASSERT_EQ(p.computeAll(2).done, 2); // stops at k = 2 of K = 6
+  LAOReference ref(*p.volume(), boneTF(), smallLAO());
+  ref.addDirections(2);
+  const LightSnapshot s = p.light();
+  ASSERT_TRUE(s.light);
+  EXPECT_EQ(s.done, 2);
+  EXPECT_EQ(s.total, 6);
+  EXPECT_LE(maxDifference(*s.light, ref.result()), 1e-5);
+}
+
+// A change during a step: the step stops, and the light of the old state is never handed out. Removing
+// the guard in Pipeline::light() makes the first expectation fail (the old pass had 2 directions).
+TEST(Pipeline, ChangeMidStepNeverShowsOldLight) {
+  Pipeline p;
+  configure(p);
+  ASSERT_EQ(p.computeAll(2).done, 2);
+  const std::uint64_t before = p.generation();
+  LAOParameters changed = smallLAO();
+  changed.radius = 5.0;
+  bool changedOnce = false;
+  p.setProgressCallback([&](double) {
+    if (!changedOnce) p.setParameters(changed); // from inside the running step, as the UI would
+    changedOnce = true;
+  });
+  const PipelineProgress mid = p.step(1e9);
+  p.setProgressCallback({});
+  EXPECT_TRUE(mid.cancelled);
+  EXPECT_GT(p.generation(), before);
+  EXPECT_FALSE(p.light().light) << "light of the old radius was handed out after the change";
+  ASSERT_TRUE(p.computeAll().complete());
+  const LightSnapshot s = p.light();
+  ASSERT_TRUE(s.light);
+  EXPECT_EQ(s.generation, p.generation());
+  LAOReference ref(*p.volume(), boneTF(), changed);
+  ref.computeAll();
+  EXPECT_LE(maxDifference(*s.light, ref.result()), 1e-5);
+}
+
+TEST(Pipeline, CancelStopsARunningStep) {
+  Pipeline p;
+  configure(p);
+  p.setProgressCallback([&](double) { p.cancel(); });
+  const PipelineProgress r = p.step(1e9);
+  p.setProgressCallback({});
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_LT(r.done, r.total);
+  // cancel() changes no state: the light of what was done stays valid.
+  const LightSnapshot s = p.light();
+  ASSERT_TRUE(s.light);
+  EXPECT_EQ(s.done, r.done);
+}
+
+TEST(Pipeline, LightLODIsRefusedOnForcedGL) {
+  Pipeline p;
+  LODOptions lod;
+  lod.mode = LODMode::Auto;
+  lod.light.contrast = 0.7;
+  p.setLOD(lod);
+  EXPECT_THROW(p.setEngine(Engine::GL), Error);
+  lod.mode = LODMode::Full;
+  EXPECT_THROW(p.setLOD(lod), Error); // light LOD needs auto LOD
+  EXPECT_EQ(parseEngine("gl"), Engine::GL);
+  EXPECT_THROW(parseEngine("vulkan"), Error);
+}
+
+// One worker steps while this thread changes the radius several times (the viewer's pattern): every
+// snapshot the worker publishes carries its generation, and the final light is that of the last radius.
+TEST(Pipeline, WorkerStepsWhileAnotherThreadChangesParameters) {
+  Pipeline p;
+  configure(p);
+  std::atomic<bool> stop{false};
+  std::atomic<int> published{0};
+  std::thread worker([&] {
+    while (!stop) {
+      p.step(0.01);
+      const LightSnapshot s = p.light();
+      if (s.light) ++published;
+    }
+  });
+  LAOParameters l = smallLAO();
+  for (double r : {6.0, 9.0, 15.0, 8.0}) {
+    l.radius = r;
+    p.setParameters(l);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const std::uint64_t last = p.generation();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50)); // the worker takes up the last change
+  stop = true;
+  worker.join();
+  const PipelineProgress done = p.computeAll();
+  ASSERT_TRUE(done.complete());
+  const LightSnapshot s = p.light();
+  ASSERT_TRUE(s.light);
+  EXPECT_EQ(s.generation, last);
+  LAOReference ref(*p.volume(), boneTF(), l);
+  ref.computeAll();
+  EXPECT_LE(maxDifference(*s.light, ref.result()), 1e-5);
+  EXPECT_GT(published.load(), 0);
+}
