@@ -2,6 +2,7 @@ add_subdirectory(Core)
 add_subdirectory(IO)
 add_subdirectory(GL)
 add_subdirectory(Pipeline)
+add_subdirectory(VTK)
 
 # Slicer-mode facade (vtkSlicerModuleLogic); standalone builds use Core/IO directly.
 if(LAO_SLICER_MODE)

@@ -5,6 +5,7 @@
 #include "CommandLine.h"
 #include "DicomSeriesReader.h"
 #include "Error.h"
+#include "ImageMetrics.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
 #include "Phantom.h"
@@ -318,7 +319,11 @@ int runRender(const std::vector<std::string>& args) {
             {"--step", "F", "sample distance as a fraction of the smallest voxel spacing (default 0.5)"},
             {"--exposure", "X",
              "scale of the LAO incident light (default 2: open flat surfaces show their TF color)"},
-            {"--no-emission", "", "do not add the emission TF in the rendering pass"}});
+            {"--no-emission", "", "do not add the emission TF in the rendering pass"},
+            {"--renderer", "own|vtk",
+             "own (default): the project's ray caster on the engine --backend picks; vtk: VTK's GPU ray "
+             "caster (the mapper of 3D Slicer's 3D view) with LAO shading, offscreen, needs an X server; "
+             "draws --shading lao or none"}});
   if (wantsHelp(args)) {
     std::cout << usage(
         "lao render <input> -o image.png [options]",
@@ -349,6 +354,11 @@ int runRender(const std::vector<std::string>& args) {
   const std::string proj = a.get("--projection", "orthographic");
   if (proj != "orthographic" && proj != "perspective")
     throw Error(cat("--projection '", proj, "': expected orthographic or perspective"));
+  const std::string rendererName = a.get("--renderer", "own");
+  if (rendererName != "own" && rendererName != "vtk")
+    throw Error(cat("--renderer '", rendererName, "': expected own or vtk"));
+  const bool vtkRenderer = rendererName == "vtk";
+  if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
   LoadedVolume v = load(a);
   const Setup s = setup(a, v.volume.geometry);
   rs.threads = s.threads;
@@ -367,13 +377,21 @@ int runRender(const std::vector<std::string>& args) {
       throw Error(cat("--lao '", a.get("--lao"), "' is on another grid than the CT (", light.geometry.dims.x,
                       "x", light.geometry.dims.y, "x", light.geometry.dims.z,
                       "): compute it from the same input"));
-    img = renderVolume(v.volume, s.preset.volumeProperty, s.preset.lao, needLight ? &light : nullptr, cam, rs,
-                       &stats);
+    if (vtkRenderer)
+      img = renderWithVTK(v.volume, s.preset, needLight ? &light : nullptr, cam, rs);
+    else
+      img = renderVolume(v.volume, s.preset.volumeProperty, s.preset.lao, needLight ? &light : nullptr, cam,
+                         rs, &stats);
   } else {
     Pipeline p;
-    configure(p, std::make_shared<const Volume>(std::move(v.volume)), s);
+    configure(p, std::make_shared<const Volume>(v.volume), s);
     if (needLight) computeLAO(p, s);
-    img = p.render(cam, rs, &stats);
+    if (vtkRenderer) {
+      const LightSnapshot light = needLight ? p.light() : LightSnapshot{};
+      img = renderWithVTK(v.volume, s.preset, light.light.get(), cam, rs);
+    } else {
+      img = p.render(cam, rs, &stats);
+    }
   }
   const double sec = secondsSince(t0);
   std::cerr << cat("render: ", rs.width, "x", rs.height, " ", toString(rs.shading), ", ", stats.samples / 1e6,
@@ -425,6 +443,28 @@ int runPresets(const std::vector<std::string>& args) {
 } // namespace lao::cli
 
 namespace lao::cli {
+int runCompare(const std::vector<std::string>& args) {
+  const std::vector<OptionSpec> specs = {{"--help", "", "show this help"}};
+  if (wantsHelp(args)) {
+    std::cout << usage(
+        "lao compare A.png B.png",
+        "Prints the PSNR (dB, peak 255) and the largest channel difference of two images of the "
+        "same size, e.g. --renderer vtk against the own renderer.",
+        specs);
+    return 0;
+  }
+  const ParsedArgs a = parse(args, specs);
+  if (a.positional.size() != 2) throw Error(cat("compare needs two PNG files, got ", a.positional.size()));
+  const RGBImage x = readPng(a.positional[0]), y = readPng(a.positional[1]);
+  if (x.width != y.width || x.height != y.height)
+    throw Error(cat("'", a.positional[1], "' is ", y.width, "x", y.height, ": expected the size of '",
+                    a.positional[0], "', ", x.width, "x", x.height));
+  int worst = 0;
+  for (std::size_t i = 0; i < x.rgb.size(); ++i) worst = std::max(worst, std::abs(x.rgb[i] - y.rgb[i]));
+  std::cout << cat("PSNR ", psnr(x, y), " dB, largest channel difference ", worst, " of 255\n");
+  return 0;
+}
+
 int runPhantom(const std::vector<std::string>& args) {
   const std::vector<OptionSpec> specs = {{"-o", "FILE", "output volume (.nrrd, .mha, .nii, .nii.gz)"},
                                          {"--size", "N", "voxels per side (default 128)"},

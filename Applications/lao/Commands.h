@@ -9,4 +9,5 @@ int runCompute(const std::vector<std::string>& args);
 int runRender(const std::vector<std::string>& args);
 int runPresets(const std::vector<std::string>& args);
 int runPhantom(const std::vector<std::string>& args);
+int runCompare(const std::vector<std::string>& args);
 } // namespace lao::cli

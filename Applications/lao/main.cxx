@@ -18,6 +18,7 @@ commands:
   render <input> -o image.png    render the CT with LAO shading to a PNG
   presets                        list the presets (built-in and 3D Slicer's)
   phantom -o phantom.nrrd        write a synthetic head-like CT (for machines without data)
+  compare a.png b.png            PSNR and largest difference of two images
 
 <input> is a DICOM folder (or one of its files) or an .nrrd/.nhdr/.mha/.mhd/.nii/.nii.gz volume.
 Run 'lao <command> --help' for the options of a command.
@@ -37,10 +38,14 @@ int main(int argc, char** argv) {
     if (command == "render") return lao::cli::runRender(args);
     if (command == "presets") return lao::cli::runPresets(args);
     if (command == "phantom") return lao::cli::runPhantom(args);
+    if (command == "compare") return lao::cli::runCompare(args);
     std::cerr << "lao: error: unknown command '" << command
-              << "' (expected info, compute, render, presets or phantom)\n";
+              << "' (expected info, compute, render, presets, phantom or compare)\n";
     return 2;
-  } catch (const lao::Error& e) {
+  } catch (const lao::EnvironmentError& e) { // the machine lacks something: exit 2
+    std::cerr << (lao::cli::progressLineOpen() ? "\n" : "") << "lao: error: " << e.what() << "\n";
+    return 2;
+  } catch (const lao::Error& e) { // bad input: exit 1
     std::cerr << (lao::cli::progressLineOpen() ? "\n" : "") << "lao: error: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {

@@ -11,6 +11,13 @@ public:
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
+// The machine, not the input, is missing something (no X server, no GL when it was forced): the CLI exits
+// with 2 for these, 1 for bad input.
+class EnvironmentError : public Error {
+public:
+  explicit EnvironmentError(const std::string& what) : Error(what) {}
+};
+
 // Builds a message from streamable parts: throw Error(cat("radius ", r, " mm: expected > 0")).
 template <typename... Args> std::string cat(const Args&... args) {
   std::ostringstream s;

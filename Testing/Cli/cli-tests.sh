@@ -64,6 +64,18 @@ check light-lod-gl 1 "--light-lod runs on the CPU engine only" -- "$lao" compute
 check bad-light-lod 1 "--light-lod 2: expected a value in" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --lod auto \
   --light-lod 2
 check light-lod-needs-auto 1 "--light-lod needs --lod auto" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --light-lod 0.5
+check render-vtk-no-x 2 "needs an X server" -- env -u DISPLAY "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer vtk
+check bad-renderer 1 "--renderer 'ospray': expected own or vtk" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer ospray
+if command -v xvfb-run >/dev/null; then # the same image through VTK's GPU ray caster (CI installs Xvfb)
+  check render-own-64 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/own.png" --size 64x64 --backend cpu \
+    --rays octahedron-vertices:0 --radius 6
+  check render-vtk 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
+    -o "$tmp/vtk.png" --size 64x64 --backend cpu --rays octahedron-vertices:0 --radius 6 --renderer vtk
+  check vtk-matches-own 0 "PSNR (3[0-9]|[4-9][0-9])" -- "$lao" compare "$tmp/own.png" "$tmp/vtk.png"
+else
+  echo "skip render-vtk: xvfb-run is not installed (scripts/bootstrap installs it)"
+fi
+check compare-sizes 1 "is 40x30: expected the size of" -- "$lao" compare "$tmp/clip.png" "$tmp/img.png"
 check overwrite-input 1 "is the input" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/ph.nrrd"
 check bad-preset 1 "preset 'CT-Nothing' not found; available: .*ct-bone" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --preset CT-Nothing
 check bad-size 1 "--size '10': expected WxH" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --size 10

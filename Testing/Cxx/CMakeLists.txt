@@ -48,3 +48,25 @@ add_executable(LAOPipelineGLTests PipelineGLTests.cxx)
 target_link_libraries(LAOPipelineGLTests PRIVATE LAOPipeline GTest::gtest_main)
 gtest_discover_tests(LAOPipelineGLTests PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)
 
+# --- LAOVTK adapters (Logic/VTK): built only when VTK is found. No X server needed (data objects only).
+if(TARGET LAOVTK)
+  add_executable(LAOVTKAdapterTests VTKAdapterTests.cxx)
+  target_compile_definitions(LAOVTKAdapterTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+  target_link_libraries(LAOVTKAdapterTests PRIVATE LAOVTK LAOIO GTest::gtest_main)
+  gtest_discover_tests(LAOVTKAdapterTests TEST_PREFIX "VTKAdapters." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
+# --- end LAOVTK adapters
+
+# LAO in VTK's GPU ray caster (label vtk): run under xvfb-run when it is there (CI installs it); without an
+# X server every test skips saying so.
+if(TARGET LAOVTKRendering)
+  add_executable(LAOVTKRenderTests VTKRenderTests.cxx)
+  target_compile_definitions(LAOVTKRenderTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+  target_link_libraries(LAOVTKRenderTests PRIVATE LAOVTKRendering LAOPipeline LAOIO GTest::gtest_main)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    set_target_properties(LAOVTKRenderTests PROPERTIES
+      CROSSCOMPILING_EMULATOR "${XVFB_RUN};-a;-s;-screen 0 1280x1024x24 -noreset")
+  endif()
+  gtest_discover_tests(LAOVTKRenderTests TEST_PREFIX "VTK." PROPERTIES LABELS vtk DISCOVERY_TIMEOUT 120)
+endif()

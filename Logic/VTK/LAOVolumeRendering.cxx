@@ -1,0 +1,281 @@
+#include "LAOVolumeRendering.h"
+
+#include "Error.h"
+
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkFloatArray.h>
+#include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPlane.h>
+#include <vtkPlaneCollection.h>
+#include <vtkPointData.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkShaderProperty.h>
+#include <vtkUniforms.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+
+namespace lao::vtk {
+
+namespace {
+glm::dvec3 toRAS(const glm::dvec3& lps) {
+  return {-lps.x, -lps.y, lps.z};
+}
+
+// Per sample (replaces VTK's //VTK::Shading::Impl; composite blend, premultiplied accumulation in
+// g_fragColor as VTK's own code). The texture is RGBA32F: raw.x is HU, raw.yzw the light, unnormalised;
+// in_volume_scale/bias turn HU into the TF tables' coordinate over the HU data range.
+const char* kShadingImpl = R"(
+    if (!g_skip)
+    {
+      vec4 laoRaw = texture3D(in_volume[0], g_dataPos);
+      float laoS = laoRaw.x * in_volume_scale[0].x + in_volume_bias[0].x;
+      float laoAlpha = texture2D(in_opacityTransferFunc_0[0], vec2(laoS, 0.0)).r;
+      if (laoAlpha > 0.0)
+      {
+        vec3 laoAlbedo = texture2D(in_colorTransferFunc_0[0], vec2(laoS, 0.0)).rgb;
+        vec3 laoEmission = texture2D(in_colorTransferFunc_0[1], vec2(laoS, 0.0)).rgb;
+        vec3 laoLight = mix(vec3(1.0), u_laoExposure * laoRaw.yzw, u_laoUseLight);
+        vec3 laoRGB = laoAlbedo * laoLight + u_laoEmission * laoEmission;
+        g_srcColor = vec4(laoRGB * laoAlpha, laoAlpha);
+        g_fragColor += (1.0 - g_fragColor.a) * g_srcColor;
+      }
+    }
+)";
+
+// A colour function over HU as one over u = (HU - lo) / (hi - lo) in [0, 1], with nodes at exactly 0 and 1:
+// the mapper builds colour tables over the function's own range (ColorRangeType NATIVE) and the shader
+// indexes them with u, so the table does not depend on the other components' data ranges.
+template <typename Eval>
+void normalisedColor(const std::vector<double>& nodes, double lo, double hi, const Eval& eval,
+                     vtkColorTransferFunction* out) {
+  out->RemoveAllPoints();
+  out->SetColorSpaceToRGB();
+  out->ClampingOn();
+  const double width = std::max(hi - lo, 1e-6);
+  auto add = [&](double hu) {
+    const glm::dvec3 c = eval(hu);
+    out->AddRGBPoint((hu - lo) / width, c.r, c.g, c.b);
+  };
+  add(lo);
+  for (double x : nodes)
+    if (x > lo && x < hi) add(x);
+  add(hi);
+}
+} // namespace
+
+void applyCamera(const Camera& c, vtkCamera* out) {
+  const glm::dvec3 p = toRAS(c.position), f = toRAS(c.focalPoint), u = toRAS(c.viewUp);
+  out->SetPosition(p.x, p.y, p.z);
+  out->SetFocalPoint(f.x, f.y, f.z);
+  out->SetViewUp(u.x, u.y, u.z);
+  out->SetParallelProjection(c.projection == Projection::Orthographic);
+  out->SetParallelScale(c.parallelScale);
+  out->SetViewAngle(c.viewAngle); // VTK's is the vertical full angle too
+}
+
+LAOVolume::LAOVolume()
+    : image_(vtkSmartPointer<vtkImageData>::New()), scalars_(vtkSmartPointer<vtkFloatArray>::New()),
+      mapper_(vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New()),
+      property_(vtkSmartPointer<vtkVolumeProperty>::New()), volume_(vtkSmartPointer<vtkVolume>::New()) {
+  scalars_->SetNumberOfComponents(4);
+  mapper_->SetInputData(image_);
+  mapper_->AutoAdjustSampleDistancesOff();
+  mapper_->SetColorRangeType(vtkGPUVolumeRayCastMapper::NATIVE); // colour tables over [0, 1] = u
+  property_->IndependentComponentsOn();
+  property_->SetInterpolationTypeToLinear();
+  property_->ShadeOff();
+  volume_->SetMapper(mapper_);
+  volume_->SetProperty(property_);
+  vtkShaderProperty* sp = volume_->GetShaderProperty();
+  sp->AddFragmentShaderReplacement("//VTK::Shading::Impl", true, kShadingImpl, false);
+  vtkUniforms* u = sp->GetFragmentCustomUniforms();
+  u->SetUniformf("u_laoExposure", 2.0f);
+  u->SetUniformf("u_laoUseLight", 1.0f);
+  u->SetUniformf("u_laoEmission", 1.0f);
+}
+
+LAOVolume::~LAOVolume() = default;
+vtkVolume* LAOVolume::volume() const {
+  return volume_;
+}
+vtkGPUVolumeRayCastMapper* LAOVolume::mapper() const {
+  return mapper_;
+}
+
+void LAOVolume::setVolume(const Volume& ct) {
+  ct.geometry.validate("volume");
+  geometry_ = ct.geometry;
+  range_ = scalarRange(ct);
+  const Geometry& g = geometry_;
+  image_->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
+  image_->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
+  image_->SetOrigin(0.0, 0.0, 0.0);
+  scalars_->SetNumberOfTuples(static_cast<vtkIdType>(ct.voxels.size()));
+  float* d = scalars_->GetPointer(0);
+  for (std::size_t i = 0; i < ct.voxels.size(); ++i) {
+    d[4 * i] = static_cast<float>(ct.voxels[i]);
+    d[4 * i + 1] = d[4 * i + 2] = d[4 * i + 3] = 1.0f;
+  }
+  image_->GetPointData()->SetScalars(scalars_);
+  // Rigid index-axes -> RAS: the image holds the spacing, the matrix the direction and origin.
+  vtkNew<vtkMatrix4x4> m;
+  const glm::dvec3 o = toRAS(g.origin);
+  for (int c = 0; c < 3; ++c) {
+    const glm::dvec3 axis = toRAS(g.direction[c]);
+    for (int r = 0; r < 3; ++r) m->SetElement(r, c, axis[r]);
+    m->SetElement(c, 3, o[c]);
+  }
+  volume_->SetUserMatrix(m);
+  scalars_->Modified();
+}
+
+void LAOVolume::setLight(const LightVolume* light) {
+  if (light && !light->geometry.sameGrid(geometry_, 1e-4))
+    throw Error(cat("LAO light on a ", light->geometry.dims.x, "x", light->geometry.dims.y, "x",
+                    light->geometry.dims.z, " grid: expected the CT's ", geometry_.dims.x, "x",
+                    geometry_.dims.y, "x", geometry_.dims.z, " grid"));
+  float* d = scalars_->GetPointer(0);
+  const std::size_t n = static_cast<std::size_t>(scalars_->GetNumberOfTuples());
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) d[4 * i + 1 + c] = light ? light->voxels[i][c] : 1.0f;
+  scalars_->Modified(); // the mapper re-uploads the texture at the next render
+}
+
+void LAOVolume::setTransferFunctions(const VolumeProperty& vp, const LAOParameters& p) {
+  const double lo = range_.lo, hi = range_.hi;
+  std::vector<double> nodes;
+  for (const ColorPoint& c : vp.color.points) nodes.push_back(c.x);
+  vtkNew<vtkColorTransferFunction> color;
+  normalisedColor(
+      nodes, lo, hi, [&](double hu) { return vp.color.evaluate(hu); }, color);
+  vtkNew<vtkPiecewiseFunction> opacity; // over HU (ScalarOpacityRangeType SCALAR: the HU data range)
+  opacity->ClampingOn();
+  for (const ScalarPoint& s : vp.scalarOpacity.points) opacity->AddPoint(s.x, std::clamp(s.y, 0.0, 1.0));
+  property_->SetColor(0, color);
+  property_->SetScalarOpacity(0, opacity);
+  property_->SetScalarOpacityUnitDistance(0, opacityUnitDistance(p, geometry_)); // Delta_0
+
+  // c_E = gain * strength * colour (Eq. 8): a product of two piecewise-linear functions, so nodes at both
+  // functions' points and 8 between each pair keep it within the CPU table's per-HU interpolation.
+  std::vector<double> enodes;
+  if (p.emission.enabled) {
+    std::vector<double> xs;
+    for (const ColorPoint& c : p.emission.color.points) xs.push_back(c.x);
+    for (const ScalarPoint& s : p.emission.strength.points) xs.push_back(s.x);
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i)
+      for (int k = 0; k < 8; ++k) enodes.push_back(xs[i] + (xs[i + 1] - xs[i]) * k / 8.0);
+    if (!xs.empty()) enodes.push_back(xs.back());
+  }
+  vtkNew<vtkColorTransferFunction> emission;
+  normalisedColor(
+      enodes, lo, hi,
+      [&](double hu) {
+        if (!p.emission.enabled) return glm::dvec3(0.0);
+        return p.emission.color.evaluate(hu) *
+               (p.emission.gain * std::max(0.0, p.emission.strength.evaluate(hu)));
+      },
+      emission);
+  property_->SetColor(1, emission);
+  for (int c = 1; c < 4; ++c) { // the light components add no opacity of their own
+    vtkNew<vtkPiecewiseFunction> none;
+    none->AddPoint(0.0, 0.0);
+    property_->SetScalarOpacity(c, none);
+    if (c > 1) {
+      vtkNew<vtkColorTransferFunction> black;
+      black->AddRGBPoint(0.0, 0, 0, 0);
+      black->AddRGBPoint(1.0, 0, 0, 0);
+      property_->SetColor(c, black);
+    }
+  }
+}
+
+void LAOVolume::setShading(const RenderSettings& rs) {
+  if (rs.shading != Shading::LAO && rs.shading != Shading::None)
+    throw Error(
+        cat("shading '", toString(rs.shading),
+            "' is not drawn by the VTK renderer: it draws lao or none (phong is the own renderer's)"));
+  vtkUniforms* u = volume_->GetShaderProperty()->GetFragmentCustomUniforms();
+  const bool lao = rs.shading == Shading::LAO;
+  u->SetUniformf("u_laoExposure", static_cast<float>(rs.exposure));
+  u->SetUniformf("u_laoUseLight", lao ? 1.0f : 0.0f);
+  u->SetUniformf("u_laoEmission", rs.emission ? 1.0f : 0.0f);
+  setSampleDistance(rs.stepFactor *
+                    std::min({geometry_.spacing.x, geometry_.spacing.y, geometry_.spacing.z}));
+}
+
+void LAOVolume::setClipPlanes(const std::vector<ClipPlane>& planes) {
+  if (planes.empty()) {
+    mapper_->RemoveAllClippingPlanes();
+    return;
+  }
+  vtkNew<vtkPlaneCollection> collection;
+  for (const ClipPlane& c : planes) {
+    const glm::dvec3 o = toRAS(c.origin), n = toRAS(glm::normalize(c.normal));
+    vtkNew<vtkPlane> plane; // VTK keeps dot(n, p - o) >= 0 too
+    plane->SetOrigin(o.x, o.y, o.z);
+    plane->SetNormal(n.x, n.y, n.z);
+    collection->AddItem(plane);
+  }
+  mapper_->SetClippingPlanes(collection);
+}
+
+void LAOVolume::setSampleDistance(double mm) {
+  mapper_->SetSampleDistance(static_cast<float>(mm));
+}
+
+OffscreenView::OffscreenView(int width, int height, const glm::dvec3& background)
+    : window_(vtkSmartPointer<vtkRenderWindow>::New()), renderer_(vtkSmartPointer<vtkRenderer>::New()) {
+  requireDisplay();
+  window_->SetOffScreenRendering(1);
+  window_->SetSize(width, height);
+  window_->AddRenderer(renderer_);
+  renderer_->SetBackground(background.x, background.y, background.z);
+  if (!window_->SupportsOpenGL())
+    throw EnvironmentError("the X server's OpenGL cannot run VTK's GPU ray caster (OpenGL 3.2 core needed)");
+}
+
+OffscreenView::~OffscreenView() = default;
+vtkRenderWindow* OffscreenView::window() const {
+  return window_;
+}
+vtkRenderer* OffscreenView::renderer() const {
+  return renderer_;
+}
+
+void OffscreenView::add(LAOVolume& v) {
+  renderer_->AddVolume(v.volume());
+}
+
+RGBImage OffscreenView::render(const Camera& camera) {
+  applyCamera(camera, renderer_->GetActiveCamera());
+  renderer_->ResetCameraClippingRange();
+  window_->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window_);
+  grab->ReadFrontBufferOff();
+  grab->SetInputBufferTypeToRGB();
+  grab->Update();
+  vtkImageData* img = grab->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  RGBImage out(dims[0], dims[1]);
+  const auto* src = static_cast<const unsigned char*>(img->GetScalarPointer());
+  for (int y = 0; y < dims[1]; ++y) // VTK's first row is the bottom one
+    std::memcpy(out.pixel(0, y), src + static_cast<std::size_t>(dims[1] - 1 - y) * dims[0] * 3,
+                static_cast<std::size_t>(dims[0]) * 3);
+  return out;
+}
+
+} // namespace lao::vtk

@@ -1,0 +1,95 @@
+#pragma once
+// LAO drawn by VTK's own GPU ray caster (vtkGPUVolumeRayCastMapper, the mapper 3D Slicer's volume rendering
+// drives). The volume is a 4-component float image: HU, then the LAO incident light RGB on the same grid, so
+// the light is reconstructed by the same trilinear texture fetch as the HU (no pre-classification fringes).
+// Components are independent; a vtkShaderProperty replacement of the per-sample shading
+// (//VTK::Shading::Impl) takes colour and opacity from component 0's TF, multiplies the colour by the light
+// times the exposure and adds the emission (Eq. 2 with LAO as the ambient term, Eq. 8), exactly as the
+// project's own renderer does (Logic/Core/RendererCore.h). Component 1's colour table carries c_E, indexed
+// with component 0's table coordinate. Camera changes touch none of this: VTK redraws from its textures.
+//
+// Geometry: the image holds the spacing (origin 0, no direction); the vtkVolume's UserMatrix is the rigid
+// index-axes -> RAS transform (3D Slicer's world), so sample distances and opacity unit distances are in mm.
+// VTK 9.1 (Debian) and 9.2+ (3D Slicer 5.8): the replacement reads only in_volume[0], in_volume_scale[0],
+// in_volume_bias[0], in_colorTransferFunc_0[c] and in_opacityTransferFunc_0[c], present in both; it calls
+// none of VTK's computeColor/computeLighting helpers, whose signatures changed after 9.1.
+#include "Camera.h"
+#include "Classification.h"
+#include "LAOParameters.h"
+#include "RGBImage.h"
+#include "Renderer.h"
+#include "Volume.h"
+#include "VolumeProperty.h"
+
+#include <vtkSmartPointer.h>
+
+#include <memory>
+#include <vector>
+
+class vtkCamera;
+class vtkFloatArray;
+class vtkGPUVolumeRayCastMapper;
+class vtkImageData;
+class vtkRenderWindow;
+class vtkRenderer;
+class vtkVolume;
+class vtkVolumeProperty;
+
+namespace lao::vtk {
+
+// Our LPS camera as a VTK camera in RAS (same position, focal point, up, angle or parallel scale).
+void applyCamera(const Camera& camera, vtkCamera* out);
+
+class LAOVolume {
+public:
+  LAOVolume();
+  ~LAOVolume();
+
+  // Data level: the HU component and the geometry; the light starts at 1 (unoccluded).
+  void setVolume(const Volume& ct);
+  // The light on the CT grid (a Pipeline snapshot); null: 1 everywhere. Re-uploads the 4-component texture.
+  void setLight(const LightVolume* light);
+  // Main TF (component 0) and emission (component 1, Eq. 8), opacity unit distance Delta_0 in mm.
+  void setTransferFunctions(const VolumeProperty& vp, const LAOParameters& p);
+  // Shading: LAO (the replacement) or None (component 0's TF colour alone, VTK's own per-sample code
+  // path replaced the same way with light 1 and exposure 1); exposure and emission as in RenderSettings.
+  void setShading(const RenderSettings& rs);
+  // Removed half-spaces are never drawn (keep dot(p - origin, n) >= 0, LPS mm), as in the own renderer.
+  void setClipPlanes(const std::vector<ClipPlane>& planes);
+  void setSampleDistance(double mm);
+
+  vtkVolume* volume() const;
+  vtkGPUVolumeRayCastMapper* mapper() const;
+  const Geometry& geometry() const { return geometry_; }
+
+private:
+  Geometry geometry_;
+  HURange range_;
+  vtkSmartPointer<vtkImageData> image_;
+  vtkSmartPointer<vtkFloatArray> scalars_;
+  vtkSmartPointer<vtkGPUVolumeRayCastMapper> mapper_;
+  vtkSmartPointer<vtkVolumeProperty> property_;
+  vtkSmartPointer<vtkVolume> volume_;
+};
+
+// An offscreen VTK render window of a given size holding one LAOVolume: the CLI's `--renderer vtk`, the
+// tests and the benchmark. Needs an X server (Debian's VTK renders through GLX): throws
+// lao::EnvironmentError with one line when there is none or its OpenGL is not enough.
+class OffscreenView {
+public:
+  OffscreenView(int width, int height, const glm::dvec3& background);
+  ~OffscreenView();
+  void add(LAOVolume& v);
+  RGBImage render(const Camera& camera); // renders and reads the frame back (top row first)
+  vtkRenderWindow* window() const;
+  vtkRenderer* renderer() const;
+
+private:
+  vtkSmartPointer<vtkRenderWindow> window_;
+  vtkSmartPointer<vtkRenderer> renderer_;
+};
+
+// Throws lao::EnvironmentError unless an X display can be opened (VTK would abort without one).
+void requireDisplay();
+
+} // namespace lao::vtk
