@@ -221,12 +221,14 @@ TEST(Pipeline, WorkerStepsWhileAnotherThreadChangesParameters) {
   Pipeline p;
   configure(p);
   std::atomic<bool> stop{false};
-  std::atomic<int> published{0};
+  std::atomic<std::uint64_t> completeFor{0}; // generation of the last complete light the worker published
+  std::atomic<int> stale{0};                 // snapshots of an older generation than the pipeline's
   std::thread worker([&] {
     while (!stop) {
-      p.step(0.01);
+      const PipelineProgress r = p.step(0.01);
       const LightSnapshot s = p.light();
-      if (s.light) ++published;
+      if (s.light && s.generation != p.generation()) ++stale; // a change raced in: the consumer drops it
+      if (s.light && r.complete()) completeFor = s.generation;
     }
   });
   LAOParameters l = smallLAO();
@@ -236,16 +238,18 @@ TEST(Pipeline, WorkerStepsWhileAnotherThreadChangesParameters) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   const std::uint64_t last = p.generation();
-  std::this_thread::sleep_for(std::chrono::milliseconds(50)); // the worker takes up the last change
+  // Liveness, not timing: wait (up to a minute, for sanitizer builds) for the last state's complete light.
+  for (int i = 0; i < 6000 && completeFor != last; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   stop = true;
   worker.join();
-  const PipelineProgress done = p.computeAll();
-  ASSERT_TRUE(done.complete());
+  EXPECT_EQ(completeFor.load(), last);
   const LightSnapshot s = p.light();
   ASSERT_TRUE(s.light);
   EXPECT_EQ(s.generation, last);
+  EXPECT_EQ(s.done, s.total);
   LAOReference ref(*p.volume(), boneTF(), l);
   ref.computeAll();
   EXPECT_LE(maxDifference(*s.light, ref.result()), 1e-5);
-  EXPECT_GT(published.load(), 0);
+  std::printf("snapshots that a later change made stale: %d\n", stale.load());
 }

@@ -7,15 +7,17 @@ add_executable(lao-bench-multires MultiresBenchmark.cxx)
 target_compile_definitions(lao-bench-multires PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(lao-bench-multires PRIVATE LAOCore LAOIO)
 
+add_executable(lao-bench-pipeline PipelineBenchmark.cxx)
+target_compile_definitions(lao-bench-pipeline PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+target_link_libraries(lao-bench-pipeline PRIVATE LAOPipeline LAOIO)
+
 add_executable(lao-bench-gl GLBenchmark.cxx)
 target_compile_definitions(lao-bench-gl PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(lao-bench-gl PRIVATE LAOCore LAOIO LAOGL)
 
-# Peer baseline against VTK's GPU ray caster; built when VTK (Debian's libvtk9-dev) is there.
-find_package(VTK QUIET COMPONENTS RenderingVolumeOpenGL2 RenderingOpenGL2 RenderingCore CommonCore CommonDataModel)
-if(VTK_FOUND)
+# LAO in VTK's GPU ray caster against VTK's own modes; built with the VTK renderer (Logic/VTK).
+if(TARGET LAOVTKRendering)
   add_executable(lao-bench-vtk VTKPeerBenchmark.cxx)
   target_compile_definitions(lao-bench-vtk PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
-  target_link_libraries(lao-bench-vtk PRIVATE LAOCore LAOIO ${VTK_LIBRARIES})
-  vtk_module_autoinit(TARGETS lao-bench-vtk MODULES ${VTK_LIBRARIES})
+  target_link_libraries(lao-bench-vtk PRIVATE LAOVTKRendering LAOPipeline LAOIO)
 endif()

@@ -1,12 +1,20 @@
-// Peer baseline (issue benchmark, not a test): VTK's vtkGPUVolumeRayCastMapper on the same CT, TF, image
-// size (512x512) and sample distance (half the in-plane spacing) as the LAO renderers, side by side with
-// the CPU renderer in one run. VTK needs an X server here:
-//   xvfb-run -a -s "-screen 0 1280x1024x24" build/Testing/Performance/lao-bench-vtk [--input DIR] [--frames
-//   N]
+// LAO in VTK's GPU ray caster against VTK's own modes (issue benchmark, not a test), side by side in one run
+// on the same CT, image size (512x512) and sample distance (half the smallest spacing):
+//   - per frame over a 10-frame camera orbit: VTK unshaded, VTK gradient-shaded (both VTK's own shader on the
+//     int16 CT), the LAO VTK view (4-component volume, LAO shading replacement);
+//   - the time from a TF change to the first LAO-shaded VTK frame and to all directions (auto LOD,
+//   progressive
+//     steps of --step-seconds, the view refreshed after each step as the viewer does);
+//   - the own CPU renderer's frame for reference.
+// VTK needs an X server here:
+//   xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" build/Testing/Performance/lao-bench-vtk [--input DIR]
+//     [--frames N] [--preset P] [--rays FAMILY:LEVEL] [--step-seconds S]
 #include "Camera.h"
-#include "LAOReference.h"
+#include "LAOVolumeRendering.h"
+#include "Pipeline.h"
 #include "Presets.h"
 #include "Renderer.h"
+#include "VTKAdapters.h"
 #include "VolumeIO.h"
 
 #include <vtkCamera.h>
@@ -15,10 +23,8 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
-#include <vtkPointData.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkShortArray.h>
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 
@@ -33,103 +39,147 @@ namespace {
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// Renders `frames` frames of an orbit (2 degrees apart, so every frame is a new camera); seconds per frame.
+double orbit(vtkRenderWindow* window, vtkRenderer* renderer, int frames) {
+  window->Render(); // shaders compiled, textures uploaded: not part of the frame time
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int f = 0; f < frames; ++f) {
+    renderer->GetActiveCamera()->Azimuth(2.0);
+    window->Render();
+  }
+  return since(t0) / frames;
+}
+
+RayFamily familyOf(const std::string& s, int* level) {
+  const auto colon = s.find(':');
+  *level = colon == std::string::npos ? 1 : std::stoi(s.substr(colon + 1));
+  return parseRayFamily(s.substr(0, colon));
+}
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001";
-  int frames = 3;
+  std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001", presetName = "ct-bone",
+              rays = "icosahedron-vertices:1";
+  int frames = 10;
+  double stepSeconds = 0.25;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--input"))
-      input = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--frames"))
-      frames = std::stoi(argv[i + 1]);
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--input")
+      input = v;
+    else if (a == "--frames")
+      frames = std::stoi(v);
+    else if (a == "--preset")
+      presetName = v;
+    else if (a == "--rays")
+      rays = v;
+    else if (a == "--step-seconds")
+      stepSeconds = std::stod(v);
   }
   try {
-    const Volume ct = readVolume(input).volume;
-    const Geometry& g = ct.geometry;
-    const Preset p = findPreset("ct-bone");
-    const VolumeProperty& vp = p.volumeProperty;
-    // The CT as vtkImageData (axis-aligned here: VTK 9.1's image data has no direction matrix).
-    vtkNew<vtkImageData> image;
-    image->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
-    image->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
-    image->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
-    vtkNew<vtkShortArray> scalars;
-    scalars->SetNumberOfTuples(static_cast<vtkIdType>(ct.voxels.size()));
-    std::memcpy(scalars->GetPointer(0), ct.voxels.data(), ct.voxels.size() * sizeof(short));
-    image->GetPointData()->SetScalars(scalars);
-
-    vtkNew<vtkColorTransferFunction> color;
-    for (const ColorPoint& c : vp.color.points) color->AddRGBPoint(c.x, c.rgb.r, c.rgb.g, c.rgb.b);
-    vtkNew<vtkPiecewiseFunction> opacity;
-    for (const ScalarPoint& o : vp.scalarOpacity.points) opacity->AddPoint(o.x, o.y);
-    vtkNew<vtkVolumeProperty> property;
-    property->SetColor(color);
-    property->SetScalarOpacity(opacity);
-    property->SetInterpolationTypeToLinear();
-    property->SetScalarOpacityUnitDistance(
-        std::min({g.spacing.x, g.spacing.y, g.spacing.z})); // LAO's Delta_0
-    property->SetAmbient(vp.ambient);
-    property->SetDiffuse(vp.diffuse);
-    property->SetSpecular(vp.specular);
-    property->SetSpecularPower(vp.specularPower);
-    vtkNew<vtkGPUVolumeRayCastMapper> mapper;
-    mapper->SetInputData(image);
-    mapper->AutoAdjustSampleDistancesOff();
-    mapper->SetSampleDistance(static_cast<float>(0.5 * g.spacing.x));
-    vtkNew<vtkVolume> volume;
-    volume->SetMapper(mapper);
-    volume->SetProperty(property);
-    vtkNew<vtkRenderer> renderer;
-    renderer->AddVolume(volume);
-    vtkNew<vtkRenderWindow> window;
-    window->SetOffScreenRendering(1);
-    window->SetSize(512, 512);
-    window->AddRenderer(renderer);
-    // The LAO camera: anterior view, orthographic, same focal point and scale.
+    lao::vtk::requireDisplay();
+    const auto ct = std::make_shared<const Volume>(readVolume(input).volume);
+    const Geometry& g = ct->geometry;
+    Preset preset = findPreset(presetName);
+    preset.lao.rayFamily = familyOf(rays, &preset.lao.subdivision);
+    const VolumeProperty& vp = preset.volumeProperty;
+    const double sampleDistance = 0.5 * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
     const Camera cam = Camera::fromView(ViewPreset::Anterior, g, Projection::Orthographic);
-    vtkCamera* vc = renderer->GetActiveCamera();
-    vc->ParallelProjectionOn();
-    vc->SetPosition(cam.position.x, cam.position.y, cam.position.z);
-    vc->SetFocalPoint(cam.focalPoint.x, cam.focalPoint.y, cam.focalPoint.z);
-    vc->SetViewUp(cam.viewUp.x, cam.viewUp.y, cam.viewUp.z);
-    vc->SetParallelScale(cam.parallelScale);
-    renderer->ResetCameraClippingRange();
+    std::printf("input %s: %dx%dx%d, %s, %s, 512x512, sample distance %.3f mm, %d-frame orbit\n",
+                input.c_str(), g.dims.x, g.dims.y, g.dims.z, presetName.c_str(), rays.c_str(), sampleDistance,
+                frames);
+    std::printf("%-48s %12s\n", "renderer", "per_frame_s");
 
-    std::printf("input %s: %dx%dx%d, ct-bone, 512x512, sample distance %.3f mm; VTK renderer: %s\n",
-                input.c_str(), g.dims.x, g.dims.y, g.dims.z, 0.5 * g.spacing.x,
-                window->ReportCapabilities() ? "see below" : "");
-    std::printf("%-40s %10s %12s\n", "renderer", "first_s", "per_frame_s");
-    for (int shade = 0; shade < 2; ++shade) {
-      property->SetShade(shade);
-      auto t0 = std::chrono::steady_clock::now();
-      window->Render();
-      const double first = since(t0);
-      t0 = std::chrono::steady_clock::now();
-      for (int f = 0; f < frames; ++f) {
-        vc->Azimuth(0.01); // a camera change: every frame is rendered again
-        window->Render();
+    // VTK's own modes on the int16 CT (one component), as 3D Slicer's default volume rendering.
+    {
+      vtkNew<vtkColorTransferFunction> color;
+      lao::vtk::toVTK(vp.color, color);
+      vtkNew<vtkPiecewiseFunction> opacity;
+      lao::vtk::toVTK(vp.scalarOpacity, opacity);
+      vtkNew<vtkVolumeProperty> property;
+      property->SetColor(color);
+      property->SetScalarOpacity(opacity);
+      property->SetInterpolationTypeToLinear();
+      property->SetScalarOpacityUnitDistance(opacityUnitDistance(preset.lao, g));
+      property->SetAmbient(vp.ambient);
+      property->SetDiffuse(vp.diffuse);
+      property->SetSpecular(vp.specular);
+      property->SetSpecularPower(vp.specularPower);
+      vtkNew<vtkGPUVolumeRayCastMapper> mapper;
+      mapper->SetInputData(lao::vtk::toImageData(*ct));
+      mapper->AutoAdjustSampleDistancesOff();
+      mapper->SetSampleDistance(static_cast<float>(sampleDistance));
+      vtkNew<vtkVolume> volume;
+      volume->SetMapper(mapper);
+      volume->SetProperty(property);
+      lao::vtk::OffscreenView view(512, 512, glm::dvec3(0.0));
+      view.renderer()->AddVolume(volume);
+      lao::vtk::applyCamera(cam, view.renderer()->GetActiveCamera());
+      view.renderer()->ResetCameraClippingRange();
+      for (int shade = 0; shade < 2; ++shade) {
+        property->SetShade(shade);
+        std::printf("%-48s %12.3f\n",
+                    shade ? "VTK GPU ray cast, gradient shading" : "VTK GPU ray cast, unshaded",
+                    orbit(view.window(), view.renderer(), frames));
+        std::fflush(stdout);
       }
-      std::printf("%-40s %10.2f %12.3f\n",
-                  shade ? "VTK GPU ray cast, gradient shading" : "VTK GPU ray cast, unshaded", first,
-                  since(t0) / frames);
-      std::fflush(stdout);
     }
-    // The LAO CPU renderer on the same view (sample distance 0.5 x the smallest spacing = the same here).
-    LAOReference lao(ct, vp, p.lao);
-    auto t0 = std::chrono::steady_clock::now();
-    lao.computeAll();
-    std::printf("%-40s %10.2f %12s\n", "LAO CPU pass, 18 directions", since(t0), "-");
+
+    // The LAO VTK view, driven by the pipeline as the viewer drives it. Start from another TF (soft tissue)
+    // with its light complete, then change the TF: the clock runs from the change.
+    Pipeline pipeline;
+    LODOptions lod;
+    lod.mode = LODMode::Auto;
+    lod.settings.budgetBytes = 256u << 20;
+    pipeline.setEngine(Engine::CPU);
+    pipeline.setLOD(lod);
+    pipeline.setVolume(ct);
+    pipeline.setVolumeProperty(findPreset("ct-soft-tissue").volumeProperty);
+    pipeline.setParameters(preset.lao);
+    pipeline.computeAll();
+    lao::vtk::LAOVolume lao;
+    lao.setVolume(*ct);
+    lao.setLight(pipeline.light().light.get());
     RenderSettings rs;
     rs.width = rs.height = 512;
-    for (Shading sh : {Shading::None, Shading::Phong, Shading::LAO, Shading::LAOPhong}) {
-      rs.shading = sh;
-      t0 = std::chrono::steady_clock::now();
-      for (int f = 0; f < frames; ++f) renderVolume(ct, vp, p.lao, &lao.result(), cam, rs);
-      std::printf("%-40s %10s %12.3f\n", (std::string("LAO CPU renderer, ") + toString(sh)).c_str(), "-",
-                  since(t0) / frames);
-      std::fflush(stdout);
+    lao.setTransferFunctions(vp, preset.lao);
+    lao.setShading(rs);
+    lao::vtk::OffscreenView view(512, 512, glm::dvec3(0.0));
+    view.add(lao);
+    lao::vtk::applyCamera(cam, view.renderer()->GetActiveCamera());
+    view.renderer()->ResetCameraClippingRange();
+    view.window()->Render();
+
+    const auto t0 = std::chrono::steady_clock::now();
+    pipeline.setVolumeProperty(vp); // the TF change
+    lao.setTransferFunctions(vp, preset.lao);
+    double first = -1.0, lightSeconds = 0.0, frameSeconds = 0.0;
+    int steps = 0;
+    for (PipelineProgress p; !p.complete(); ++steps) {
+      p = pipeline.step(stepSeconds);
+      const auto tl = std::chrono::steady_clock::now();
+      lao.setLight(pipeline.light().light.get());
+      lightSeconds += since(tl);
+      const auto tf = std::chrono::steady_clock::now();
+      view.window()->Render();
+      frameSeconds += since(tf);
+      if (first < 0.0) first = since(t0);
     }
+    const double all = since(t0);
+    std::printf("%-48s %12.3f\n", "LAO VTK view (4-component volume, LAO shading)",
+                orbit(view.window(), view.renderer(), frames));
+    std::printf(
+        "TF change -> first LAO-shaded VTK frame: %.2f s; -> all %d directions: %.2f s (%d steps of %.2f s;"
+        " light to VTK %.2f s, frames %.2f s in all)\n",
+        first, pipeline.light().total, all, steps, stepSeconds, lightSeconds, frameSeconds);
+    if (pipeline.lodSelection())
+      std::printf("auto LOD: reduction %.1fx, %zu points lit\n", pipeline.lodSelection()->reduction,
+                  pipeline.pointsTraced());
+
+    // The own CPU renderer on the same view and light (packed, as the pipeline holds it).
+    const auto tr = std::chrono::steady_clock::now();
+    pipeline.render(cam, rs);
+    std::printf("%-48s %12.3f\n", "own CPU renderer, packed, LAO (one frame)", since(tr));
   } catch (const Error& e) {
     std::fprintf(stderr, "lao-bench-vtk: %s\n", e.what());
     return 1;
