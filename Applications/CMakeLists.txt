@@ -1,1 +1,2 @@
 add_subdirectory(lao)
+add_subdirectory(lao-viewer)

@@ -140,7 +140,7 @@ void LAOVolume::setVolume(const Volume& ct) {
   scalars_->Modified();
 }
 
-void LAOVolume::setLight(const LightVolume* light) {
+void LAOVolume::setLight(const LightVolume* light, float fill) {
   if (light && !light->geometry.sameGrid(geometry_, 1e-4))
     throw Error(cat("LAO light on a ", light->geometry.dims.x, "x", light->geometry.dims.y, "x",
                     light->geometry.dims.z, " grid: expected the CT's ", geometry_.dims.x, "x",
@@ -148,7 +148,7 @@ void LAOVolume::setLight(const LightVolume* light) {
   float* d = scalars_->GetPointer(0);
   const std::size_t n = static_cast<std::size_t>(scalars_->GetNumberOfTuples());
   for (std::size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) d[4 * i + 1 + c] = light ? light->voxels[i][c] : 1.0f;
+    for (int c = 0; c < 3; ++c) d[4 * i + 1 + c] = light ? light->voxels[i][c] : fill;
   scalars_->Modified(); // the mapper re-uploads the texture at the next render
 }
 

@@ -47,8 +47,9 @@ public:
 
   // Data level: the HU component and the geometry; the light starts at 1 (unoccluded).
   void setVolume(const Volume& ct);
-  // The light on the CT grid (a Pipeline snapshot); null: 1 everywhere. Re-uploads the 4-component texture.
-  void setLight(const LightVolume* light);
+  // The light on the CT grid (a Pipeline snapshot); null: `fill` everywhere. Re-uploads the 4-component
+  // texture.
+  void setLight(const LightVolume* light, float fill = 1.0f);
   // Main TF (component 0) and emission (component 1, Eq. 8), opacity unit distance Delta_0 in mm.
   void setTransferFunctions(const VolumeProperty& vp, const LAOParameters& p);
   // Shading: LAO (the replacement) or None (component 0's TF colour alone, VTK's own per-sample code

@@ -1,0 +1,418 @@
+#include "ViewerWindow.h"
+
+#include "DicomSeriesReader.h"
+#include "Error.h"
+#include "VolumeIO.h"
+
+#include <QAction>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QShortcut>
+#include <QStatusBar>
+#include <QTableWidget>
+#include <QTimer>
+#include <QToolBar>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCommand.h>
+#include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImplicitPlaneRepresentation.h>
+#include <vtkImplicitPlaneWidget2.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkNew.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkVolume.h>
+
+namespace lao::viewer {
+
+namespace {
+glm::dvec3 toRAS(const glm::dvec3& v) {
+  return {-v.x, -v.y, v.z};
+} // and back: the same flip
+
+RenderSettings viewSettings() {
+  RenderSettings rs; // exposure 2, emission on, half-voxel steps: as `lao render`
+  rs.shading = Shading::LAO;
+  return rs;
+}
+} // namespace
+
+ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
+  preset_ = findPreset("ct-bone");
+  buildUi();
+  buildMenus();
+  worker_ = std::make_unique<LAOWorker>(pipeline_, 0.5);
+  connect(worker_.get(), &LAOWorker::lightReady, this, &ViewerWindow::onLight, Qt::QueuedConnection);
+  connect(worker_.get(), &LAOWorker::progress, this, &ViewerWindow::onProgress, Qt::QueuedConnection);
+  connect(worker_.get(), &LAOWorker::failed, this, &ViewerWindow::onFailed, Qt::QueuedConnection);
+  LODOptions lod; // auto LOD: a TF change reaches the first LAO frame fastest (BENCHMARKS.md)
+  lod.mode = LODMode::Auto;
+  lod.settings.budgetBytes = 256u << 20;
+  pipeline_.setLOD(lod);
+}
+
+ViewerWindow::~ViewerWindow() {
+  worker_.reset(); // the worker stops before the pipeline and the view go
+}
+
+void ViewerWindow::buildUi() {
+  setWindowTitle("LAO viewer");
+  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  renderer_ = vtkSmartPointer<vtkRenderer>::New();
+  window_->AddRenderer(renderer_);
+  view_ = new QVTKOpenGLNativeWidget(this);
+  view_->setRenderWindow(window_);
+  vtkNew<vtkInteractorStyleTrackballCamera> style; // left: rotate, middle/shift: pan, right/wheel: zoom
+  view_->interactor()->SetInteractorStyle(style);
+  // Interaction: the mapper lowers its sample and image resolution to keep the frame rate (VTK's own).
+  laoVolume_.mapper()->AutoAdjustSampleDistancesOn();
+  setCentralWidget(view_);
+
+  auto* bar = addToolBar("View");
+  presets_ = new QComboBox(bar);
+  for (const std::string& n : listPresetNames()) presets_->addItem(QString::fromStdString(n));
+  presets_->setCurrentText("ct-bone");
+  bar->addWidget(new QLabel(" Preset ", bar));
+  bar->addWidget(presets_);
+  connect(presets_, &QComboBox::textActivated, this, [this](const QString& n) { setPresetName(n); });
+  bar->addSeparator();
+  const std::pair<const char*, ViewPreset> views[] = {
+      {"A", ViewPreset::Anterior}, {"P", ViewPreset::Posterior}, {"L", ViewPreset::Left},
+      {"R", ViewPreset::Right},    {"S", ViewPreset::Superior},  {"I", ViewPreset::Inferior}};
+  for (const auto& [key, v] : views) {
+    QAction* a = bar->addAction(key);
+    a->setToolTip(QString("%1 view (key %2)").arg(toString(v)).arg(key));
+    connect(a, &QAction::triggered, this, [this, v = v] { setView(v); });
+    auto* sc = new QShortcut(QKeySequence(key), this);
+    connect(sc, &QShortcut::activated, this, [this, v = v] { setView(v); });
+  }
+  bar->addAction("Reset", this, &ViewerWindow::resetCamera);
+
+  progress_ = new QProgressBar(this);
+  progress_->setFormat("%v of %m directions");
+  progress_->setRange(0, 1);
+  status_ = new QLabel(this);
+  statusBar()->addWidget(status_, 1);
+  statusBar()->addPermanentWidget(progress_);
+
+  for (int i = 0; i < kClipPlanes; ++i) {
+    clip_[i] = vtkSmartPointer<vtkImplicitPlaneWidget2>::New();
+    vtkNew<vtkImplicitPlaneRepresentation> rep;
+    rep->SetOutlineTranslation(false);
+    rep->SetScaleEnabled(false);
+    rep->GetPlaneProperty()->SetOpacity(0.15);
+    clip_[i]->SetRepresentation(rep);
+    clip_[i]->SetInteractor(view_->interactor());
+    vtkNew<vtkCallbackCommand> moved, committed; // visual while dragging; LAO restarts once per release
+    moved->SetClientData(this);
+    moved->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+      static_cast<ViewerWindow*>(self)->updateClipPlanesFromWidgets(false);
+    });
+    committed->SetClientData(this);
+    committed->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+      static_cast<ViewerWindow*>(self)->updateClipPlanesFromWidgets(true);
+    });
+    clip_[i]->AddObserver(vtkCommand::InteractionEvent, moved);
+    clip_[i]->AddObserver(vtkCommand::EndInteractionEvent, committed);
+  }
+}
+
+void ViewerWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu("&File");
+  file->addAction("Open DICOM folder...", this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, "DICOM folder");
+    if (!d.isEmpty()) openPath(d);
+  });
+  file->addAction("Open volume file...", this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Volume", {},
+                                                   "Volumes (*.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz)");
+    if (!f.isEmpty()) openPath(f);
+  });
+  file->addSeparator();
+  file->addAction("Load parameters...", this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Parameters", {}, "LAO parameters (*.json *.vp)");
+    if (!f.isEmpty()) loadParameters(f);
+  });
+  file->addAction("Save parameters...", this, [this] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Parameters", "lao-parameters.json", "JSON (*.json)");
+    if (!f.isEmpty()) saveParameters(f);
+  });
+  file->addAction("Screenshot...", this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, "Screenshot", "lao.png", "PNG (*.png)");
+    if (!f.isEmpty()) saveScreenshot(f);
+  });
+  file->addAction("Export LAO volume...", this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, "LAO volume", "lao.nrrd", "NRRD (*.nrrd)");
+    if (!f.isEmpty()) exportLight(f);
+  });
+  file->addSeparator();
+  file->addAction("Quit", this, &QWidget::close, QKeySequence::Quit);
+
+  QMenu* clip = menuBar()->addMenu("&Clip");
+  for (int i = 0; i < kClipPlanes; ++i) {
+    QAction* a = clip->addAction(QString("Plane %1").arg(i + 1));
+    a->setCheckable(true);
+    connect(a, &QAction::toggled, this, [this, i](bool on) { setClipPlaneEnabled(i, on); });
+  }
+  clip->addSeparator();
+  QAction* context = clip->addAction("Context mode (removed tissue still occludes)");
+  context->setCheckable(true);
+  connect(context, &QAction::toggled, this,
+          [this](bool on) { setClipMode(on ? ClipMode::Context : ClipMode::Cropped); });
+}
+
+void ViewerWindow::reportError(const QString& line) {
+  status_->setText(line);
+  if (errorHandler_)
+    errorHandler_(line);
+  else
+    QMessageBox::critical(this, "LAO viewer", line);
+}
+
+bool ViewerWindow::openPath(const QString& path) {
+  try {
+    ReadOptions options;
+    const std::string p = path.toStdString();
+    if (QFileInfo(path).isDir()) {
+      const std::vector<DicomSeriesInfo> series = listDicomSeries(p);
+      if (series.size() > 1 && !errorHandler_) { // interactive: the series table, the preselected first
+        QDialog dialog(this);
+        dialog.setWindowTitle("DICOM series");
+        auto* table = new QTableWidget(static_cast<int>(series.size()), 5, &dialog);
+        table->setHorizontalHeaderLabels({"Series UID", "Description", "Modality", "Slices", "Size"});
+        for (int r = 0; r < table->rowCount(); ++r) {
+          const DicomSeriesInfo& s = series[r];
+          const QStringList cells = {QString::fromStdString(s.uid), QString::fromStdString(s.description),
+                                     QString::fromStdString(s.modality), QString::number(s.sliceCount),
+                                     QString("%1 x %2").arg(s.columns).arg(s.rows)};
+          for (int c = 0; c < 5; ++c) table->setItem(r, c, new QTableWidgetItem(cells[c]));
+        }
+        table->selectRow(0);
+        table->horizontalHeader()->setStretchLastSection(true);
+        connect(table, &QTableWidget::cellDoubleClicked, &dialog, &QDialog::accept);
+        table->resize(720, 240);
+        if (dialog.exec() != QDialog::Accepted) return false;
+        options.seriesUid = series[std::max(0, table->currentRow())].uid;
+      }
+    }
+    auto ct = std::make_shared<const Volume>(readVolume(p, options).volume);
+    const bool first = !ct_;
+    ct_ = ct;
+    pipeline_.setVolume(ct_);
+    laoVolume_.setVolume(*ct_);
+    if (first) renderer_->AddVolume(laoVolume_.volume()); // not before: the mapper wants scalars
+    for (auto& c : clip_) {
+      double b[6];
+      laoVolume_.volume()->GetBounds(b);
+      c->GetImplicitPlaneRepresentation()->PlaceWidget(b);
+    }
+    pushToPipeline();
+    setView(ViewPreset::Anterior);
+    status_->setText(
+        QString("%1: %2 x %3 x %4").arg(path).arg(ct_->dims().x).arg(ct_->dims().y).arg(ct_->dims().z));
+    return true;
+  } catch (const Error& e) {
+    reportError(QString::fromStdString(e.what())); // the previous volume stays
+    return false;
+  }
+}
+
+bool ViewerWindow::setPresetName(const QString& nameOrPath) {
+  try {
+    Preset p = findPreset(nameOrPath.toStdString());
+    p.lao.clipPlanes = preset_.lao.clipPlanes; // the user's planes and mode stay
+    p.lao.clipMode = preset_.lao.clipMode;
+    preset_ = p;
+    presets_->setCurrentText(nameOrPath);
+    if (ct_) pushToPipeline();
+    return true;
+  } catch (const Error& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+void ViewerWindow::setParameters(const LAOParameters& p) {
+  try {
+    p.validate();
+    preset_.lao = p;
+    if (ct_) pushToPipeline();
+  } catch (const Error& e) {
+    reportError(QString::fromStdString(e.what()));
+  }
+}
+
+void ViewerWindow::pushToPipeline() {
+  pipeline_.setVolumeProperty(preset_.volumeProperty);
+  pipeline_.setParameters(preset_.lao);
+  laoVolume_.setTransferFunctions(preset_.volumeProperty, preset_.lao);
+  laoVolume_.setClipPlanes(preset_.lao.clipPlanes);
+  const RenderSettings rs = viewSettings();
+  laoVolume_.setShading(rs);
+  // Light of the previous state is never shown: until the new light arrives, flat light (an open surface's
+  // A = 1/2, so with exposure 2 the TF colour itself).
+  laoVolume_.setLight(nullptr, static_cast<float>(0.5));
+  shown_ = {};
+  progress_->setValue(0);
+  worker_->wake();
+  render();
+}
+
+void ViewerWindow::onLight(LightSnapshot s) {
+  // A snapshot of an older state, or older than the one shown, is dropped (queued signals pile up while a
+  // frame renders).
+  if (!s.light || s.generation != pipeline_.generation()) return;
+  if (shown_.light && shown_.generation == s.generation && shown_.done >= s.done) return;
+  laoVolume_.setLight(s.light.get());
+  shown_ = s;
+  ++lightUpdates_;
+  render();
+}
+
+void ViewerWindow::onProgress(int done, int total) {
+  progress_->setRange(0, std::max(1, total));
+  progress_->setValue(done);
+}
+
+void ViewerWindow::onFailed(const QString& line) {
+  reportError(line);
+}
+
+bool ViewerWindow::lightComplete() const {
+  return shown_.light && shown_.total > 0 && shown_.done == shown_.total &&
+         shown_.generation == const_cast<Pipeline&>(pipeline_).generation() && worker_->idle();
+}
+
+void ViewerWindow::setView(ViewPreset v) {
+  if (!ct_) return;
+  const Camera cam = Camera::fromView(v, ct_->geometry, Projection::Perspective);
+  lao::vtk::applyCamera(cam, renderer_->GetActiveCamera());
+  renderer_->ResetCameraClippingRange();
+  render();
+}
+
+void ViewerWindow::resetCamera() {
+  renderer_->ResetCamera(); // fits the volume's bounds, keeping the direction of view
+  render();
+}
+
+void ViewerWindow::render() {
+  window_->Render();
+}
+
+QImage ViewerWindow::grabView() {
+  render();
+  return view_->grabFramebuffer();
+}
+
+bool ViewerWindow::saveScreenshot(const QString& path) {
+  const QImage img = grabView().convertToFormat(QImage::Format_RGB888);
+  RGBImage out(img.width(), img.height());
+  for (int y = 0; y < img.height(); ++y)
+    std::copy(img.constScanLine(y), img.constScanLine(y) + 3 * img.width(), out.pixel(0, y));
+  try {
+    writePng(out, path.toStdString()); // atomic
+    return true;
+  } catch (const Error& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool ViewerWindow::exportLight(const QString& path) {
+  try {
+    if (!shown_.light) throw Error("no LAO light yet: open a volume and wait for the first directions");
+    writeLightVolume(*shown_.light, path.toStdString());
+    status_->setText(QString("wrote %1 (%2 of %3 directions)").arg(path).arg(shown_.done).arg(shown_.total));
+    return true;
+  } catch (const Error& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool ViewerWindow::saveParameters(const QString& path) {
+  try {
+    Preset p = preset_;
+    p.hasVolumeProperty = p.hasLao = true;
+    writePresetJson(p, path.toStdString());
+    return true;
+  } catch (const Error& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool ViewerWindow::loadParameters(const QString& path) {
+  try {
+    const Preset p =
+        path.endsWith(".vp") ? readSlicerVp(path.toStdString()) : readPresetJson(path.toStdString());
+    if (p.hasVolumeProperty) preset_.volumeProperty = p.volumeProperty;
+    if (p.hasLao) preset_.lao = p.lao;
+    if (ct_) pushToPipeline();
+    return true;
+  } catch (const Error& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+void ViewerWindow::setClipPlaneEnabled(int index, bool on) {
+  if (index < 0 || index >= kClipPlanes || !ct_) return;
+  clipOn_[index] = on;
+  if (on) { // a new plane starts through the centre, facing the next axis
+    auto* rep = clip_[index]->GetImplicitPlaneRepresentation();
+    double b[6];
+    laoVolume_.volume()->GetBounds(b);
+    rep->SetOrigin(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
+    rep->SetNormal(index == 0 ? 1 : 0, index == 1 ? 1 : 0, index == 2 ? 1 : 0);
+  }
+  clip_[index]->SetEnabled(on);
+  updateClipPlanesFromWidgets(true);
+}
+
+void ViewerWindow::setClipMode(ClipMode mode) {
+  preset_.lao.clipMode = mode;
+  if (ct_) pushToPipeline();
+}
+
+void ViewerWindow::moveClipPlane(int index, const glm::dvec3& origin, const glm::dvec3& normal, bool commit) {
+  if (index < 0 || index >= kClipPlanes) return;
+  const glm::dvec3 o = toRAS(origin), n = toRAS(normal);
+  auto* rep = clip_[index]->GetImplicitPlaneRepresentation();
+  rep->SetOrigin(o.x, o.y, o.z);
+  rep->SetNormal(n.x, n.y, n.z);
+  // As the widget does while dragging, then on release.
+  clip_[index]->InvokeEvent(commit ? vtkCommand::EndInteractionEvent : vtkCommand::InteractionEvent);
+  render();
+}
+
+void ViewerWindow::updateClipPlanesFromWidgets(bool commit) {
+  std::vector<ClipPlane> planes;
+  for (int i = 0; i < kClipPlanes; ++i) {
+    if (!clipOn_[i]) continue;
+    double o[3], n[3];
+    clip_[i]->GetImplicitPlaneRepresentation()->GetOrigin(o);
+    clip_[i]->GetImplicitPlaneRepresentation()->GetNormal(n);
+    planes.push_back({toRAS({o[0], o[1], o[2]}), toRAS({n[0], n[1], n[2]})}); // RAS -> LPS
+  }
+  laoVolume_.setClipPlanes(planes); // the cut follows the drag at once
+  if (!commit) return;
+  preset_.lao.clipPlanes = planes;
+  pushToPipeline(); // one LAO restart per committed move
+}
+
+} // namespace lao::viewer

@@ -1,0 +1,92 @@
+#pragma once
+// lao-viewer's main window: the LAO 3D view (VTK's GPU ray caster through Logic/VTK, in a
+// QVTKOpenGLNativeWidget), presets, clip planes and progressive LAO on a worker thread (lao::Pipeline).
+// Public slots are the application's actions, so tests drive it as a user would.
+#include "Camera.h"
+#include "LAOVolumeRendering.h"
+#include "LAOWorker.h"
+#include "Pipeline.h"
+#include "Presets.h"
+
+#include <QMainWindow>
+
+#include <vtkSmartPointer.h>
+
+#include <array>
+#include <functional>
+#include <memory>
+
+class QComboBox;
+class QLabel;
+class QProgressBar;
+class QVTKOpenGLNativeWidget;
+class vtkGenericOpenGLRenderWindow;
+class vtkImplicitPlaneWidget2;
+class vtkRenderer;
+
+namespace lao::viewer {
+
+class ViewerWindow : public QMainWindow {
+  Q_OBJECT
+public:
+  explicit ViewerWindow(QWidget* parent = nullptr);
+  ~ViewerWindow() override;
+
+  static constexpr int kClipPlanes = 3; // interactive planes (VTK's mapper takes up to 6)
+
+  // Errors go to a modal dialog (the same one line the CLI prints); a test or --quit run sets a handler.
+  void setErrorHandler(std::function<void(const QString&)> handler) { errorHandler_ = std::move(handler); }
+  bool lightComplete() const; // the light of the current state is complete and shown
+  std::shared_ptr<const Volume> volume() const { return ct_; }
+  const Preset& preset() const { return preset_; }
+  Pipeline& pipeline() { return pipeline_; }
+  QImage grabView();                                 // the 3D view as rendered now
+  int lightUpdates() const { return lightUpdates_; } // light snapshots shown so far
+
+public slots:
+  bool openPath(const QString& path); // DICOM folder (series chooser when several) or volume file
+  bool setPresetName(const QString& nameOrPath);
+  void setParameters(const lao::LAOParameters& p); // e.g. emission or clip planes from a script or panel
+  void setView(lao::ViewPreset view);
+  void resetCamera();
+  bool saveScreenshot(const QString& path);
+  bool exportLight(const QString& path);    // NRRD, as `lao compute`
+  bool saveParameters(const QString& path); // JSON, as --params
+  bool loadParameters(const QString& path);
+  void setClipPlaneEnabled(int index, bool on);
+  void setClipMode(lao::ClipMode mode);
+  // Moves plane `index` (LPS origin and normal) as a drag of its widget does: commit = the mouse release.
+  void moveClipPlane(int index, const glm::dvec3& origin, const glm::dvec3& normal, bool commit);
+
+private slots:
+  void onLight(lao::LightSnapshot snapshot);
+  void onProgress(int done, int total);
+  void onFailed(const QString& line);
+
+private:
+  void buildUi();
+  void buildMenus();
+  void reportError(const QString& line);
+  void pushToPipeline(); // the preset's TFs, LAO parameters and clip planes
+  void updateClipPlanesFromWidgets(bool commit);
+  void render();
+
+  Pipeline pipeline_;
+  std::unique_ptr<LAOWorker> worker_;
+  std::shared_ptr<const Volume> ct_;
+  Preset preset_;
+  lao::vtk::LAOVolume laoVolume_;
+  QVTKOpenGLNativeWidget* view_ = nullptr;
+  vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
+  vtkSmartPointer<vtkRenderer> renderer_;
+  std::array<vtkSmartPointer<vtkImplicitPlaneWidget2>, kClipPlanes> clip_;
+  std::array<bool, kClipPlanes> clipOn_{};
+  QComboBox* presets_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QLabel* status_ = nullptr;
+  std::function<void(const QString&)> errorHandler_;
+  LightSnapshot shown_;
+  int lightUpdates_ = 0;
+};
+
+} // namespace lao::viewer

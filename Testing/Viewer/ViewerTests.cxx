@@ -1,0 +1,230 @@
+// lao-viewer driven through its public slots, under Xvfb (ctest runs it with xvfb-run; without an X display
+// every test skips saying so). Fails on any VTK or Qt warning, as 3D Slicer's tests do.
+#include "Error.h"
+#include "ImageMetrics.h"
+#include "LAOVolumeRendering.h"
+#include "Phantom.h"
+#include "TestVolumes.h"
+#include "ViewerWindow.h"
+#include "VolumeIO.h"
+
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <vtkObjectFactory.h>
+#include <vtkOutputWindow.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace lao;
+namespace fs = std::filesystem;
+
+namespace {
+int vtkMessages = 0, qtMessages = 0;
+
+// Counts VTK's errors and warnings (the output window every vtkErrorMacro/vtkWarningMacro reaches).
+class CountingOutputWindow : public vtkOutputWindow {
+public:
+  static CountingOutputWindow* New();
+  vtkTypeMacro(CountingOutputWindow, vtkOutputWindow) void DisplayText(const char* text) override {
+    ++vtkMessages;
+    std::fprintf(stderr, "VTK: %s\n", text);
+  }
+};
+vtkStandardNewMacro(CountingOutputWindow);
+
+void countQt(QtMsgType type, const QMessageLogContext&, const QString& msg) {
+  if (type != QtDebugMsg && type != QtInfoMsg) {
+    ++qtMessages;
+    std::fprintf(stderr, "Qt: %s\n", msg.toLocal8Bit().constData());
+  }
+}
+
+bool haveDisplay = false;
+
+#define REQUIRE_DISPLAY()                                                                                    \
+  if (!haveDisplay)                                                                                          \
+  GTEST_SKIP() << "no X display: run under xvfb-run (ctest does when xvfb-run is "                           \
+                  "installed)"
+
+// Processes events until the window's light is complete (a liveness bound, not a timing assertion).
+bool waitForLight(viewer::ViewerWindow& w, int seconds = 300) {
+  QElapsedTimer t;
+  t.start();
+  while (!w.lightComplete() && t.elapsed() < seconds * 1000)
+    QApplication::processEvents(QEventLoop::AllEvents, 50);
+  return w.lightComplete();
+}
+
+RGBImage toRGB(const QImage& q) {
+  const QImage img = q.convertToFormat(QImage::Format_RGB888);
+  RGBImage out(img.width(), img.height());
+  for (int y = 0; y < img.height(); ++y)
+    std::copy(img.constScanLine(y), img.constScanLine(y) + 3 * img.width(), out.pixel(0, y));
+  return out;
+}
+
+std::string headCT() {
+  return std::string(LAO_SHARED_DATA) + "/ct/slicer_ctheadaxial_64";
+}
+
+// A slab with a pit facing the anterior camera (as RendererTests), written as NRRD.
+std::string pitFile(const QTemporaryDir& dir) {
+  const Volume v = test::makeVolume(test::cube(48), [](const glm::dvec3& p) {
+    const bool slab = p.y >= 16.0 && p.y <= 44.0 && p.x >= 2.0 && p.x <= 45.0 && p.z >= 2.0 && p.z <= 45.0;
+    const bool hole = std::hypot(p.x - 23.5, p.z - 23.5) < 4.0 && p.y < 30.0;
+    return slab && !hole ? 1000.0 : -1000.0;
+  });
+  const std::string path = dir.filePath("pit.nrrd").toStdString();
+  writeVolume(v, path);
+  return path;
+}
+
+struct Viewer : ::testing::Test {
+  void SetUp() override {
+    if (!haveDisplay) return;
+    w = std::make_unique<viewer::ViewerWindow>();
+    w->setErrorHandler([this](const QString& line) { errors << line; });
+    w->resize(400, 460);
+    w->centralWidget()->setFixedSize(256, 256);
+    w->show();
+  }
+  void TearDown() override {
+    w.reset();
+    EXPECT_EQ(vtkMessages, 0) << "VTK printed errors or warnings";
+    EXPECT_EQ(qtMessages, 0) << "Qt printed warnings";
+    vtkMessages = qtMessages = 0;
+  }
+  std::unique_ptr<viewer::ViewerWindow> w;
+  QStringList errors;
+};
+} // namespace
+
+TEST_F(Viewer, OpensTheHeadCTAndShowsLAO) {
+  REQUIRE_DISPLAY();
+  if (!fs::exists(headCT())) GTEST_SKIP() << headCT() << " is absent (the shared CT data)";
+  ASSERT_TRUE(w->openPath(QString::fromStdString(headCT())));
+  ASSERT_TRUE(waitForLight(*w));
+  const RGBImage img = toRGB(w->grabView());
+  EXPECT_EQ(img.width, 256);
+  EXPECT_GT(meanLuminance(img, 96, 96, 160, 160), 30.0); // the head, lit
+  EXPECT_TRUE(errors.isEmpty()) << errors.join("; ").toStdString();
+}
+
+TEST_F(Viewer, LAODarkensTheCavity) {
+  REQUIRE_DISPLAY();
+  QTemporaryDir dir;
+  ASSERT_TRUE(w->setPresetName("ct-bone"));
+  // Full resolution: the slab's face lies on a block face next to empty blocks, where the packed field's
+  // interblock blend darkens the face's light by up to 0.3 and hides part of the contrast.
+  w->pipeline().setLOD({});
+  ASSERT_TRUE(w->openPath(QString::fromStdString(pitFile(dir))));
+  w->setView(ViewPreset::Anterior);
+  // Before any light arrives the view shows flat light (no events processed yet), then LAO.
+  const RGBImage flat = toRGB(w->grabView());
+  ASSERT_TRUE(waitForLight(*w));
+  const RGBImage lao = toRGB(w->grabView());
+  // The pit's floor projects to the image centre; the flat face is sampled beside the pit.
+  auto contrast = [](const RGBImage& im) {
+    return 1.0 - meanLuminance(im, 126, 126, 130, 130) / meanLuminance(im, 150, 120, 160, 136);
+  };
+  std::printf("viewer pit contrast: flat light %.3f, LAO %.3f\n", contrast(flat), contrast(lao));
+  EXPECT_LT(std::abs(contrast(flat)), 0.05);
+  EXPECT_GT(contrast(lao), 0.2);
+}
+
+TEST_F(Viewer, EmissionBrightensItsTissue) {
+  REQUIRE_DISPLAY();
+  if (!fs::exists(headCT())) GTEST_SKIP() << headCT() << " is absent (the shared CT data)";
+  ASSERT_TRUE(w->openPath(QString::fromStdString(headCT())));
+  ASSERT_TRUE(waitForLight(*w));
+  const RGBImage before = toRGB(w->grabView());
+  LAOParameters p = w->preset().lao;
+  p.emission.enabled = true; // bone glows red
+  p.emission.color.points = {{300, {1, 0.1, 0}}, {3000, {1, 0.1, 0}}};
+  p.emission.strength.points = {{200, 0}, {500, 0.8}, {3000, 0.8}};
+  w->setParameters(p);
+  ASSERT_TRUE(waitForLight(*w));
+  const RGBImage after = toRGB(w->grabView());
+  long redder = 0;
+  for (std::size_t i = 0; i < after.rgb.size(); i += 3) redder += after.rgb[i] > before.rgb[i] + 20;
+  EXPECT_GT(redder, 500);
+}
+
+TEST_F(Viewer, ClipPlaneMoveRestartsLAOOncePerCommittedMove) {
+  REQUIRE_DISPLAY();
+  if (!fs::exists(headCT())) GTEST_SKIP() << headCT() << " is absent (the shared CT data)";
+  ASSERT_TRUE(w->openPath(QString::fromStdString(headCT())));
+  ASSERT_TRUE(waitForLight(*w));
+  w->setClipPlaneEnabled(0, true);
+  ASSERT_TRUE(waitForLight(*w));
+  const RGBImage before = toRGB(w->grabView());
+  const long restarts = w->pipeline().counters().laoRestarts;
+  const Geometry& g = w->volume()->geometry;
+  const glm::dvec3 c = g.indexToPhysical(glm::dvec3(g.dims - 1) * 0.5);
+  for (int i = 1; i <= 5; ++i) // a drag: five moves, then the release
+    w->moveClipPlane(0, c + glm::dvec3(0, 0, 4.0 * i), {0, 0, -1}, i == 5);
+  ASSERT_TRUE(waitForLight(*w));
+  EXPECT_EQ(w->pipeline().counters().laoRestarts, restarts + 1);
+  EXPECT_LT(psnr(before, toRGB(w->grabView())), 30.0); // the cut moved: the image changed
+}
+
+TEST_F(Viewer, BadFolderIsReportedAndThePreviousVolumeStays) {
+  REQUIRE_DISPLAY();
+  QTemporaryDir dir;
+  ASSERT_TRUE(w->openPath(QString::fromStdString(pitFile(dir))));
+  const auto shown = w->volume();
+  EXPECT_FALSE(w->openPath(dir.filePath("no-such-folder")));
+  ASSERT_EQ(errors.size(), 1);
+  EXPECT_TRUE(errors[0].contains("no-such-folder")) << errors[0].toStdString();
+  EXPECT_EQ(errors[0].count('\n'), 0); // one line
+  EXPECT_EQ(w->volume(), shown);
+  errors.clear();
+}
+
+TEST_F(Viewer, SavedParametersLoadBackIdentical) {
+  REQUIRE_DISPLAY();
+  QTemporaryDir dir;
+  ASSERT_TRUE(w->setPresetName("ct-vessels"));
+  LAOParameters p = w->preset().lao;
+  p.radius = 13.5;
+  p.clipPlanes = {{{1, 2, 3}, {0, 0.6, 0.8}}};
+  p.clipMode = ClipMode::Context;
+  w->setParameters(p);
+  const QString file = dir.filePath("params.json");
+  ASSERT_TRUE(w->saveParameters(file));
+  ASSERT_TRUE(w->setPresetName("ct-bone"));
+  ASSERT_FALSE(w->preset().lao == p);
+  ASSERT_TRUE(w->loadParameters(file));
+  EXPECT_TRUE(w->preset().lao == p);
+  EXPECT_TRUE(w->preset().volumeProperty == findPreset("ct-vessels").volumeProperty);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  vtkOutputWindow::SetInstance(vtkSmartPointer<CountingOutputWindow>::New());
+  qInstallMessageHandler(countQt);
+  try {
+    lao::vtk::requireDisplay();
+    haveDisplay = true;
+  } catch (const EnvironmentError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+  }
+  if (!haveDisplay) return RUN_ALL_TESTS();            // every test skips, saying why
+  if (!qEnvironmentVariableIsSet("XDG_RUNTIME_DIR")) { // Qt warns without one
+    const QString run =
+        QDir::temp().filePath(QString("lao-runtime-%1").arg(QCoreApplication::applicationPid()));
+    QDir().mkpath(run);
+    QFile::setPermissions(run, QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+    qputenv("XDG_RUNTIME_DIR", run.toLocal8Bit());
+  }
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  return RUN_ALL_TESTS();
+}
