@@ -1,5 +1,6 @@
-add_executable(lao main.cxx CommandLine.cxx Commands.cxx)
-target_link_libraries(lao PRIVATE LAOCore LAOIO LAOPipeline)
+find_package(CLI11 REQUIRED) # Debian's libcli11-dev (header-only)
+add_executable(lao main.cxx Options.cxx Commands.cxx)
+target_link_libraries(lao PRIVATE LAOCore LAOIO LAOPipeline CLI11::CLI11)
 if(TARGET LAOVTKRendering)
   target_sources(lao PRIVATE VTKRender.cxx)
   target_link_libraries(lao PRIVATE LAOVTKRendering)

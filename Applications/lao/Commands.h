@@ -1,13 +1,9 @@
 #pragma once
-#include <string>
-#include <vector>
+// The `lao` commands: info, compute, render, presets, phantom, compare, as CLI11 subcommands.
+#include <CLI/CLI.hpp>
 
 namespace lao::cli {
-// Each returns the process exit status; errors are thrown as lao::Error and reported by main().
-int runInfo(const std::vector<std::string>& args);
-int runCompute(const std::vector<std::string>& args);
-int runRender(const std::vector<std::string>& args);
-int runPresets(const std::vector<std::string>& args);
-int runPhantom(const std::vector<std::string>& args);
-int runCompare(const std::vector<std::string>& args);
+// Declares each command, its options and their checks on `app`; a parsed command runs from its callback and
+// reports errors as lao::Error (main() prints them; lao::EnvironmentError exits 2).
+void addCommands(CLI::App& app);
 } // namespace lao::cli

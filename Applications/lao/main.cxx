@@ -1,55 +1,69 @@
-// `lao`: Local Ambient Occlusion for CT volume rendering, from the command line.
+// `lao`: Local Ambient Occlusion for CT volume rendering, from the command line (CLI11 subcommands).
 #include "CliSupport.h"
 #include "Commands.h"
 #include "Error.h"
+#include "Options.h"
 
-#include <cstring>
+#include <CLI/CLI.hpp>
+
 #include <exception>
 #include <iostream>
+#include <string>
 
 namespace {
-const char* kUsage = R"(usage: lao <command> [options]
-
-Local Ambient Occlusion (Hernell, Ljung & Ynnerman 2010) for CT volume rendering.
-
-commands:
-  info <input>                   series, geometry and HU range of a DICOM folder or volume file
-  compute <input> -o lao.nrrd    compute the LAO incident-light volume (RGB NRRD, opens in 3D Slicer)
-  render <input> -o image.png    render the CT with LAO shading to a PNG
-  presets                        list the presets (built-in and 3D Slicer's)
-  phantom -o phantom.nrrd        write a synthetic head-like CT (for machines without data)
-  compare a.png b.png            PSNR and largest difference of two images
-
-<input> is a DICOM folder (or one of its files) or an .nrrd/.nhdr/.mha/.mhd/.nii/.nii.gz volume.
-Run 'lao <command> --help' for the options of a command.
-)";
+// The command list, from the commands' own declarations.
+std::string usage(const CLI::App& app) {
+  std::string s = "usage: lao <command> [options]\n\n" + app.get_description() + "\n\ncommands:\n";
+  for (const CLI::App* c : app.get_subcommands({})) {
+    const auto f = std::dynamic_pointer_cast<lao::cli::HelpFormatter>(c->get_formatter());
+    std::string left = "  " + c->get_name() + (f && !f->args().empty() ? " " + f->args() : "");
+    left.resize(std::max<std::size_t>(left.size() + 1, 33), ' ');
+    s += left + c->get_description() + "\n";
+  }
+  return s + "\n<input> is a DICOM folder (or one of its files) or an .nrrd/.nhdr/.mha/.mhd/.nii/.nii.gz "
+             "volume.\n"
+             "Run 'lao <command> --help' for the options of a command.\n";
 }
 
+int fail(const std::string& message, int status) {
+  std::cerr << (lao::cli::progressLineOpen() ? "\n" : "") << "lao: " << message << "\n";
+  return status;
+}
+} // namespace
+
 int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::cout << kUsage;
+  CLI::App app("Local Ambient Occlusion (Hernell, Ljung & Ynnerman 2010) for CT volume rendering.", "lao");
+  app.set_help_flag(); // `lao --help` is usage() below; each command has its own --help
+  app.require_subcommand(1);
+  lao::cli::addCommands(app);
+
+  const std::string first = argc < 2 ? "" : argv[1];
+  if (argc < 2 || first == "--help" || first == "-h") {
+    std::cout << usage(app);
     return argc < 2 ? 2 : 0;
   }
-  const std::string command = argv[1];
-  const std::vector<std::string> args(argv + 2, argv + argc);
+  const auto commands = app.get_subcommands({});
+  const auto command =
+      std::find_if(commands.begin(), commands.end(), [&](CLI::App* c) { return c->get_name() == first; });
+  if (command == commands.end())
+    return fail("error: unknown command '" + first +
+                    "' (expected info, compute, render, presets, phantom or compare)",
+                2);
+  for (int i = 2; i < argc; ++i) // --help anywhere: the help, whatever else the line holds
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::cout << (*command)->help();
+      return 0;
+    }
   try {
-    if (command == "info") return lao::cli::runInfo(args);
-    if (command == "compute") return lao::cli::runCompute(args);
-    if (command == "render") return lao::cli::runRender(args);
-    if (command == "presets") return lao::cli::runPresets(args);
-    if (command == "phantom") return lao::cli::runPhantom(args);
-    if (command == "compare") return lao::cli::runCompare(args);
-    std::cerr << "lao: error: unknown command '" << command
-              << "' (expected info, compute, render, presets, phantom or compare)\n";
-    return 2;
+    app.parse(argc, argv); // the command runs from its callback
+    return 0;
+  } catch (const CLI::ParseError& e) { // bad usage: exit 1
+    return fail("error: " + lao::cli::parseErrorLine(e), 1);
   } catch (const lao::EnvironmentError& e) { // the machine lacks something: exit 2
-    std::cerr << (lao::cli::progressLineOpen() ? "\n" : "") << "lao: error: " << e.what() << "\n";
-    return 2;
+    return fail(std::string("error: ") + e.what(), 2);
   } catch (const lao::Error& e) { // bad input: exit 1
-    std::cerr << (lao::cli::progressLineOpen() ? "\n" : "") << "lao: error: " << e.what() << "\n";
-    return 1;
+    return fail(std::string("error: ") + e.what(), 1);
   } catch (const std::exception& e) {
-    std::cerr << (lao::cli::progressLineOpen() ? "\n" : "") << "lao: internal error: " << e.what() << "\n";
-    return 3;
+    return fail(std::string("internal error: ") + e.what(), 3);
   }
 }

@@ -10,6 +10,7 @@ add_library(LAOCore STATIC
   Classification.cxx
   ImageMetrics.cxx
   LAOParameters.cxx
+  ParameterTable.cxx
   LAOReference.cxx
   LAOReferenceRows.cxx
   LargeBuffer.cxx

@@ -75,6 +75,7 @@ struct LAOParameters {
   std::vector<ClipPlane> clipPlanes;
   ClipMode clipMode = ClipMode::Cropped;
 
+  // All four are loops over the field table (ParameterTable.h), where each field is declared once.
   void validate() const; // throws lao::Error naming the field, the value and the accepted range
   AttributeMap toAttributes() const;
   static LAOParameters fromAttributes(const AttributeMap& m); // missing keys keep defaults

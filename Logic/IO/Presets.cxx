@@ -1,18 +1,22 @@
 #include "Presets.h"
 
 #include "Error.h"
+#include "ParameterTable.h"
 
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <unistd.h>
+#include <variant>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -95,13 +99,123 @@ struct Reader {
     }
     return f;
   }
-  void onlyKeys(const json& j, std::initializer_list<const char*> keys, const std::string& where) const {
+  void onlyKeys(const json& j, const std::vector<std::string>& keys, const std::string& where) const {
     if (!j.is_object()) fail(where, "expected an object");
     for (auto it = j.begin(); it != j.end(); ++it)
-      if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return it.key() == k; }))
+      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end())
         fail(where, cat("unknown key '", it.key(), "'"));
   }
 };
+
+// The "lao" section is the field table (ParameterTable.h) laid out by each field's JSON path: "radius" at
+// the top, "emission.gain" inside "emission". One converter per kind of field, both directions.
+std::vector<std::string> splitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string::size_type start = 0, dot;
+  while ((dot = path.find('.', start)) != std::string::npos) {
+    parts.push_back(path.substr(start, dot - start));
+    start = dot + 1;
+  }
+  parts.push_back(path.substr(start));
+  return parts;
+}
+
+json fieldToJson(const ParameterField& f, const LAOParameters& l) {
+  LAOParameters& q = const_cast<LAOParameters&>(l); // the table's accessors only take a reference
+  return std::visit(Overloaded{
+                        [&](FieldRef<double> r) { return json(r(q)); },
+                        [&](FieldRef<int> r) { return json(r(q)); },
+                        [&](FieldRef<bool> r) { return json(r(q)); },
+                        [&](const EnumRef&) { return json(enumName(f, l)); },
+                        [&](FieldRef<glm::dvec3> r) { return toJson(r(q)); },
+                        [&](FieldRef<ScalarFunction> r) { return toJson(r(q)); },
+                        [&](FieldRef<ColorFunction> r) { return toJson(r(q)); },
+                        [&](FieldRef<std::vector<ClipPlane>> r) {
+                          json planes = json::array();
+                          for (const ClipPlane& c : r(q))
+                            planes.push_back({{"origin", toJson(c.origin)}, {"normal", toJson(c.normal)}});
+                          return planes;
+                        },
+                    },
+                    f.slot);
+}
+
+void fieldFromJson(const Reader& rd, const ParameterField& f, const json& j, LAOParameters& l) {
+  const std::string w = cat("lao.", f.json);
+  std::visit(Overloaded{
+                 [&](FieldRef<double> r) { r(l) = rd.number(j, w); },
+                 [&](FieldRef<int> r) {
+                   const double v = rd.number(j, w);
+                   if (v != std::floor(v) || std::abs(v) > 1e9) rd.fail(w, cat(v, " is not an integer"));
+                   r(l) = static_cast<int>(v);
+                 },
+                 [&](FieldRef<bool> r) { r(l) = rd.boolean(j, w); },
+                 [&](const EnumRef&) {
+                   const std::string name = rd.string(j, w);
+                   if (enumIndex(f, name) < 0) rd.fail(w, cat("'", name, "': expected ", enumChoices(f)));
+                   setEnumName(f, l, name);
+                 },
+                 [&](FieldRef<glm::dvec3> r) { r(l) = rd.vec3(j, w); },
+                 [&](FieldRef<ScalarFunction> r) { r(l) = rd.scalar(j, w); },
+                 [&](FieldRef<ColorFunction> r) { r(l) = rd.color(j, w); },
+                 [&](FieldRef<std::vector<ClipPlane>> r) {
+                   if (!j.is_array()) rd.fail(w, "expected an array of {origin, normal}");
+                   std::vector<ClipPlane> planes;
+                   for (std::size_t i = 0; i < j.size(); ++i) {
+                     const std::string wi = cat(w, "[", i, "]");
+                     rd.onlyKeys(j[i], {"origin", "normal"}, wi);
+                     if (!j[i].contains("origin") || !j[i].contains("normal"))
+                       rd.fail(wi, "needs both 'origin' and 'normal'");
+                     planes.push_back(
+                         {rd.vec3(j[i]["origin"], wi + ".origin"), rd.vec3(j[i]["normal"], wi + ".normal")});
+                   }
+                   r(l) = std::move(planes);
+                 },
+             },
+             f.slot);
+}
+
+json laoToJson(const LAOParameters& l) {
+  json out = json::object();
+  for (const ParameterField& f : parameterFields()) {
+    json* at = &out;
+    for (const std::string& part : splitPath(f.json)) at = &(*at)[part];
+    *at = fieldToJson(f, l);
+  }
+  return out;
+}
+
+// The keys the table gives each object of the section: "" = "lao" itself, "emission" = "lao.emission".
+std::map<std::string, std::vector<std::string>> laoObjectKeys() {
+  std::map<std::string, std::vector<std::string>> keys;
+  for (const ParameterField& f : parameterFields()) {
+    std::string object;
+    for (const std::string& part : splitPath(f.json)) {
+      std::vector<std::string>& k = keys[object];
+      if (std::find(k.begin(), k.end(), part) == k.end()) k.push_back(part);
+      object += (object.empty() ? "" : ".") + part;
+    }
+  }
+  return keys;
+}
+
+const json* lookup(const json& j, const std::string& path) { // nullptr when absent
+  const json* at = &j;
+  if (!path.empty())
+    for (const std::string& part : splitPath(path)) {
+      if (!at->is_object() || !at->contains(part)) return nullptr;
+      at = &(*at)[part];
+    }
+  return at;
+}
+
+// Reads the fields present in `j` into `l` (the others keep their values); unknown keys are errors.
+void laoFromJson(const Reader& rd, const json& j, LAOParameters& l) {
+  for (const auto& [object, keys] : laoObjectKeys()) // parents first: "" sorts before "emission"
+    if (const json* o = lookup(j, object)) rd.onlyKeys(*o, keys, object.empty() ? "lao" : "lao." + object);
+  for (const ParameterField& f : parameterFields())
+    if (const json* v = lookup(j, f.json)) fieldFromJson(rd, f, *v, l);
+}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -117,10 +231,6 @@ std::string executableDir() {
 
 std::string presetToJsonText(const Preset& p) {
   const VolumeProperty& v = p.volumeProperty;
-  const LAOParameters& l = p.lao;
-  json planes = json::array();
-  for (const ClipPlane& c : l.clipPlanes)
-    planes.push_back({{"origin", toJson(c.origin)}, {"normal", toJson(c.normal)}});
   json j = {{"format", kFormat},
             {"version", kVersion},
             {"name", p.name},
@@ -133,23 +243,7 @@ std::string presetToJsonText(const Preset& p) {
               {"diffuse", v.diffuse},
               {"specular", v.specular},
               {"specularPower", v.specularPower}}},
-            {"lao",
-             {{"radius", l.radius},
-              {"offset", l.offset},
-              {"stepFactor", l.stepFactor},
-              {"opacityUnitDistance", l.opacityUnitDistance},
-              {"rayFamily", toString(l.rayFamily)},
-              {"subdivision", l.subdivision},
-              {"weightDirection", toJson(l.weightDirection)},
-              {"weightBias", l.weightBias},
-              {"emission",
-               {{"enabled", l.emission.enabled},
-                {"color", toJson(l.emission.color)},
-                {"strength", toJson(l.emission.strength)},
-                {"gain", l.emission.gain}}},
-              {"absorption", {{"enabled", l.absorption.enabled}, {"opacity", toJson(l.absorption.opacity)}}},
-              {"clipPlanes", planes},
-              {"clipMode", toString(l.clipMode)}}}};
+            {"lao", laoToJson(p.lao)}};
   return j.dump(2) + "\n";
 }
 
@@ -198,57 +292,9 @@ Preset presetFromJsonText(const std::string& text, const std::string& source) {
   }
   if (j.contains("lao")) {
     const json& l = j["lao"];
-    r.onlyKeys(l,
-               {"radius", "offset", "stepFactor", "opacityUnitDistance", "rayFamily", "subdivision",
-                "weightDirection", "weightBias", "emission", "absorption", "clipPlanes", "clipMode"},
-               "lao");
     LAOParameters& q = p.lao;
     p.hasLao = true;
-    if (l.contains("radius")) q.radius = r.number(l["radius"], "lao.radius");
-    if (l.contains("offset")) q.offset = r.number(l["offset"], "lao.offset");
-    if (l.contains("stepFactor")) q.stepFactor = r.number(l["stepFactor"], "lao.stepFactor");
-    if (l.contains("opacityUnitDistance"))
-      q.opacityUnitDistance = r.number(l["opacityUnitDistance"], "lao.opacityUnitDistance");
-    try {
-      if (l.contains("rayFamily")) q.rayFamily = parseRayFamily(r.string(l["rayFamily"], "lao.rayFamily"));
-      if (l.contains("clipMode")) q.clipMode = parseClipMode(r.string(l["clipMode"], "lao.clipMode"));
-    } catch (const Error& e) {
-      throw Error(cat(source, ": lao: ", e.what()));
-    }
-    if (l.contains("subdivision")) {
-      const double s = r.number(l["subdivision"], "lao.subdivision");
-      if (s != std::floor(s)) r.fail("lao.subdivision", cat(s, " is not an integer"));
-      q.subdivision = static_cast<int>(s);
-    }
-    if (l.contains("weightDirection"))
-      q.weightDirection = r.vec3(l["weightDirection"], "lao.weightDirection");
-    if (l.contains("weightBias")) q.weightBias = r.number(l["weightBias"], "lao.weightBias");
-    if (l.contains("emission")) {
-      const json& e = l["emission"];
-      r.onlyKeys(e, {"enabled", "color", "strength", "gain"}, "lao.emission");
-      if (e.contains("enabled")) q.emission.enabled = r.boolean(e["enabled"], "lao.emission.enabled");
-      if (e.contains("color")) q.emission.color = r.color(e["color"], "lao.emission.color");
-      if (e.contains("strength")) q.emission.strength = r.scalar(e["strength"], "lao.emission.strength");
-      if (e.contains("gain")) q.emission.gain = r.number(e["gain"], "lao.emission.gain");
-    }
-    if (l.contains("absorption")) {
-      const json& a = l["absorption"];
-      r.onlyKeys(a, {"enabled", "opacity"}, "lao.absorption");
-      if (a.contains("enabled")) q.absorption.enabled = r.boolean(a["enabled"], "lao.absorption.enabled");
-      if (a.contains("opacity")) q.absorption.opacity = r.scalar(a["opacity"], "lao.absorption.opacity");
-    }
-    if (l.contains("clipPlanes")) {
-      const json& c = l["clipPlanes"];
-      if (!c.is_array()) r.fail("lao.clipPlanes", "expected an array of {origin, normal}");
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        const std::string w = cat("lao.clipPlanes[", i, "]");
-        r.onlyKeys(c[i], {"origin", "normal"}, w);
-        if (!c[i].contains("origin") || !c[i].contains("normal"))
-          r.fail(w, "needs both 'origin' and 'normal'");
-        q.clipPlanes.push_back(
-            {r.vec3(c[i]["origin"], w + ".origin"), r.vec3(c[i]["normal"], w + ".normal")});
-      }
-    }
+    laoFromJson(r, l, q);
     try {
       q.validate();
     } catch (const Error& e) {

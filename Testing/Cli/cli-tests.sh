@@ -27,6 +27,17 @@ check() { # check NAME EXPECTED_STATUS REGEX -- command...
   fi
 }
 
+check1() { # check1 NAME EXPECTED_STATUS REGEX -- command...: as check, and the output is exactly one line
+  local name=$1 lines
+  lines=$("${@:5}" 2>&1 | wc -l)
+  if [ "$lines" -ne 1 ]; then
+    echo "FAIL $name: $lines lines of output, expected one"
+    fail=$((fail + 1))
+  else
+    check "$@"
+  fi
+}
+
 check help 0 "commands:" -- "$lao" --help
 check no-args 2 "usage: lao" -- "$lao"
 check unknown-command 2 "unknown command 'bogus'" -- "$lao" bogus
@@ -84,6 +95,44 @@ check bad-radius 1 "--radius -2: expected a value in" -- "$lao" compute "$tmp/ph
 check wrong-grid-lao 1 "is on another grid" -- sh -c "'$lao' phantom -o '$tmp/ph2.nrrd' --size 24 >/dev/null 2>&1 &&
   '$lao' render '$tmp/ph2.nrrd' --lao '$tmp/light.nrrd' -o '$tmp/x.png'"
 check missing-output-dir 1 "output folder .* does not exist" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/none/x.png"
+# Options on CLI11: ranges in the help, one error line naming the option, the value and what is expected.
+check help-table-range 0 "--radius MM .*\\[0\\.001, 10000\\]" -- "$lao" compute --help
+check help-offset-range 0 "\\[0, 0\\.999 x radius\\] mm" -- "$lao" render --help
+check help-light-lod 0 "--light-lod CONTRAST\\|off +CPU engine only" -- "$lao" compute --help
+check help-progressive 0 "--progressive N +stop after the first N ray directions" -- "$lao" render --help
+check help-progressive-engines 0 "on every engine, --lod full or auto" -- "$lao" render --help
+check help-renderer 0 "needs an X server" -- "$lao" render --help
+check help-phantom 0 "--size N .*\\[16, 1024\\] \\(default 128\\)" -- "$lao" phantom --help
+check1 bad-offset 1 "^lao: error: --offset 20: expected a value in \\[0, 9\\.99\\] mm$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" \
+  --offset 20
+check1 bad-offset-radius 1 "^lao: error: --offset 3: expected a value in \\[0, 1\\.998\\] mm$" -- "$lao" compute "$tmp/ph.nrrd" \
+  -o "$tmp/x.nrrd" --radius 2 --offset 3
+check1 bad-radius-text 1 "^lao: error: --radius 'ten': expected a number$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --radius ten
+check1 bad-rays-level 1 "^lao: error: --rays level 7: expected a value in \\[0, 4\\]$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" \
+  --rays octahedron-vertices:7
+check1 bad-rays-family 1 "^lao: error: --rays 'cube': expected one of tetrahedron-vertices" -- "$lao" compute "$tmp/ph.nrrd" \
+  -o "$tmp/x.nrrd" --rays cube
+check1 bad-clip-normal 1 "^lao: error: --clip '0,0,0,0,0,0': expected a normal of length in" -- "$lao" compute "$tmp/ph.nrrd" \
+  -o "$tmp/x.nrrd" --clip 0,0,0,0,0,0
+check1 bad-clip-mode 1 "^lao: error: --clip-mode 'slab': expected cropped or context$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" \
+  --clip-mode slab
+check1 bad-exposure 1 "^lao: error: --exposure 0: expected a value in \\(0, 100\\]$" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" \
+  --exposure 0
+check1 bad-threads 1 "^lao: error: --threads '2\\.5': expected an integer$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" \
+  --threads 2.5
+check1 bad-view 1 "^lao: error: --view 'top': expected anterior, posterior" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --view top
+check1 given-twice 1 "^lao: error: option --radius given 2 times: expected once$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" \
+  --radius 3 --radius 4
+check1 missing-value 1 "^lao: error: option --radius needs a value MM$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --radius
+check1 vtk-shading 1 "--shading 'phong': --renderer vtk draws lao or none" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" \
+  --renderer vtk --shading phong
+check1 phantom-extra 1 "unexpected argument 'extra'" -- "$lao" phantom -o "$tmp/x.nrrd" extra
+echo '{"lao": {"offset": 20}}' >"$tmp/params.json"
+check1 params-offset 1 "LAOParameters offset \\(mm\\) = 20, expected \\[0, 9\\.99\\]" -- "$lao" compute "$tmp/ph.nrrd" \
+  -o "$tmp/x.nrrd" --params "$tmp/params.json"
+check compute-clip-repeat 0 "wrote" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-c.nrrd" --rays octahedron-vertices:0 --radius 6 \
+  --clip left:0.2 --clip 0,0,0,0,0,1 --clip-mode context --threads 2
+rm -f "$tmp/params.json" "$tmp/light-c.nrrd"
 check no-partial-output 0 "^$" -- sh -c "ls -A '$tmp' | grep -E '^x\\.|tmp-' || true"
 
 echo "$pass passed, $fail failed"

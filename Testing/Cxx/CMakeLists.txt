@@ -9,7 +9,7 @@ add_executable(LAOCoreTests
   RayDirectionTests.cxx
   RendererTests.cxx
 )
-target_link_libraries(LAOCoreTests PRIVATE LAOCore GTest::gtest_main)
+target_link_libraries(LAOCoreTests PRIVATE LAOCore LAOIO GTest::gtest_main)
 
 add_executable(LAOPipelineTests PipelineTests.cxx)
 target_link_libraries(LAOPipelineTests PRIVATE LAOPipeline GTest::gtest_main)

@@ -1,13 +1,26 @@
-// Transfer-function strings (Slicer's vtkMRMLVolumePropertyNode format) and LAOParameters attributes.
+// Transfer-function strings (Slicer's vtkMRMLVolumePropertyNode format), LAOParameters attributes and the
+// field table every LAOParameters operation loops over (ParameterTable.h).
 #include "Error.h"
 #include "LAOParameters.h"
+#include "ParameterTable.h"
 #include "VolumeProperty.h"
 
 #include "TestHelpers.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+// The JSON form lives in LAOIO (Logic/IO/Presets.cxx); its round trip runs where this suite can see it.
+#if __has_include("Presets.h")
+#include "Presets.h"
+#define LAO_TEST_JSON 1
+#endif
 
 using namespace lao;
 
@@ -139,4 +152,250 @@ TEST(VolumeProperty, SlicerAttributesRoundTrip) {
   slicer.erase("scalarOpacity");
   EXPECT_NE(test::errorOf([&] { VolumeProperty::fromAttributes(slicer); }).find("scalarOpacity"),
             std::string::npos);
+}
+
+// ---- The field table -------------------------------------------------------------------------------------
+
+namespace {
+// Each member of LAOParameters changed by hand, independently of the table: a member the table misses is
+// then invisible to operator== and the test naming it fails.
+const std::map<std::string, std::function<void(LAOParameters&)>>& memberChanges() {
+  static const std::map<std::string, std::function<void(LAOParameters&)>> changes = {
+      {"radius", [](LAOParameters& p) { p.radius = 7.0; }},
+      {"offset", [](LAOParameters& p) { p.offset = 0.25; }},
+      {"stepFactor", [](LAOParameters& p) { p.stepFactor = 0.75; }},
+      {"opacityUnitDistance", [](LAOParameters& p) { p.opacityUnitDistance = 1.5; }},
+      {"rayFamily", [](LAOParameters& p) { p.rayFamily = RayFamily::IcosahedronVertices; }},
+      {"subdivision", [](LAOParameters& p) { p.subdivision = 3; }},
+      {"weightDirection",
+       [](LAOParameters& p) {
+         p.weightDirection = {1, 0, 0};
+       }},
+      {"weightBias", [](LAOParameters& p) { p.weightBias = 0.5; }},
+      {"emissionEnabled", [](LAOParameters& p) { p.emission.enabled = !p.emission.enabled; }},
+      {"emissionColor",
+       [](LAOParameters& p) {
+         p.emission.color.points.push_back({900, {0.5, 0.5, 0.5}});
+       }},
+      {"emissionStrength",
+       [](LAOParameters& p) {
+         p.emission.strength.points.push_back({900, 0.5});
+       }},
+      {"emissionGain", [](LAOParameters& p) { p.emission.gain = 2.5; }},
+      {"absorptionEnabled", [](LAOParameters& p) { p.absorption.enabled = !p.absorption.enabled; }},
+      {"absorptionOpacity",
+       [](LAOParameters& p) {
+         p.absorption.opacity.points.push_back({900, 0.5});
+       }},
+      {"clipPlanes",
+       [](LAOParameters& p) {
+         p.clipPlanes.push_back({{0, 0, 0}, {1, 0, 0}});
+       }},
+      {"clipMode", [](LAOParameters& p) { p.clipMode = ClipMode::Context; }},
+  };
+  return changes;
+}
+
+// Valid parameters whose TFs have points, so every field, the enabled flags too, can change alone.
+LAOParameters base() {
+  LAOParameters p;
+  p.emission.color.points = {{100, {1, 0.5, 0}}};
+  p.emission.strength.points = {{100, 0}, {400, 1}};
+  p.absorption.opacity.points = {{-200, 0}, {300, 0.2}};
+  return p;
+}
+
+// A value inside f's range other than the current one, chosen from the table alone (kind and range).
+void setInRange(const ParameterField& f, LAOParameters& p) {
+  const Range r = fieldRange(f, p);
+  const double lo = std::isinf(r.lo) ? -10.0 : r.lo, hi = std::isinf(r.hi) ? lo + 10.0 : r.hi;
+  auto inside = [&](double t) { return lo + t * (hi - lo); };
+  std::visit(
+      Overloaded{
+          [&](FieldRef<double> ref) { ref(p) = inside(ref(p) == inside(0.375) ? 0.625 : 0.375); },
+          [&](FieldRef<int> ref) { ref(p) = ref(p) + 1 <= r.hi ? ref(p) + 1 : ref(p) - 1; },
+          [&](FieldRef<bool> ref) { ref(p) = !ref(p); },
+          [&](const EnumRef& e) { e.set(p, (e.get(p) + 1) % e.count); },
+          [&](FieldRef<glm::dvec3> ref) {
+            ref(p) = {0.36, -0.48, 0.8};
+          },
+          [&](FieldRef<ScalarFunction> ref) {
+            ref(p).points = {{-50, inside(0.25)}, {250.5, inside(0.75)}};
+          },
+          [&](FieldRef<ColorFunction> ref) {
+            ref(p).points = {{-50, glm::dvec3(inside(0.25))}, {250.5, {inside(0.5), inside(0.75), lo}}};
+          },
+          [&](FieldRef<std::vector<ClipPlane>> ref) {
+            ref(p).push_back({{1, -2, 3.5}, {0, 0.6, 0.8}});
+          },
+      },
+      f.slot);
+}
+
+bool onlyFieldDiffers(const LAOParameters& a, const LAOParameters& b, const std::string& key) {
+  for (const ParameterField& f : parameterFields())
+    if (fieldEquals(f, a, b) != (key != f.key)) return false;
+  return true;
+}
+} // namespace
+
+TEST(ParameterTable, ListsEveryFieldOnceWithItsSavedName) {
+  // The saved names of LAOParameters version 1: renaming one breaks MRML scenes and preset files.
+  const std::vector<std::string> expected = {
+      "radius",           "offset",          "stepFactor",        "opacityUnitDistance", "rayFamily",
+      "subdivision",      "weightDirection", "weightBias",        "emissionEnabled",     "emissionColor",
+      "emissionStrength", "emissionGain",    "absorptionEnabled", "absorptionOpacity",   "clipPlanes",
+      "clipMode"};
+  std::vector<std::string> keys;
+  std::set<std::string> json;
+  for (const ParameterField& f : parameterFields()) {
+    keys.push_back(f.key);
+    EXPECT_TRUE(json.insert(f.json).second) << f.json << " is used twice";
+    EXPECT_GT(std::string(f.help).size(), 10u) << f.key << " has no help";
+    EXPECT_EQ(&parameterField(f.key), &f);
+  }
+  EXPECT_EQ(keys, expected);
+  EXPECT_EQ(memberChanges().size(), expected.size());
+  const AttributeMap m = LAOParameters().toAttributes();
+  EXPECT_EQ(m.size(), expected.size() + 1); // + "version"
+  EXPECT_EQ(std::string(parameterField("emissionGain").json), "emission.gain");
+  EXPECT_EQ(std::string(parameterField("radius").cli), "--radius");
+  EXPECT_EQ(rangeText(parameterField("offset")), "[0, 0.999 x radius] mm");
+  EXPECT_EQ(enumChoices(parameterField("clipMode")), "cropped or context");
+  EXPECT_THROW(parameterField("radious"), Error);
+}
+
+TEST(ParameterTable, EqualityDetectsAChangeInEachField) {
+  for (const auto& [key, change] : memberChanges()) {
+    LAOParameters p = base();
+    change(p);
+    EXPECT_FALSE(p == base()) << "operator== misses " << key << ": is it in the field table?";
+    EXPECT_TRUE(onlyFieldDiffers(p, base(), key)) << key << " is not the table entry that compares it";
+  }
+}
+
+TEST(ParameterTable, EachFieldRoundTripsThroughAttributes) {
+  LAOParameters all = base();
+  for (const ParameterField& f : parameterFields()) {
+    LAOParameters p = base();
+    setInRange(f, p);
+    setInRange(f, all);
+    EXPECT_TRUE(onlyFieldDiffers(p, base(), f.key)) << f.key;
+    EXPECT_NO_THROW(p.validate()) << f.key << " = " << formatField(f, p);
+    const LAOParameters q = LAOParameters::fromAttributes(p.toAttributes());
+    EXPECT_TRUE(q == p) << f.key << " = " << formatField(f, p) << " reads back as " << formatField(f, q);
+  }
+  EXPECT_NO_THROW(all.validate());
+  EXPECT_TRUE(LAOParameters::fromAttributes(all.toAttributes()) == all);
+  for (const ParameterField& f : parameterFields())
+    EXPECT_FALSE(fieldEquals(f, all, base())) << f.key << " kept its value";
+}
+
+TEST(ParameterTable, EachFieldRoundTripsThroughJson) {
+#ifdef LAO_TEST_JSON
+  LAOParameters all = base();
+  for (const ParameterField& f : parameterFields()) {
+    Preset p;
+    p.lao = base();
+    setInRange(f, p.lao);
+    setInRange(f, all);
+    const Preset q = presetFromJsonText(presetToJsonText(p), "roundtrip.json");
+    EXPECT_TRUE(q.lao == p.lao) << f.key << " = " << formatField(f, p.lao) << " reads back as "
+                                << formatField(f, q.lao);
+  }
+  Preset p;
+  p.lao = all;
+  EXPECT_TRUE(presetFromJsonText(presetToJsonText(p), "roundtrip.json").lao == all);
+#else
+  GTEST_SKIP()
+      << "Presets.h (LAOIO) is not on this suite's include path: link LAOIO to run the JSON round trip";
+#endif
+}
+
+TEST(ParameterTable, ValidateRefusesEachFieldJustOutsideItsRange) {
+  for (const ParameterField& f : parameterFields()) {
+    std::vector<std::function<void(LAOParameters&)>> breaks;
+    const Range r = fieldRange(f, base());
+    auto below = [&](double v) { return r.loOpen ? v : std::nextafter(v, -INFINITY); };
+    auto above = [&](double v) { return r.hiOpen ? v : std::nextafter(v, INFINITY); };
+    switch (f.kind()) {
+    case FieldKind::Double:
+      if (!std::isinf(r.lo))
+        breaks.push_back([&](LAOParameters& p) { fieldValue<double>(f, p) = below(r.lo); });
+      if (!std::isinf(r.hi))
+        breaks.push_back([&](LAOParameters& p) { fieldValue<double>(f, p) = above(r.hi); });
+      breaks.push_back([&](LAOParameters& p) { fieldValue<double>(f, p) = NAN; });
+      break;
+    case FieldKind::Int:
+      breaks.push_back([&](LAOParameters& p) { fieldValue<int>(f, p) = static_cast<int>(r.lo) - 1; });
+      breaks.push_back([&](LAOParameters& p) { fieldValue<int>(f, p) = static_cast<int>(r.hi) + 1; });
+      break;
+    case FieldKind::Enum:
+      breaks.push_back(
+          [&](LAOParameters& p) { std::get<EnumRef>(f.slot).set(p, std::get<EnumRef>(f.slot).count); });
+      break;
+    case FieldKind::Bool: // on, with the TFs it needs emptied: its rule
+      breaks.push_back([&](LAOParameters& p) {
+        p = LAOParameters();
+        fieldValue<bool>(f, p) = true;
+      });
+      break;
+    case FieldKind::Vec3: // the rule (a direction when weightBias > 0), then the range of its length
+      breaks.push_back([&](LAOParameters& p) {
+        fieldValue<glm::dvec3>(f, p) = glm::dvec3(0.0);
+        p.weightBias = 0.5;
+      });
+      breaks.push_back([&](LAOParameters& p) { fieldValue<glm::dvec3>(f, p) = glm::dvec3(NAN); });
+      break;
+    case FieldKind::ScalarTF:
+      breaks.push_back([&](LAOParameters& p) {
+        fieldValue<ScalarFunction>(f, p).points.push_back({0, below(r.lo)});
+      });
+      breaks.push_back([&](LAOParameters& p) {
+        fieldValue<ScalarFunction>(f, p).points.push_back({900, above(r.hi)});
+      });
+      break;
+    case FieldKind::ColorTF:
+      breaks.push_back([&](LAOParameters& p) {
+        fieldValue<ColorFunction>(f, p).points.push_back({900, {0, below(r.lo), 0}});
+      });
+      breaks.push_back([&](LAOParameters& p) {
+        fieldValue<ColorFunction>(f, p).points.push_back({900, {0, 0, above(r.hi)}});
+      });
+      break;
+    case FieldKind::ClipPlanes:
+      breaks.push_back([&](LAOParameters& p) {
+        fieldValue<std::vector<ClipPlane>>(f, p) = {{{0, 0, 0}, {0, 0, 1}}, {{0, 0, 0}, {0, below(r.lo), 0}}};
+      });
+      break;
+    }
+    ASSERT_FALSE(breaks.empty()) << f.key;
+    for (std::size_t i = 0; i < breaks.size(); ++i) {
+      LAOParameters p = base();
+      breaks[i](p);
+      const std::string err = test::errorOf([&] { p.validate(); });
+      EXPECT_NE(err.find(cat("LAOParameters ", f.key)), std::string::npos)
+          << f.key << " case " << i << ": '" << err << "'";
+      EXPECT_NE(err.find("expected"), std::string::npos) << f.key << " case " << i << ": '" << err << "'";
+    }
+  }
+  // The message carries the value and the range, as for every scalar field.
+  LAOParameters p;
+  p.offset = 9.995;
+  EXPECT_EQ(test::errorOf([&] { p.validate(); }), "LAOParameters offset (mm) = 9.995, expected [0, 9.99]");
+  p = LAOParameters();
+  p.clipPlanes = {{{0, 0, 0}, {0, 0, 1}}, {{0, 0, 0}, {0, 0, 0}}};
+  EXPECT_NE(test::errorOf([&] { p.validate(); }).find("clipPlanes[1] (mm) = normal (0 0 0)"),
+            std::string::npos);
+}
+
+TEST(ParameterTable, RangesHaveOpenAndClosedEnds) {
+  const Range closed{0.01, 4.0}, halfOpen{0.0, 100.0, true, false}, unbounded{1e-9};
+  EXPECT_TRUE(closed.contains(0.01) && closed.contains(4.0) && !closed.contains(4.0000001));
+  EXPECT_FALSE(halfOpen.contains(0.0));
+  EXPECT_TRUE(halfOpen.contains(100.0));
+  EXPECT_FALSE(closed.contains(NAN));
+  EXPECT_EQ(closed.text(), "[0.01, 4]");
+  EXPECT_EQ(halfOpen.text(), "(0, 100]");
+  EXPECT_EQ(unbounded.text(), "[1e-09, inf)");
 }

@@ -21,3 +21,10 @@ if(TARGET LAOVTKRendering)
   target_compile_definitions(lao-bench-vtk PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
   target_link_libraries(lao-bench-vtk PRIVATE LAOVTKRendering LAOPipeline LAOIO)
 endif()
+
+# The viewer's own pipeline: open to first LAO frame, UI latency during LAO, frames per second.
+if(TARGET LAOViewer)
+  add_executable(lao-bench-viewer ViewerBenchmark.cxx)
+  target_compile_definitions(lao-bench-viewer PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+  target_link_libraries(lao-bench-viewer PRIVATE LAOViewer)
+endif()

@@ -1,0 +1,85 @@
+#pragma once
+// How the `lao` commands declare and check their options, on CLI11: the help layout, the validators of the
+// options that are not LAO parameters, the option groups several commands share and the set-up they give.
+// The LAO parameters among them (--radius, --offset, --rays, --clip, --clip-mode) come from the field table
+// (ParameterTable.h): its help describes them and its ranges check them, once the preset and --params are
+// merged, naming the option.
+#include "CliSupport.h"
+#include "ParameterTable.h"
+#include "VolumeIO.h"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lao::cli {
+
+// "usage: lao NAME ARGS [options]", the command's description, then its options by group with their
+// help wrapped under one another.
+class HelpFormatter : public CLI::Formatter {
+public:
+  HelpFormatter(std::string args, std::string about) : args_(std::move(args)), about_(std::move(about)) {}
+  std::string make_help(const CLI::App* app, std::string name, CLI::AppFormatMode mode) const override;
+  std::string make_option(const CLI::Option* opt, bool positional) const override;
+  const std::string& args() const { return args_; } // "<input> -o lao.nrrd"
+
+private:
+  std::string args_, about_;
+};
+
+// A subcommand of `app` with its help layout (args: the synopsis after the name; about: the description).
+CLI::App* addCommand(CLI::App& app, const std::string& name, const std::string& summary,
+                     const std::string& args, const std::string& about);
+// After its options: the help flag (listed last) and what the command runs once parsed (extras refused).
+void setRun(CLI::App& command, std::function<void()> run);
+
+// Validators. A failure reads "VALUE: expected ..."; CLI11 puts the option name in front, and
+// parseErrorLine() makes it the one line "OPTION VALUE: expected ...".
+CLI::Validator numberIn(const Range& r, bool integer = false); // a number (an integer) in r
+CLI::Validator oneOf(std::vector<std::string> names);
+CLI::Validator
+validatorOf(std::function<void(const std::string&)> parse); // parse throws lao::Error "VALUE: ..."
+std::string orList(const std::vector<std::string>& names);  // "a, b or c"
+// --size WxH and --background R,G,B (render): one parser each, for the validator and for the command.
+inline const Range kImageSide{1, 16384}; // pixels, W and H
+glm::ivec2 parseSize(const std::string& s);
+glm::dvec3 parseColor(const std::string& s); // each component in [0, 1]
+// `o` checked by numberIn(r, integer); its help gains the range and the default.
+CLI::Option* ranged(CLI::Option* o, const Range& r, bool integer, const std::string& defaultText);
+
+// The text of a CLI11 parse error as one line naming the option, the bad value and what is expected.
+std::string parseErrorLine(const CLI::ParseError& e);
+// Unknown options and surplus arguments (the commands allow extras so that this, not CLI11, words them).
+void rejectExtras(const CLI::App& command);
+
+// <input> and how it is read (info, compute, render).
+struct InputOptions {
+  std::vector<std::string> inputs;
+  std::string series;
+  bool resample = false;
+  double maxMemoryMB = 4096;
+};
+void addInputOptions(CLI::App& app, InputOptions& o);
+LoadedVolume load(const InputOptions& o); // exactly one input; prints the reader's warnings
+
+// The preset, the LAO parameters given as options, the LOD and the engine (info, compute, render).
+struct LAOOptions {
+  std::string preset = "ct-bone", params, slicerPresets;
+  std::map<std::string, std::string> fields; // table fields set by their own option, by key: "radius" -> "6"
+  std::string rays;                          // FAMILY[:LEVEL]
+  std::vector<std::string> clips;
+  std::string lod, lightLOD = "off", backend = "auto";
+  double budgetMB = 256;
+  int progressive = 0, threads = 0;
+  bool verbose = false;
+  const CLI::Option* budget = nullptr; // whether --budget was given
+};
+void addLAOOptions(CLI::App& app, LAOOptions& o);
+// The preset, --params and the options merged and checked (the field table's ranges, naming the option).
+Setup makeSetup(const LAOOptions& o, const Geometry& g);
+
+} // namespace lao::cli

@@ -1,0 +1,101 @@
+// lao-viewer's own pipeline on a CT (issue benchmark, not a test): the time from opening the folder to the
+// first LAO-shaded frame and to complete light, the UI event latency while LAO computes during a 10 s
+// camera drag (a 10 ms timer's lateness: max and 99th percentile), and frames per second while rotating.
+//   xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" build/Testing/Performance/lao-bench-viewer [--input DIR]
+//     [--size N] [--seconds S]
+#include "ViewerWindow.h"
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <vtkCamera.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+int main(int argc, char** argv) {
+  std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001";
+  int size = 512;
+  double seconds = 10.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--input")
+      input = v;
+    else if (a == "--size")
+      size = std::stoi(v);
+    else if (a == "--seconds")
+      seconds = std::stod(v);
+  }
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  lao::viewer::ViewerWindow w;
+  w.setErrorHandler(
+      [](const QString& line) { std::fprintf(stderr, "error: %s\n", line.toLocal8Bit().data()); });
+  w.centralWidget()->setFixedSize(size, size);
+  w.show();
+  QApplication::processEvents();
+
+  QElapsedTimer clock;
+  clock.start();
+  if (!w.openPath(QString::fromStdString(input))) return 1;
+  const double opened = clock.elapsed() / 1e3;
+  double first = -1.0;
+  while (!w.lightComplete()) {
+    QApplication::processEvents(QEventLoop::AllEvents, 10);
+    if (first < 0.0 && w.lightUpdates() > 0) first = clock.elapsed() / 1e3;
+  }
+  const double complete = clock.elapsed() / 1e3;
+  std::printf("input %s, view %dx%d, auto LOD, CPU engine\n", input.c_str(), size, size);
+  std::printf(
+      "open (read + upload + first flat frame): %.2f s; first LAO-shaded frame %.2f s; complete %.2f s\n",
+      opened, first, complete);
+
+  // Rotating with complete light: frames per second of the still view.
+  auto* window = w.findChild<QVTKOpenGLNativeWidget*>()->renderWindow();
+  vtkRenderer* renderer = window->GetRenderers()->GetFirstRenderer();
+  clock.restart();
+  int frames = 0;
+  while (clock.elapsed() < 3000) {
+    renderer->GetActiveCamera()->Azimuth(3.0);
+    window->Render();
+    ++frames;
+  }
+  std::printf("rotating, light complete: %.2f frames/s\n", frames / (clock.elapsed() / 1e3));
+
+  // A drag while LAO computes: a TF change restarts LAO, then the camera turns on every event-loop pass;
+  // a 10 ms timer measures how late the UI thread serves it.
+  w.setPresetName("ct-soft-tissue");
+  std::vector<double> late;
+  QElapsedTimer tick;
+  tick.start();
+  QTimer timer;
+  QObject::connect(&timer, &QTimer::timeout, [&] {
+    late.push_back(std::max(0.0, tick.nsecsElapsed() / 1e6 - 10.0));
+    tick.restart();
+  });
+  timer.start(10);
+  clock.restart();
+  frames = 0;
+  while (clock.elapsed() < seconds * 1000) {
+    renderer->GetActiveCamera()->Azimuth(1.0);
+    window->Render();
+    ++frames;
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+  }
+  timer.stop();
+  std::sort(late.begin(), late.end());
+  const double p99 = late.empty() ? 0.0 : late[static_cast<std::size_t>(0.99 * (late.size() - 1))];
+  std::printf("drag while LAO computes (%.0f s): %.2f frames/s, UI lateness max %.0f ms, p99 %.0f ms, "
+              "%d light updates shown in all\n",
+              seconds, frames / (clock.elapsed() / 1e3), late.empty() ? 0.0 : late.back(), p99,
+              w.lightUpdates());
+  return 0;
+}
