@@ -1,7 +1,7 @@
 # lao-viewer: Qt5 main window with the LAO 3D view (Logic/VTK) and progressive LAO (Logic/Pipeline).
 find_package(Qt5 QUIET COMPONENTS Widgets)
 find_package(VTK QUIET COMPONENTS GUISupportQt InteractionStyle InteractionWidgets)
-if(NOT Qt5_FOUND OR NOT VTK_FOUND OR NOT TARGET LAOVTKRendering)
+if(NOT Qt5_FOUND OR NOT VTK_FOUND OR NOT TARGET LAOVTKRendering OR NOT TARGET LAOWidgets)
   message(STATUS "LAO: Qt5, VTK's Qt support or the VTK renderer missing: lao-viewer is not built")
   return()
 endif()
@@ -9,7 +9,7 @@ set(CMAKE_AUTOMOC ON)
 # The window as a library too: the viewer tests drive its public slots.
 add_library(LAOViewer STATIC ViewerWindow.cxx LAOWorker.cxx)
 target_include_directories(LAOViewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(LAOViewer PUBLIC LAOVTKRendering LAOPipeline LAOIO Qt5::Widgets VTK::GUISupportQt
+target_link_libraries(LAOViewer PUBLIC LAOWidgets LAOVTKRendering LAOPipeline LAOIO Qt5::Widgets VTK::GUISupportQt
   VTK::InteractionStyle VTK::InteractionWidgets)
 add_executable(lao-viewer main.cxx)
 target_link_libraries(lao-viewer PRIVATE LAOViewer)

@@ -2,10 +2,13 @@
 
 #include "DicomSeriesReader.h"
 #include "Error.h"
+#include "LAOPanel.h"
+#include "ParametersModel.h"
 #include "VolumeIO.h"
 
 #include <QAction>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHeaderView>
@@ -14,6 +17,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
+#include <QScrollArea>
 #include <QShortcut>
 #include <QStatusBar>
 #include <QTableWidget>
@@ -61,6 +65,39 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
   lod.mode = LODMode::Auto;
   lod.settings.budgetBytes = 256u << 20;
   pipeline_.setLOD(lod);
+  model_->setLOD(lod);
+  showInPanel();
+  connectPanel();
+}
+
+void ViewerWindow::showInPanel() {
+  model_->setVolumeProperty(preset_.volumeProperty);
+  model_->setParameters(preset_.lao);
+  panel_->refresh();
+}
+
+// Each committed edit in the panel reaches the pipeline at its invalidation level (Pipeline.h).
+void ViewerWindow::connectPanel() {
+  connect(model_, &widgets::ParametersModel::volumePropertyChanged, this, [this] {
+    preset_.volumeProperty = model_->volumeProperty();
+    if (ct_) pushToPipeline();
+  });
+  connect(model_, &widgets::ParametersModel::parametersChanged, this, [this] {
+    LAOParameters p = model_->parameters();
+    p.clipPlanes = preset_.lao.clipPlanes; // the planes belong to the 3D view's widgets
+    preset_.lao = p;
+    if (ct_) pushToPipeline();
+  });
+  connect(model_, &widgets::ParametersModel::lodChanged, this, [this] {
+    pipeline_.setLOD(model_->lod());
+    pushToPipeline();
+  });
+  connect(model_, &widgets::ParametersModel::engineChanged, this, [this] {
+    pipeline_.setEngine(model_->engine());
+    pushToPipeline();
+  });
+  connect(model_, &widgets::ParametersModel::editRejected, this,
+          [this](const QString& m) { status_->setText(m); });
 }
 
 ViewerWindow::~ViewerWindow() {
@@ -99,6 +136,17 @@ void ViewerWindow::buildUi() {
     connect(sc, &QShortcut::activated, this, [this, v = v] { setView(v); });
   }
   bar->addAction("Reset", this, &ViewerWindow::resetCamera);
+
+  model_ = new widgets::ParametersModel(this);
+  panel_ = new widgets::LAOPanel(model_);
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(panel_);
+  scroll->setWidgetResizable(true);
+  scroll->setMinimumWidth(panel_->minimumSizeHint().width() + 24);
+  auto* dock = new QDockWidget("Transfer functions and LAO", this);
+  dock->setObjectName("panel");
+  dock->setWidget(scroll);
+  addDockWidget(Qt::RightDockWidgetArea, dock);
 
   progress_ = new QProgressBar(this);
   progress_->setFormat("%v of %m directions");
@@ -219,6 +267,13 @@ bool ViewerWindow::openPath(const QString& path) {
       laoVolume_.volume()->GetBounds(b);
       c->GetImplicitPlaneRepresentation()->PlaceWidget(b);
     }
+    const HURange r = scalarRange(*ct_);
+    std::vector<double> counts(256, 0.0); // the HU histogram behind the TF editors
+    const double width = std::max(1, r.hi - r.lo);
+    for (std::int16_t v : ct_->voxels)
+      counts[std::min<std::size_t>(255, static_cast<std::size_t>((v - r.lo) / width * 256.0))] += 1.0;
+    panel_->setRange(r.lo, r.hi);
+    panel_->setHistogram(counts, r.lo, r.hi);
     pushToPipeline();
     setView(ViewPreset::Anterior);
     status_->setText(
@@ -237,6 +292,7 @@ bool ViewerWindow::setPresetName(const QString& nameOrPath) {
     p.lao.clipMode = preset_.lao.clipMode;
     preset_ = p;
     presets_->setCurrentText(nameOrPath);
+    showInPanel();
     if (ct_) pushToPipeline();
     return true;
   } catch (const Error& e) {
@@ -249,6 +305,7 @@ void ViewerWindow::setParameters(const LAOParameters& p) {
   try {
     p.validate();
     preset_.lao = p;
+    showInPanel();
     if (ct_) pushToPipeline();
   } catch (const Error& e) {
     reportError(QString::fromStdString(e.what()));
@@ -362,6 +419,7 @@ bool ViewerWindow::loadParameters(const QString& path) {
         path.endsWith(".vp") ? readSlicerVp(path.toStdString()) : readPresetJson(path.toStdString());
     if (p.hasVolumeProperty) preset_.volumeProperty = p.volumeProperty;
     if (p.hasLao) preset_.lao = p.lao;
+    showInPanel();
     if (ct_) pushToPipeline();
     return true;
   } catch (const Error& e) {
@@ -386,6 +444,7 @@ void ViewerWindow::setClipPlaneEnabled(int index, bool on) {
 
 void ViewerWindow::setClipMode(ClipMode mode) {
   preset_.lao.clipMode = mode;
+  showInPanel();
   if (ct_) pushToPipeline();
 }
 

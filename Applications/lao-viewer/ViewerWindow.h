@@ -20,6 +20,10 @@ class QComboBox;
 class QLabel;
 class QProgressBar;
 class QVTKOpenGLNativeWidget;
+namespace lao::widgets {
+class LAOPanel;
+class ParametersModel;
+} // namespace lao::widgets
 class vtkGenericOpenGLRenderWindow;
 class vtkImplicitPlaneWidget2;
 class vtkRenderer;
@@ -40,8 +44,9 @@ public:
   std::shared_ptr<const Volume> volume() const { return ct_; }
   const Preset& preset() const { return preset_; }
   Pipeline& pipeline() { return pipeline_; }
-  QImage grabView();                                 // the 3D view as rendered now
-  int lightUpdates() const { return lightUpdates_; } // light snapshots shown so far
+  QImage grabView();                                         // the 3D view as rendered now
+  int lightUpdates() const { return lightUpdates_; }         // light snapshots shown so far
+  widgets::ParametersModel* model() const { return model_; } // what the panel edits
 
 public slots:
   bool openPath(const QString& path); // DICOM folder (series chooser when several) or volume file
@@ -68,6 +73,8 @@ private:
   void buildMenus();
   void reportError(const QString& line);
   void pushToPipeline(); // the preset's TFs, LAO parameters and clip planes
+  void showInPanel();    // the preset, LOD and engine in the panel (the model's owner setters: no signals)
+  void connectPanel();
   void updateClipPlanesFromWidgets(bool commit);
   void render();
 
@@ -81,6 +88,8 @@ private:
   vtkSmartPointer<vtkRenderer> renderer_;
   std::array<vtkSmartPointer<vtkImplicitPlaneWidget2>, kClipPlanes> clip_;
   std::array<bool, kClipPlanes> clipOn_{};
+  widgets::ParametersModel* model_ = nullptr;
+  widgets::LAOPanel* panel_ = nullptr;
   QComboBox* presets_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QLabel* status_ = nullptr;

@@ -7,10 +7,9 @@ namespace lao {
 
 using namespace multires;
 
-void adaptiveSamples(const PackedVolume& pv, const glm::vec3& o, const glm::vec3& dir, float t0, float t1,
-                     float delta, std::vector<AdaptiveSample>* out) {
+void adaptiveSamples(const PackedVolume& pv, const glm::vec3& o, const glm::vec3& dir, float t0, float delta,
+                     int M, std::vector<AdaptiveSample>* out) {
   out->clear();
-  const int M = std::max(1, static_cast<int>(std::lround((t1 - t0) / delta)));
   const glm::ivec3 nb = pv.pyramid().blockCounts();
   int m = 0, entry = -1, stride = 1; // entry: first grid index past the current block
   float prevT = t0;

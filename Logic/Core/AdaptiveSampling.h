@@ -15,10 +15,10 @@ struct AdaptiveSample {
   float after;  // half the step to the next sample (0 for the last): Delta_i / 2
 };
 
-// Samples from t0 to t1 (both on the grid, t1 = t0 + M * Delta exactly hit) of the ray o + t * dir, where
-// o and dir are in voxel index units per mm (dirIndex = index-space change per mm). Extents s_i =
-// before + after sum to t1 - t0.
+// Samples of the base grid t_m = t0 + m * delta, m = 0..steps (LAOSetup's a, Delta and M), of the ray
+// o + t * dir, where o and dir are in voxel index units per mm (dirIndex = index-space change per mm).
+// Extents s_i = before + after sum to steps * delta.
 void adaptiveSamples(const PackedVolume& pv, const glm::vec3& o, const glm::vec3& dirIndex, float t0,
-                     float t1, float delta, std::vector<AdaptiveSample>* out);
+                     float delta, int steps, std::vector<AdaptiveSample>* out);
 
 } // namespace lao

@@ -32,6 +32,11 @@ static_assert(kBlockSize >> (kLevels - 1) == 1, "the last level is a single samp
 constexpr int samplesPerEdge(int level) {
   return kBlockSize >> level;
 }
+// Distance in voxels between a level's samples; an empty block that is not stored (kEmptyLevel) stands for
+// one constant, as the last level.
+constexpr float sampleSpacing(int level) {
+  return static_cast<float>(kBlockSize) / samplesPerEdge(level == kEmptyLevel ? kLevels - 1 : level);
+}
 } // namespace multires
 
 class BlockPyramid {

@@ -13,6 +13,7 @@ add_library(LAOCore STATIC
   ParameterTable.cxx
   LAOReference.cxx
   LAOReferenceRows.cxx
+  LAOSetup.cxx
   LargeBuffer.cxx
   LODSelection.cxx
   PackedLAO.cxx

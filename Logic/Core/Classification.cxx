@@ -1,5 +1,7 @@
 #include "Classification.h"
 
+#include "BlockPyramid.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,6 +11,13 @@ HURange scalarRange(const Volume& v) {
   if (v.voxels.empty()) throw Error("scalarRange: the volume has no voxels");
   const auto mm = std::minmax_element(v.voxels.begin(), v.voxels.end());
   return {*mm.first, *mm.second};
+}
+
+HURange scalarRange(const BlockPyramid& py) {
+  int lo = 32767, hi = -32768;
+  for (int b = 0; b < py.blockCount(); ++b)
+    lo = std::min<int>(lo, py.minimum(b)), hi = std::max<int>(hi, py.maximum(b));
+  return {lo, hi};
 }
 
 double opacityUnitDistance(const LAOParameters& p, const Geometry& g) {
@@ -41,6 +50,12 @@ std::vector<glm::vec4> laoClipPlanesInIndexSpace(const LAOParameters& p, const G
   return out;
 }
 
+bool removedByClip(const std::vector<glm::vec4>& planes, const glm::vec3& ijk) {
+  for (const glm::vec4& c : planes)
+    if (glm::dot(glm::vec3(c), ijk) + c.w < 0.0f) return true;
+  return false;
+}
+
 glm::vec3 projectToKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk) {
   glm::vec3 p = ijk;
   for (int pass = 0; pass < 3; ++pass)
@@ -58,35 +73,6 @@ bool nearKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk, float 
     if (glm::dot(n, ijk) + c.w + reach * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) < 0.0f) return false;
   }
   return true;
-}
-
-void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi, std::vector<float>* tau,
-                    std::vector<glm::vec3>* emission) {
-  tau->clear();
-  emission->clear();
-  for (int h = lo; h <= hi + 1; ++h) {
-    const double a = laoOpacity(vp, p, std::min(h, hi));
-    tau->push_back(static_cast<float>(-std::log(std::max(1e-12, 1.0 - a))));
-    glm::dvec3 c;
-    const double s = emissionStrength(p, std::min(h, hi), &c);
-    emission->push_back(glm::vec3(c * s));
-  }
-}
-
-LookupTable<LAOSample> makeLAOTable(const VolumeProperty& vp, const LAOParameters& p, HURange r, double step,
-                                    double unitDistance) {
-  LookupTable<LAOSample> t;
-  t.lo = r.lo;
-  t.values.resize(static_cast<std::size_t>(r.hi - r.lo + 1));
-  const double exponent = step / (2.0 * unitDistance);
-  for (int hu = r.lo; hu <= r.hi; ++hu) {
-    glm::dvec3 color;
-    const double s = emissionStrength(p, hu, &color);
-    LAOSample& e = t.values[hu - r.lo];
-    e.halfT = static_cast<float>(std::pow(1.0 - laoOpacity(vp, p, hu), exponent));
-    e.emission = glm::vec3(color * s);
-  }
-  return t;
 }
 
 LookupTable<RenderSample> makeRenderTable(const VolumeProperty& vp, const LAOParameters& p, HURange r) {

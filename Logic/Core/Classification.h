@@ -1,5 +1,6 @@
 #pragma once
-// Per-HU tables sampled once per TF change, shared by the CPU LAO pass and the CPU renderer.
+// Per-HU classification shared by the LAO passes (their tables: LAOSetup.h) and the renderers (their table
+// here), the HU ranges the tables cover, and the clip planes in index space.
 #include "LAOParameters.h"
 #include "TransferFunction.h"
 #include "Volume.h"
@@ -11,13 +12,7 @@
 
 namespace lao {
 
-// What the LAO pass needs per HU: transmittance over half a step and the emission c_E (Eq. 6, 8).
-struct LAOSample {
-  float halfT = 1.0f;       // (1 - alpha)^(Delta / (2 Delta_0)), alpha from the absorption TF if enabled
-  glm::vec3 emission{0.0f}; // c_E = gain * strength * color
-  LAOSample operator*(float f) const { return {halfT * f, emission * f}; }
-  LAOSample operator+(const LAOSample& o) const { return {halfT + o.halfT, emission + o.emission}; }
-};
+class BlockPyramid;
 
 // What the renderer needs per HU: color, opacity (per Delta_0) and emission.
 struct RenderSample {
@@ -33,25 +28,24 @@ struct HURange {
   int lo = 0;
   int hi = 0;
 };
+// Every HU a pass can read: the voxels' [min, max], or the pyramid's (the union of its blocks' [min, max],
+// which bounds the atlas, the block values and the interblock blend of the packed layout).
 HURange scalarRange(const Volume& v);
+HURange scalarRange(const BlockPyramid& pyramid);
 
 // Delta_0: the length the TF opacities refer to (LAOParameters::opacityUnitDistance, 0 = min spacing).
 double opacityUnitDistance(const LAOParameters& p, const Geometry& g);
 
-LookupTable<LAOSample> makeLAOTable(const VolumeProperty& vp, const LAOParameters& p, HURange r, double step,
-                                    double unitDistance);
 LookupTable<RenderSample> makeRenderTable(const VolumeProperty& vp, const LAOParameters& p, HURange r);
-
-// Per HU from lo to hi plus one spare entry: optical depth -ln(1 - alpha) per Delta_0 of the LAO opacity,
-// and c_E. The packed LAO passes (CPU exact, GL) step by variable extents, so they need depth, not halfT.
-void laoDepthTables(const VolumeProperty& vp, const LAOParameters& p, int lo, int hi, std::vector<float>* tau,
-                    std::vector<glm::vec3>* emission);
 
 // Clip planes of a cropped-mode LAO pass in index space: keep dot(xyz, ijk) + w >= 0 (none in context mode).
 std::vector<glm::vec4> laoClipPlanesInIndexSpace(const LAOParameters& p, const Geometry& g);
 
+// Whether a point lies outside some kept half-space of those planes (removed).
+bool removedByClip(const std::vector<glm::vec4>& planes, const glm::vec3& ijk);
 // Where a point removed by those planes takes its light: its projection onto the kept region (alternating
-// projections for several planes), so light stays continuous across a cut face.
+// projections for several planes), so light stays continuous across a cut face. The GPU's copies of these
+// three are Resources/Shaders/clip_planes.glsl, fed the same planes (GLTests holds them together).
 glm::vec3 projectToKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk);
 // Whether the box of half-width `reach` (index units) around a point meets every kept half-space.
 bool nearKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk, float reach);

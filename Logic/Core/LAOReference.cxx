@@ -1,7 +1,6 @@
 #include "LAOReference.h"
 
 #include "Parallel.h"
-#include "RayDirections.h"
 #include "Sampling.h"
 
 #include <algorithm>
@@ -63,50 +62,32 @@ const Volume& checkedVolume(const Volume& ct) {
 }
 } // namespace
 
-LAOReference::LAOReference(const Geometry& g, HURange range, const VolumeProperty& vp, const LAOParameters& p)
-    : geometry_(checkedGrid(g)), params_(p) {
-  vp.validate();
-  p.validate();
-  dirs_ = rayDirections(p.rayFamily, p.subdivision);
-  weights_ = directionalWeights(dirs_, p.weightDirection, p.weightBias);
-
-  // Base step from the finest spacing; M samples with equal steps so that sum l_i = 1 exactly.
-  const glm::dvec3& sp = g.spacing;
-  const double length = p.radius - p.offset;
-  const double target = p.stepFactor * std::min({sp.x, sp.y, sp.z});
-  samples_ = std::max(2, static_cast<int>(std::ceil(length / target - 1e-9)) + 1);
-  step_ = length / (samples_ - 1);
-
-  huLo_ = range.lo;
-  const LookupTable<LAOSample> table = makeLAOTable(vp, p, range, step_, opacityUnitDistance(p, g));
-  for (const LAOSample& e : table.values) {
-    halfT_.push_back(e.halfT);
-    emission_.push_back(e.emission);
-    emissionOn_ = emissionOn_ || e.emission != glm::vec3(0.0f);
-  }
-  halfT_.push_back(halfT_.back()); // spare entry: interpolation at the top HU reads one past it
-  emission_.push_back(emission_.back());
-  for (const glm::vec3& e : emission_)
+LAOReference::LAOReference(LAOSetup setup) : setup_(std::move(setup)) {
+  checkedGrid(setup_.geometry);
+  for (const glm::vec3& e : setup_.emission)
     for (int c = 0; c < 3; ++c) emissionPlanar_[c].push_back(e[c]);
-
-  vp_ = vp;
-  clipIndex_ = laoClipPlanesInIndexSpace(p, g);
 }
 
 LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
-    : LAOReference(checkedVolume(ct).geometry, scalarRange(checkedVolume(ct)), vp, p) {
+    : LAOReference(LAOSetup(checkedVolume(ct).geometry, scalarRange(ct), vp, p)) {
   ct_ = &ct;
+  vp_ = vp;
   padded_ = PaddedField(ct);
   light_ = LightVolume(ct.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
 }
 
-LAOReference::LAOReference(PaddedField field, const VolumeProperty& vp, const LAOParameters& p,
-                           std::vector<Run> points)
-    : LAOReference(field.geometry(), field.range(), vp, p) { // results go to pointLight_
+LAOReference::LAOReference(PaddedField field, const LAOSetup& setup, std::vector<Run> points)
+    : LAOReference(setup) { // results go to pointLight_
+  if (!field.geometry().sameGrid(setup_.geometry) || field.range().lo != setup_.range.lo ||
+      field.range().hi != setup_.range.hi)
+    throw Error(cat("LAO point mode: field of HU [", field.range().lo, ", ", field.range().hi,
+                    "] on its own grid, expected the setup's grid and HU [", setup_.range.lo, ", ",
+                    setup_.range.hi, "]"));
   padded_ = std::move(field);
   pointMode_ = true;
   // Points removed by a clip plane take the light of their projection onto the cut (single-point runs);
   // the others keep their rows. Offsets follow the caller's point order.
+  const std::vector<glm::vec4>& clip = setup_.clipIndex;
   runs_.clear();
   activeCount_ = 0;
   for (const Run& r : points) {
@@ -114,16 +95,15 @@ LAOReference::LAOReference(PaddedField field, const VolumeProperty& vp, const LA
       throw Error(cat("LAO point run of ", r.count, " points, stride ", r.stride));
     for (int i = 0; i < r.count;) {
       const glm::vec3 pt = r.start + glm::vec3(static_cast<float>(i * r.stride), 0.0f, 0.0f);
-      if (!clipIndex_.empty() && voxelClipped(pt)) {
-        runs_.push_back({projectToKept(pt), 1, r.stride, activeCount_});
+      if (removedByClip(clip, pt)) {
+        runs_.push_back({projectToKept(clip, pt), 1, r.stride, activeCount_});
         ++activeCount_;
         ++i;
         continue;
       }
       int e = i + 1;
       while (e < r.count &&
-             (clipIndex_.empty() ||
-              !voxelClipped(r.start + glm::vec3(static_cast<float>(e * r.stride), 0.0f, 0.0f))))
+             !removedByClip(clip, r.start + glm::vec3(static_cast<float>(e * r.stride), 0.0f, 0.0f)))
         ++e;
       runs_.push_back({pt, e - i, r.stride, activeCount_});
       activeCount_ += static_cast<std::size_t>(e - i);
@@ -133,25 +113,16 @@ LAOReference::LAOReference(PaddedField field, const VolumeProperty& vp, const LA
   assignLarge(pointLight_, activeCount_, glm::vec3(0.0f));
 }
 
-glm::vec3 LAOReference::projectToKept(const glm::vec3& ijk) const {
-  return lao::projectToKept(clipIndex_, ijk);
-}
-
-bool LAOReference::nearKept(const glm::vec3& ijk, float reach) const {
-  return lao::nearKept(clipIndex_, ijk, reach);
-}
-
-bool LAOReference::voxelClipped(const glm::vec3& ijk) const {
-  for (const glm::vec4& c : clipIndex_)
-    if (glm::dot(glm::vec3(c), ijk) + c.w < 0.0f) return true;
-  return false;
+LAOReference::Ray LAOReference::rayFor(int k) const {
+  const glm::dvec3 s = setup_.indexDirection(k);
+  return {glm::vec3(s * setup_.offset), glm::vec3(s * setup_.step), setup_.lightPerStep()};
 }
 
 // Samples 0..n-1 of a ray lie inside the volume and the kept half-spaces; the region is convex and holds
 // the voxel itself, so once a ray leaves it, it never comes back.
 int LAOReference::insideCount(const Ray& ray, const glm::vec3& q) const {
-  const glm::ivec3 d = geometry_.dims;
-  float mMax = static_cast<float>(samples_ - 1);
+  const glm::ivec3 d = setup_.geometry.dims;
+  float mMax = static_cast<float>(setup_.steps);
   for (int a = 0; a < 3; ++a) {
     if (q[a] < 0.0f || q[a] > static_cast<float>(d[a] - 1)) return 0; // the first sample is already outside
     const float v = ray.step[a];
@@ -159,10 +130,8 @@ int LAOReference::insideCount(const Ray& ray, const glm::vec3& q) const {
       mMax = std::min(mMax, (static_cast<float>(d[a] - 1) - q[a]) / v);
     else if (v < 0.0f)
       mMax = std::min(mMax, -q[a] / v);
-    else if (q[a] < 0.0f || q[a] > static_cast<float>(d[a] - 1))
-      return 0;
   }
-  for (const glm::vec4& c : clipIndex_) {
+  for (const glm::vec4& c : setup_.clipIndex) {
     const float at0 = glm::dot(glm::vec3(c), q) + c.w, dn = glm::dot(glm::vec3(c), ray.step);
     if (dn < 0.0f)
       mMax = std::min(mMax, -at0 / dn);
@@ -179,13 +148,13 @@ int LAOReference::insideCount(const Ray& ray, const glm::vec3& q) const {
 template <bool Emission>
 glm::vec3 LAOReference::trace(const Ray& ray, const glm::vec3& start, long* samples) const {
   const glm::vec3 q = start + ray.firstOffset;
-  const int n = insideCount(ray, q), M = samples_;
-  const glm::ivec3 d = geometry_.dims;
+  const int n = insideCount(ray, q), M = setup_.samplesPerRay();
+  const glm::ivec3 d = setup_.geometry.dims;
   const std::size_t sy = static_cast<std::size_t>(d.x) + 2, sz = sy * (static_cast<std::size_t>(d.y) + 2);
   const std::int16_t* vox = padded_.data() + padded_.index(0, 0, 0);
-  const float* halfT = halfT_.data();
-  const glm::vec3* emis = emission_.data();
-  const float lo = static_cast<float>(huLo_), l = ray.lInner;
+  const float* halfT = setup_.halfT.data();
+  const glm::vec3* emis = setup_.emission.data();
+  const float lo = static_cast<float>(setup_.range.lo), l = ray.lInner;
   float T = 1.0f, ambient = 0.0f, lsum = 0.0f;
   glm::vec3 emission(0.0f);
   glm::vec3 p = q;
@@ -221,36 +190,27 @@ glm::vec3 LAOReference::trace(const Ray& ray, const glm::vec3& start, long* samp
 }
 
 glm::vec3 LAOReference::trace(const Ray& ray, const glm::vec3& start, long* samples) const {
-  return emissionOn_ ? trace<true>(ray, start, samples) : trace<false>(ray, start, samples);
+  return setup_.emissive ? trace<true>(ray, start, samples) : trace<false>(ray, start, samples);
 }
 
 glm::vec3 LAOReference::directionalLight(const glm::ivec3& v, int k) const {
   if (k < 0 || k >= directionCount())
     throw Error(cat("LAO direction ", k, ": expected 0 to ", directionCount() - 1));
-  const Geometry& g = geometry_;
-  const glm::dvec3 stepIdx = g.physicalToIndexVector(dirs_[k]);
-  const Ray ray{glm::vec3(stepIdx * params_.offset), glm::vec3(stepIdx * step_),
-                static_cast<float>(step_ / (params_.radius - params_.offset))};
   long n = 0;
-  return trace(ray, glm::vec3(v), &n);
+  return trace(rayFor(k), glm::vec3(v), &n);
 }
 
 glm::vec3 LAOReference::incidentLight(const glm::ivec3& v) const {
   glm::dvec3 sum(0.0);
-  for (int k = 0; k < directionCount(); ++k) sum += weights_[k] * glm::dvec3(directionalLight(v, k));
+  for (int k = 0; k < directionCount(); ++k) sum += setup_.weights[k] * glm::dvec3(directionalLight(v, k));
   return glm::vec3(sum / static_cast<double>(directionCount()));
 }
 
 bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   n = std::clamp(n, 0, directionCount() - done_);
   if (n == 0) return true;
-  const Geometry& g = geometry_;
-  const double inv = 1.0 / (params_.radius - params_.offset);
   std::vector<Ray> rays;
-  for (int q = 0; q < n; ++q) {
-    const glm::dvec3 s = g.physicalToIndexVector(dirs_[done_ + q]);
-    rays.push_back({glm::vec3(s * params_.offset), glm::vec3(s * step_), static_cast<float>(step_ * inv)});
-  }
+  for (int q = 0; q < n; ++q) rays.push_back(rayFor(done_ + q));
   // After n more steps from k0: A = (k0 A^{k0} + sum_q w_q A_q) / (k0 + n).
   const int k0 = done_, k1 = done_ + n;
   const float keep = static_cast<float>(k0) / k1;
@@ -259,7 +219,7 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   if (!pointMode_ && activeFor_ != static_cast<int>(opt.skipEmpty))
     throw Error("LAO: skipEmpty changed between addDirections calls; start a new LAOReference instead");
   std::vector<float> w(static_cast<std::size_t>(n));
-  for (int q = 0; q < n; ++q) w[q] = static_cast<float>(weights_[k0 + q]);
+  for (int q = 0; q < n; ++q) w[q] = static_cast<float>(setup_.weights[k0 + q]);
 
   // The new directions land in a compact buffer over the active voxels, committed only at the end.
   // Kept between calls: progressive callers add one direction at a time, and a fresh buffer would cost its

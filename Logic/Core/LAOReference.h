@@ -4,6 +4,7 @@
 // double-precision setup, float accumulation, no approximations beyond the stated discretisation.
 #include "Classification.h"
 #include "LAOParameters.h"
+#include "LAOSetup.h"
 #include "Volume.h"
 #include "VolumeProperty.h"
 
@@ -65,12 +66,13 @@ public:
   // The volume must outlive this object. Throws lao::Error for invalid parameters or volumes < 2 voxels wide.
   LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p);
 
-  int directionCount() const { return static_cast<int>(dirs_.size()); }
+  int directionCount() const { return static_cast<int>(setup_.dirs.size()); }
   int directionsDone() const { return done_; }
-  const std::vector<glm::dvec3>& directions() const { return dirs_; }
-  const std::vector<double>& weights() const { return weights_; }
-  int samplesPerRay() const { return samples_; }
-  double step() const { return step_; } // Delta, mm
+  const LAOSetup& setup() const { return setup_; }
+  const std::vector<glm::dvec3>& directions() const { return setup_.dirs; }
+  const std::vector<double>& weights() const { return setup_.weights; }
+  int samplesPerRay() const { return setup_.samplesPerRay(); } // M + 1
+  double step() const { return setup_.step; }                  // Delta, mm
 
   // Eq. 9: adds the next n directions (A^k = (1/k) w_k A_k + (1 - 1/k) A^{k-1}). Returns false when
   // cancelled, leaving the result at the previous count.
@@ -85,13 +87,14 @@ public:
   glm::vec3 incidentLight(const glm::ivec3& voxel) const;
 
 private:
-  LAOReference(const Geometry& g, HURange range, const VolumeProperty& vp, const LAOParameters& p);
-  // One ray direction in index space, sampled M times from t = a to t = R.
+  explicit LAOReference(LAOSetup setup);
+  // One ray direction in index space, sampled M + 1 times from t = a to t = R.
   struct Ray {
     glm::vec3 firstOffset; // index-space offset of the first sample (t = a) from the voxel
     glm::vec3 step;        // index-space step Delta
-    float lInner;          // l_i = s_i / (R - a) for 1 < i < M (Sec. 4.2); the end samples get half
+    float lInner;          // l_i = s_i / (R - a) of the interior samples (Sec. 4.2); the end samples get half
   };
+  Ray rayFor(int direction) const;
   glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
   template <bool Emission> glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
   int insideCount(const Ray& ray, const glm::vec3& q) const;
@@ -107,14 +110,11 @@ public:
     std::size_t offset;
     std::size_t target = 0; // voxel mode: light-volume index of the first point
   };
-  // Where a point removed by the clip planes takes its light: its projection onto the kept region, so
-  // the light is continuous across a cut face (texels on the removed side are interpolated into it).
-  glm::vec3 projectToKept(const glm::vec3& ijk) const;
-  // Removed, but within `reach` voxels (per axis) of the kept region.
-  bool nearKept(const glm::vec3& ijk, float reach) const;
   // LAO at the given points only, on `field` (e.g. the packed volume reconstructed on the CT grid where
-  // the rays read it): the multiresolution fast path. Results in pointLight(), in run order.
-  LAOReference(PaddedField field, const VolumeProperty& vp, const LAOParameters& p, std::vector<Run> points);
+  // the rays read it; its grid and range must be the setup's): the multiresolution fast path. Points
+  // removed by the clip planes take the light of their projection onto the kept region (projectToKept),
+  // so the light is continuous across a cut face. Results in pointLight(), in run order.
+  LAOReference(PaddedField field, const LAOSetup& setup, std::vector<Run> points);
   const std::vector<glm::vec3>& pointLight() const { return pointLight_; }
 
 public:
@@ -127,26 +127,15 @@ private:
   template <bool Emission, int Stride>
   void traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                     long* samples, RowScratch& s) const;
-  bool voxelClipped(const glm::vec3& ijk) const;
 
-  const Volume* ct_ = nullptr; // reference mode: the input (for the visibility mask)
-  Geometry geometry_;
-  LAOParameters params_;
-  std::vector<glm::dvec3> dirs_;
-  std::vector<double> weights_;
-  std::vector<float> halfT_;             // per HU from huLo_: transmittance over half a step (Eq. 6)
-  std::vector<glm::vec3> emission_;      // per HU: c_E (Eq. 8)
-  std::vector<float> emissionPlanar_[3]; // the same per channel (the row kernel)
-  bool emissionOn_ = false;
-  PaddedField padded_;    // the field every sample reads
-  std::vector<Run> runs_; // the voxels the pass computes (visible and not clipped)
+  const Volume* ct_ = nullptr;           // reference mode: the input (for the visibility mask)
+  LAOSetup setup_;                       // grid, M, Delta, directions, tables (halfT, c_E) and clip planes
+  std::vector<float> emissionPlanar_[3]; // setup_.emission per channel (the row kernel)
+  PaddedField padded_;                   // the field every sample reads
+  std::vector<Run> runs_;                // the voxels the pass computes (visible and not clipped)
   std::size_t activeCount_ = 0;
   int activeFor_ = -1; // skipEmpty value runs_ were built for
-  VolumeProperty vp_;
-  int huLo_ = 0;
-  std::vector<glm::vec4> clipIndex_; // clip planes in index space: keep dot(xyz, ijk) + w >= 0
-  double step_ = 0.0;
-  int samples_ = 0;
+  VolumeProperty vp_;  // reference mode: for the visibility mask
   int done_ = 0;
   LightVolume light_;
   bool pointMode_ = false;

@@ -136,19 +136,26 @@ inline void sampleRow(const std::int16_t* r00, const std::int16_t* r10, const st
 
 // AVX2 + FMA where the CPU has them (chosen at load time), plain x86-64 otherwise. Stride: the points'
 // spacing when known at compile time (1: CT rows and 16^3 blocks, 2: 8^3 blocks and light-LOD grids), or 0.
+// ThreadSanitizer instruments the clones' load-time resolver, which runs before its runtime exists (a crash
+// at start-up): TSan builds take the default clone only.
+#if defined(__SANITIZE_THREAD__)
+#define LAO_ROW_KERNEL_CLONES
+#else
+#define LAO_ROW_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
 template <bool Emission, int Stride>
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void
-LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
-                           long* samples, RowScratch& s) const {
+LAO_ROW_KERNEL_CLONES void LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights,
+                                                      int nRays, glm::vec3* out, long* samples,
+                                                      RowScratch& s) const {
   const int i0 = 0, i1 = run.count, st = Stride ? Stride : run.stride;
-  const glm::ivec3 d = geometry_.dims;
+  const glm::ivec3 d = setup_.geometry.dims;
   const std::size_t px = static_cast<std::size_t>(d.x) + 2, py = static_cast<std::size_t>(d.y) + 2;
   const std::int16_t* vox = padded_.data();
-  const float* halfT = halfT_.data();
+  const float* halfT = setup_.halfT.data();
   const float* emis[3] = {emissionPlanar_[0].data(), emissionPlanar_[1].data(), emissionPlanar_[2].data()};
-  const float lo = static_cast<float>(huLo_);
-  const float tMax = static_cast<float>(halfT_.size() - 2) + 0.5f; // the spare entry is read at the top
-  const int M = samples_;
+  const float lo = static_cast<float>(setup_.range.lo);
+  const float tMax = static_cast<float>(setup_.halfT.size() - 2) + 0.5f; // the spare entry is read at the top
+  const int M = setup_.samplesPerRay();
   float* __restrict T = s.T.data(); // the scratch rows alias nothing the loop reads
   float* __restrict amb = s.ambient.data();
   float *__restrict eR = s.emission[0].data(), *__restrict eG = s.emission[1].data(),
@@ -211,8 +218,8 @@ LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights
 // insideCount() at the points q0 + (i * stride, 0, 0) of a row, i < count, with the same float expressions
 // (so the same counts): the y and z bounds are the row's, only x and the clip planes vary along it.
 void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride, int count, int* out) const {
-  const glm::ivec3 d = geometry_.dims;
-  float mYZ = static_cast<float>(samples_ - 1);
+  const glm::ivec3 d = setup_.geometry.dims;
+  float mYZ = static_cast<float>(setup_.steps);
   for (int a = 1; a < 3; ++a) {
     const float q = q0[a], v = ray.step[a];
     if (q < 0.0f || q > static_cast<float>(d[a] - 1)) return void(std::fill_n(out, count, 0));
@@ -222,7 +229,7 @@ void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride,
       mYZ = std::min(mYZ, -q / v);
   }
   const float vx = ray.step.x, last = static_cast<float>(d.x - 1);
-  if (clipIndex_.empty()) { // the loop below without planes, branch-free per sign of vx (vectorises)
+  if (setup_.clipIndex.empty()) { // the loop below without planes, branch-free per sign of vx (vectorises)
     auto counts = [&](auto xLimit) {
       for (int i = 0; i < count; ++i) {
         const float x = q0.x + static_cast<float>(i * stride), l = xLimit(x), m = l < mYZ ? l : mYZ;
@@ -246,7 +253,7 @@ void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride,
       mMax = std::min(mMax, (last - q.x) / vx);
     else if (vx < 0.0f)
       mMax = std::min(mMax, -q.x / vx);
-    for (const glm::vec4& c : clipIndex_) {
+    for (const glm::vec4& c : setup_.clipIndex) {
       const float at0 = glm::dot(glm::vec3(c), q) + c.w, dn = glm::dot(glm::vec3(c), ray.step);
       if (dn < 0.0f)
         mMax = std::min(mMax, -at0 / dn);
@@ -260,12 +267,13 @@ void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride,
 void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                             long* samples) const {
   thread_local RowScratch s;
-  s.resize(static_cast<std::size_t>(std::max(geometry_.dims.x, run.count)) + kLanes);
-  if (emissionOn_ && run.stride == 1)
+  s.resize(static_cast<std::size_t>(std::max(setup_.geometry.dims.x, run.count)) + kLanes);
+  const bool emissive = setup_.emissive;
+  if (emissive && run.stride == 1)
     traceRunImpl<true, 1>(run, rays, weights, nRays, out, samples, s);
-  else if (emissionOn_ && run.stride == 2)
+  else if (emissive && run.stride == 2)
     traceRunImpl<true, 2>(run, rays, weights, nRays, out, samples, s);
-  else if (emissionOn_)
+  else if (emissive)
     traceRunImpl<true, 0>(run, rays, weights, nRays, out, samples, s);
   else if (run.stride == 1)
     traceRunImpl<false, 1>(run, rays, weights, nRays, out, samples, s);
@@ -326,7 +334,8 @@ std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& 
 }
 
 void LAOReference::buildActive(bool skipEmpty) {
-  const glm::ivec3 d = geometry_.dims;
+  const glm::ivec3 d = setup_.geometry.dims;
+  const std::vector<glm::vec4>& clip = setup_.clipIndex;
   const std::vector<std::uint8_t> visible =
       skipEmpty ? visibleVoxels(*ct_, vp_) : std::vector<std::uint8_t>();
   runs_.clear();
@@ -336,14 +345,14 @@ void LAOReference::buildActive(bool skipEmpty) {
       const std::size_t b = light_.index(0, j, k);
       auto active = [&](int i) {
         if (skipEmpty && !visible[b + i]) return false;
-        return clipIndex_.empty() || !voxelClipped(glm::vec3(i, j, k));
+        return !removedByClip(clip, glm::vec3(i, j, k));
       };
       for (int i = 0; i < d.x;) {
         while (i < d.x && !active(i)) {
           // A removed voxel next to the kept region: a single-point run at its projection onto the cut.
-          if (!clipIndex_.empty() && (!skipEmpty || visible[b + i]) && voxelClipped(glm::vec3(i, j, k)) &&
-              nearKept(glm::vec3(i, j, k), 1.0f)) {
-            runs_.push_back({projectToKept(glm::vec3(i, j, k)), 1, 1, activeCount_, b + i});
+          if ((!skipEmpty || visible[b + i]) && removedByClip(clip, glm::vec3(i, j, k)) &&
+              nearKept(clip, glm::vec3(i, j, k), 1.0f)) {
+            runs_.push_back({projectToKept(clip, glm::vec3(i, j, k)), 1, 1, activeCount_, b + i});
             activeCount_ += 1;
           }
           ++i;

@@ -1,5 +1,5 @@
-// Constants shared by C++ (lao::multires, Logic/GL) and GLSL (#include'd into shaders): keep to #defines and
-// comments so both languages read this file unchanged.
+// Constants shared by C++ (lao::multires, lao::Shading, Logic/GL) and GLSL (#include'd into shaders): keep to
+// #defines and comments so both languages read this file unchanged.
 #ifndef LAO_MULTIRES_CONSTANTS_H
 #define LAO_MULTIRES_CONSTANTS_H
 
@@ -23,6 +23,18 @@
 #define LAO_LAO_GROUP_X 8
 #define LAO_LAO_GROUP_Y 8
 #define LAO_LAO_GROUP_Z 1
+// Work-group size of the ray-casting pass (x, y invocations: pixels).
+#define LAO_RENDER_GROUP_X 8
+#define LAO_RENDER_GROUP_Y 8
+// Dispatch modes of the packed LAO pass (uniform `mode`): one invocation per atlas texel, or per block (the
+// blocks that are not in the atlas, lit at their centre).
+#define LAO_PACKED_MODE_ATLAS 0
+#define LAO_PACKED_MODE_BLOCKS 1
+// Shading of the ray-casting pass (uniform `shading`): lao::Shading's values (Renderer.h).
+#define LAO_SHADING_NONE 0
+#define LAO_SHADING_LAO 1
+#define LAO_SHADING_PHONG 2
+#define LAO_SHADING_LAO_PHONG 3
 // Most clip planes a pass takes (uniform array size).
 #define LAO_MAX_CLIP_PLANES 8
 // Most ray directions one packed LAO dispatch sums before it stores into the half-float light atlas: each

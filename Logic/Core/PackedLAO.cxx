@@ -3,7 +3,6 @@
 #include "Classification.h"
 #include "PackedLAOPlan.h"
 #include "Parallel.h"
-#include "RayDirections.h"
 #include "RendererCore.h"
 
 #include <algorithm>
@@ -14,38 +13,11 @@ namespace lao {
 
 using namespace multires;
 
-PackedLAOSetup::PackedLAOSetup(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p) {
-  vp.validate();
-  p.validate();
-  const Geometry& g = pv.pyramid().geometry();
-  dirs = rayDirections(p.rayFamily, p.subdivision);
-  weights = directionalWeights(dirs, p.weightDirection, p.weightBias);
-  const double length = p.radius - p.offset;
-  const double target = p.stepFactor * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
-  step = length / std::max(1, static_cast<int>(std::ceil(length / target - 1e-9)));
-  unit = opacityUnitDistance(p, g);
-  huLo = 32767;
-  huHi = -32768;
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
-    huLo = std::min<int>(huLo, pv.pyramid().minimum(b)), huHi = std::max<int>(huHi, pv.pyramid().maximum(b));
-  laoDepthTables(vp, p, huLo, huHi, &tau, &emission);
-  clipIndex = laoClipPlanesInIndexSpace(p, g);
-}
-
 PackedLAO::~PackedLAO() = default;
 
 PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
                      PackedLAOMethod method, LightLOD lightLOD)
-    : pv_(pv), params_(p), method_(method) {
-  const PackedLAOSetup setup(pv, vp, p);
-  dirs_ = setup.dirs;
-  weights_ = setup.weights;
-  step_ = setup.step;
-  unit_ = setup.unit;
-  huLo_ = setup.huLo;
-  tau_ = setup.tau;
-  emission_ = setup.emission;
-  clipIndex_ = setup.clipIndex;
+    : pv_(pv), setup_(pv, vp, p), method_(method) {
   const std::size_t atlasTexels = pv.atlas().size();
   assignLarge(atlasLight_, atlasTexels, glm::vec3(1.0f));
   blockLight_.assign(pv.pyramid().blockCount(), glm::vec3(1.0f));
@@ -65,50 +37,53 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
         items_.push_back({glm::vec3(pv.pyramid().blockCoord(b) * kBlockSize) + 7.5f, atlasTexels + b});
   }
   if (method != PackedLAOMethod::Fast) return;
-  PackedLAOPlan plan = planPackedLAO(pv, vp, p, setup, lightLOD);
+  PackedLAOPlan plan = planPackedLAO(pv, vp, setup_, lightLOD);
   runSlots_ = std::move(plan.segments);
   coarse_ = std::move(plan.coarse);
   gridLight_.assign(plan.gridPoints, glm::vec3(1.0f));
-  engine_ = std::make_unique<LAOReference>(std::move(plan.field), vp, p, std::move(plan.runs));
+  engine_ = std::make_unique<LAOReference>(std::move(plan.field), setup_, std::move(plan.runs));
 }
 
 glm::vec3 PackedLAO::directionalLight(const glm::vec3& texel, int k, long* count) const {
-  const Geometry& g = pv_.pyramid().geometry();
+  const LAOSetup& su = setup_;
+  const Geometry& g = su.geometry;
   // A removed texel takes the light of its projection onto the cut (as the fast method and the reference).
-  const glm::vec3 x = clipIndex_.empty() ? texel : projectToKept(clipIndex_, texel);
-  const glm::vec3 dir(g.physicalToIndexVector(dirs_[k])); // index units per mm
+  const glm::vec3 x = su.clipIndex.empty() ? texel : projectToKept(su.clipIndex, texel);
+  const glm::vec3 dir(su.indexDirection(k)); // index units per mm
   // The ray stays inside the volume and the kept half-spaces until tExit (convex region).
-  float tExit = static_cast<float>(params_.radius);
+  float tExit = static_cast<float>(su.radius);
   for (int a = 0; a < 3; ++a) {
     if (dir[a] > 0.0f)
       tExit = std::min(tExit, (g.dims[a] - 1 - x[a]) / dir[a]);
     else if (dir[a] < 0.0f)
       tExit = std::min(tExit, -x[a] / dir[a]);
   }
-  for (const glm::vec4& c : clipIndex_) {
+  for (const glm::vec4& c : su.clipIndex) {
     const float at0 = glm::dot(glm::vec3(c), x) + c.w, dn = glm::dot(glm::vec3(c), dir);
     if (dn < 0.0f) tExit = std::min(tExit, -at0 / dn);
   }
   thread_local std::vector<AdaptiveSample> samples;
-  const float a = static_cast<float>(params_.offset), R = static_cast<float>(params_.radius);
-  adaptiveSamples(pv_, x, dir, a, R, static_cast<float>(step_), &samples);
-  const float inv = 1.0f / (R - a), invUnit = static_cast<float>(1.0 / unit_);
+  const float a = static_cast<float>(su.offset), R = static_cast<float>(su.radius);
+  adaptiveSamples(pv_, x, dir, a, static_cast<float>(su.step), su.steps, &samples);
+  const float inv = 1.0f / (R - a), invUnit = static_cast<float>(1.0 / su.unit);
+  const std::vector<float>& tau = su.tau;
+  const std::vector<glm::vec3>& emis = su.emission;
   float T = 1.0f, ambient = 0.0f, lsum = 0.0f;
   glm::vec3 emission(0.0f);
   long n = 0;
   for (const AdaptiveSample& s : samples) {
     if (s.t > tExit + 1e-4f) break; // the rest of the ray runs through empty space
     ++n;
-    const float t = pv_.sample(x + s.t * dir) - static_cast<float>(huLo_);
-    const int e = std::clamp(static_cast<int>(t), 0, static_cast<int>(tau_.size()) - 2);
+    const float t = pv_.sample(x + s.t * dir) - static_cast<float>(su.range.lo);
+    const int e = std::clamp(static_cast<int>(t), 0, static_cast<int>(tau.size()) - 2);
     const float f = std::clamp(t - e, 0.0f, 1.0f);
-    const float tau = tau_[e] + f * (tau_[e + 1] - tau_[e]);
+    const float depth = tau[e] + f * (tau[e + 1] - tau[e]);
     const float l = (s.before + s.after) * inv;
-    T *= std::exp(-tau * s.before * invUnit); // Eq. 6, extent s_i split at the sample (see LAOReference)
+    T *= std::exp(-depth * s.before * invUnit); // Eq. 6, extent s_i split at the sample (see LAOReference)
     ambient += l * T;
-    emission += (l * T) * (emission_[e] + f * (emission_[e + 1] - emission_[e]));
+    emission += (l * T) * (emis[e] + f * (emis[e + 1] - emis[e]));
     lsum += l;
-    T *= std::exp(-tau * s.after * invUnit);
+    T *= std::exp(-depth * s.after * invUnit);
     if (T < 1e-6f) break;
   }
   if (count) *count += n;
@@ -150,7 +125,7 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
     for (std::size_t i = static_cast<std::size_t>(c * kChunk); i < e; ++i)
       for (int q = 0; q < n; ++q)
         scratch[i] +=
-            static_cast<float>(weights_[k0 + q]) * directionalLight(items_[i].voxel, k0 + q, &local);
+            static_cast<float>(setup_.weights[k0 + q]) * directionalLight(items_[i].voxel, k0 + q, &local);
     samples += local;
     const long d = ++chunksDone;
     if (opt.progress && std::this_thread::get_id() == caller) opt.progress(static_cast<double>(d) / chunks);
@@ -259,15 +234,10 @@ struct PackedSource {
   }
 };
 
-HURange packedRange(const PackedVolume& pv) {
-  int lo = 32767, hi = -32768;
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
-    lo = std::min<int>(lo, pv.pyramid().minimum(b)), hi = std::max<int>(hi, pv.pyramid().maximum(b));
-  return {lo, hi};
-}
 } // namespace
 
-PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params)
+PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
+                               const PackedLAO* light)
     : pv_(pv), vp_(vp), params_(params) {
   vp.validate();
   params.validate();
@@ -286,19 +256,7 @@ PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp,
   hu_ = Volume(py.geometry());
   const std::size_t dx = static_cast<std::size_t>(py.geometry().dims.x);
   pv.reconstructBlocks(read_, hu_.voxels.data(), dx, dx * py.geometry().dims.y);
-}
-
-PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
-                               const PackedLAO* light)
-    : PackedRenderer(pv, vp, params) {
   if (light) updateLight(*light);
-}
-
-PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
-                               const std::vector<glm::vec3>& atlasLight,
-                               const std::vector<glm::vec3>& blockLight)
-    : PackedRenderer(pv, vp, params) {
-  updateLight(atlasLight, blockLight);
 }
 
 void PackedRenderer::updateLight(const std::vector<glm::vec3>& atlasLight,
@@ -318,7 +276,7 @@ RGBImage PackedRenderer::render(const Camera& camera, const RenderSettings& s, R
   const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
   if (useLAO && !hasLight_)
     throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
-  const RenderContext ctx(pv_.pyramid().geometry(), vp_, params_, packedRange(pv_), s);
+  const RenderContext ctx(pv_.pyramid().geometry(), vp_, params_, scalarRange(pv_.pyramid()), s);
   return renderWith(PackedSource{pv_, nullptr, &hu_, hasLight_ ? &lightCache_ : nullptr},
                     pv_.pyramid().geometry(), ctx, camera, s, stats);
 }
@@ -333,7 +291,7 @@ RGBImage renderPacked(const PackedVolume& pv, const VolumeProperty& vp, const LA
   s.validate();
   const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
   if (useLAO && !light) throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
-  const RenderContext ctx(pv.pyramid().geometry(), vp, params, packedRange(pv), s);
+  const RenderContext ctx(pv.pyramid().geometry(), vp, params, scalarRange(pv.pyramid()), s);
   return renderWith(PackedSource{pv, light, nullptr, nullptr}, pv.pyramid().geometry(), ctx, camera, s,
                     stats);
 }

@@ -5,6 +5,7 @@
 #include "AdaptiveSampling.h"
 #include "LAOParameters.h"
 #include "LAOReference.h"
+#include "LAOSetup.h"
 #include "PackedVolume.h"
 #include "Renderer.h"
 #include "VolumeProperty.h"
@@ -23,20 +24,6 @@ namespace lao {
 //         so they share trilinear weights), for the texels a visible cell can read (PackedLAOPlan.h).
 enum class PackedLAOMethod { Exact, Fast };
 
-// What every packed LAO pass (CPU exact and fast, GL) derives from the parameters, in one place so that
-// they discretise identically: directions and weights (Eq. 7), base step (at most stepFactor x the finest
-// spacing, R - a long exactly), Delta_0, the HU tables and the clip planes in index space.
-struct PackedLAOSetup {
-  PackedLAOSetup(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p);
-  std::vector<glm::dvec3> dirs;
-  std::vector<double> weights;
-  double step = 0.0, unit = 1.0;
-  int huLo = 0, huHi = 0;
-  std::vector<float> tau;           // optical depth per Delta_0, per HU from huLo (+1 spare)
-  std::vector<glm::vec3> emission;  // c_E per HU
-  std::vector<glm::vec4> clipIndex; // cropped mode only
-};
-
 // A block whose light comes from a 9^3 grid of points 2 voxels apart (LightLOD). Points on its far planes
 // may live in a gridded neighbour's grid: grids[k] is the start (in the grid light, (z * 9 + y) * 9 + x) of
 // the grid holding the points whose far-plane pattern is k (x = 8: 1, y = 8: 2, z = 8: 4), grids[0] its own;
@@ -54,7 +41,7 @@ public:
             PackedLAOMethod method = PackedLAOMethod::Fast, LightLOD lightLOD = {});
   ~PackedLAO();
 
-  int directionCount() const { return static_cast<int>(dirs_.size()); }
+  int directionCount() const { return static_cast<int>(setup_.dirs.size()); }
   int directionsDone() const { return done_; }
   // Eq. 9 over the next n directions; false when cancelled (result unchanged). opt.skipEmpty is ignored:
   // LOD selection already dropped the empty blocks.
@@ -71,6 +58,7 @@ public:
   std::size_t texelCount() const { return engine_ ? engine_->pointLight().size() : items_.size(); }
   int lightLODBlocks() const { return static_cast<int>(coarse_.size()); } // blocks with light on the 9^3 grid
 
+  const LAOSetup& setup() const { return setup_; }
   // A_k (Eq. 6 with Eq. 8) at a voxel position for one direction, on the packed field with adaptive steps.
   glm::vec3 directionalLight(const glm::vec3& voxel, int direction, long* samples = nullptr) const;
   // The light volume resampled on the CT grid (interblock interpolation), e.g. for NRRD output.
@@ -82,14 +70,7 @@ private:
     std::size_t slot; // atlas texel index, or atlas size + block index for an empty block
   };
   const PackedVolume& pv_;
-  LAOParameters params_;
-  std::vector<glm::dvec3> dirs_;
-  std::vector<double> weights_;
-  std::vector<float> tau_;          // optical depth per Delta_0, per HU from huLo_ (absorption TF if on)
-  std::vector<glm::vec3> emission_; // c_E per HU
-  int huLo_ = 0;
-  double step_ = 0.0, unit_ = 1.0;
-  std::vector<glm::vec4> clipIndex_;
+  LAOSetup setup_; // M, Delta, Delta_0, directions, tables (tau, c_E) and clip planes
   std::vector<Item> items_;
   std::vector<glm::vec3> atlasLight_, blockLight_;
   PackedLAOMethod method_;
@@ -109,17 +90,15 @@ private:
 // progressive LAO step refreshes the light cache in place.
 class PackedRenderer {
 public:
+  // light may be null (no LAO shading until updateLight()).
   PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
                  const PackedLAO* light);
-  // With a light computed elsewhere (the GL packed pass): per atlas texel and per block.
-  PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
-                 const std::vector<glm::vec3>& atlasLight, const std::vector<glm::vec3>& blockLight);
   void updateLight(const PackedLAO& light) { updateLight(light.atlasLight(), light.blockLight()); }
+  // A light in the packed layout: per atlas texel and per block.
   void updateLight(const std::vector<glm::vec3>& atlasLight, const std::vector<glm::vec3>& blockLight);
   RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr) const;
 
 private:
-  PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params);
   const PackedVolume& pv_;
   VolumeProperty vp_;
   LAOParameters params_;

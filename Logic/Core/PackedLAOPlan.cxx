@@ -14,12 +14,6 @@ using namespace multires;
 
 namespace {
 
-// Distance between a block's samples in voxels (an empty, unstored block stands for one constant).
-float spacingOf(const PackedVolume& pv, int b) {
-  const int L = pv.level(b);
-  return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
-}
-
 std::vector<std::uint8_t> dilate(const BlockPyramid& py, const std::vector<std::uint8_t>& in,
                                  const glm::ivec3& reach) {
   const glm::ivec3 nb = py.blockCounts();
@@ -59,7 +53,7 @@ AxisWindows axisWindows(const PackedVolume& pv, int block, int axis, int n, floa
         q[(axis + 1) % 3] += u;
         q[(axis + 2) % 3] += v;
         q = glm::clamp(q, glm::ivec3(0), nb - 1);
-        s = std::max(s, spacingOf(pv, py.blockIndex(q)));
+        s = std::max(s, sampleSpacing(pv.level(py.blockIndex(q))));
       }
     return s;
   };
@@ -92,7 +86,7 @@ constexpr int kGrid = kBlockSize / 2 + 1; // light-LOD grid points per block edg
 
 // Light LOD (PackedLAO.h): 16^3 blocks whose grid's far plane is inside the volume and whose LAO opacity
 // and emission vary by at most the contrast over the block's [min, max].
-std::vector<std::uint8_t> lightLODBlocks(const PackedVolume& pv, const PackedLAOSetup& setup, LightLOD lod) {
+std::vector<std::uint8_t> lightLODBlocks(const PackedVolume& pv, const LAOSetup& setup, LightLOD lod) {
   const BlockPyramid& py = pv.pyramid();
   std::vector<std::uint8_t> coarse(py.blockCount(), 0);
   if (!lod.on()) return coarse;
@@ -105,7 +99,7 @@ std::vector<std::uint8_t> lightLODBlocks(const PackedVolume& pv, const PackedLAO
   const glm::ivec3 d = py.geometry().dims;
   for (int b = 0; b < py.blockCount(); ++b) {
     if (pv.level(b) != 0 || glm::any(glm::greaterThan((py.blockCoord(b) + 1) * kBlockSize, d - 1))) continue;
-    const int i0 = py.minimum(b) - setup.huLo, i1 = py.maximum(b) - setup.huLo;
+    const int i0 = py.minimum(b) - setup.range.lo, i1 = py.maximum(b) - setup.range.lo;
     const auto [aLo, aHi] = std::minmax_element(alpha.begin() + i0, alpha.begin() + i1 + 1);
     const auto [eLo, eHi] = std::minmax_element(emission.begin() + i0, emission.begin() + i1 + 1);
     coarse[b] = *aHi - *aLo <= lod.contrast && *eHi - *eLo <= lod.contrast;
@@ -125,40 +119,41 @@ std::vector<std::uint8_t> gridSupport(const std::vector<std::uint16_t>& texels) 
   return grid;
 }
 
-} // namespace
-
-PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
-                            const PackedLAOSetup& setup, LightLOD lightLOD) {
-  const BlockPyramid& py = pv.pyramid();
-  const Geometry& g = py.geometry();
-  const glm::ivec3 d = g.dims, nb = py.blockCounts();
-  const int blocks = py.blockCount();
-  PackedLAOPlan plan;
-  plan.field = PaddedField(g, {setup.huLo, setup.huHi});
-  const std::size_t px = static_cast<std::size_t>(d.x) + 2, pxy = px * (static_cast<std::size_t>(d.y) + 2);
-  std::int16_t* origin = plan.field.data() + plan.field.index(0, 0, 0);
-
-  // Per HU: visible (main opacity > 0), and active (visible, or optical depth or emission in the LAO pass).
-  const int span = setup.huHi - setup.huLo;
-  std::vector<int> visiblePrefix(static_cast<std::size_t>(span) + 2, 0), activePrefix = visiblePrefix;
-  for (int hu = setup.huLo; hu <= setup.huHi; ++hu) {
-    const int i = hu - setup.huLo;
-    const bool visible = vp.scalarOpacity.evaluate(hu) > 0.0;
-    visiblePrefix[i + 1] = visiblePrefix[i] + visible;
-    activePrefix[i + 1] =
-        activePrefix[i] + (visible || setup.tau[i] > 0.0f || setup.emission[i] != glm::vec3(0.0f));
+// Per HU of the setup's range, as prefix counts (a range query is two reads): visible (main opacity > 0),
+// and active (visible, or optical depth or emission in the LAO pass).
+class HUClasses {
+public:
+  HUClasses(const VolumeProperty& vp, const LAOSetup& setup)
+      : lo_(setup.range.lo), span_(setup.range.hi - setup.range.lo),
+        visible_(static_cast<std::size_t>(span_) + 2, 0), active_(visible_) {
+    for (int hu = setup.range.lo; hu <= setup.range.hi; ++hu) {
+      const int i = hu - lo_;
+      const bool visible = vp.scalarOpacity.evaluate(hu) > 0.0;
+      visible_[i + 1] = visible_[i] + visible;
+      active_[i + 1] = active_[i] + (visible || setup.tau[i] > 0.0f || setup.emission[i] != glm::vec3(0.0f));
+    }
   }
-  auto any = [&](const std::vector<int>& prefix, int lo, int hi) {
-    lo = std::clamp(lo - setup.huLo, 0, span);
-    hi = std::clamp(hi - setup.huLo, 0, span);
-    return lo <= hi && prefix[hi + 1] - prefix[lo] > 0;
-  };
+  bool anyVisible(int lo, int hi) const { return any(visible_, lo, hi); }
+  bool anyActive(int lo, int hi) const { return any(active_, lo, hi); }
 
-  // Blocks whose texels may need light: not empty with only empty neighbours, and visible values near
-  // them. A texel's window stays within its block's 26 neighbours, whose voxels blend samples of their own
-  // neighbours: the values there lie in the union of [min, max] over the 5^3 blocks around.
-  std::vector<std::uint8_t> traced(blocks, 0);
-  for (int b = 0; b < blocks; ++b) {
+private:
+  bool any(const std::vector<int>& prefix, int lo, int hi) const {
+    lo = std::clamp(lo - lo_, 0, span_);
+    hi = std::clamp(hi - lo_, 0, span_);
+    return lo <= hi && prefix[hi + 1] - prefix[lo] > 0;
+  }
+  int lo_, span_;
+  std::vector<int> visible_, active_;
+};
+
+// Blocks whose texels may need light: not empty with only empty neighbours, and visible values near them.
+// A texel's window stays within its block's 26 neighbours, whose voxels blend samples of their own
+// neighbours: the values there lie in the union of [min, max] over the 5^3 blocks around.
+std::vector<std::uint8_t> tracedBlocks(const PackedVolume& pv, const HUClasses& hu) {
+  const BlockPyramid& py = pv.pyramid();
+  const glm::ivec3 nb = py.blockCounts();
+  std::vector<std::uint8_t> traced(py.blockCount(), 0);
+  for (int b = 0; b < py.blockCount(); ++b) {
     const glm::ivec3 c = py.blockCoord(b);
     bool nonEmptyNear = false;
     int lo = 32767, hi = -32768;
@@ -173,153 +168,177 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
           nonEmptyNear =
               nonEmptyNear || (std::abs(dx) <= 1 && std::abs(dy) <= 1 && std::abs(dz) <= 1 && !pv.empty(o));
         }
-    traced[b] = nonEmptyNear && any(visiblePrefix, lo, hi);
+    traced[b] = nonEmptyNear && hu.anyVisible(lo, hi);
   }
-  // The visibility windows reach at most 17 voxels past a block: the field of its neighbours. Octants that
-  // can only hold inert values (no opacity, depth or emission) need no blend: any of those values will do.
-  const std::function<bool(int, int)> inert = [&](int lo, int hi) { return !any(activePrefix, lo, hi); };
-  plan.reconstructed = dilate(py, traced, glm::ivec3(1));
-  pv.reconstructBlocks(plan.reconstructed, origin, px, pxy, inert);
-  const std::vector<glm::vec4>& clip = setup.clipIndex;
-  const std::size_t atlasTexels = pv.atlas().size();
-  const glm::ivec3 as = pv.atlasSize();
-  const glm::vec3 last(d - 1);
+  return traced;
+}
 
-  std::vector<int> tracedList;
-  for (int b = 0; b < blocks; ++b)
-    if (traced[b]) tracedList.push_back(b);
-  const std::vector<std::uint8_t> coarse = lightLODBlocks(pv, setup, lightLOD);
-  std::vector<std::size_t> gridBase(tracedList.size(), 0); // light LOD: first grid slot of the block
-  std::size_t grids = 0;
-  for (std::size_t i = 0; i < tracedList.size(); ++i)
-    if (coarse[tracedList[i]]) gridBase[i] = atlasTexels + blocks + kGrid * kGrid * kGrid * grids++;
-  std::vector<BlockPlan> perBlock(tracedList.size());
-  parallelFor(static_cast<long>(tracedList.size()), defaultThreadCount(), nullptr, [&](long item) {
-    const int b = tracedList[item];
-    const int L = pv.level(b);
-    const int n = samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
-    const float f = static_cast<float>(kBlockSize) / n;
-    const AxisWindows w[3] = {axisWindows(pv, b, 0, n, f), axisWindows(pv, b, 1, n, f),
-                              axisWindows(pv, b, 2, n, f)};
-    // Separable min/max of the field over each texel's window box: x, then y, then z.
-    auto span = [](const AxisWindows& a, int* lo, int* hi) { // union of the non-empty windows
-      *lo = 1 << 30;
-      *hi = -1;
-      for (std::size_t j = 0; j < a.lo.size(); ++j)
-        if (a.lo[j] <= a.hi[j]) *lo = std::min(*lo, a.lo[j]), *hi = std::max(*hi, a.hi[j]);
-    };
-    int y0, y1, z0, z1;
-    span(w[1], &y0, &y1);
-    span(w[2], &z0, &z1);
-    if (y1 < y0 || z1 < z0) return;
-    const int ny = y1 - y0 + 1, nz = z1 - z0 + 1;
-    thread_local std::vector<std::int16_t> lo1, hi1, lo2, hi2;
-    lo1.assign(static_cast<std::size_t>(n) * ny * nz, 32767);
-    hi1.assign(lo1.size(), -32768);
-    for (int z = z0; z <= z1; ++z)
-      for (int y = y0; y <= y1; ++y) {
-        const std::int16_t* row =
-            origin + static_cast<std::size_t>(z) * pxy + static_cast<std::size_t>(y) * px;
-        for (int j = 0; j < n; ++j) {
-          std::int16_t mn = 32767, mx = -32768;
-          for (int x = w[0].lo[j]; x <= w[0].hi[j]; ++x) mn = std::min(mn, row[x]), mx = std::max(mx, row[x]);
-          const std::size_t at = (static_cast<std::size_t>(z - z0) * ny + (y - y0)) * n + j;
-          lo1[at] = mn;
-          hi1[at] = mx;
-        }
-      }
-    lo2.assign(static_cast<std::size_t>(n) * n * nz, 32767);
-    hi2.assign(lo2.size(), -32768);
-    for (int z = 0; z < nz; ++z)
-      for (int k = 0; k < n; ++k)
-        for (int y = w[1].lo[k]; y <= w[1].hi[k]; ++y)
-          for (int j = 0; j < n; ++j) {
-            const std::size_t from = (static_cast<std::size_t>(z) * ny + (y - y0)) * n + j,
-                              to = (static_cast<std::size_t>(z) * n + k) * n + j;
-            lo2[to] = std::min(lo2[to], lo1[from]);
-            hi2[to] = std::max(hi2[to], hi1[from]);
-          }
-    BlockPlan& out = perBlock[item];
-    const bool stored = L != kEmptyLevel;
-    const glm::ivec3 at = stored ? pv.atlasOffset(b) : glm::ivec3(0);
-    const bool gridded = coarse[b] != 0; // its texels only say which grid points they read
-    auto addPoint = [&](const glm::vec3& pt, int count, std::size_t slot0) {
-      out.runs.push_back({pt, count, static_cast<int>(f), 0});
-      out.slots.push_back(slot0);
-      out.lo = glm::min(out.lo, pt);
-      out.hi = glm::max(out.hi, pt + glm::vec3(f * (count - 1), 0.0f, 0.0f));
-    };
-    const float reach = std::max({w[0].reach, w[1].reach, w[2].reach});
-    for (int l = 0; l < n; ++l)
-      for (int k = 0; k < n; ++k) {
-        int runStart = -1;
-        auto flush = [&](int end) {
-          if (runStart < 0) return;
-          const std::size_t slot =
-              stored ? (static_cast<std::size_t>(at.z + l) * as.y + at.y + k) * as.x + at.x + runStart
-                     : atlasTexels + b;
-          addPoint(glm::vec3(w[0].centre[runStart], std::min(w[1].centre[k], last.y),
-                             std::min(w[2].centre[l], last.z)),
-                   end - runStart, slot);
-          runStart = -1;
-        };
-        for (int j = 0; j < n; ++j) {
-          std::int16_t mn = 32767, mx = -32768;
-          for (int z = w[2].lo[l]; z <= w[2].hi[l]; ++z) {
-            const std::size_t from = (static_cast<std::size_t>(z - z0) * n + k) * n + j;
-            mn = std::min(mn, lo2[from]);
-            mx = std::max(mx, hi2[from]);
-          }
-          const bool needed = mn <= mx && any(visiblePrefix, mn, mx);
-          const glm::vec3 c(w[0].centre[j], w[1].centre[k], w[2].centre[l]);
-          const glm::vec3 pt = glm::min(c, last); // edge-block texels past the volume: nearest point inside
-          bool removed = false;
-          for (const glm::vec4& q : clip) removed = removed || glm::dot(glm::vec3(q), pt) + q.w < 0.0f;
-          if (gridded) { // traced on the grid (the engine projects removed grid points onto the cut)
-            if (needed && (!removed || nearKept(clip, pt, reach)))
-              out.gridTexels.push_back(static_cast<std::uint16_t>((l * kBlockSize + k) * kBlockSize + j));
-            continue;
-          }
-          if (!needed || removed || pt.x != c.x) {
-            flush(j);
-            if (!needed) continue;
-            const std::size_t slot =
-                stored ? (static_cast<std::size_t>(at.z + l) * as.y + at.y + k) * as.x + at.x + j
-                       : atlasTexels + b;
-            if (!removed)
-              addPoint(pt, 1, slot);
-            else if (nearKept(clip, pt, reach))
-              addPoint(projectToKept(clip, pt), 1, slot);
-            continue;
-          }
-          if (runStart < 0) runStart = j;
-        }
-        flush(n);
-      }
-  });
+// What the per-block phases read, the same for every block.
+struct PlanInputs {
+  const PackedVolume& pv;
+  const LAOSetup& setup;
+  const HUClasses& hu;
+  const std::int16_t* origin;              // the field: voxel (x, y, z) at origin[x + y * px + z * pxy]
+  std::size_t px, pxy;                     //
+  const std::vector<std::uint8_t>& coarse; // per block: light LOD (its texels read a 9^3 grid)
+  std::size_t atlasTexels;
+  glm::ivec3 atlasSize;
+  glm::vec3 last; // the volume's last voxel
+};
 
-  // Light-LOD grids: the points a block's texels read. A point on a far plane (x, y or z = 8) is a point of
-  // the neighbour's grid across those planes when that block is gridded too, so blocks share their faces
-  // (8^3 points per block instead of 9^3) and the grid rows of a line of blocks join into one run.
-  std::vector<int> itemOf(blocks, -1);
-  for (std::size_t i = 0; i < tracedList.size(); ++i) itemOf[tracedList[i]] = static_cast<int>(i);
-  auto owners = [&](int b) { // per far-plane pattern (x = 1, y = 2, z = 4): the item whose grid holds it
-    std::array<int, 8> o;
-    const glm::ivec3 c = py.blockCoord(b);
-    for (int k = 0; k < 8; ++k) {
-      const glm::ivec3 q = c + glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-      const int qb = glm::all(glm::lessThan(q, nb)) ? py.blockIndex(q) : -1;
-      o[k] = qb >= 0 && coarse[qb] && itemOf[qb] >= 0 ? itemOf[qb] : itemOf[b];
-    }
-    return o;
+// The field's [min, max] over each texel's window box, separably: x, then y here, giving per window row z
+// and texel (j, k) lo2/hi2[((z - z0) * n + k) * n + j] (z0: the first row); the caller takes z. False when
+// no texel of the block has a window.
+bool windowRangesXY(const PlanInputs& in, const AxisWindows (&w)[3], int n, std::vector<std::int16_t>& lo2,
+                    std::vector<std::int16_t>& hi2, int* z0Out) {
+  auto span = [](const AxisWindows& a, int* lo, int* hi) { // union of the non-empty windows
+    *lo = 1 << 30;
+    *hi = -1;
+    for (std::size_t j = 0; j < a.lo.size(); ++j)
+      if (a.lo[j] <= a.hi[j]) *lo = std::min(*lo, a.lo[j]), *hi = std::max(*hi, a.hi[j]);
   };
+  int y0, y1, z0, z1;
+  span(w[1], &y0, &y1);
+  span(w[2], &z0, &z1);
+  if (y1 < y0 || z1 < z0) return false;
+  const int ny = y1 - y0 + 1, nz = z1 - z0 + 1;
+  thread_local std::vector<std::int16_t> lo1, hi1;
+  lo1.assign(static_cast<std::size_t>(n) * ny * nz, 32767);
+  hi1.assign(lo1.size(), -32768);
+  for (int z = z0; z <= z1; ++z)
+    for (int y = y0; y <= y1; ++y) {
+      const std::int16_t* row =
+          in.origin + static_cast<std::size_t>(z) * in.pxy + static_cast<std::size_t>(y) * in.px;
+      for (int j = 0; j < n; ++j) {
+        std::int16_t mn = 32767, mx = -32768;
+        for (int x = w[0].lo[j]; x <= w[0].hi[j]; ++x) mn = std::min(mn, row[x]), mx = std::max(mx, row[x]);
+        const std::size_t at = (static_cast<std::size_t>(z - z0) * ny + (y - y0)) * n + j;
+        lo1[at] = mn;
+        hi1[at] = mx;
+      }
+    }
+  lo2.assign(static_cast<std::size_t>(n) * n * nz, 32767);
+  hi2.assign(lo2.size(), -32768);
+  for (int z = 0; z < nz; ++z)
+    for (int k = 0; k < n; ++k)
+      for (int y = w[1].lo[k]; y <= w[1].hi[k]; ++y)
+        for (int j = 0; j < n; ++j) {
+          const std::size_t from = (static_cast<std::size_t>(z) * ny + (y - y0)) * n + j,
+                            to = (static_cast<std::size_t>(z) * n + k) * n + j;
+          lo2[to] = std::min(lo2[to], lo1[from]);
+          hi2[to] = std::max(hi2[to], hi1[from]);
+        }
+  *z0Out = z0;
+  return true;
+}
+
+// The points of block b (n^3 texels f voxels apart) from the window ranges: needed texels in rows, cut where
+// a texel is not needed, removed or clamped into the volume; those as single points (removed ones near the
+// kept region at their projection onto the cut, farther ones skipped). A gridded block only records which
+// texels its grid must fill.
+void addTexelPoints(const PlanInputs& in, int b, int n, float f, const AxisWindows (&w)[3],
+                    const std::vector<std::int16_t>& lo2, const std::vector<std::int16_t>& hi2, int z0,
+                    BlockPlan& out) {
+  const bool stored = in.pv.level(b) != kEmptyLevel;
+  const glm::ivec3 at = stored ? in.pv.atlasOffset(b) : glm::ivec3(0);
+  const glm::ivec3& as = in.atlasSize;
+  const glm::vec3& last = in.last;
+  const std::vector<glm::vec4>& clip = in.setup.clipIndex;
+  const bool gridded = in.coarse[b] != 0; // its texels only say which grid points they read
+  auto slotOf = [&](int j, int k, int l) {
+    return stored ? (static_cast<std::size_t>(at.z + l) * as.y + at.y + k) * as.x + at.x + j
+                  : in.atlasTexels + b;
+  };
+  auto addPoint = [&](const glm::vec3& pt, int count, std::size_t slot0) {
+    out.runs.push_back({pt, count, static_cast<int>(f), 0});
+    out.slots.push_back(slot0);
+    out.lo = glm::min(out.lo, pt);
+    out.hi = glm::max(out.hi, pt + glm::vec3(f * (count - 1), 0.0f, 0.0f));
+  };
+  const float reach = std::max({w[0].reach, w[1].reach, w[2].reach});
+  for (int l = 0; l < n; ++l)
+    for (int k = 0; k < n; ++k) {
+      int runStart = -1;
+      auto flush = [&](int end) {
+        if (runStart < 0) return;
+        addPoint(glm::vec3(w[0].centre[runStart], std::min(w[1].centre[k], last.y),
+                           std::min(w[2].centre[l], last.z)),
+                 end - runStart, slotOf(runStart, k, l));
+        runStart = -1;
+      };
+      for (int j = 0; j < n; ++j) {
+        std::int16_t mn = 32767, mx = -32768;
+        for (int z = w[2].lo[l]; z <= w[2].hi[l]; ++z) {
+          const std::size_t from = (static_cast<std::size_t>(z - z0) * n + k) * n + j;
+          mn = std::min(mn, lo2[from]);
+          mx = std::max(mx, hi2[from]);
+        }
+        const bool needed = mn <= mx && in.hu.anyVisible(mn, mx);
+        const glm::vec3 c(w[0].centre[j], w[1].centre[k], w[2].centre[l]);
+        const glm::vec3 pt = glm::min(c, last); // edge-block texels past the volume: nearest point inside
+        const bool removed = removedByClip(clip, pt);
+        if (gridded) { // traced on the grid (the engine projects removed grid points onto the cut)
+          if (needed && (!removed || nearKept(clip, pt, reach)))
+            out.gridTexels.push_back(static_cast<std::uint16_t>((l * kBlockSize + k) * kBlockSize + j));
+          continue;
+        }
+        if (!needed || removed || pt.x != c.x) {
+          flush(j);
+          if (!needed) continue;
+          if (!removed)
+            addPoint(pt, 1, slotOf(j, k, l));
+          else if (nearKept(clip, pt, reach))
+            addPoint(projectToKept(clip, pt), 1, slotOf(j, k, l));
+          continue;
+        }
+        if (runStart < 0) runStart = j;
+      }
+      flush(n);
+    }
+}
+
+// One traced block's plan: its texels' windows, the field's range over each, and the points to trace.
+BlockPlan planBlock(const PlanInputs& in, int b) {
+  BlockPlan out;
+  const int L = in.pv.level(b);
+  const int n = samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
+  const float f = static_cast<float>(kBlockSize) / n;
+  const AxisWindows w[3] = {axisWindows(in.pv, b, 0, n, f), axisWindows(in.pv, b, 1, n, f),
+                            axisWindows(in.pv, b, 2, n, f)};
+  thread_local std::vector<std::int16_t> lo2, hi2;
+  int z0 = 0;
+  if (windowRangesXY(in, w, n, lo2, hi2, &z0)) addTexelPoints(in, b, n, f, w, lo2, hi2, z0, out);
+  return out;
+}
+
+// Per far-plane pattern k (x = 1, y = 2, z = 4) of block b's grid: the item whose grid holds those points
+// (the neighbour across those planes when it is gridded and traced too, else b's own).
+std::array<int, 8> gridOwners(const BlockPyramid& py, const std::vector<std::uint8_t>& coarse,
+                              const std::vector<int>& itemOf, int b) {
+  const glm::ivec3 nb = py.blockCounts(), c = py.blockCoord(b);
+  std::array<int, 8> o;
+  for (int k = 0; k < 8; ++k) {
+    const glm::ivec3 q = c + glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    const int qb = glm::all(glm::lessThan(q, nb)) ? py.blockIndex(q) : -1;
+    o[k] = qb >= 0 && coarse[qb] && itemOf[qb] >= 0 ? itemOf[qb] : itemOf[b];
+  }
+  return o;
+}
+
+// Light-LOD grids: the points a block's texels read. A point on a far plane (x, y or z = 8) is a point of
+// the neighbour's grid across those planes when that block is gridded too, so blocks share their faces
+// (8^3 points per block instead of 9^3) and the grid rows of a line of blocks join into one run.
+void addGridRuns(const BlockPyramid& py, const std::vector<int>& tracedList, const std::vector<int>& itemOf,
+                 const std::vector<std::uint8_t>& coarse, const std::vector<std::size_t>& gridBase,
+                 std::vector<BlockPlan>& perBlock) {
   std::vector<std::vector<std::uint8_t>> support(tracedList.size());
   parallelFor(static_cast<long>(tracedList.size()), defaultThreadCount(), nullptr, [&](long i) {
     if (!perBlock[i].gridTexels.empty()) support[i] = gridSupport(perBlock[i].gridTexels);
   });
+  // Far-plane points move to the grid that owns them.
   for (std::size_t i = 0; i < tracedList.size(); ++i) {
     if (support[i].empty()) continue;
-    const std::array<int, 8> o = owners(tracedList[i]);
+    const std::array<int, 8> o = gridOwners(py, coarse, itemOf, tracedList[i]);
     for (int z = 0; z < kGrid; ++z)
       for (int y = 0; y < kGrid; ++y)
         for (int x = 0; x < kGrid; ++x) {
@@ -333,6 +352,7 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
           own = 0;
         }
   }
+  // Each grid's points as runs of stride 2.
   for (std::size_t i = 0; i < tracedList.size(); ++i) {
     if (support[i].empty()) continue;
     BlockPlan& bp = perBlock[i];
@@ -354,43 +374,58 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
           bp.hi = glm::max(bp.hi, pt + glm::vec3(2.0f * (x - x0 - 1), 0.0f, 0.0f));
         }
   }
+}
 
-  // The rays read the field up to R from each point (plus the far corner of the last cell).
-  std::vector<std::uint8_t> rays(blocks, 0);
-  struct Piece {
-    LAOReference::Run run;
-    std::size_t slot;
-  };
+struct Piece {
+  LAOReference::Run run;
+  std::size_t slot;
+};
+
+// The blocks' runs as pieces (run, first slot) in block order, their light-LOD blocks into plan.coarse, and
+// in *rays the blocks the rays read up to R from the points (plus the far corner of the last cell) that are
+// not reconstructed yet. Empties perBlock.
+std::vector<Piece> collectPieces(const PlanInputs& in, const std::vector<int>& tracedList,
+                                 const std::vector<int>& itemOf, const std::vector<std::size_t>& gridBase,
+                                 std::vector<BlockPlan>& perBlock, PackedLAOPlan& plan,
+                                 std::vector<std::uint8_t>* rays) {
+  const BlockPyramid& py = in.pv.pyramid();
+  const glm::ivec3 nb = py.blockCounts();
+  const int blocks = py.blockCount();
   std::vector<Piece> pieces;
   std::size_t runCount = 0;
   for (const BlockPlan& bp : perBlock) runCount += bp.runs.size();
   pieces.reserve(runCount);
-  const glm::vec3 rayReach = glm::vec3(glm::dvec3(p.radius) / g.spacing) + 1.0f;
+  const glm::vec3 rayReach = glm::vec3(glm::dvec3(in.setup.radius) / py.geometry().spacing) + 1.0f;
   for (std::size_t i = 0; i < tracedList.size(); ++i) {
     BlockPlan& bp = perBlock[i];
     if (bp.runs.empty()) continue;
     for (std::size_t r = 0; r < bp.runs.size(); ++r) pieces.push_back({bp.runs[r], bp.slots[r]});
     if (!bp.gridTexels.empty()) {
-      const std::array<int, 8> o = owners(tracedList[i]);
+      const std::array<int, 8> o = gridOwners(py, in.coarse, itemOf, tracedList[i]);
       LightLODBlock cb{tracedList[i], {}, std::move(bp.gridTexels)};
-      for (int k = 0; k < 8; ++k) cb.grids[k] = gridBase[o[k]] - atlasTexels - blocks;
+      for (int k = 0; k < 8; ++k) cb.grids[k] = gridBase[o[k]] - in.atlasTexels - blocks;
       plan.coarse.push_back(std::move(cb));
     }
     const glm::ivec3 lo =
         glm::clamp(glm::ivec3(glm::floor(glm::max(bp.lo - rayReach, glm::vec3(0.0f)))) / kBlockSize,
                    glm::ivec3(0), nb - 1);
-    const glm::ivec3 hi = glm::clamp(glm::ivec3(glm::ceil(glm::min(bp.hi + rayReach, last))) / kBlockSize,
+    const glm::ivec3 hi = glm::clamp(glm::ivec3(glm::ceil(glm::min(bp.hi + rayReach, in.last))) / kBlockSize,
                                      glm::ivec3(0), nb - 1);
     for (int z = lo.z; z <= hi.z; ++z)
       for (int y = lo.y; y <= hi.y; ++y)
         for (int x = lo.x; x <= hi.x; ++x) {
           const int q = py.blockIndex({x, y, z});
-          if (!plan.reconstructed[q]) rays[q] = 1;
+          if (!plan.reconstructed[q]) (*rays)[q] = 1;
         }
     bp = BlockPlan();
   }
-  // Row order (z, y, x), then join runs that continue each other (same stride: blocks of one level). Sorted
-  // as integer keys (floats mapped to order-preserving integers; ties keep the block order).
+  return pieces;
+}
+
+// Row order (z, y, x), then join runs that continue each other (same stride: blocks of one level), into
+// plan.runs and plan.segments. Sorted as integer keys (floats mapped to order-preserving integers; ties keep
+// the block order).
+void joinRuns(const std::vector<Piece>& pieces, PackedLAOPlan& plan) {
   auto ordered = [](float v) {
     std::uint32_t u;
     std::memcpy(&u, &v, sizeof u);
@@ -415,6 +450,49 @@ PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, co
     else
       plan.runs.push_back(piece.run); // offsets: set by the engine
   }
+}
+
+} // namespace
+
+PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOSetup& setup,
+                            LightLOD lightLOD) {
+  const BlockPyramid& py = pv.pyramid();
+  const Geometry& g = py.geometry();
+  const glm::ivec3 d = g.dims;
+  const int blocks = py.blockCount();
+  PackedLAOPlan plan;
+  plan.field = PaddedField(g, setup.range);
+  const std::size_t px = static_cast<std::size_t>(d.x) + 2, pxy = px * (static_cast<std::size_t>(d.y) + 2);
+  std::int16_t* origin = plan.field.data() + plan.field.index(0, 0, 0);
+  const HUClasses hu(vp, setup);
+
+  const std::vector<std::uint8_t> traced = tracedBlocks(pv, hu);
+  // The visibility windows reach at most 17 voxels past a block: the field of its neighbours. Octants that
+  // can only hold inert values (no opacity, depth or emission) need no blend: any of those values will do.
+  const std::function<bool(int, int)> inert = [&](int lo, int hi) { return !hu.anyActive(lo, hi); };
+  plan.reconstructed = dilate(py, traced, glm::ivec3(1));
+  pv.reconstructBlocks(plan.reconstructed, origin, px, pxy, inert);
+
+  std::vector<int> tracedList;
+  for (int b = 0; b < blocks; ++b)
+    if (traced[b]) tracedList.push_back(b);
+  std::vector<int> itemOf(blocks, -1);
+  for (std::size_t i = 0; i < tracedList.size(); ++i) itemOf[tracedList[i]] = static_cast<int>(i);
+  const std::vector<std::uint8_t> coarse = lightLODBlocks(pv, setup, lightLOD);
+  const std::size_t atlasTexels = pv.atlas().size();
+  std::vector<std::size_t> gridBase(tracedList.size(), 0); // light LOD: first grid slot of the block
+  std::size_t grids = 0;
+  for (std::size_t i = 0; i < tracedList.size(); ++i)
+    if (coarse[tracedList[i]]) gridBase[i] = atlasTexels + blocks + kGrid * kGrid * kGrid * grids++;
+
+  const PlanInputs in{pv, setup, hu, origin, px, pxy, coarse, atlasTexels, pv.atlasSize(), glm::vec3(d - 1)};
+  std::vector<BlockPlan> perBlock(tracedList.size());
+  parallelFor(static_cast<long>(tracedList.size()), defaultThreadCount(), nullptr,
+              [&](long item) { perBlock[item] = planBlock(in, tracedList[item]); });
+  addGridRuns(py, tracedList, itemOf, coarse, gridBase, perBlock);
+
+  std::vector<std::uint8_t> rays(blocks, 0);
+  joinRuns(collectPieces(in, tracedList, itemOf, gridBase, perBlock, plan, &rays), plan);
   plan.gridPoints = static_cast<std::size_t>(kGrid) * kGrid * kGrid * grids;
   pv.reconstructBlocks(rays, origin, px, pxy, inert);
   for (int b = 0; b < blocks; ++b) plan.reconstructed[b] |= rays[b];

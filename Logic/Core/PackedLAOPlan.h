@@ -2,6 +2,7 @@
 // The work of the packed LAO fast method (PackedLAOMethod::Fast): which texels need light, and the
 // interblock field their rays read, reconstructed on the CT grid only where they read it.
 #include "LAOReference.h"
+#include "LAOSetup.h"
 #include "PackedLAO.h"
 
 #include <vector>
@@ -26,7 +27,7 @@ struct PackedLAOPlan {
 // renderer can see) lies where the texel weighs in the interblock interpolation; the others keep 1, like
 // the voxels the reference skips. Removed texels (cropped mode) within that reach of the kept region take
 // the light of their projection onto the cut; farther ones are skipped.
-PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
-                            const PackedLAOSetup& setup, LightLOD lightLOD = {});
+PackedLAOPlan planPackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOSetup& setup,
+                            LightLOD lightLOD = {});
 
 } // namespace lao

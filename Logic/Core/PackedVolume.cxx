@@ -19,6 +19,7 @@ inline std::int16_t roundToInt16(float v) {
 }
 
 constexpr int kSlotCells = (kBlockSize / kCellSize) * (kBlockSize / kCellSize) * (kBlockSize / kCellSize);
+constexpr int kHalf = kBlockSize / 2; // edge of a block octant
 
 // Morton code (2 bits per axis) -> cell position inside a 16^3 slot.
 glm::ivec3 mortonCell(int m) {
@@ -30,15 +31,12 @@ glm::ivec3 mortonCell(int m) {
   }
   return c;
 }
-} // namespace
 
-PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::uint8_t>& levels)
-    : pyramid_(&pyramid) {
-  const int nb = pyramid.blockCount();
-  if (static_cast<int>(levels.size()) != nb)
-    throw Error(cat("packing: ", levels.size(), " block levels for ", nb, " blocks"));
+// The stored blocks (all but kEmptyLevel), validated, largest first: a running cell counter then stays
+// aligned to every block's size (buddy allocation).
+std::vector<int> packingOrder(const std::vector<std::uint8_t>& levels) {
   std::vector<int> order;
-  for (int b = 0; b < nb; ++b) {
+  for (int b = 0; b < static_cast<int>(levels.size()); ++b) {
     if (levels[b] == kEmptyLevel) continue;
     const bool flagged = (levels[b] & kEmptyFlag) != 0;
     if ((!flagged && levels[b] > kCoarsestNonEmpty) || (flagged && storageLevel(levels[b]) >= kLevels))
@@ -47,9 +45,50 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
                       kEmptyLevel, " (empty)"));
     order.push_back(b);
   }
-  // Largest blocks first: a running cell counter then stays aligned to every block's size (buddy allocation).
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return storageLevel(levels[a]) < storageLevel(levels[b]); });
+  return order;
+}
+
+// A grid of 16^3 slots holding `cells` 4^3 cells, as near a cube as the slot count allows.
+glm::ivec3 slotGrid(long cells) {
+  const long slots = std::max(1L, (cells + kSlotCells - 1) / kSlotCells);
+  glm::ivec3 grid;
+  grid.x = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(slots)) - 1e-9));
+  grid.y = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(slots) / grid.x) - 1e-9));
+  grid.z = static_cast<int>((slots + static_cast<long>(grid.x) * grid.y - 1) /
+                            (static_cast<long>(grid.x) * grid.y));
+  return grid;
+}
+
+// Per block: 1 when it and its neighbours (26, or fewer at the volume edge) are stored at the same level.
+std::vector<std::uint8_t> uniformNeighbourhoods(const BlockPyramid& pyramid,
+                                                const std::vector<std::uint8_t>& levels) {
+  const glm::ivec3 nbc = pyramid.blockCounts();
+  std::vector<std::uint8_t> uniform(pyramid.blockCount(), 0);
+  for (int b = 0; b < pyramid.blockCount(); ++b) {
+    const int L = levels[b] == kEmptyLevel ? -1 : storageLevel(levels[b]);
+    bool same = L >= 0;
+    const glm::ivec3 c = pyramid.blockCoord(b);
+    for (int dz = -1; dz <= 1 && same; ++dz)
+      for (int dy = -1; dy <= 1 && same; ++dy)
+        for (int dx = -1; dx <= 1 && same; ++dx) {
+          const glm::ivec3 q = glm::clamp(c + glm::ivec3(dx, dy, dz), glm::ivec3(0), nbc - 1);
+          const int o = levels[pyramid.blockIndex(q)];
+          same = o != kEmptyLevel && storageLevel(o) == L;
+        }
+    uniform[b] = same;
+  }
+  return uniform;
+}
+} // namespace
+
+PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::uint8_t>& levels)
+    : pyramid_(&pyramid) {
+  const int nb = pyramid.blockCount();
+  if (static_cast<int>(levels.size()) != nb)
+    throw Error(cat("packing: ", levels.size(), " block levels for ", nb, " blocks"));
+  const std::vector<int> order = packingOrder(levels);
   std::vector<int> firstCell(nb, -1);
   long cells = 0;
   for (int b : order) {
@@ -57,12 +96,7 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
     const int n = std::max(1, samplesPerEdge(storageLevel(levels[b])) / kCellSize); // 2^3, 1^3: a whole cell
     cells += n * n * n;
   }
-  const long slots = std::max(1L, (cells + kSlotCells - 1) / kSlotCells);
-  glm::ivec3 grid;
-  grid.x = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(slots)) - 1e-9));
-  grid.y = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(slots) / grid.x) - 1e-9));
-  grid.z = static_cast<int>((slots + static_cast<long>(grid.x) * grid.y - 1) /
-                            (static_cast<long>(grid.x) * grid.y));
+  const glm::ivec3 grid = slotGrid(cells);
   atlas_ = grid * kBlockSize;
   if (atlas_.x > 65535 || atlas_.y > 65535 || atlas_.z > 65535)
     throw Error(
@@ -75,48 +109,39 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
   reverse_.assign(static_cast<std::size_t>(cg.x) * cg.y * cg.z, {0, 0, 0, LAO_UNUSED_CELL});
   for (int b = 0; b < nb; ++b) blockValue_[b] = pyramid.level(b, kLevels - 1)[0];
   blockValueF_.assign(blockValue_.begin(), blockValue_.end());
-  // Blocks whose neighbours (26, or fewer at the volume edge) are stored at the same level.
-  const glm::ivec3 nbc = pyramid.blockCounts();
-  uniform_.assign(nb, 0);
-  for (int b = 0; b < nb; ++b) {
-    const int L = levels[b] == kEmptyLevel ? -1 : storageLevel(levels[b]);
-    bool same = L >= 0;
-    const glm::ivec3 c = pyramid.blockCoord(b);
-    for (int dz = -1; dz <= 1 && same; ++dz)
-      for (int dy = -1; dy <= 1 && same; ++dy)
-        for (int dx = -1; dx <= 1 && same; ++dx) {
-          const glm::ivec3 q = glm::clamp(c + glm::ivec3(dx, dy, dz), glm::ivec3(0), nbc - 1);
-          const int o = levels[pyramid.blockIndex(q)];
-          same = o != kEmptyLevel && storageLevel(o) == L;
-        }
-    uniform_[b] = same;
-  }
+  uniform_ = uniformNeighbourhoods(pyramid, levels);
   for (int b : order) {
-    const int L = storageLevel(levels[b]), n = samplesPerEdge(L);
     const int slot = firstCell[b] / kSlotCells;
     const glm::ivec3 slotOrigin =
         glm::ivec3(slot % grid.x, (slot / grid.x) % grid.y, slot / (grid.x * grid.y)) * kBlockSize;
-    const glm::ivec3 origin = slotOrigin + mortonCell(firstCell[b] % kSlotCells) * kCellSize;
-    forward_[b] = {static_cast<std::uint16_t>(origin.x), static_cast<std::uint16_t>(origin.y),
-                   static_cast<std::uint16_t>(origin.z), static_cast<std::uint16_t>(levels[b])};
-    const std::int16_t* src = pyramid.level(b, L);
-    for (int z = 0; z < n; ++z)
-      for (int y = 0; y < n; ++y)
-        std::copy_n(
-            src + (z * n + y) * n, n,
-            data_.begin() +
-                ((static_cast<std::size_t>(origin.z + z) * atlas_.y + origin.y + y) * atlas_.x + origin.x));
-    const glm::ivec3 bc = pyramid.blockCoord(b);
-    const int nc = std::max(1, n / kCellSize);
-    for (int z = 0; z < nc; ++z)
-      for (int y = 0; y < nc; ++y)
-        for (int x = 0; x < nc; ++x) {
-          const glm::ivec3 c = origin / kCellSize + glm::ivec3(x, y, z);
-          reverse_[(static_cast<std::size_t>(c.z) * cg.y + c.y) * cg.x + c.x] = {
-              static_cast<std::uint16_t>(bc.x), static_cast<std::uint16_t>(bc.y),
-              static_cast<std::uint16_t>(bc.z), static_cast<std::uint16_t>(L | x << 4 | y << 6 | z << 8)};
-        }
+    place(b, levels[b], slotOrigin + mortonCell(firstCell[b] % kSlotCells) * kCellSize);
   }
+}
+
+// Block b's samples at its level into the atlas at `origin`, with its forward-index texel and the
+// reverse-index texels of its cells.
+void PackedVolume::place(int b, int levelValue, const glm::ivec3& origin) {
+  const int L = storageLevel(levelValue), n = samplesPerEdge(L);
+  const glm::ivec3 cg = cellCount();
+  forward_[b] = {static_cast<std::uint16_t>(origin.x), static_cast<std::uint16_t>(origin.y),
+                 static_cast<std::uint16_t>(origin.z), static_cast<std::uint16_t>(levelValue)};
+  const std::int16_t* src = pyramid_->level(b, L);
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      std::copy_n(
+          src + (z * n + y) * n, n,
+          data_.begin() +
+              ((static_cast<std::size_t>(origin.z + z) * atlas_.y + origin.y + y) * atlas_.x + origin.x));
+  const glm::ivec3 bc = pyramid_->blockCoord(b);
+  const int nc = std::max(1, n / kCellSize);
+  for (int z = 0; z < nc; ++z)
+    for (int y = 0; y < nc; ++y)
+      for (int x = 0; x < nc; ++x) {
+        const glm::ivec3 c = origin / kCellSize + glm::ivec3(x, y, z);
+        reverse_[(static_cast<std::size_t>(c.z) * cg.y + c.y) * cg.x + c.x] = {
+            static_cast<std::uint16_t>(bc.x), static_cast<std::uint16_t>(bc.y),
+            static_cast<std::uint16_t>(bc.z), static_cast<std::uint16_t>(L | x << 4 | y << 6 | z << 8)};
+      }
 }
 
 bool PackedVolume::texelPosition(const glm::ivec3& t, glm::vec3* voxel, int* block) const {
@@ -143,6 +168,75 @@ int PackedVolume::levelAt(const glm::vec3& p) const {
   return L == kEmptyLevel ? kLevels - 1 : L;
 }
 
+namespace {
+// The 8 blocks whose centres surround a dual cell, b0 the lowest, clamped to the volume's blocks.
+struct DualCell {
+  int idx[8], lev[8];
+  glm::ivec3 bc[8];
+};
+DualCell dualCell(const PackedVolume& pv, const glm::ivec3& b0) {
+  const BlockPyramid& py = pv.pyramid();
+  const glm::ivec3 nb = py.blockCounts();
+  DualCell d;
+  for (int c = 0; c < 8; ++c) {
+    d.bc[c] = glm::clamp(b0 + glm::ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), glm::ivec3(0), nb - 1);
+    d.idx[c] = py.blockIndex(d.bc[c]);
+    d.lev[c] = pv.level(d.idx[c]);
+  }
+  return d;
+}
+
+// Whether p lies inside the sample hull of block bc at level L.
+bool insideHull(const glm::vec3& p, const glm::ivec3& bc, int L) {
+  const float h = 0.5f * sampleSpacing(L) - 0.5f;
+  const glm::vec3 lo = glm::vec3(bc * kBlockSize) + h,
+                  hi = glm::vec3(bc * kBlockSize) + (kBlockSize - 1.0f) - h;
+  return glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi));
+}
+
+// Dual-cell block c's weight at p (per axis: 1 inside its hull, a linear ramp across the gap to the
+// neighbour's hull; the pair's two ramps sum to 1), and p clamped into c's hull (*q).
+float dualCellWeight(const DualCell& d, int c, const glm::vec3& p, glm::vec3* q) {
+  float w = 1.0f;
+  const float f = sampleSpacing(d.lev[c]);
+  for (int a = 0; a < 3; ++a) {
+    const int bit = (c >> a) & 1, other = c ^ (1 << a);
+    const float lo = d.bc[c][a] * kBlockSize + 0.5f * f - 0.5f,
+                hi = d.bc[c][a] * kBlockSize + kBlockSize - 0.5f * f - 0.5f;
+    (*q)[a] = std::clamp(p[a], lo, hi);
+    if (d.bc[c][a] == d.bc[other][a]) { // clamped at the volume edge: one block on this axis
+      w *= bit ? 0.0f : 1.0f;
+      continue;
+    }
+    const float fo = sampleSpacing(d.lev[other]);
+    // Gap between the lower block's hull end and the upper block's hull start.
+    const float gapLo = bit ? d.bc[other][a] * kBlockSize + kBlockSize - 0.5f * fo - 0.5f : hi;
+    const float gapHi = bit ? lo : d.bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
+    const float t = std::clamp((p[a] - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
+    w *= bit ? t : 1.0f - t;
+  }
+  return w;
+}
+} // namespace
+
+// Trilinear interpolation of block `block` (coordinates bc, level L) at q, clamped into its samples.
+template <typename T, typename Get>
+T PackedVolume::trilinearIn(int block, const glm::ivec3& bc, int L, const glm::vec3& q, Get get) const {
+  const int n = samplesPerEdge(L);
+  if (n == 1) return get(block, glm::ivec3(0));
+  const float f = sampleSpacing(L);
+  const glm::vec3 s = (q - glm::vec3(bc * kBlockSize) + 0.5f) / f - 0.5f;
+  const glm::ivec3 s0 = glm::clamp(glm::ivec3(glm::floor(s)), glm::ivec3(0), glm::ivec3(n - 2));
+  const glm::vec3 fr = s - glm::vec3(s0);
+  T v{};
+  for (int k = 0; k < 8; ++k) {
+    const glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    const float wk = (o.x ? fr.x : 1 - fr.x) * (o.y ? fr.y : 1 - fr.y) * (o.z ? fr.z : 1 - fr.z);
+    if (wk != 0.0f) v += wk * get(block, s0 + o);
+  }
+  return v;
+}
+
 // The blend of the (up to) 8 blocks whose centres surround p. Along each axis a block's weight is 1 inside
 // its sample hull and ramps linearly to 0 across the gap to the neighbour's hull; the product over the axes
 // is normalised by the sum over the 8 blocks. With every block at level 0 the gaps are one voxel wide and
@@ -153,95 +247,225 @@ T PackedVolume::blend(const glm::vec3& pIn, const std::vector<T>& blockField, Ge
   const glm::ivec3 nb = pyramid_->blockCounts();
   const glm::ivec3 d = pyramid_->geometry().dims;
   const glm::vec3 p = glm::clamp(pIn, glm::vec3(0.0f), glm::vec3(d - 1));
-  auto spacing = [](int L) {
-    return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
-  };
-  auto trilinearIn = [&](int block, const glm::ivec3& bc, int L, const glm::vec3& q) {
-    const int n = samplesPerEdge(L);
-    if (n == 1) return get(block, glm::ivec3(0));
-    const float f = spacing(L);
-    const glm::vec3 s = (q - glm::vec3(bc * kBlockSize) + 0.5f) / f - 0.5f;
-    const glm::ivec3 s0 = glm::clamp(glm::ivec3(glm::floor(s)), glm::ivec3(0), glm::ivec3(n - 2));
-    const glm::vec3 fr = s - glm::vec3(s0);
-    T v{};
-    for (int k = 0; k < 8; ++k) {
-      const glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-      const float wk = (o.x ? fr.x : 1 - fr.x) * (o.y ? fr.y : 1 - fr.y) * (o.z ? fr.z : 1 - fr.z);
-      if (wk != 0.0f) v += wk * get(block, s0 + o);
-    }
-    return v;
-  };
+  const glm::ivec3 own =
+      glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
+  const int ownBlock = pyramid_->blockIndex(own);
   // Fast path: a block whose 26 neighbours share its level is, inside its hull, its own trilinear field.
-  {
-    const glm::ivec3 bc =
-        glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
-    const int block = pyramid_->blockIndex(bc);
-    if (uniform_[block]) {
-      const int L = level(block);
-      const float h = 0.5f * spacing(L) - 0.5f;
-      const glm::vec3 lo = glm::vec3(bc * kBlockSize) + h,
-                      hi = glm::vec3(bc * kBlockSize) + (kBlockSize - 1.0f) - h;
-      if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
-        return trilinearIn(block, bc, L, p);
-    }
-  }
-  const glm::ivec3 b0 = glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize) - 0.5f));
-  int idx[8], lev[8];
-  glm::ivec3 bc[8];
-  for (int c = 0; c < 8; ++c) {
-    bc[c] = glm::clamp(b0 + glm::ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), glm::ivec3(0), nb - 1);
-    idx[c] = pyramid_->blockIndex(bc[c]);
-    lev[c] = level(idx[c]);
-  }
+  if (uniform_[ownBlock] && insideHull(p, own, level(ownBlock)))
+    return trilinearIn<T>(ownBlock, own, level(ownBlock), p, get);
+  const DualCell cell = dualCell(*this, glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize) - 0.5f)));
+  const int* lev = cell.lev;
   // Fast path: with all 8 blocks at one level, inside a block's hull the blend is that block's trilinear.
-  if (lev[0] != kEmptyLevel && std::all_of(lev + 1, lev + 8, [&](int l) { return l == lev[0]; })) {
-    const glm::ivec3 bc =
-        glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
-    const int block = pyramid_->blockIndex(bc);
-    const float h = 0.5f * spacing(lev[0]) - 0.5f;
-    const glm::vec3 lo = glm::vec3(bc * kBlockSize) + h,
-                    hi = glm::vec3(bc * kBlockSize) + (kBlockSize - 1.0f) - h;
-    if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
-      return trilinearIn(block, bc, lev[0], p);
-  }
+  if (lev[0] != kEmptyLevel && std::all_of(lev + 1, lev + 8, [&](int l) { return l == lev[0]; }) &&
+      insideHull(p, own, lev[0]))
+    return trilinearIn<T>(ownBlock, own, lev[0], p, get);
   T sum{};
   float wsum = 0.0f;
   for (int c = 0; c < 8; ++c) {
-    float w = 1.0f;
     glm::vec3 q;
-    const float f = spacing(lev[c]);
-    for (int a = 0; a < 3; ++a) {
-      const int bit = (c >> a) & 1, other = c ^ (1 << a);
-      const float lo = bc[c][a] * kBlockSize + 0.5f * f - 0.5f,
-                  hi = bc[c][a] * kBlockSize + kBlockSize - 0.5f * f - 0.5f;
-      q[a] = std::clamp(p[a], lo, hi);
-      if (bc[c][a] == bc[other][a]) { // clamped at the volume edge: one block on this axis
-        w *= bit ? 0.0f : 1.0f;
-        continue;
-      }
-      const float fo = spacing(lev[other]);
-      // Gap between the lower block's hull end and the upper block's hull start; the pair's two ramps
-      // across it sum to 1.
-      const float gapLo = bit ? bc[other][a] * kBlockSize + kBlockSize - 0.5f * fo - 0.5f : hi;
-      const float gapHi = bit ? lo : bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
-      const float t = std::clamp((p[a] - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
-      w *= bit ? t : 1.0f - t;
-    }
+    const float w = dualCellWeight(cell, c, p, &q);
     if (w <= 0.0f) continue;
     wsum += w;
     if (lev[c] == kEmptyLevel) {
-      sum += w * blockField[idx[c]];
+      sum += w * blockField[cell.idx[c]];
       continue;
     }
-    sum += w * trilinearIn(idx[c], bc[c], lev[c], q);
+    sum += w * trilinearIn<T>(cell.idx[c], cell.bc[c], lev[c], q, get);
   }
-  if (wsum <= 0.0f) { // cannot happen with hulls inside blocks; guards the division
-    const glm::ivec3 b =
-        glm::clamp(glm::ivec3(glm::floor((p + 0.5f) / float(kBlockSize))), glm::ivec3(0), nb - 1);
-    return blockField[pyramid_->blockIndex(b)];
-  }
+  if (wsum <= 0.0f)
+    return blockField[ownBlock]; // cannot happen with hulls inside blocks; guards the division
   return sum / wsum;
 }
+
+namespace {
+// Atlas index of sample s of stored block b.
+std::size_t atlasIndex(const PackedVolume& pv, int b, const glm::ivec3& s) {
+  const glm::ivec3 t = pv.atlasOffset(b) + s;
+  const std::size_t ax = static_cast<std::size_t>(pv.atlasSize().x), axy = ax * pv.atlasSize().y;
+  return static_cast<std::size_t>(t.z) * axy + static_cast<std::size_t>(t.y) * ax +
+         static_cast<std::size_t>(t.x);
+}
+
+// One block octant of the CT grid: voxels [start, start + size), whose dual cell is fixed.
+struct Octant {
+  int own;          // the corner of its block in the dual cell
+  glm::ivec3 start; // first voxel
+  glm::ivec3 size;  // voxels per axis (fewer than kHalf at the volume's far faces)
+  glm::ivec3 b0;    // the dual cell's lowest block (unclamped)
+  DualCell cell;
+};
+
+// A full-resolution block's hull reaches its faces, so in its octant the blend is its own voxels when every
+// other dual-cell block c has zero weight there: it does when, along some axis where c differs from the own
+// block, the block next to c on the own side is at full resolution too (that pair's ramp starts past the own
+// block's face). Octants clamped at the volume faces take the general path.
+bool ownVoxelsOnly(const Octant& o, const glm::ivec3& nb) {
+  const int* lev = o.cell.lev;
+  bool copy = lev[o.own] == 0 && glm::all(glm::greaterThanEqual(o.b0, glm::ivec3(0))) &&
+              glm::all(glm::lessThan(o.b0 + 1, nb));
+  for (int c = 0; c < 8 && copy; ++c) {
+    bool zero = c == o.own;
+    for (int a = 0; a < 3 && !zero; ++a) zero = ((c ^ o.own) >> a & 1) && lev[c ^ (1 << a)] == 0;
+    copy = zero;
+  }
+  return copy;
+}
+
+// Per dual-cell block c and axis a, at the octant's positions t (voxel start[a] + t): c's ramp weight w, its
+// clamped sample index s0 and fraction fr, and [from, to], the positions where w > 0 (the ramp is
+// separable, so c weighs in a box). constant: c holds one value (an unstored empty block, or a 1^3 level);
+// base: its first atlas texel. ownOnly[a][t]: the own block's ramp is 1 and every block across axis a has 0.
+template <typename T> struct OctantRamps {
+  float w[8][3][kHalf], fr[8][3][kHalf];
+  int s0[8][3][kHalf], from[8][3], to[8][3];
+  std::size_t base[8];
+  bool constant[8], weighs[8];
+  T value[8];
+  bool ownOnly[3][kHalf];
+};
+
+// The octant's ramp tables (the per-axis factors of dualCellWeight, and trilinearIn's sample positions).
+template <typename T, typename Get>
+void octantRamps(const PackedVolume& pv, const Octant& o, const std::vector<T>& blockField, Get get,
+                 OctantRamps<T>& r) {
+  const DualCell& d = o.cell;
+  for (int c = 0; c < 8; ++c) {
+    const float f = sampleSpacing(d.lev[c]);
+    const int n = d.lev[c] == kEmptyLevel ? 1 : samplesPerEdge(d.lev[c]);
+    r.constant[c] = n == 1;
+    r.base[c] = d.lev[c] == kEmptyLevel ? 0 : atlasIndex(pv, d.idx[c], glm::ivec3(0));
+    if (r.constant[c]) r.value[c] = d.lev[c] == kEmptyLevel ? blockField[d.idx[c]] : get(r.base[c]);
+    r.weighs[c] = true;
+    for (int a = 0; a < 3; ++a) {
+      const int bit = (c >> a) & 1, other = c ^ (1 << a);
+      const float lo = d.bc[c][a] * kBlockSize + 0.5f * f - 0.5f,
+                  hi = d.bc[c][a] * kBlockSize + kBlockSize - 0.5f * f - 0.5f;
+      const float fo = sampleSpacing(d.lev[other]);
+      const float gapLo = bit ? d.bc[other][a] * kBlockSize + kBlockSize - 0.5f * fo - 0.5f : hi;
+      const float gapHi = bit ? lo : d.bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
+      r.from[c][a] = kHalf;
+      r.to[c][a] = -1;
+      for (int t = 0; t < o.size[a]; ++t) {
+        const float p = static_cast<float>(o.start[a] + t);
+        if (d.bc[c][a] == d.bc[other][a])
+          r.w[c][a][t] = bit ? 0.0f : 1.0f;
+        else {
+          const float ramp = std::clamp((p - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
+          r.w[c][a][t] = bit ? ramp : 1.0f - ramp;
+        }
+        if (r.w[c][a][t] > 0.0f) r.from[c][a] = std::min(r.from[c][a], t), r.to[c][a] = t;
+        const float sp = (std::clamp(p, lo, hi) - d.bc[c][a] * kBlockSize + 0.5f) / f - 0.5f;
+        r.s0[c][a][t] = r.constant[c] ? 0 : std::clamp(static_cast<int>(std::floor(sp)), 0, n - 2);
+        r.fr[c][a][t] = sp - r.s0[c][a][t];
+      }
+      r.weighs[c] = r.weighs[c] && r.to[c][a] >= 0;
+    }
+  }
+  // In a product of ownOnly positions only the own block weighs: the blend is its trilinear (the same float).
+  for (int a = 0; a < 3; ++a)
+    for (int t = 0; t < o.size[a]; ++t) {
+      r.ownOnly[a][t] = r.w[o.own][a][t] == 1.0f;
+      for (int c = 0; c < 8; ++c)
+        if ((c ^ o.own) >> a & 1) r.ownOnly[a][t] = r.ownOnly[a][t] && r.w[c][a][t] == 0.0f;
+    }
+}
+
+constexpr int at(int z, int y, int x) { // octant voxel (x, y, z) in the per-octant arrays
+  return (z * kHalf + y) * kHalf + x;
+}
+
+// Each weighing block's trilinear samples over its support, separably: along x for the sample rows (y, z)
+// the support reads, then y, then z, into sampled[c * kHalf^3 + at(z, y, x)]. The same lerps as one
+// trilinear read per voxel, so the same floats, at a fraction of the reads.
+template <typename T, typename Get>
+void separableSamples(const PackedVolume& pv, const OctantRamps<T>& r, Get get, std::vector<T>& sampled) {
+  constexpr int H = kHalf, kRows = H + 2; // sample indices an axis' support reads: at most H + 1 distinct
+  const std::size_t ax = static_cast<std::size_t>(pv.atlasSize().x), axy = ax * pv.atlasSize().y;
+  thread_local std::vector<T> rowsX, rowsY;
+  sampled.resize(8 * H * H * H);
+  rowsX.resize(kRows * kRows * H);
+  rowsY.resize(kRows * H * H);
+  for (int c = 0; c < 8; ++c) {
+    if (!r.weighs[c] || r.constant[c]) continue;
+    const int x0 = r.from[c][0], x1 = r.to[c][0], y0 = r.from[c][1], y1 = r.to[c][1], z0 = r.from[c][2],
+              z1 = r.to[c][2];
+    const int jy0 = r.s0[c][1][y0], jy1 = r.s0[c][1][y1] + 1, jz0 = r.s0[c][2][z0], jz1 = r.s0[c][2][z1] + 1;
+    for (int jz = jz0; jz <= jz1; ++jz)
+      for (int jy = jy0; jy <= jy1; ++jy) {
+        const std::size_t row =
+            r.base[c] + static_cast<std::size_t>(jz) * axy + static_cast<std::size_t>(jy) * ax;
+        T* out = &rowsX[((jz - jz0) * kRows + (jy - jy0)) * H];
+        for (int x = x0; x <= x1; ++x) {
+          const std::size_t i = row + static_cast<std::size_t>(r.s0[c][0][x]);
+          out[x] = get(i) + r.fr[c][0][x] * (get(i + 1) - get(i));
+        }
+      }
+    for (int jz = jz0; jz <= jz1; ++jz)
+      for (int y = y0; y <= y1; ++y) {
+        const T* r0 = &rowsX[((jz - jz0) * kRows + (r.s0[c][1][y] - jy0)) * H];
+        const T* r1 = r0 + H;
+        T* out = &rowsY[((jz - jz0) * H + y) * H];
+        const float fy = r.fr[c][1][y];
+        for (int x = x0; x <= x1; ++x) out[x] = r0[x] + fy * (r1[x] - r0[x]);
+      }
+    for (int z = z0; z <= z1; ++z)
+      for (int y = y0; y <= y1; ++y) {
+        const T* r0 = &rowsY[((r.s0[c][2][z] - jz0) * H + y) * H];
+        const T* r1 = r0 + H * H;
+        T* out = &sampled[c * H * H * H + at(z, y, 0)];
+        const float fz = r.fr[c][2][z];
+        for (int x = x0; x <= x1; ++x) out[x] = r0[x] + fz * (r1[x] - r0[x]);
+      }
+  }
+}
+
+// The normalised blend at the octant's voxels, block by block in the order of blend() (zero weights add
+// nothing), handed to put; where only the own block weighs, its trilinear value itself.
+template <typename T, typename Put>
+void putBlend(const Octant& o, const OctantRamps<T>& r, const std::vector<T>& sampled, const T& fallback,
+              Put put) {
+  constexpr int H = kHalf;
+  auto sample = [&](int c, int i) { return r.constant[c] ? r.value[c] : sampled[c * H * H * H + i]; };
+  thread_local std::vector<T> sum;
+  thread_local std::vector<float> wsum;
+  sum.assign(H * H * H, T{});
+  wsum.assign(H * H * H, 0.0f);
+  for (int c = 0; c < 8; ++c) {
+    if (!r.weighs[c]) continue;
+    for (int z = r.from[c][2]; z <= r.to[c][2]; ++z)
+      for (int y = r.from[c][1]; y <= r.to[c][1]; ++y)
+        for (int x = r.from[c][0]; x <= r.to[c][0]; ++x) {
+          const float wc = r.w[c][0][x] * r.w[c][1][y] * r.w[c][2][z];
+          if (wc <= 0.0f) continue;
+          const int i = at(z, y, x);
+          wsum[i] += wc;
+          sum[i] += wc * sample(c, i);
+        }
+  }
+  for (int z = 0; z < o.size.z; ++z)
+    for (int y = 0; y < o.size.y; ++y)
+      for (int x = 0; x < o.size.x; ++x) {
+        const int i = at(z, y, x);
+        if (r.ownOnly[0][x] && r.ownOnly[1][y] && r.ownOnly[2][z])
+          put(o.start.x + x, o.start.y + y, o.start.z + z, sample(o.own, i));
+        else
+          put(o.start.x + x, o.start.y + y, o.start.z + z, wsum[i] > 0.0f ? sum[i] / wsum[i] : fallback);
+      }
+}
+// An octant whose 8 dual-cell blocks' [min, max] union only holds values inert() cannot tell apart: filled
+// with the union's lo (true), else untouched (false).
+template <typename T, typename Put>
+bool fillInert(const BlockPyramid& py, const Octant& o, const std::function<bool(int, int)>& inert, Put put) {
+  int lo = 32767, hi = -32768;
+  for (int c = 0; c < 8; ++c)
+    lo = std::min<int>(lo, py.minimum(o.cell.idx[c])), hi = std::max<int>(hi, py.maximum(o.cell.idx[c]));
+  if (!inert(lo, hi)) return false;
+  for (int z = o.start.z; z < o.start.z + o.size.z; ++z)
+    for (int y = o.start.y; y < o.start.y + o.size.y; ++y)
+      for (int x = o.start.x; x < o.start.x + o.size.x; ++x) put(x, y, z, static_cast<T>(lo));
+  return true;
+}
+} // namespace
 
 // The blend() above evaluated at every voxel of the CT grid, block octant by block octant: within an
 // octant the 8 dual-cell blocks are fixed, so per axis and position their ramp weight, clamped sample index
@@ -254,180 +478,33 @@ void PackedVolume::reconstructWith(const std::vector<T>& blockField, Get get, Pu
                                    const std::function<bool(int, int)>* inert) const {
   const glm::ivec3 nb = pyramid_->blockCounts();
   const glm::ivec3 d = pyramid_->geometry().dims;
-  constexpr int H = kBlockSize / 2;
-  const std::size_t ax = static_cast<std::size_t>(atlas_.x), axy = ax * static_cast<std::size_t>(atlas_.y);
-  auto spacing = [](int L) {
-    return static_cast<float>(kBlockSize) / samplesPerEdge(L == kEmptyLevel ? kLevels - 1 : L);
-  };
-  auto texel = [&](int b, const glm::ivec3& s) {
-    const glm::ivec3 t = atlasOffset(b) + s;
-    return static_cast<std::size_t>(t.z) * axy + static_cast<std::size_t>(t.y) * ax +
-           static_cast<std::size_t>(t.x);
-  };
   parallelFor(static_cast<long>(pyramid_->blockCount()) * 8, defaultThreadCount(), nullptr, [&](long item) {
-    const int block = static_cast<int>(item / 8), o = static_cast<int>(item % 8);
+    const int block = static_cast<int>(item / 8), oi = static_cast<int>(item % 8);
     if (mask && !(*mask)[block]) return;
-    const glm::ivec3 oct(o & 1, (o >> 1) & 1, (o >> 2) & 1);
-    const glm::ivec3 start = pyramid_->blockCoord(block) * kBlockSize + oct * H;
-    if (glm::any(glm::greaterThanEqual(start, d))) return;
-    const glm::ivec3 end = glm::min(start + H, d);
-    const glm::ivec3 b0 = pyramid_->blockCoord(block) + oct - 1;
-    int idx[8], lev[8];
-    glm::ivec3 bc[8];
-    for (int c = 0; c < 8; ++c) {
-      bc[c] = glm::clamp(b0 + glm::ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1), glm::ivec3(0), nb - 1);
-      idx[c] = pyramid_->blockIndex(bc[c]);
-      lev[c] = level(idx[c]);
-    }
-    if (inert && *inert) {
-      int lo = 32767, hi = -32768;
-      for (int c = 0; c < 8; ++c)
-        lo = std::min<int>(lo, pyramid_->minimum(idx[c])), hi = std::max<int>(hi, pyramid_->maximum(idx[c]));
-      if ((*inert)(lo, hi)) {
-        for (int z = start.z; z < end.z; ++z)
-          for (int y = start.y; y < end.y; ++y)
-            for (int x = start.x; x < end.x; ++x) put(x, y, z, static_cast<T>(lo));
-        return;
-      }
-    }
-    // A full-resolution block's hull reaches its faces, so in its octant the blend is its own voxels when
-    // every other dual-cell block c has zero weight there: it does when, along some axis where c differs
-    // from the own block, the block next to c on the own side is at full resolution too (that pair's ramp
-    // starts past the own block's face). Octants clamped at the volume faces take the general path.
-    const int own = (1 - oct.x) | (1 - oct.y) << 1 | (1 - oct.z) << 2;
-    bool copy = lev[own] == 0 && glm::all(glm::greaterThanEqual(b0, glm::ivec3(0))) &&
-                glm::all(glm::lessThan(b0 + 1, nb));
-    for (int c = 0; c < 8 && copy; ++c) {
-      bool zero = c == own;
-      for (int a = 0; a < 3 && !zero; ++a) zero = ((c ^ own) >> a & 1) && lev[c ^ (1 << a)] == 0;
-      copy = zero;
-    }
-    if (copy) {
-      for (int z = start.z; z < end.z; ++z)
-        for (int y = start.y; y < end.y; ++y) {
-          const std::size_t row = texel(idx[own], glm::ivec3(start.x, y, z) - bc[own] * kBlockSize);
-          for (int x = start.x; x < end.x; ++x)
-            put(x, y, z, get(row + static_cast<std::size_t>(x - start.x)));
+    const glm::ivec3 oct(oi & 1, (oi >> 1) & 1, (oi >> 2) & 1);
+    Octant o;
+    o.own = (1 - oct.x) | (1 - oct.y) << 1 | (1 - oct.z) << 2;
+    o.start = pyramid_->blockCoord(block) * kBlockSize + oct * kHalf;
+    if (glm::any(glm::greaterThanEqual(o.start, d))) return;
+    o.size = glm::min(o.start + kHalf, d) - o.start;
+    o.b0 = pyramid_->blockCoord(block) + oct - 1;
+    o.cell = dualCell(*this, o.b0);
+    if (inert && *inert && fillInert<T>(*pyramid_, o, *inert, put)) return;
+    if (ownVoxelsOnly(o, nb)) { // copy the own block's voxels
+      for (int z = o.start.z; z < o.start.z + o.size.z; ++z)
+        for (int y = o.start.y; y < o.start.y + o.size.y; ++y) {
+          const std::size_t row = atlasIndex(*this, o.cell.idx[o.own],
+                                             glm::ivec3(o.start.x, y, z) - o.cell.bc[o.own] * kBlockSize);
+          for (int x = o.start.x; x < o.start.x + o.size.x; ++x)
+            put(x, y, z, get(row + static_cast<std::size_t>(x - o.start.x)));
         }
       return;
     }
-    // Per block c and axis: ramp weight, clamped sample index (s0) and fraction at each octant position,
-    // and the positions where c weighs (its ramp is separable, so its support is a box).
-    const glm::ivec3 size = end - start;
-    float w[8][3][H], fr[8][3][H];
-    int s0[8][3][H], from[8][3], to[8][3];
-    std::size_t base[8];
-    bool constant[8], weighs[8]; // constant: one value (an unstored empty block, or a 1^3 level)
-    T value[8];
-    for (int c = 0; c < 8; ++c) {
-      const float f = spacing(lev[c]);
-      const int n = lev[c] == kEmptyLevel ? 1 : samplesPerEdge(lev[c]);
-      constant[c] = n == 1;
-      base[c] = lev[c] == kEmptyLevel ? 0 : texel(idx[c], glm::ivec3(0));
-      if (constant[c]) value[c] = lev[c] == kEmptyLevel ? blockField[idx[c]] : get(base[c]);
-      weighs[c] = true;
-      for (int a = 0; a < 3; ++a) {
-        const int bit = (c >> a) & 1, other = c ^ (1 << a);
-        const float lo = bc[c][a] * kBlockSize + 0.5f * f - 0.5f,
-                    hi = bc[c][a] * kBlockSize + kBlockSize - 0.5f * f - 0.5f;
-        const float fo = spacing(lev[other]);
-        const float gapLo = bit ? bc[other][a] * kBlockSize + kBlockSize - 0.5f * fo - 0.5f : hi;
-        const float gapHi = bit ? lo : bc[other][a] * kBlockSize + 0.5f * fo - 0.5f;
-        from[c][a] = H;
-        to[c][a] = -1;
-        for (int t = 0; t < size[a]; ++t) {
-          const float p = static_cast<float>(start[a] + t);
-          if (bc[c][a] == bc[other][a])
-            w[c][a][t] = bit ? 0.0f : 1.0f;
-          else {
-            const float r = std::clamp((p - gapLo) / (gapHi - gapLo), 0.0f, 1.0f);
-            w[c][a][t] = bit ? r : 1.0f - r;
-          }
-          if (w[c][a][t] > 0.0f) from[c][a] = std::min(from[c][a], t), to[c][a] = t;
-          const float sp = (std::clamp(p, lo, hi) - bc[c][a] * kBlockSize + 0.5f) / f - 0.5f;
-          s0[c][a][t] = constant[c] ? 0 : std::clamp(static_cast<int>(std::floor(sp)), 0, n - 2);
-          fr[c][a][t] = sp - s0[c][a][t];
-        }
-        weighs[c] = weighs[c] && to[c][a] >= 0;
-      }
-    }
-    // Per axis, the positions where the own block's ramp is 1 and every block across that axis has 0: in
-    // their product only the own block weighs, and the blend is its trilinear value (the same float).
-    bool ownOnly[3][H];
-    for (int a = 0; a < 3; ++a)
-      for (int t = 0; t < size[a]; ++t) {
-        ownOnly[a][t] = w[own][a][t] == 1.0f;
-        for (int c = 0; c < 8; ++c)
-          if ((c ^ own) >> a & 1) ownOnly[a][t] = ownOnly[a][t] && w[c][a][t] == 0.0f;
-      }
-    // Each weighing block's trilinear samples over its support, separably: along x for the sample rows
-    // (y, z) the support reads, then y, then z. The same lerps as one trilinear read per voxel, so the same
-    // floats, at a fraction of the reads.
-    constexpr int kRows = H + 2; // sample indices an axis' support reads: at most H + 1 distinct
-    thread_local std::vector<T> sampled, rowsX, rowsY, sum;
-    thread_local std::vector<float> wsum;
-    sampled.resize(8 * H * H * H);
-    rowsX.resize(kRows * kRows * H);
-    rowsY.resize(kRows * H * H);
-    auto at = [&](int z, int y, int x) { return (z * H + y) * H + x; };
-    for (int c = 0; c < 8; ++c) {
-      if (!weighs[c] || constant[c]) continue;
-      const int x0 = from[c][0], x1 = to[c][0], y0 = from[c][1], y1 = to[c][1], z0 = from[c][2],
-                z1 = to[c][2];
-      const int jy0 = s0[c][1][y0], jy1 = s0[c][1][y1] + 1, jz0 = s0[c][2][z0], jz1 = s0[c][2][z1] + 1;
-      for (int jz = jz0; jz <= jz1; ++jz)
-        for (int jy = jy0; jy <= jy1; ++jy) {
-          const std::size_t row =
-              base[c] + static_cast<std::size_t>(jz) * axy + static_cast<std::size_t>(jy) * ax;
-          T* out = &rowsX[((jz - jz0) * kRows + (jy - jy0)) * H];
-          for (int x = x0; x <= x1; ++x) {
-            const std::size_t i = row + static_cast<std::size_t>(s0[c][0][x]);
-            out[x] = get(i) + fr[c][0][x] * (get(i + 1) - get(i));
-          }
-        }
-      for (int jz = jz0; jz <= jz1; ++jz)
-        for (int y = y0; y <= y1; ++y) {
-          const T* r0 = &rowsX[((jz - jz0) * kRows + (s0[c][1][y] - jy0)) * H];
-          const T* r1 = r0 + H;
-          T* out = &rowsY[((jz - jz0) * H + y) * H];
-          const float fy = fr[c][1][y];
-          for (int x = x0; x <= x1; ++x) out[x] = r0[x] + fy * (r1[x] - r0[x]);
-        }
-      for (int z = z0; z <= z1; ++z)
-        for (int y = y0; y <= y1; ++y) {
-          const T* r0 = &rowsY[((s0[c][2][z] - jz0) * H + y) * H];
-          const T* r1 = r0 + H * H;
-          T* out = &sampled[c * H * H * H + at(z, y, 0)];
-          const float fz = fr[c][2][z];
-          for (int x = x0; x <= x1; ++x) out[x] = r0[x] + fz * (r1[x] - r0[x]);
-        }
-    }
-    auto sample = [&](int c, int i) { return constant[c] ? value[c] : sampled[c * H * H * H + i]; };
-    // The normalised blend, block by block in the order of blend() (zero weights add nothing).
-    sum.assign(H * H * H, T{});
-    wsum.assign(H * H * H, 0.0f);
-    for (int c = 0; c < 8; ++c) {
-      if (!weighs[c]) continue;
-      for (int z = from[c][2]; z <= to[c][2]; ++z)
-        for (int y = from[c][1]; y <= to[c][1]; ++y) {
-          for (int x = from[c][0]; x <= to[c][0]; ++x) {
-            const float wc = w[c][0][x] * w[c][1][y] * w[c][2][z];
-            if (wc <= 0.0f) continue;
-            const int i = at(z, y, x);
-            wsum[i] += wc;
-            sum[i] += wc * sample(c, i);
-          }
-        }
-    }
-    for (int z = 0; z < size.z; ++z)
-      for (int y = 0; y < size.y; ++y)
-        for (int x = 0; x < size.x; ++x) {
-          const int i = at(z, y, x);
-          if (ownOnly[0][x] && ownOnly[1][y] && ownOnly[2][z])
-            put(start.x + x, start.y + y, start.z + z, sample(own, i));
-          else
-            put(start.x + x, start.y + y, start.z + z, wsum[i] > 0.0f ? sum[i] / wsum[i] : blockField[block]);
-        }
+    OctantRamps<T> ramps;
+    thread_local std::vector<T> sampled;
+    octantRamps(*this, o, blockField, get, ramps);
+    separableSamples(*this, ramps, get, sampled);
+    putBlend(o, ramps, sampled, blockField[block], put);
   });
 }
 

@@ -70,6 +70,9 @@ public:
   int levelAt(const glm::vec3& p) const;
 
 private:
+  void place(int block, int levelValue, const glm::ivec3& origin);
+  template <typename T, typename Get>
+  T trilinearIn(int block, const glm::ivec3& bc, int level, const glm::vec3& q, Get get) const;
   template <typename T, typename Get>
   T blend(const glm::vec3& p, const std::vector<T>& blockField, Get get) const;
   template <typename T, typename Get, typename Put>

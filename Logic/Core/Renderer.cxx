@@ -9,7 +9,10 @@
 namespace lao {
 
 namespace {
-const char* const kShading[] = {"none", "lao", "phong", "lao+phong"};
+const char* const kShading[] = {"none", "lao", "phong", "lao+phong"}; // indexed by Shading's value
+static_assert(static_cast<int>(Shading::None) == 0 && static_cast<int>(Shading::LAO) == 1 &&
+                  static_cast<int>(Shading::Phong) == 2 && static_cast<int>(Shading::LAOPhong) == 3,
+              "kShading and parseShading assume Shading's values 0 to 3");
 
 } // namespace
 

@@ -3,6 +3,7 @@
 // GL render pass is compared against.
 #include "Camera.h"
 #include "LAOParameters.h"
+#include "MultiresConstants.h"
 #include "RGBImage.h"
 #include "Volume.h"
 #include "VolumeProperty.h"
@@ -11,7 +12,13 @@
 
 namespace lao {
 
-enum class Shading { None, LAO, Phong, LAOPhong };
+// The values are the GL ray caster's `shading` uniform (MultiresConstants.h).
+enum class Shading {
+  None = LAO_SHADING_NONE,
+  LAO = LAO_SHADING_LAO,
+  Phong = LAO_SHADING_PHONG,
+  LAOPhong = LAO_SHADING_LAO_PHONG
+};
 Shading parseShading(const std::string& s);
 const char* toString(Shading s);
 

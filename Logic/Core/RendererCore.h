@@ -48,6 +48,8 @@ struct RenderContext {
     ks = static_cast<float>(vp.specular), sp = static_cast<float>(vp.specularPower);
     laoNorm = 1.0f / std::max(1e-6f, ka + kd);
     exposure = static_cast<float>(s.exposure);
+    indexToPhysDir = glm::mat3(g.direction);
+    invSpacing = glm::vec3(1.0 / g.spacing);
   }
   struct Plane {
     glm::dvec3 n, o;
@@ -57,6 +59,8 @@ struct RenderContext {
   bool useLAO, usePhong, addEmission;
   double step;
   float ka, kd, ks, sp, laoNorm, exposure;
+  glm::mat3 indexToPhysDir; // gradients: index space -> physical
+  glm::vec3 invSpacing;
 };
 
 // Full-resolution source: trilinear everywhere, one base step per sample.
@@ -72,13 +76,56 @@ struct FullResSource {
   }
 };
 
+// The ray's parameter interval [*t0, *t1] (mm from o along the unit dir) inside the volume's index box and
+// the kept half-spaces of the clip planes; false when it misses.
+inline bool rayInterval(const Geometry& g, const RenderContext& ctx, const glm::dvec3& o,
+                        const glm::dvec3& dir, double* t0, double* t1) {
+  *t0 = -1e300;
+  *t1 = 1e300;
+  bool hit = clipToBox(g.physicalToIndex(o), glm::transpose(g.direction) * dir / g.spacing, g.dims, t0, t1);
+  for (const RenderContext::Plane& p : ctx.planes) { // keep dot(o + t dir - p.o, n) >= 0
+    const double dn = glm::dot(dir, p.n), c = glm::dot(o - p.o, p.n);
+    if (std::abs(dn) < 1e-12)
+      hit = hit && c >= 0.0;
+    else if (dn > 0.0)
+      *t0 = std::max(*t0, -c / dn);
+    else
+      *t1 = std::min(*t1, -c / dn);
+  }
+  *t0 = std::max(*t0, 0.0);
+  return hit && *t0 <= *t1;
+}
+
+// The color of one sample at index position p with TF color c (Eq. 2): LAO incident light as the ambient
+// term, or Blinn-Phong with a two-sided headlight from central differences, or both; view = -ray direction.
+template <typename Source>
+glm::vec3 shadeSample(const Source& src, const glm::ivec3& d, const RenderContext& ctx,
+                      const RenderSettings& s, const glm::vec3& p, const glm::vec3& c,
+                      const glm::vec3& view) {
+  glm::vec3 A(1.0f);
+  if (ctx.useLAO) A = ctx.exposure * src.incident(p);
+  if (ctx.usePhong) {
+    // Central differences in index space -> physical gradient; two-sided headlight.
+    auto hu = [&](glm::vec3 q) { return src.hu(glm::clamp(q, glm::vec3(0.0f), glm::vec3(d - 1))); };
+    const glm::vec3 gi(hu(p + glm::vec3(1, 0, 0)) - hu(p - glm::vec3(1, 0, 0)),
+                       hu(p + glm::vec3(0, 1, 0)) - hu(p - glm::vec3(0, 1, 0)),
+                       hu(p + glm::vec3(0, 0, 1)) - hu(p - glm::vec3(0, 0, 1)));
+    const glm::vec3 grad = ctx.indexToPhysDir * (gi * 0.5f * ctx.invSpacing);
+    const float len = glm::length(grad);
+    const float ndl = len > 1e-6f ? std::abs(glm::dot(grad / len, view)) : 1.0f;
+    const float spec = len > 1e-6f ? ctx.ks * std::pow(ndl, ctx.sp) : 0.0f; // headlight: H = L = V
+    return s.shading == Shading::Phong ? c * (ctx.ka + ctx.kd * ndl) + spec
+                                       : c * A * ((ctx.ka + ctx.kd * ndl) * ctx.laoNorm) + spec; // (ours)
+  }
+  if (ctx.useLAO) return c * A; // LAO replaces the ambient term of Eq. 2
+  return c;
+}
+
 template <typename Source>
 RGBImage renderWith(const Source& src, const Geometry& g, const RenderContext& ctx, const Camera& camera,
                     const RenderSettings& s, RenderStats* stats) {
   const glm::ivec3 d = g.dims;
   const glm::dmat3 toIndexDir = glm::transpose(g.direction);
-  const glm::vec3 invSpacing(1.0 / g.spacing);
-  const glm::mat3 dirF(g.direction);
   const double step = ctx.step;
   RGBImage img(s.width, s.height);
   std::atomic<long> samples{0};
@@ -87,21 +134,10 @@ RGBImage renderWith(const Source& src, const Geometry& g, const RenderContext& c
     for (int x = 0; x < s.width; ++x) {
       glm::dvec3 o, dir;
       camera.ray(x, static_cast<int>(y), s.width, s.height, &o, &dir);
-      double t0 = -1e300, t1 = 1e300;
-      bool hit = clipToBox(g.physicalToIndex(o), toIndexDir * dir / g.spacing, d, &t0, &t1);
-      for (const RenderContext::Plane& p : ctx.planes) { // keep dot(o + t dir - p.o, n) >= 0
-        const double dn = glm::dot(dir, p.n), c = glm::dot(o - p.o, p.n);
-        if (std::abs(dn) < 1e-12)
-          hit = hit && c >= 0.0;
-        else if (dn > 0.0)
-          t0 = std::max(t0, -c / dn);
-        else
-          t1 = std::min(t1, -c / dn);
-      }
-      t0 = std::max(t0, 0.0);
+      double t0, t1;
       glm::vec3 color(0.0f);
       float alpha = 0.0f;
-      if (hit && t0 <= t1) {
+      if (rayInterval(g, ctx, o, dir, &t0, &t1)) {
         // Samples on the global grid t = n * step, so neighbouring pixels sample consistently.
         const glm::vec3 oi(g.physicalToIndex(o)), di(toIndexDir * dir / g.spacing);
         const glm::vec3 view(-dir);
@@ -116,26 +152,7 @@ RGBImage renderWith(const Source& src, const Geometry& g, const RenderContext& c
           const RenderSample e = ctx.table.lookup(src.hu(p));
           if (e.colorOpacity.a <= 0.0f) continue;
           const float a = 1.0f - std::exp(-e.colorOpacity.a * static_cast<float>(k)); // extent k steps
-          const glm::vec3 c(e.colorOpacity);
-          glm::vec3 rgb = c;
-          glm::vec3 A(1.0f);
-          if (ctx.useLAO) A = ctx.exposure * src.incident(p);
-          if (ctx.usePhong) {
-            // Central differences in index space -> physical gradient; two-sided headlight.
-            auto hu = [&](glm::vec3 q) { return src.hu(glm::clamp(q, glm::vec3(0.0f), glm::vec3(d - 1))); };
-            const glm::vec3 gi(hu(p + glm::vec3(1, 0, 0)) - hu(p - glm::vec3(1, 0, 0)),
-                               hu(p + glm::vec3(0, 1, 0)) - hu(p - glm::vec3(0, 1, 0)),
-                               hu(p + glm::vec3(0, 0, 1)) - hu(p - glm::vec3(0, 0, 1)));
-            const glm::vec3 grad = dirF * (gi * 0.5f * invSpacing);
-            const float len = glm::length(grad);
-            const float ndl = len > 1e-6f ? std::abs(glm::dot(grad / len, view)) : 1.0f;
-            const float spec = len > 1e-6f ? ctx.ks * std::pow(ndl, ctx.sp) : 0.0f; // headlight: H = L = V
-            rgb = s.shading == Shading::Phong
-                      ? c * (ctx.ka + ctx.kd * ndl) + spec
-                      : c * A * ((ctx.ka + ctx.kd * ndl) * ctx.laoNorm) + spec; // (ours)
-          } else if (ctx.useLAO) {
-            rgb = c * A; // LAO replaces the ambient term of Eq. 2
-          }
+          glm::vec3 rgb = shadeSample(src, d, ctx, s, p, glm::vec3(e.colorOpacity), view);
           if (ctx.addEmission) rgb += e.emission;
           color += (1.0f - alpha) * a * rgb;
           alpha += (1.0f - alpha) * a;

@@ -3,6 +3,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 set(LAO_SHADER_FILES
+  ${LAO_RESOURCES_DIR}/Shaders/clip_planes.glsl
   ${LAO_RESOURCES_DIR}/Shaders/lao_full.comp
   ${LAO_RESOURCES_DIR}/Shaders/lao_packed.comp
   ${LAO_RESOURCES_DIR}/Shaders/packed_field.glsl

@@ -1,19 +1,11 @@
 #include "GLPackedLAOPass.h"
 
-#include "Classification.h"
 #include "Error.h"
 #include "GLContext.h"
 #include "GLPassUtil.h"
-#include "GLProgram.h"
 #include "MultiresConstants.h"
-#include "PackedLAO.h"
-#include "RayDirections.h"
-
-#include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 
 namespace lao::gl {
 
@@ -24,6 +16,11 @@ Texture lightTexture(const glm::ivec3& size) {
   glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);    // fetched, never filtered
   glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   return t;
+}
+
+glm::ivec3 groups(const glm::ivec3& size) {
+  return (size + glm::ivec3(LAO_LAO_GROUP_X, LAO_LAO_GROUP_Y, LAO_LAO_GROUP_Z) - 1) /
+         glm::ivec3(LAO_LAO_GROUP_X, LAO_LAO_GROUP_Y, LAO_LAO_GROUP_Z);
 }
 } // namespace
 
@@ -38,30 +35,19 @@ GLPackedLAOPass::GLPackedLAOPass(std::unique_ptr<GLPackedTextures> owned, const 
 
 GLPackedLAOPass::GLPackedLAOPass(const GLPackedTextures& textures, const VolumeProperty& vp,
                                  const LAOParameters& p)
-    : tex_(&textures), pv_(textures.volume()), params_(p) {
-  const PackedVolume& pv = pv_;
-  const PackedLAOSetup setup(pv, vp, p); // the CPU passes' discretisation and tables
-  if (setup.clipIndex.size() > LAO_MAX_CLIP_PLANES)
+    : tex_(&textures), pv_(textures.volume()),
+      setup_(pv_, vp, p) { // the CPU passes' discretisation and tables
+  if (setup_.clipIndex.size() > LAO_MAX_CLIP_PLANES)
     throw Error(cat(p.clipPlanes.size(), " clip planes: the GL pass takes at most ", LAO_MAX_CLIP_PLANES));
-  const glm::ivec3 as = pv.atlasSize(), nb = pv.pyramid().blockCounts();
+  const glm::ivec3 as = pv_.atlasSize(), nb = pv_.pyramid().blockCounts();
   checkCapabilities(as.x, as.y, as.z);
-  dirs_ = setup.dirs;
-  weights_ = setup.weights;
-  step_ = setup.step;
-  unit_ = setup.unit;
-  huLo_ = setup.huLo;
-  tableSize_ = static_cast<int>(setup.tau.size());
-  clip_ = setup.clipIndex;
-  const std::vector<float>& tau = setup.tau;
-  std::vector<glm::vec4> emission4;
-  for (const glm::vec3& e : setup.emission) emission4.emplace_back(e, 0.0f);
+  std::vector<glm::vec4> emission4, dirWeight;
+  for (const glm::vec3& e : setup_.emission) emission4.emplace_back(e, 0.0f);
+  for (int k = 0; k < directionCount(); ++k)
+    dirWeight.emplace_back(glm::vec3(setup_.indexDirection(k)), static_cast<float>(setup_.weights[k]));
 
   program_ = computeProgram("lao_packed.comp");
-  tau_ = uploadBuffer(tau.data(), tau.size() * sizeof(float));
-  std::vector<glm::vec4> dirWeight;
-  for (std::size_t k = 0; k < dirs_.size(); ++k)
-    dirWeight.emplace_back(glm::vec3(pv.pyramid().geometry().physicalToIndexVector(dirs_[k])),
-                           static_cast<float>(weights_[k]));
+  tau_ = uploadBuffer(setup_.tau.data(), setup_.tau.size() * sizeof(float));
   directions_ = uploadBuffer(dirWeight.data(), dirWeight.size() * sizeof(glm::vec4));
   emission_ = uploadBuffer(emission4.data(), emission4.size() * sizeof(glm::vec4));
   atlasLight_ = lightTexture(as);
@@ -77,46 +63,45 @@ GLPackedLAOPass::GLPackedLAOPass(const GLPackedTextures& textures, const VolumeP
 void GLPackedLAOPass::addDirections(int n) {
   n = std::clamp(n, 0, directionCount() - done_);
   if (n == 0) return;
-  const Geometry& g = pv_.pyramid().geometry();
   const glm::ivec3 as = pv_.atlasSize(), nb = pv_.pyramid().blockCounts();
-  const GLuint prog = program_.id();
-  auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
-  glUseProgram(prog);
+  const GLProgram& prog = program_;
+  prog.use();
   const GLuint inputs[] = {tex_->atlas(), tex_->forwardIndex(), tex_->reverseIndex(), tex_->blockValues()};
   const char* names[] = {"atlas", "forwardIndex", "reverseIndex", "blockValues"};
   for (int u = 0; u < 4; ++u) {
     glBindTextureUnit(u, inputs[u]);
-    glUniform1i(loc(names[u]), u);
+    prog.set(names[u], u);
   }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, tau_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, directions_.id());
   glBindImageTexture(0, atlasLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA16F);
   glBindImageTexture(1, blockLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA16F);
-  glUniform3i(loc("dims"), g.dims.x, g.dims.y, g.dims.z);
-  glUniform3i(loc("blocks"), nb.x, nb.y, nb.z);
-  glUniform1i(loc("huLo"), huLo_);
-  glUniform1i(loc("tableSize"), tableSize_);
-  glUniform1f(loc("offsetA"), static_cast<float>(params_.offset));
-  glUniform1f(loc("radiusR"), static_cast<float>(params_.radius));
-  glUniform1f(loc("delta"), static_cast<float>(step_));
-  glUniform1f(loc("invUnit"), static_cast<float>(1.0 / unit_));
-  glUniform1i(loc("clipCount"), static_cast<int>(clip_.size()));
-  if (!clip_.empty()) glUniform4fv(loc("clip"), static_cast<GLsizei>(clip_.size()), glm::value_ptr(clip_[0]));
+  const LAOSetup& su = setup_;
+  const float a = static_cast<float>(su.offset), R = static_cast<float>(su.radius);
+  prog.set("dims", su.geometry.dims);
+  prog.set("blocks", nb);
+  prog.set("huLo", su.range.lo);
+  prog.set("tableSize", static_cast<int>(su.tau.size()));
+  prog.set("offsetA", a);
+  prog.set("radiusR", R);
+  prog.set("steps", su.steps);                    // M
+  prog.set("delta", static_cast<float>(su.step)); // Delta
+  prog.set("invLength", 1.0f / (R - a));          // l_i = s_i / (R - a)
+  prog.set("invUnit", static_cast<float>(1.0 / su.unit));
+  prog.set("clipCount", static_cast<int>(su.clipIndex.size()));
+  prog.set("clip", su.clipIndex);
   while (n > 0) {
     const int count = std::min(n, LAO_MAX_DIRECTIONS_PER_DISPATCH), k0 = done_, k1 = done_ + count;
-    glUniform1i(loc("firstDir"), k0);
-    glUniform1i(loc("dirCount"), count);
-    glUniform1f(loc("keep"), static_cast<float>(k0) / k1); // Eq. 9 over the dispatch's directions
-    glUniform1f(loc("add"), 1.0f / k1);
-    glUniform1i(loc("mode"), 0);
-    glDispatchCompute((as.x + LAO_LAO_GROUP_X - 1) / LAO_LAO_GROUP_X,
-                      (as.y + LAO_LAO_GROUP_Y - 1) / LAO_LAO_GROUP_Y,
-                      (as.z + LAO_LAO_GROUP_Z - 1) / LAO_LAO_GROUP_Z);
-    glUniform1i(loc("mode"), 1);
-    glDispatchCompute((nb.x + LAO_LAO_GROUP_X - 1) / LAO_LAO_GROUP_X,
-                      (nb.y + LAO_LAO_GROUP_Y - 1) / LAO_LAO_GROUP_Y,
-                      (nb.z + LAO_LAO_GROUP_Z - 1) / LAO_LAO_GROUP_Z);
+    prog.set("firstDir", k0);
+    prog.set("dirCount", count);
+    prog.set("keep", static_cast<float>(k0) / k1); // Eq. 9 over the dispatch's directions
+    prog.set("add", 1.0f / k1);
+    prog.set("mode", LAO_PACKED_MODE_ATLAS);
+    const glm::ivec3 ga = groups(as), gb = groups(nb);
+    glDispatchCompute(ga.x, ga.y, ga.z);
+    prog.set("mode", LAO_PACKED_MODE_BLOCKS);
+    glDispatchCompute(gb.x, gb.y, gb.z);
     // The next dispatch reads what this one stored (Eq. 9 accumulates in place).
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     done_ = k1;
@@ -124,26 +109,6 @@ void GLPackedLAOPass::addDirections(int n) {
   }
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     throw Error(cat("GL packed LAO dispatch failed (GL error 0x", std::hex, e, ")"));
-}
-
-int GLPackedLAOPass::step(double seconds) {
-  // Directions per dispatch from the last dispatch's time per direction, so that few half-float stores
-  // are made and the budget is kept (at least one direction while any remain).
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  int ran = 0, count = 1;
-  while (done_ < directionCount()) {
-    const double before = elapsed();
-    addDirections(count);
-    glFinish(); // timing needs the work done, not queued
-    ran += count;
-    const double perDirection = (elapsed() - before) / count, left = seconds - elapsed();
-    if (left <= 0.0) break;
-    count =
-        std::clamp(static_cast<int>(left / std::max(perDirection, 1e-9)), 1, LAO_MAX_DIRECTIONS_PER_DISPATCH);
-    if (count * perDirection > left) break;
-  }
-  return ran;
 }
 
 void GLPackedLAOPass::download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const {

@@ -3,11 +3,14 @@
 // forward index, reverse index and block constants uploaded as PackedVolume lays them out (R16I, RGBA16UI,
 // RGBA16UI, R16I), up to LAO_MAX_DIRECTIONS_PER_DISPATCH directions per dispatch over the atlas texels (and
 // over the blocks that are not in the atlas), summed in float and stored by Eq. 9 into RGBA16F images of
-// the atlas and block-grid sizes (8 bytes per texel, as LODSelection budgets). Same equations as
-// PackedLAO's exact method; needs a current OpenGL >= 4.3 core context.
+// the atlas and block-grid sizes (8 bytes per texel, as LODSelection budgets). Same set-up (LAOSetup: M,
+// Delta, tables, clip planes, as uniforms and buffers) and equations as PackedLAO's exact method; needs a
+// current OpenGL >= 4.3 core context. Progressive scheduling is the caller's (lao::Pipeline).
 #include "GLObjects.h"
+#include "GLProgram.h"
 #include "GLVolumeTextures.h"
 #include "LAOParameters.h"
+#include "LAOSetup.h"
 #include "PackedVolume.h"
 #include "VolumeProperty.h"
 
@@ -23,11 +26,12 @@ public:
   // Uploading its own copy of pv's textures.
   GLPackedLAOPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p);
 
-  int directionCount() const { return static_cast<int>(dirs_.size()); }
+  int directionCount() const { return static_cast<int>(setup_.dirs.size()); }
   int directionsDone() const { return done_; }
+  // The next n directions (clamped to those left), LAO_MAX_DIRECTIONS_PER_DISPATCH per dispatch.
   void addDirections(int n);
   void computeAll() { addDirections(directionCount() - done_); }
-  int step(double seconds);
+  const LAOSetup& setup() const { return setup_; }
   // Light per atlas texel (atlas layout) and per block (meaningful for blocks not in the atlas).
   void download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const;
   GLuint atlasLightTexture() const { return atlasLight_.id(); }
@@ -38,13 +42,8 @@ private:
   std::unique_ptr<GLPackedTextures> owned_;
   const GLPackedTextures* tex_;
   const PackedVolume& pv_;
-  LAOParameters params_;
-  std::vector<glm::dvec3> dirs_;
-  std::vector<double> weights_;
-  double step_ = 0.0, unit_ = 1.0;
-  int huLo_ = 0, tableSize_ = 0;
-  std::vector<glm::vec4> clip_;
-  Program program_;
+  LAOSetup setup_;
+  GLProgram program_;
   Texture atlasLight_, blockLight_;
   Buffer tau_, emission_, directions_;
   int done_ = 0;

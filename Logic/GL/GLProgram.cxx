@@ -25,11 +25,13 @@ std::string fileText(const std::string& name) {
   throw Error(cat("shader file '", name, "' is not among the embedded shaders"));
 }
 
-void expand(const std::string& name, std::vector<std::string>* files, std::ostringstream& out, int depth) {
+// Appends `text` (source string `name`) to out with its #include lines replaced by the files they name.
+void expand(const std::string& name, const std::string& text, std::vector<std::string>* files,
+            std::ostringstream& out, int depth) {
   if (depth > 8) throw Error(cat("shader include nesting too deep at '", name, "'"));
   const int index = static_cast<int>(files->size());
   files->push_back(name);
-  std::istringstream in(fileText(name));
+  std::istringstream in(text);
   static const std::regex include("^\\s*#\\s*include\\s+\"([^\"]+)\"\\s*$");
   std::string line;
   int number = 0;
@@ -38,7 +40,7 @@ void expand(const std::string& name, std::vector<std::string>* files, std::ostri
     std::smatch m;
     if (std::regex_match(line, m, include)) {
       out << "#line 1 " << files->size() << "\n";
-      expand(m[1].str(), files, out, depth + 1);
+      expand(m[1].str(), fileText(m[1].str()), files, out, depth + 1);
       out << "#line " << number + 1 << " " << index << "\n";
     } else {
       out << line << "\n";
@@ -55,7 +57,7 @@ std::string nameLog(const std::string& log, const std::vector<std::string>& file
   return out;
 }
 
-Program compile(const std::string& text, const std::vector<std::string>& files) {
+GLProgram compile(const std::string& text, const std::vector<std::string>& files) {
   const GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
   const char* src = text.c_str();
   glShaderSource(shader, 1, &src, nullptr);
@@ -80,14 +82,14 @@ Program compile(const std::string& text, const std::vector<std::string>& files) 
     glGetProgramInfoLog(p.id(), length, nullptr, plog.data());
     throw Error(cat("linking ", files.front(), " failed:\n", nameLog(plog.c_str(), files)));
   }
-  return p;
+  return GLProgram(std::move(p), files.front());
 }
 } // namespace
 
 std::string shaderSource(const std::string& name, const std::vector<std::string>& defines,
                          std::vector<std::string>* files) {
   std::ostringstream body;
-  expand(name, files, body, 0);
+  expand(name, fileText(name), files, body, 0);
   // The #version line must come first; defines go right after it, then #line restores the numbering.
   std::string text = body.str();
   const auto eol = text.find('\n');
@@ -97,13 +99,51 @@ std::string shaderSource(const std::string& name, const std::vector<std::string>
   return head + "#line 2 0\n" + text.substr(eol + 1);
 }
 
-Program computeProgram(const std::string& name, const std::vector<std::string>& defines) {
+GLProgram computeProgram(const std::string& name, const std::vector<std::string>& defines) {
   std::vector<std::string> files;
   return compile(shaderSource(name, defines, &files), files);
 }
 
-Program computeProgramFromText(const std::string& text, const std::string& name) {
-  return compile(text, {name});
+GLProgram computeProgramFromText(const std::string& text, const std::string& name) {
+  std::vector<std::string> files;
+  std::ostringstream body;
+  expand(name, text, &files, body, 0);
+  return compile(body.str(), files);
+}
+
+GLint GLProgram::location(const char* uniform) const {
+  const GLint at = glGetUniformLocation(program_.id(), uniform);
+  if (at < 0)
+    throw Error(cat("uniform '", uniform, "' is not an active uniform of ",
+                    name_.empty() ? "the program" : name_, " (misspelt, or unused by the shader)"));
+  return at;
+}
+
+void GLProgram::set(const char* uniform, int v) const {
+  glProgramUniform1i(program_.id(), location(uniform), v);
+}
+void GLProgram::set(const char* uniform, float v) const {
+  glProgramUniform1f(program_.id(), location(uniform), v);
+}
+void GLProgram::set(const char* uniform, const glm::ivec2& v) const {
+  glProgramUniform2i(program_.id(), location(uniform), v.x, v.y);
+}
+void GLProgram::set(const char* uniform, const glm::ivec3& v) const {
+  glProgramUniform3i(program_.id(), location(uniform), v.x, v.y, v.z);
+}
+void GLProgram::set(const char* uniform, const glm::vec3& v) const {
+  glProgramUniform3fv(program_.id(), location(uniform), 1, &v[0]);
+}
+void GLProgram::set(const char* uniform, const glm::mat3& v) const {
+  glProgramUniformMatrix3fv(program_.id(), location(uniform), 1, GL_FALSE, &v[0][0]);
+}
+void GLProgram::set(const char* uniform, const std::vector<glm::vec3>& v) const {
+  const GLint at = location(uniform);
+  if (!v.empty()) glProgramUniform3fv(program_.id(), at, static_cast<GLsizei>(v.size()), &v[0].x);
+}
+void GLProgram::set(const char* uniform, const std::vector<glm::vec4>& v) const {
+  const GLint at = location(uniform);
+  if (!v.empty()) glProgramUniform4fv(program_.id(), at, static_cast<GLsizei>(v.size()), &v[0].x);
 }
 
 } // namespace lao::gl

@@ -58,11 +58,10 @@ void GLRenderPass::init() {
 RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s, const GLLAOPass* light) const {
   if (packed_) throw Error("GL render: a packed render pass needs the packed LAO pass's light");
   glBindTextureUnit(0, ct_->id());
-  glUseProgram(program_.id());
-  glUniform1i(glGetUniformLocation(program_.id(), "volume"), 0);
+  program_.set("volume", 0);
   if (light) {
     glBindTextureUnit(1, light->lightTexture());
-    glUniform1i(glGetUniformLocation(program_.id(), "light"), 1);
+    program_.set("light", 1);
   }
   return renderImpl(camera, s, light != nullptr);
 }
@@ -71,22 +70,21 @@ RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s,
                               const GLPackedLAOPass* light) const {
   if (!packed_)
     throw Error("GL render: a full-resolution render pass needs the full-resolution LAO pass's light");
-  const GLuint prog = program_.id();
-  glUseProgram(prog);
-  const GLuint textures[] = {packedTex_->atlas(), packedTex_->forwardIndex(), packedTex_->reverseIndex(),
-                             packedTex_->blockValues()};
-  const char* names[] = {"atlas", "forwardIndex", "reverseIndex", "blockValues"};
-  for (int u = 0; u < 4; ++u) {
-    glBindTextureUnit(u, textures[u]);
-    glUniform1i(glGetUniformLocation(prog, names[u]), u);
+  // The units packed_field.glsl declares; the ray caster never reads the reverse index (unit 2).
+  const GLuint textures[] = {packedTex_->atlas(), packedTex_->forwardIndex(), packedTex_->blockValues()};
+  const char* names[] = {"atlas", "forwardIndex", "blockValues"};
+  const int units[] = {0, 1, 3};
+  for (int i = 0; i < 3; ++i) {
+    glBindTextureUnit(units[i], textures[i]);
+    program_.set(names[i], units[i]);
   }
   if (light) {
     glBindTextureUnit(4, light->atlasLightTexture());
-    glUniform1i(glGetUniformLocation(prog, "atlasLightTex"), 4);
+    program_.set("atlasLightTex", 4);
     glBindTextureUnit(5, light->blockLightTexture());
-    glUniform1i(glGetUniformLocation(prog, "blockLightTex"), 5);
+    program_.set("blockLightTex", 5);
   }
-  glUniform3i(glGetUniformLocation(prog, "blocks"), blocks_.x, blocks_.y, blocks_.z);
+  program_.set("blocks", blocks_);
   return renderImpl(camera, s, light != nullptr);
 }
 
@@ -96,7 +94,22 @@ RGBImage GLRenderPass::renderImpl(const Camera& camera, const RenderSettings& s,
   const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
   if (useLAO && !haveLight) throw Error(cat("shading '", toString(s.shading), "' needs the GL LAO pass"));
   const RenderContext ctx(geometry_, vp_, params_, {huLo_, huHi_}, s); // the CPU renderer's tables
-  if (s.stepFactor != tableStepFactor_) { // optical depth per step: the tables follow the step factor
+  prepareTargets(ctx, s);
+  program_.use();
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, table_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());
+  glBindImageTexture(0, image_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  setFrameUniforms(camera, s, ctx);
+  glDispatchCompute((s.width + LAO_RENDER_GROUP_X - 1) / LAO_RENDER_GROUP_X,
+                    (s.height + LAO_RENDER_GROUP_Y - 1) / LAO_RENDER_GROUP_Y, 1);
+  // The read-back below fetches what the image stores wrote.
+  glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT);
+  return readImage(s);
+}
+
+// The render tables (optical depth per step: they follow the step factor) and the output image (its size).
+void GLRenderPass::prepareTargets(const RenderContext& ctx, const RenderSettings& s) const {
+  if (s.stepFactor != tableStepFactor_) {
     std::vector<glm::vec4> table, emission;
     for (const RenderSample& e : ctx.table.values) {
       table.push_back(e.colorOpacity);
@@ -112,62 +125,59 @@ RGBImage GLRenderPass::renderImpl(const Camera& camera, const RenderSettings& s,
     glTextureStorage2D(image_.id(), 1, GL_RGBA32F, s.width, s.height);
     imageSize_ = {s.width, s.height};
   }
-  const Texture& image = image_;
+}
 
-  const GLuint prog = program_.id();
-  glUseProgram(prog);
-  auto loc = [&](const char* n) { return glGetUniformLocation(prog, n); };
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, table_.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());
-  glBindImageTexture(0, image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+// The frame's uniforms: grid and tables, Camera::ray's frame in float, the index transform, shading and
+// clip planes.
+void GLRenderPass::setFrameUniforms(const Camera& camera, const RenderSettings& s,
+                                    const RenderContext& ctx) const {
+  const GLProgram& prog = program_;
   const Geometry& g = geometry_;
-  glUniform3i(loc("dims"), g.dims.x, g.dims.y, g.dims.z);
-  glUniform1i(loc("huLo"), huLo_);
-  glUniform1i(loc("tableSize"), tableSize_);
-  glUniform2i(loc("size"), s.width, s.height);
-  // Camera::ray's frame, in float.
+  prog.set("dims", g.dims);
+  prog.set("huLo", huLo_);
+  prog.set("tableSize", tableSize_);
+  prog.set("size", glm::ivec2(s.width, s.height));
   const glm::dvec3 forward = glm::normalize(camera.focalPoint - camera.position);
   const glm::dvec3 right = glm::normalize(glm::cross(forward, camera.viewUp));
   const glm::dvec3 up = glm::cross(right, forward);
-  glUniform1i(loc("orthographic"), camera.projection == Projection::Orthographic);
-  glUniform3fv(loc("camPosition"), 1, glm::value_ptr(glm::vec3(camera.position)));
-  glUniform3fv(loc("camForward"), 1, glm::value_ptr(glm::vec3(forward)));
-  glUniform3fv(loc("camRight"), 1, glm::value_ptr(glm::vec3(right)));
-  glUniform3fv(loc("camUp"), 1, glm::value_ptr(glm::vec3(up)));
-  glUniform1f(loc("parallelScale"), static_cast<float>(camera.parallelScale));
-  glUniform1f(loc("tanHalfAngle"), static_cast<float>(std::tan(glm::radians(camera.viewAngle / 2.0))));
+  prog.set("orthographic", camera.projection == Projection::Orthographic ? 1 : 0);
+  prog.set("camPosition", glm::vec3(camera.position));
+  prog.set("camForward", glm::vec3(forward));
+  prog.set("camRight", glm::vec3(right));
+  prog.set("camUp", glm::vec3(up));
+  prog.set("parallelScale", static_cast<float>(camera.parallelScale));
+  prog.set("tanHalfAngle", static_cast<float>(std::tan(glm::radians(camera.viewAngle / 2.0))));
   const glm::dmat3 toIndex =
       glm::dmat3(glm::dvec3(1.0 / g.spacing.x, 0, 0), glm::dvec3(0, 1.0 / g.spacing.y, 0),
                  glm::dvec3(0, 0, 1.0 / g.spacing.z)) *
       glm::transpose(g.direction);
-  glUniformMatrix3fv(loc("toIndexDir"), 1, GL_FALSE, glm::value_ptr(glm::mat3(toIndex)));
-  glUniform3fv(loc("originIndex"), 1, glm::value_ptr(glm::vec3(-(toIndex * g.origin))));
-  glUniformMatrix3fv(loc("indexToPhysDir"), 1, GL_FALSE, glm::value_ptr(glm::mat3(g.direction)));
-  glUniform3fv(loc("invSpacing"), 1, glm::value_ptr(glm::vec3(1.0 / g.spacing)));
-  glUniform1f(loc("stepLength"), static_cast<float>(ctx.step));
-  glUniform1i(loc("shading"), static_cast<int>(s.shading));
-  glUniform1i(loc("addEmission"), ctx.addEmission);
-  glUniform1f(loc("ka"), ctx.ka);
-  glUniform1f(loc("kd"), ctx.kd);
-  glUniform1f(loc("ks"), ctx.ks);
-  glUniform1f(loc("specularPower"), ctx.sp);
-  glUniform1f(loc("laoNorm"), ctx.laoNorm);
-  glUniform1f(loc("exposure"), ctx.exposure);
-  glUniform1f(loc("terminationOpacity"), static_cast<float>(s.terminationOpacity));
-  glUniform3fv(loc("background"), 1, glm::value_ptr(glm::vec3(s.background)));
-  glUniform1i(loc("planeCount"), static_cast<int>(ctx.planes.size()));
+  prog.set("toIndexDir", glm::mat3(toIndex));
+  prog.set("originIndex", glm::vec3(-(toIndex * g.origin)));
+  prog.set("indexToPhysDir", ctx.indexToPhysDir);
+  prog.set("invSpacing", ctx.invSpacing);
+  prog.set("stepLength", static_cast<float>(ctx.step));
+  prog.set("shading", static_cast<int>(s.shading)); // LAO_SHADING_* (Renderer.h)
+  prog.set("addEmission", ctx.addEmission ? 1 : 0);
+  prog.set("ka", ctx.ka);
+  prog.set("kd", ctx.kd);
+  prog.set("ks", ctx.ks);
+  prog.set("specularPower", ctx.sp);
+  prog.set("laoNorm", ctx.laoNorm);
+  prog.set("exposure", ctx.exposure);
+  prog.set("terminationOpacity", static_cast<float>(s.terminationOpacity));
+  prog.set("background", glm::vec3(s.background));
+  prog.set("planeCount", static_cast<int>(ctx.planes.size()));
   std::vector<glm::vec3> normals, origins;
   for (const RenderContext::Plane& pl : ctx.planes) normals.emplace_back(pl.n), origins.emplace_back(pl.o);
-  if (!normals.empty()) {
-    glUniform3fv(loc("planeNormal"), static_cast<GLsizei>(normals.size()), glm::value_ptr(normals[0]));
-    glUniform3fv(loc("planeOrigin"), static_cast<GLsizei>(origins.size()), glm::value_ptr(origins[0]));
-  }
-  glDispatchCompute((s.width + 7) / 8, (s.height + 7) / 8, 1);
-  // The read-back below fetches what the image stores wrote.
-  glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT);
+  prog.set("planeNormal", normals);
+  prog.set("planeOrigin", origins);
+}
+
+// The output image read back and quantised to 8 bits per channel, as the CPU renderer does.
+RGBImage GLRenderPass::readImage(const RenderSettings& s) const {
   std::vector<glm::vec4> pixels(static_cast<std::size_t>(s.width) * s.height);
-  glGetTextureImage(image.id(), 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(pixels.size() * sizeof(glm::vec4)),
-                    pixels.data());
+  glGetTextureImage(image_.id(), 0, GL_RGBA, GL_FLOAT,
+                    static_cast<GLsizei>(pixels.size() * sizeof(glm::vec4)), pixels.data());
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     throw Error(cat("GL render failed (GL error 0x", std::hex, e, ")"));
   RGBImage img(s.width, s.height);

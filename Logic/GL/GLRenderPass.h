@@ -6,11 +6,16 @@
 #include "Camera.h"
 #include "GLLAOPass.h"
 #include "GLPackedLAOPass.h"
+#include "GLProgram.h"
 #include "PackedVolume.h"
 #include "RGBImage.h"
 #include "Renderer.h"
 
 #include <memory>
+
+namespace lao {
+struct RenderContext; // RendererCore.h
+}
 
 namespace lao::gl {
 
@@ -31,6 +36,9 @@ public:
 
 private:
   RGBImage renderImpl(const Camera& camera, const RenderSettings& settings, bool haveLight) const;
+  void prepareTargets(const RenderContext& ctx, const RenderSettings& settings) const;
+  void setFrameUniforms(const Camera& camera, const RenderSettings& settings, const RenderContext& ctx) const;
+  RGBImage readImage(const RenderSettings& settings) const;
 
   GLRenderPass(std::shared_ptr<GLVolumeTexture> own, const VolumeProperty& vp, const LAOParameters& p);
   GLRenderPass(std::shared_ptr<GLPackedTextures> own, const VolumeProperty& vp, const LAOParameters& p);
@@ -44,7 +52,7 @@ private:
   int huLo_ = 0, huHi_ = 0;
   bool packed_ = false;
   glm::ivec3 blocks_{0};
-  Program program_;
+  GLProgram program_;
   // Per step factor: the render tables; per size: the output image.
   mutable double tableStepFactor_ = -1.0;
   mutable Buffer table_, emission_;

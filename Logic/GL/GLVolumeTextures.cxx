@@ -92,10 +92,7 @@ void GLPackedTextures::update(const PackedVolume& pv) {
          pv.blockValues().size() * sizeof(std::int16_t));
   pv_ = &pv;
   atlasSize_ = as;
-  range_ = {32767, -32768};
-  for (int b = 0; b < pv.pyramid().blockCount(); ++b)
-    range_.lo = std::min<int>(range_.lo, pv.pyramid().minimum(b)),
-    range_.hi = std::max<int>(range_.hi, pv.pyramid().maximum(b));
+  range_ = scalarRange(pv.pyramid()); // the range LAOSetup and the packed renderers' tables cover
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     throw Error(cat("GL upload of a ", as.x, "x", as.y, "x", as.z, " atlas failed (GL error 0x", std::hex, e,
                     "): out of GPU memory?"));

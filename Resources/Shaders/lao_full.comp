@@ -14,15 +14,15 @@ layout(rgba32f, binding = 0) uniform image3D light;                          // 
 
 uniform ivec3 dims;
 uniform int huLo;
-uniform int samples;       // M
+uniform int samples;       // M + 1 (LAOSetup::samplesPerRay)
 uniform vec3 firstOffset;  // index-space offset of the sample at t = a
-uniform vec3 stepVec;      // index-space step Delta
-uniform float lInner;      // l_i of interior samples
+uniform vec3 stepVec;      // index-space step Delta (LAOSetup::step along the direction)
+uniform float lInner;      // l_i of interior samples (LAOSetup::lightPerStep)
 uniform float weight;      // w_k of this direction (Eq. 7)
 uniform float keep;        // (k - 1) / k
 uniform float add;         // 1 / k
-uniform int clipCount;
-uniform vec4 clip[LAO_MAX_CLIP_PLANES]; // keep dot(xyz, ijk) + w >= 0
+
+#include "clip_planes.glsl"
 
 float fetch(ivec3 c) { return float(texelFetch(volume, c, 0).r); }
 
@@ -34,31 +34,6 @@ float trilinear(vec3 p) {
   float c01 = mix(fetch(c0 + ivec3(0, 0, 1)), fetch(c0 + ivec3(1, 0, 1)), f.x);
   float c11 = mix(fetch(c0 + ivec3(0, 1, 1)), fetch(c0 + ivec3(1, 1, 1)), f.x);
   return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
-}
-
-bool clipped(vec3 p) {
-  for (int i = 0; i < clipCount; ++i)
-    if (dot(clip[i].xyz, p) + clip[i].w < 0.0) return true;
-  return false;
-}
-
-// LAOReference::nearKept / projectToKept: a removed voxel within one voxel of the kept region takes the
-// light of its projection onto the cut, so the light stays continuous across the cut face.
-bool nearKept(vec3 p) {
-  for (int i = 0; i < clipCount; ++i) {
-    vec3 n = clip[i].xyz;
-    if (dot(n, p) + clip[i].w + abs(n.x) + abs(n.y) + abs(n.z) < 0.0) return false;
-  }
-  return true;
-}
-vec3 projectToKept(vec3 p) {
-  for (int pass = 0; pass < 3; ++pass)
-    for (int i = 0; i < clipCount; ++i) {
-      vec3 n = clip[i].xyz;
-      float at = dot(n, p) + clip[i].w;
-      if (at < 0.0) p -= (at / dot(n, n)) * n * 1.0001;
-    }
-  return p;
 }
 
 // Samples 0..n-1 lie inside the volume and the kept half-spaces (a convex region holding the voxel).
@@ -82,7 +57,9 @@ void main() {
   ivec3 v = ivec3(gl_GlobalInvocationID);
   if (any(greaterThanEqual(v, dims))) return;
   vec3 A;
-  bool removed = clipped(vec3(v)) && !nearKept(vec3(v));
+  // A removed voxel within one voxel of the kept region takes the light of its projection onto the cut
+  // (LAOReference's voxel runs), so the light stays continuous across the cut face.
+  bool removed = clipped(vec3(v)) && !nearKept(vec3(v), 1.0);
   if (removed) {
     A = vec3(1.0); // removed and away from the cut: never read, unoccluded like the CPU reference
   } else {

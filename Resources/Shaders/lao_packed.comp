@@ -4,8 +4,8 @@
 // Mirrors PackedLAO's exact method (Logic/Core/PackedLAO.cxx, PackedVolume::blend, adaptiveSamples):
 // interblock interpolation at every sample, steps of 2^L base steps in a level-L block, blocks entered at
 // their first base-grid sample, extents split at the sample (Eq. 6), emission (Eq. 8).
-// mode 0: one invocation per atlas texel (reverse index); mode 1: one per block, for the blocks that are
-// not in the atlas (light at the block centre).
+// mode LAO_PACKED_MODE_ATLAS: one invocation per atlas texel (reverse index); LAO_PACKED_MODE_BLOCKS: one
+// per block, for the blocks that are not in the atlas (light at the block centre).
 #include "MultiresConstants.h"
 
 layout(local_size_x = LAO_LAO_GROUP_X, local_size_y = LAO_LAO_GROUP_Y, local_size_z = LAO_LAO_GROUP_Z) in;
@@ -21,27 +21,19 @@ uniform int mode;
 uniform int huLo;
 uniform int tableSize;     // entries in tau (HU range + 1 spare)
 uniform int firstDir, dirCount;
-uniform float offsetA, radiusR, delta, invUnit;
+uniform float offsetA, radiusR; // a, R (mm)
+uniform int steps;              // M: base steps from a to R (LAOSetup::steps)
+uniform float delta;            // Delta (LAOSetup::step)
+uniform float invLength;        // 1 / (R - a): l_i = s_i / (R - a)
+uniform float invUnit;          // 1 / Delta_0
 uniform float keep, add; // Eq. 9 over the whole dispatch: k0 / k1 and 1 / k1
-uniform int clipCount;
-uniform vec4 clip[LAO_MAX_CLIP_PLANES];
 
 #include "packed_field.glsl"
-
-// PackedLAO: a removed texel takes the light of its projection onto the cut (projectToKept).
-vec3 projectToKept(vec3 p) {
-  for (int pass = 0; pass < 3; ++pass)
-    for (int i = 0; i < clipCount; ++i) {
-      vec3 n = clip[i].xyz;
-      float at = dot(n, p) + clip[i].w;
-      if (at < 0.0) p -= (at / dot(n, n)) * n * 1.0001;
-    }
-  return p;
-}
+#include "clip_planes.glsl"
 
 // A_k at voxel position x (PackedLAO::directionalLight).
 vec3 directionalLight(vec3 texel, vec3 dir) {
-  vec3 x = projectToKept(texel);
+  vec3 x = projectToKept(texel); // a removed texel takes the light of its projection onto the cut
   float tExit = radiusR;
   for (int a = 0; a < 3; ++a) {
     if (dir[a] > 0.0) tExit = min(tExit, (float(dims[a] - 1) - x[a]) / dir[a]);
@@ -51,10 +43,9 @@ vec3 directionalLight(vec3 texel, vec3 dir) {
     float at0 = dot(clip[i].xyz, x) + clip[i].w, dn = dot(clip[i].xyz, dir);
     if (dn < 0.0) tExit = min(tExit, -at0 / dn);
   }
-  float inv = 1.0 / (radiusR - offsetA);
   float T = 1.0, ambient = 0.0, lsum = 0.0;
   vec3 glow = vec3(0.0);
-  int M = max(1, int(round((radiusR - offsetA) / delta)));
+  int M = steps;
   int m = 0, entry = -1, stride = 1;
   float prevT = offsetA;
   for (;;) { // adaptiveSamples
@@ -78,7 +69,7 @@ vec3 directionalLight(vec3 texel, vec3 dir) {
     int e = clamp(int(h), 0, tableSize - 2);
     float f = clamp(h - float(e), 0.0, 1.0);
     float depth = mix(tau[e], tau[e + 1], f);
-    float l = (before + after) * inv;
+    float l = (before + after) * invLength;
     T *= exp(-depth * before * invUnit);
     ambient += l * T;
     glow += (l * T) * mix(emission[e].rgb, emission[e + 1].rgb, f);
@@ -102,7 +93,7 @@ vec3 weightedLight(vec3 x) {
 
 void main() {
   ivec3 id = ivec3(gl_GlobalInvocationID);
-  if (mode == 0) {
+  if (mode == LAO_PACKED_MODE_ATLAS) {
     ivec3 size = imageSize(atlasLight);
     if (any(greaterThanEqual(id, size))) return;
     uvec4 r = texelFetch(reverseIndex, id / LAO_CELL_SIZE, 0);
@@ -114,7 +105,7 @@ void main() {
     vec3 x = vec3(ivec3(r.rgb) * BS) + (vec3(local) + 0.5) * spacingOf(L) - 0.5;
     vec4 old = imageLoad(atlasLight, id);
     imageStore(atlasLight, id, vec4(keep * old.rgb + add * weightedLight(x), 1.0));
-  } else {
+  } else { // LAO_PACKED_MODE_BLOCKS
     if (any(greaterThanEqual(id, blocks))) return;
     if (levelValue(id) != LAO_EMPTY_LEVEL) return;
     vec3 x = vec3(id * BS) + 7.5;

@@ -7,7 +7,7 @@
 // next block's first grid sample, empty blocks skipped.
 #include "MultiresConstants.h"
 
-layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+layout(local_size_x = LAO_RENDER_GROUP_X, local_size_y = LAO_RENDER_GROUP_Y, local_size_z = 1) in;
 
 #ifdef LAO_PACKED
 #define LAO_PACKED_LIGHT 1
@@ -32,7 +32,7 @@ uniform vec3 originIndex;      // physicalToIndex(0): index of the LPS origin
 uniform mat3 indexToPhysDir;   // direction (for gradients)
 uniform vec3 invSpacing;
 uniform float stepLength;      // mm
-uniform int shading;           // 0 none, 1 lao, 2 phong, 3 lao+phong
+uniform int shading;           // LAO_SHADING_* (lao::Shading)
 uniform int addEmission;
 uniform float ka, kd, ks, specularPower, laoNorm, exposure, terminationOpacity;
 uniform vec3 background;
@@ -145,9 +145,10 @@ void main() {
       if (ct.a <= 0.0) continue;
       float a = 1.0 - exp(-ct.a * float(k)); // extent k steps
       vec3 c = ct.rgb, rgb = c, A = vec3(1.0);
-      bool useLAO = shading == 1 || shading == 3;
+      bool useLAO = shading == LAO_SHADING_LAO || shading == LAO_SHADING_LAO_PHONG;
+      bool usePhong = shading == LAO_SHADING_PHONG || shading == LAO_SHADING_LAO_PHONG;
       if (useLAO) A = exposure * lightAt(p);
-      if (shading >= 2) {
+      if (usePhong) {
         vec3 hi = vec3(dims - 1);
         vec3 gi = vec3(hu(clamp(p + vec3(1, 0, 0), vec3(0.0), hi)) - hu(clamp(p - vec3(1, 0, 0), vec3(0.0), hi)),
                        hu(clamp(p + vec3(0, 1, 0), vec3(0.0), hi)) - hu(clamp(p - vec3(0, 1, 0), vec3(0.0), hi)),
@@ -156,7 +157,8 @@ void main() {
         float len = length(grad);
         float ndl = len > 1e-6 ? abs(dot(grad / len, view)) : 1.0;
         float spec = len > 1e-6 ? ks * pow(ndl, specularPower) : 0.0;
-        rgb = shading == 2 ? c * (ka + kd * ndl) + spec : c * A * ((ka + kd * ndl) * laoNorm) + spec;
+        rgb = shading == LAO_SHADING_PHONG ? c * (ka + kd * ndl) + spec
+                                           : c * A * ((ka + kd * ndl) * laoNorm) + spec;
       } else if (useLAO) {
         rgb = c * A;
       }

@@ -7,6 +7,7 @@
 #include "GLRenderPass.h"
 #include "ImageMetrics.h"
 #include "LAOReference.h"
+#include "LAOSetup.h"
 #include "PackedLAO.h"
 #include "Renderer.h"
 #include "TestVolumes.h"
@@ -15,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <random>
 
 namespace fs = std::filesystem;
 using namespace lao;
@@ -129,7 +131,9 @@ TEST(GLLAOPass, ProgressiveMatchesCPUAfterEachStep) {
     EXPECT_EQ(pass.directionsDone(), k);
     EXPECT_LE(maxDifference(pass.download(), cpu(v, vp, p, k)), 1e-3) << "after " << k << " directions";
   }
-  EXPECT_GE(pass.step(0.0), 1); // a zero budget still makes progress
+  pass.addDirections(pass.directionCount()); // more than are left: clamped to the rest
+  EXPECT_EQ(pass.directionsDone(), pass.directionCount());
+  EXPECT_LE(maxDifference(pass.download(), cpu(v, vp, p)), 1e-3);
 }
 
 TEST(GLLAOPass, HeadCTMatchesCPUReference) {
@@ -199,6 +203,92 @@ TEST(GLProgram, CompileErrorsNameFileAndLine) {
     EXPECT_NE(m.find("broken.comp:3"), std::string::npos) << m; // the driver's line, with the file name
   }
   EXPECT_THROW(gl::computeProgram("no_such_shader.comp"), Error);
+}
+
+// Uniform names are checked: a misspelt one throws naming itself and the program, in every build type.
+TEST(GLProgram, MisspeltUniformThrowsNamingIt) {
+  context();
+  const gl::GLProgram prog =
+      gl::computeProgramFromText("#version 430 core\nlayout(local_size_x = 1) in;\n"
+                                 "layout(std430, binding = 0) writeonly buffer Out { float v[]; };\n"
+                                 "uniform float gain;\nvoid main() { v[0] = gain; }\n",
+                                 "uniforms.comp");
+  EXPECT_NO_THROW(prog.set("gain", 2.0f));
+  try {
+    prog.set("gian", 2.0f);
+    FAIL() << "misspelt uniform accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("'gian'"), std::string::npos) << m;
+    EXPECT_NE(m.find("uniforms.comp"), std::string::npos) << m;
+  }
+  EXPECT_THROW(gl::computeProgram("lao_full.comp").set("sampels", 3), Error); // the passes' programs too
+}
+
+// The GPU's clip-plane functions (clip_planes.glsl, included by both LAO shaders) against the C++ ones they
+// copy (Classification.h), on the planes LAOSetup gives every pass: projections onto the kept region within
+// float rounding (1e-4 index units), and the same removed / near-kept decisions wherever a point is not
+// within 1e-4 of a decision boundary.
+TEST(GLClipPlanes, MatchCPUProjectionOntoKeptRegion) {
+  context();
+  Geometry g = test::cube(32);
+  g.spacing = {0.8, 1.1, 2.0};
+  LAOParameters p = params();
+  p.clipPlanes = {{{10, 0, 0}, {1, 0.3, 0}}, {{0, 0, 40}, {0.2, -0.1, -1}}, {{0, 20, 0}, {0, 1, 0.5}}};
+  const LAOSetup setup(g, {0, 1}, test::constantOpacity(0.1), p);
+  const std::vector<glm::vec4>& planes = setup.clipIndex;
+  ASSERT_EQ(planes.size(), 3u);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-4.0f, 36.0f);
+  std::vector<glm::vec4> points(4096);
+  for (glm::vec4& q : points) q = glm::vec4(u(rng), u(rng), u(rng), 0.0f);
+  const gl::GLProgram prog = gl::computeProgramFromText(
+      "#version 430 core\n#include \"MultiresConstants.h\"\n#include \"clip_planes.glsl\"\n"
+      "layout(local_size_x = 64) in;\n"
+      "layout(std430, binding = 0) readonly buffer In { vec4 points[]; };\n"
+      "layout(std430, binding = 1) writeonly buffer Out { vec4 result[]; };\n"
+      "void main() {\n  uint i = gl_GlobalInvocationID.x;\n  vec3 p = points[i].xyz;\n"
+      "  result[i] = vec4(projectToKept(p), float(clipped(p)) + 2.0 * float(nearKept(p, 1.0)));\n}\n",
+      "clip_test.comp");
+  const gl::Buffer in = gl::uploadBuffer(points.data(), points.size() * sizeof(glm::vec4));
+  gl::Buffer out = gl::newBuffer();
+  glNamedBufferStorage(out.id(), static_cast<GLsizeiptr>(points.size() * sizeof(glm::vec4)), nullptr, 0);
+  prog.set("clipCount", static_cast<int>(planes.size()));
+  prog.set("clip", planes);
+  prog.use();
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, in.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out.id());
+  glDispatchCompute(static_cast<GLuint>(points.size() / 64), 1, 1);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT); // the read-back below sees the shader's stores
+  std::vector<glm::vec4> gpu(points.size());
+  glGetNamedBufferSubData(out.id(), 0, static_cast<GLsizeiptr>(gpu.size() * sizeof(glm::vec4)), gpu.data());
+  ASSERT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+  double worst = 0.0;
+  int removed = 0, moved = 0, compared = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const glm::vec3 q(points[i]);
+    const glm::vec3 cpu = projectToKept(planes, q);
+    worst = std::max(worst, static_cast<double>(glm::length(glm::vec3(gpu[i]) - cpu)));
+    float margin = 1e30f; // distance of the two decisions from their boundaries
+    for (const glm::vec4& c : planes) {
+      const glm::vec3 n(c);
+      const float at = glm::dot(n, q) + c.w;
+      margin = std::min({margin, std::abs(at), std::abs(at + std::abs(n.x) + std::abs(n.y) + std::abs(n.z))});
+    }
+    const bool cut = removedByClip(planes, q);
+    removed += cut;
+    moved += cpu != q;
+    if (margin < 1e-4f) continue;
+    ++compared;
+    EXPECT_EQ(gpu[i].w, static_cast<float>(cut) + 2.0f * static_cast<float>(nearKept(planes, q, 1.0f)))
+        << "point " << i;
+  }
+  std::printf("clip planes: %d of %zu points removed, max |GPU - CPU| projection = %.2e\n", removed,
+              points.size(), worst);
+  EXPECT_LE(worst, 1e-4);
+  EXPECT_GT(removed, 1000);
+  EXPECT_EQ(moved, removed) << "projection moves exactly the removed points";
+  EXPECT_GT(compared, 4000);
 }
 
 // The GL ray caster against the CPU renderer: same camera model and shading, PSNR >= 45 dB (float vs double
@@ -397,7 +487,7 @@ TEST(GLVolumeTextures, EachChangeUploadsOnlyWhatItInvalidates) {
 
 // Progressive on the packed layout: after k directions the GL atlas is the CPU's Eq. 9 mean of the same k
 // directions (each addDirections call is one half-float store of at most 4.9e-4 here, where the light stays
-// below 1; Eq. 9 scales the earlier stores' errors by k0 / k), and a zero time budget still makes progress.
+// below 1; Eq. 9 scales the earlier stores' errors by k0 / k); asking for more than are left runs the rest.
 TEST(GLPackedLAOPass, ProgressiveMatchesCPUAfterEachStep) {
   context();
   const Volume v = blobs(24);
@@ -421,7 +511,12 @@ TEST(GLPackedLAOPass, ProgressiveMatchesCPUAfterEachStep) {
     EXPECT_LE(worst, 1e-3) << "after " << k << " directions";
   }
   gl::GLPackedLAOPass fresh(pv, vp, p);
-  EXPECT_GE(fresh.step(0.0), 1);
-  EXPECT_LE(fresh.step(1e9), fresh.directionCount());
+  fresh.addDirections(fresh.directionCount() + 5);
   EXPECT_EQ(fresh.directionsDone(), fresh.directionCount());
+  std::vector<glm::vec3> atlas, blocks;
+  fresh.download(&atlas, &blocks);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < atlas.size(); ++i)
+    worst = std::max(worst, static_cast<double>(channelDifference(atlas[i], cpu.atlasLight()[i])));
+  EXPECT_LE(worst, 1e-3) << "all directions in one call";
 }

@@ -1,5 +1,6 @@
 // Analytic cases for the CPU LAO reference (LAO-method.md, Eq. 3-9).
 #include "LAOReference.h"
+#include "LAOSetup.h"
 #include "RayDirections.h"
 #include "TestVolumes.h"
 
@@ -298,6 +299,46 @@ TEST(LAOReference, RemovedVoxelsNextToTheCutTakeTheCutsLight) {
 }
 
 // The row kernel's padded copy: every voxel in place, the padding layer the nearest voxel, the range kept.
+// The one set-up every pass reads (LAOSetup.h): M equal steps spanning R - a exactly, each at most
+// stepFactor x the finest spacing and M as small as that allows; the two absorption forms from the same
+// alpha (halfT = exp(-tau Delta / (2 Delta_0)) up to float rounding, below alpha = 1); one spare entry
+// repeating the top HU.
+TEST(LAOSetup, StepsSpanTheRayAndBothAbsorptionFormsAgree) {
+  const Geometry g = test::cube(8, glm::dvec3(0.7, 0.9, 1.6));
+  LAOParameters p = params(7.3, 0.6);
+  p.stepFactor = 0.45;
+  p.absorption.enabled = true;
+  p.absorption.opacity.points = {{-100, 0.0}, {100, 0.5}, {300, 1.0}};
+  const LAOSetup s(g, {-200, 400}, test::constantOpacity(0.0), p);
+  const double length = p.radius - p.offset, target = p.stepFactor * 0.7;
+  EXPECT_NEAR(s.steps * s.step, length, 1e-12);
+  EXPECT_LE(s.step, target * (1 + 1e-9));
+  EXPECT_GT(length / (s.steps - 1), target) << "M is not the smallest count";
+  EXPECT_EQ(s.samplesPerRay(), s.steps + 1);
+  EXPECT_FLOAT_EQ(s.lightPerStep(), static_cast<float>(1.0 / s.steps));
+  ASSERT_EQ(s.halfT.size(), 602u);
+  ASSERT_EQ(s.tau.size(), s.halfT.size());
+  ASSERT_EQ(s.emission.size(), s.halfT.size());
+  for (std::size_t i = 0; i + 1 < s.tau.size(); ++i) {
+    const double alpha = laoOpacity(test::constantOpacity(0.0), p, s.range.lo + static_cast<int>(i));
+    EXPECT_FLOAT_EQ(s.tau[i], static_cast<float>(-std::log(std::max(1e-12, 1.0 - alpha)))) << i;
+    if (alpha < 0.999) { // tau stops at -ln(1e-12) where alpha = 1, halfT goes to 0
+      EXPECT_NEAR(s.halfT[i], std::exp(-s.tau[i] * s.step / (2.0 * s.unit)), 1e-6) << i;
+    }
+  }
+  EXPECT_EQ(s.tau.back(), s.tau[s.tau.size() - 2]);
+  EXPECT_EQ(s.halfT.back(), s.halfT[s.halfT.size() - 2]);
+  EXPECT_EQ(s.halfT[500], 0.0f) << "opaque HU: no light through half a step";
+  EXPECT_FALSE(s.emissive);
+  // The reference reads exactly this set-up.
+  const Volume v = test::makeVolume(g, [](const glm::dvec3& q) { return 100.0 * q.x - 200.0; });
+  const LAOReference lao(v, test::constantOpacity(0.0), p);
+  EXPECT_EQ(lao.samplesPerRay(), s.samplesPerRay());
+  EXPECT_EQ(lao.step(), s.step);
+  EXPECT_EQ(lao.setup().range.lo, scalarRange(v).lo);
+  EXPECT_EQ(lao.setup().range.hi, scalarRange(v).hi);
+}
+
 TEST(PaddedField, CopiesVoxelsAndReplicatesTheBorder) {
   Geometry g;
   g.dims = {5, 4, 3};

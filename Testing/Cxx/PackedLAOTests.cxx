@@ -46,10 +46,11 @@ TEST(AdaptiveSampling, ExtentsSumToRayLengthAndBlocksAreEnteredOnTheGrid) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   std::vector<AdaptiveSample> s;
   const float a = 0.5f, R = 20.0f, delta = 0.5f;
+  const int steps = 39; // (R - a) / delta
   for (int n = 0; n < 300; ++n) {
     const glm::vec3 o(20 + 10 * u(rng), 20 + 10 * u(rng), 20 + 10 * u(rng));
     const glm::vec3 dir = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
-    adaptiveSamples(pv, o, dir, a, R, delta, &s);
+    adaptiveSamples(pv, o, dir, a, delta, steps, &s);
     double extent = 0.0;
     for (std::size_t i = 0; i < s.size(); ++i) {
       extent += s[i].before + s[i].after;
@@ -87,10 +88,40 @@ TEST(AdaptiveSampling, ThinSlabAfterCoarseBlockIsNotSkipped) {
   EXPECT_LT(A, (16.0 - 8.0 - p.offset) / (p.radius - p.offset));
   EXPECT_GT(A, 0.3);
   std::vector<AdaptiveSample> s;
-  adaptiveSamples(pv, {8, 8, 8}, {1, 0, 0}, 0.5f, 12.0f, 0.5f, &s);
+  adaptiveSamples(pv, {8, 8, 8}, {1, 0, 0}, 0.5f, 0.5f, 23, &s); // t from a = 0.5 to R = 12
   bool hit = false;
   for (const AdaptiveSample& x : s) hit = hit || (8 + x.t >= 15.5f && 8 + x.t <= 16.5f);
   EXPECT_TRUE(hit) << "no sample inside the slab";
+}
+
+// The packed passes read the same set-up as the reference (LAOSetup): on the pyramid's grid and HU range
+// (which equals the volume's), the same M, Delta, tables and clip planes; and adaptive sampling over M
+// base steps ends exactly at R.
+TEST(PackedLAO, SetupIsTheReferences) {
+  const Volume v = blobs();
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, std::vector<std::uint8_t>(py.blockCount(), 1));
+  LAOParameters p = params(7.0);
+  p.clipPlanes = {{{20, 0, 0}, {1, 0.2, 0}}};
+  const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  const PackedLAO packed(pv, vp, p);
+  const LAOReference ref(v, vp, p);
+  const LAOSetup &a = packed.setup(), &b = ref.setup();
+  EXPECT_EQ(a.range.lo, b.range.lo);
+  EXPECT_EQ(a.range.hi, b.range.hi);
+  EXPECT_EQ(scalarRange(py).lo, scalarRange(v).lo);
+  EXPECT_EQ(scalarRange(py).hi, scalarRange(v).hi);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.unit, b.unit);
+  EXPECT_EQ(a.tau, b.tau);
+  EXPECT_EQ(a.halfT, b.halfT);
+  EXPECT_EQ(a.dirs, b.dirs);
+  EXPECT_EQ(a.clipIndex, b.clipIndex);
+  std::vector<AdaptiveSample> s;
+  adaptiveSamples(pv, {20, 20, 20}, {0.6f, 0.0f, 0.8f}, static_cast<float>(a.offset),
+                  static_cast<float>(a.step), a.steps, &s);
+  EXPECT_FLOAT_EQ(s.back().t, static_cast<float>(p.radius));
 }
 
 // With every block at level 0 the packed path is the reference: same field, same uniform steps.
@@ -312,7 +343,9 @@ TEST(PackedLAO, SkippedTexelsAreNeverSeen) {
     RenderSettings rs;
     rs.width = rs.height = 48;
     rs.shading = Shading::LAO;
-    const PackedRenderer a(pv, vp, p, lao.atlasLight(), lao.blockLight()), b(pv, vp, p, atlas, block);
+    const PackedRenderer a(pv, vp, p, &lao);
+    PackedRenderer b(pv, vp, p, nullptr);
+    b.updateLight(atlas, block); // the skipped texels darkened
     for (ViewPreset view : {ViewPreset::Anterior, ViewPreset::Left, ViewPreset::Superior})
       for (Projection proj : {Projection::Orthographic, Projection::Perspective}) {
         const Camera cam = Camera::fromView(view, v.geometry, proj);

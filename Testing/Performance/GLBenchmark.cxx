@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
       if (run("gl")) {
         const auto t0 = std::chrono::steady_clock::now();
         gl::GLLAOPass pass(ct, p.volumeProperty, p.lao);
-        pass.step(0.0);
+        pass.addDirections(1);
+        glFinish(); // the first direction done, not queued
         const double first = since(t0);
         pass.computeAll();
         glFinish();

@@ -1,0 +1,185 @@
+// LAOPanel: layout, the three transfer-function sections and refresh. The LAO, LOD and engine controls are
+// in LAOPanelSections.cxx.
+#include "LAOPanel.h"
+
+#include "ParametersModel.h"
+#include "TransferFunctionEditor.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+namespace lao::widgets {
+
+LAOPanel::LAOPanel(ParametersModel* model, QWidget* parent) : QWidget(parent), model_(model) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->setSpacing(6);
+  layout->addWidget(buildTransferFunctions());
+  layout->addWidget(buildLAOControls());
+  layout->addWidget(buildLODAndEngine());
+  status_ = new QLabel;
+  status_->setObjectName("status");
+  status_->setWordWrap(true);
+  status_->setStyleSheet("color: #b00020;");
+  status_->setVisible(false);
+  layout->addWidget(status_);
+  layout->addStretch(1);
+  connectTransferFunctions();
+  connectLAOControls();
+  connectLODAndEngine();
+  refresh();
+}
+
+LAOPanel::~LAOPanel() = default;
+
+QWidget* LAOPanel::buildTransferFunctions() {
+  auto* box = new QWidget;
+  auto* layout = new QVBoxLayout(box);
+  layout->setContentsMargins(0, 0, 0, 0);
+
+  auto* mainGroup = new QGroupBox(tr("Transfer function (colour, opacity)"));
+  auto* mainLayout = new QVBoxLayout(mainGroup);
+  mainLayout->setContentsMargins(6, 6, 6, 6);
+  main_ = new TransferFunctionEditor(TransferFunctionEditor::Mode::ColorOpacity);
+  main_->setObjectName("mainEditor");
+  mainLayout->addWidget(main_);
+  layout->addWidget(mainGroup);
+
+  auto* emissionGroup = new QGroupBox(tr("Emission (colour, strength)"));
+  auto* emissionLayout = new QVBoxLayout(emissionGroup);
+  emissionLayout->setContentsMargins(6, 6, 6, 6);
+  auto* emissionRow = new QHBoxLayout;
+  emissionOn_ = new QCheckBox(tr("Enabled"));
+  emissionOn_->setObjectName("emissionEnabled");
+  emissionOn_->setToolTip(tr("Chosen tissue glows and lights its surroundings (Eq. 8)"));
+  gain_ = new QDoubleSpinBox;
+  gain_->setObjectName("emissionGain");
+  gain_->setRange(0.0, 1000.0);
+  gain_->setDecimals(2);
+  gain_->setSingleStep(0.1);
+  gain_->setKeyboardTracking(false);
+  gain_->setToolTip(tr("Gain on the emission strength: c_E = gain x strength(HU) x colour(HU)"));
+  emissionRow->addWidget(emissionOn_);
+  emissionRow->addStretch(1);
+  emissionRow->addWidget(new QLabel(tr("Gain")));
+  emissionRow->addWidget(gain_);
+  emissionLayout->addLayout(emissionRow);
+  emission_ = new TransferFunctionEditor(TransferFunctionEditor::Mode::ColorStrength);
+  emission_->setObjectName("emissionEditor");
+  emissionLayout->addWidget(emission_);
+  layout->addWidget(emissionGroup);
+
+  auto* absorptionGroup = new QGroupBox(tr("Absorption (opacity inside the LAO pass only)"));
+  auto* absorptionLayout = new QVBoxLayout(absorptionGroup);
+  absorptionLayout->setContentsMargins(6, 6, 6, 6);
+  auto* absorptionRow = new QHBoxLayout;
+  absorptionOn_ = new QCheckBox(tr("Enabled"));
+  absorptionOn_->setObjectName("absorptionEnabled");
+  absorptionOn_->setToolTip(tr("Its opacities replace the main TF's inside the LAO pass (Eq. 6)"));
+  sameAsMain_ = new QPushButton(tr("Same as main"));
+  sameAsMain_->setObjectName("absorptionSameAsMain");
+  sameAsMain_->setToolTip(tr("Copy the main opacity here as a start"));
+  absorptionRow->addWidget(absorptionOn_);
+  absorptionRow->addStretch(1);
+  absorptionRow->addWidget(sameAsMain_);
+  absorptionLayout->addLayout(absorptionRow);
+  absorption_ = new TransferFunctionEditor(TransferFunctionEditor::Mode::Opacity);
+  absorption_->setObjectName("absorptionEditor");
+  absorptionLayout->addWidget(absorption_);
+  layout->addWidget(absorptionGroup);
+  return box;
+}
+
+void LAOPanel::connectTransferFunctions() {
+  connect(main_, &TransferFunctionEditor::changed, this, [this] {
+    VolumeProperty vp = model_->volumeProperty();
+    vp.color = main_->colorFunction();
+    vp.scalarOpacity = main_->scalarFunction();
+    showStatus(model_->editVolumeProperty(vp));
+  });
+  connect(emission_, &TransferFunctionEditor::changed, this, [this] {
+    LAOParameters p = model_->parameters();
+    p.emission.color = emission_->colorFunction();
+    p.emission.strength = emission_->scalarFunction();
+    showStatus(model_->editParameters(p));
+  });
+  connect(absorption_, &TransferFunctionEditor::changed, this, [this] {
+    LAOParameters p = model_->parameters();
+    p.absorption.opacity = absorption_->scalarFunction();
+    showStatus(model_->editParameters(p));
+  });
+  connect(emissionOn_, &QCheckBox::toggled, this, [this](bool on) {
+    if (refreshing_) return;
+    LAOParameters p = model_->parameters();
+    p.emission.enabled = on;
+    showStatus(model_->editParameters(p));
+  });
+  connect(gain_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double v) {
+    if (refreshing_) return;
+    LAOParameters p = model_->parameters();
+    p.emission.gain = v;
+    showStatus(model_->editParameters(p));
+  });
+  connect(absorptionOn_, &QCheckBox::toggled, this, [this](bool on) {
+    if (refreshing_) return;
+    LAOParameters p = model_->parameters();
+    p.absorption.enabled = on;
+    showStatus(model_->editParameters(p));
+  });
+  connect(sameAsMain_, &QPushButton::clicked, this, [this] {
+    LAOParameters p = model_->parameters();
+    p.absorption.opacity = model_->volumeProperty().scalarOpacity;
+    showStatus(model_->editParameters(p));
+  });
+}
+
+// A refused edit puts every control back to the model; an accepted one refreshes what depends on it (ray
+// count, offset limit, the editors after "Same as main").
+void LAOPanel::showStatus(bool accepted) {
+  status_->setText(accepted ? QString() : model_->lastError());
+  status_->setVisible(!accepted);
+  refresh();
+}
+
+QString LAOPanel::status() const {
+  return status_->text();
+}
+
+void LAOPanel::refresh() {
+  refreshing_ = true;
+  refreshTransferFunctions();
+  refreshLAOControls();
+  refreshLODAndEngine();
+  refreshing_ = false;
+}
+
+void LAOPanel::refreshTransferFunctions() {
+  const VolumeProperty& vp = model_->volumeProperty();
+  const LAOParameters& p = model_->parameters();
+  // The editors keep their selection and VTK state when nothing changed (a point being dragged, the
+  // numeric row's selection).
+  if (!(main_->colorFunction() == vp.color && main_->scalarFunction() == vp.scalarOpacity))
+    main_->setFunctions(vp.color, vp.scalarOpacity);
+  if (!(emission_->colorFunction() == p.emission.color && emission_->scalarFunction() == p.emission.strength))
+    emission_->setFunctions(p.emission.color, p.emission.strength);
+  if (!(absorption_->scalarFunction() == p.absorption.opacity))
+    absorption_->setScalarFunction(p.absorption.opacity);
+  emissionOn_->setChecked(p.emission.enabled);
+  gain_->setValue(p.emission.gain);
+  absorptionOn_->setChecked(p.absorption.enabled);
+}
+
+void LAOPanel::setRange(double lo, double hi) {
+  for (TransferFunctionEditor* e : {main_, emission_, absorption_}) e->setRange(lo, hi);
+}
+
+void LAOPanel::setHistogram(const std::vector<double>& counts, double lo, double hi) {
+  for (TransferFunctionEditor* e : {main_, emission_, absorption_}) e->setHistogram(counts, lo, hi);
+}
+
+} // namespace lao::widgets
