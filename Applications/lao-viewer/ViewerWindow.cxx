@@ -151,6 +151,7 @@ void ViewerWindow::buildUi() {
   progress_ = new QProgressBar(this);
   progress_->setFormat("%v of %m directions");
   progress_->setRange(0, 1);
+  progress_->setMinimumWidth(200); // "18 of 18 directions" on one line
   status_ = new QLabel(this);
   statusBar()->addWidget(status_, 1);
   statusBar()->addPermanentWidget(progress_);

@@ -31,6 +31,7 @@ options:
   --view V             anterior (default), posterior, left, right, superior, inferior
   --size WxH           size of the 3D view in pixels (default 800x800)
   --screenshot FILE    when LAO has finished, save the 3D view as PNG
+  --window-screenshot FILE  also save the whole window (panel, toolbar, status bar) as PNG
   --quit               exit after the screenshot (status 1 with the error line if loading or saving fails)
   --timeout S          give up waiting for LAO after S seconds (default 600)
 
@@ -40,7 +41,7 @@ keys: A P L R S I view from anterior, posterior, left, right, superior, inferior
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string input, preset, view = "anterior", screenshot;
+  std::string input, preset, view = "anterior", screenshot, windowShot;
   int width = 800, height = 800;
   bool quit = false;
   double timeout = 600;
@@ -62,6 +63,8 @@ int main(int argc, char** argv) {
       view = value();
     else if (a == "--screenshot")
       screenshot = value();
+    else if (a == "--window-screenshot")
+      windowShot = value();
     else if (a == "--quit")
       quit = true;
     else if (a == "--timeout")
@@ -124,7 +127,9 @@ int main(int argc, char** argv) {
   QObject::connect(&poll, &QTimer::timeout, [&] {
     if (status != 0) return app.exit(status);
     if (w.lightComplete()) {
-      app.exit(w.saveScreenshot(QString::fromStdString(screenshot)) ? 0 : 1);
+      bool saved = w.saveScreenshot(QString::fromStdString(screenshot));
+      if (saved && !windowShot.empty()) saved = w.grab().save(QString::fromStdString(windowShot), "PNG");
+      app.exit(saved ? 0 : 1);
     } else if (clock.elapsed() > timeout * 1000) {
       std::fprintf(stderr, "lao-viewer: error: LAO did not finish within %g s\n", timeout);
       app.exit(1);

@@ -4,7 +4,6 @@
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
-#include <vtkFloatArray.h>
 #include <vtkGPUVolumeRayCastMapper.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
@@ -15,6 +14,7 @@
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkShaderProperty.h>
+#include <vtkShortArray.h>
 #include <vtkUniforms.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkVolume.h>
@@ -22,6 +22,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 
@@ -33,8 +34,9 @@ glm::dvec3 toRAS(const glm::dvec3& lps) {
 }
 
 // Per sample (replaces VTK's //VTK::Shading::Impl; composite blend, premultiplied accumulation in
-// g_fragColor as VTK's own code). The texture is RGBA32F: raw.x is HU, raw.yzw the light, unnormalised;
-// in_volume_scale/bias turn HU into the TF tables' coordinate over the HU data range.
+// g_fragColor as VTK's own code). The texture is VTK_SHORT x 4, which VTK uploads normalised (SNORM16:
+// t = value / 32767): in_volume_scale/bias turn t.x into the TF tables' coordinate over the HU data range
+// (VTK's own mapping), and the light is t.yzw * u_laoLightUnit (setLight stores light * 32767 / unit).
 const char* kShadingImpl = R"(
     if (!g_skip)
     {
@@ -44,9 +46,10 @@ const char* kShadingImpl = R"(
       if (laoAlpha > 0.0)
       {
         vec3 laoAlbedo = texture2D(in_colorTransferFunc_0[0], vec2(laoS, 0.0)).rgb;
-        vec3 laoEmission = texture2D(in_colorTransferFunc_0[1], vec2(laoS, 0.0)).rgb;
-        vec3 laoLight = mix(vec3(1.0), u_laoExposure * laoRaw.yzw, u_laoUseLight);
-        vec3 laoRGB = laoAlbedo * laoLight + u_laoEmission * laoEmission;
+        vec3 laoEmission = vec3(0.0); // a uniform branch: presets without emission skip the fetch
+        if (u_laoEmission > 0.0) laoEmission = texture2D(in_colorTransferFunc_0[1], vec2(laoS, 0.0)).rgb;
+        vec3 laoLight = mix(vec3(1.0), (u_laoExposure * u_laoLightUnit) * laoRaw.yzw, u_laoUseLight);
+        vec3 laoRGB = laoAlbedo * laoLight + laoEmission;
         g_srcColor = vec4(laoRGB * laoAlpha, laoAlpha);
         g_fragColor += (1.0 - g_fragColor.a) * g_srcColor;
       }
@@ -85,7 +88,7 @@ void applyCamera(const Camera& c, vtkCamera* out) {
 }
 
 LAOVolume::LAOVolume()
-    : image_(vtkSmartPointer<vtkImageData>::New()), scalars_(vtkSmartPointer<vtkFloatArray>::New()),
+    : image_(vtkSmartPointer<vtkImageData>::New()), scalars_(vtkSmartPointer<vtkShortArray>::New()),
       mapper_(vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New()),
       property_(vtkSmartPointer<vtkVolumeProperty>::New()), volume_(vtkSmartPointer<vtkVolume>::New()) {
   scalars_->SetNumberOfComponents(4);
@@ -101,6 +104,7 @@ LAOVolume::LAOVolume()
   sp->AddFragmentShaderReplacement("//VTK::Shading::Impl", true, kShadingImpl, false);
   vtkUniforms* u = sp->GetFragmentCustomUniforms();
   u->SetUniformf("u_laoExposure", 2.0f);
+  u->SetUniformf("u_laoLightUnit", 1.0f);
   u->SetUniformf("u_laoUseLight", 1.0f);
   u->SetUniformf("u_laoEmission", 1.0f);
 }
@@ -122,10 +126,10 @@ void LAOVolume::setVolume(const Volume& ct) {
   image_->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
   image_->SetOrigin(0.0, 0.0, 0.0);
   scalars_->SetNumberOfTuples(static_cast<vtkIdType>(ct.voxels.size()));
-  float* d = scalars_->GetPointer(0);
+  short* d = scalars_->GetPointer(0);
   for (std::size_t i = 0; i < ct.voxels.size(); ++i) {
-    d[4 * i] = static_cast<float>(ct.voxels[i]);
-    d[4 * i + 1] = d[4 * i + 2] = d[4 * i + 3] = 1.0f;
+    d[4 * i] = ct.voxels[i];
+    d[4 * i + 1] = d[4 * i + 2] = d[4 * i + 3] = 32767; // light 1 (unit 1)
   }
   image_->GetPointData()->SetScalars(scalars_);
   // Rigid index-axes -> RAS: the image holds the spacing, the matrix the direction and origin.
@@ -145,10 +149,20 @@ void LAOVolume::setLight(const LightVolume* light, float fill) {
     throw Error(cat("LAO light on a ", light->geometry.dims.x, "x", light->geometry.dims.y, "x",
                     light->geometry.dims.z, " grid: expected the CT's ", geometry_.dims.x, "x",
                     geometry_.dims.y, "x", geometry_.dims.z, " grid"));
-  float* d = scalars_->GetPointer(0);
+  // 16 bits per channel, as the HU: 8 bytes a voxel, half of RGBA32F's texture traffic per sample. The unit
+  // is the largest light value (at least 1), so the step is at most unit / 32767 (3e-5 for light <= 1).
   const std::size_t n = static_cast<std::size_t>(scalars_->GetNumberOfTuples());
+  float unit = std::max(1.0f, fill);
+  if (light)
+    for (const glm::vec3& l : light->voxels) unit = std::max({unit, l.x, l.y, l.z});
+  const float scale = 32767.0f / unit;
+  short* d = scalars_->GetPointer(0);
+  const short f = static_cast<short>(std::max(0.0f, fill) * scale + 0.5f); // light >= 0: rounds
   for (std::size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) d[4 * i + 1 + c] = light ? light->voxels[i][c] : fill;
+    for (int c = 0; c < 3; ++c)
+      d[4 * i + 1 + c] =
+          light ? static_cast<short>(std::lround(std::max(0.0f, light->voxels[i][c]) * scale)) : f;
+  volume_->GetShaderProperty()->GetFragmentCustomUniforms()->SetUniformf("u_laoLightUnit", unit);
   scalars_->Modified(); // the mapper re-uploads the texture at the next render
 }
 
@@ -188,6 +202,9 @@ void LAOVolume::setTransferFunctions(const VolumeProperty& vp, const LAOParamete
       },
       emission);
   property_->SetColor(1, emission);
+  emissionOn_ = p.emission.enabled;
+  volume_->GetShaderProperty()->GetFragmentCustomUniforms()->SetUniformf(
+      "u_laoEmission", emissionDrawn_ && emissionOn_ ? 1.0f : 0.0f);
   for (int c = 1; c < 4; ++c) { // the light components add no opacity of their own
     vtkNew<vtkPiecewiseFunction> none;
     none->AddPoint(0.0, 0.0);
@@ -210,7 +227,8 @@ void LAOVolume::setShading(const RenderSettings& rs) {
   const bool lao = rs.shading == Shading::LAO;
   u->SetUniformf("u_laoExposure", static_cast<float>(rs.exposure));
   u->SetUniformf("u_laoUseLight", lao ? 1.0f : 0.0f);
-  u->SetUniformf("u_laoEmission", rs.emission ? 1.0f : 0.0f);
+  emissionDrawn_ = rs.emission;
+  u->SetUniformf("u_laoEmission", emissionDrawn_ && emissionOn_ ? 1.0f : 0.0f);
   setSampleDistance(rs.stepFactor *
                     std::min({geometry_.spacing.x, geometry_.spacing.y, geometry_.spacing.z}));
 }

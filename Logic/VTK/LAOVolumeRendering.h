@@ -1,6 +1,7 @@
 #pragma once
 // LAO drawn by VTK's own GPU ray caster (vtkGPUVolumeRayCastMapper, the mapper 3D Slicer's volume rendering
-// drives). The volume is a 4-component float image: HU, then the LAO incident light RGB on the same grid, so
+// drives). The volume is a 4-component int16 image: HU, then the LAO incident light RGB (16-bit fixed point)
+// on the same grid, so
 // the light is reconstructed by the same trilinear texture fetch as the HU (no pre-classification fringes).
 // Components are independent; a vtkShaderProperty replacement of the per-sample shading
 // (//VTK::Shading::Impl) takes colour and opacity from component 0's TF, multiplies the colour by the light
@@ -27,7 +28,7 @@
 #include <vector>
 
 class vtkCamera;
-class vtkFloatArray;
+class vtkShortArray;
 class vtkGPUVolumeRayCastMapper;
 class vtkImageData;
 class vtkRenderWindow;
@@ -66,8 +67,9 @@ public:
 private:
   Geometry geometry_;
   HURange range_;
+  bool emissionOn_ = false, emissionDrawn_ = true; // the preset's emission TF; RenderSettings::emission
   vtkSmartPointer<vtkImageData> image_;
-  vtkSmartPointer<vtkFloatArray> scalars_;
+  vtkSmartPointer<vtkShortArray> scalars_;
   vtkSmartPointer<vtkGPUVolumeRayCastMapper> mapper_;
   vtkSmartPointer<vtkVolumeProperty> property_;
   vtkSmartPointer<vtkVolume> volume_;

@@ -13,6 +13,7 @@
 
 #include <vtkCamera.h>
 #include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
 #include <vtkRendererCollection.h>
 
@@ -84,6 +85,9 @@ int main(int argc, char** argv) {
   timer.start(10);
   clock.restart();
   frames = 0;
+  // As the interactor does between a button press and release: the desired (interactive) update rate, so
+  // the mapper lowers its sample and image resolution to keep up.
+  window->SetDesiredUpdateRate(w.findChild<QVTKOpenGLNativeWidget*>()->interactor()->GetDesiredUpdateRate());
   while (clock.elapsed() < seconds * 1000) {
     renderer->GetActiveCamera()->Azimuth(1.0);
     window->Render();
@@ -91,6 +95,7 @@ int main(int argc, char** argv) {
     QApplication::processEvents(QEventLoop::AllEvents, 5);
   }
   timer.stop();
+  window->SetDesiredUpdateRate(w.findChild<QVTKOpenGLNativeWidget*>()->interactor()->GetStillUpdateRate());
   std::sort(late.begin(), late.end());
   const double p99 = late.empty() ? 0.0 : late[static_cast<std::size_t>(0.99 * (late.size() - 1))];
   std::printf("drag while LAO computes (%.0f s): %.2f frames/s, UI lateness max %.0f ms, p99 %.0f ms, "
