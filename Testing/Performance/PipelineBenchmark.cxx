@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
         p.prepare();
         // TF change -> first direction (LOD reselect and plan included with auto LOD).
         VolumeProperty other = preset.volumeProperty;
-        other.scalarOpacity.points.front().y += 1e-3;
+        // A change inside the ramp (not of the transparent end, which would make air visible).
+        other.scalarOpacity.points[other.scalarOpacity.points.size() / 2].y *= 0.9;
         p.setVolumeProperty(other);
         auto t0 = std::chrono::steady_clock::now();
         p.step(0.0);
