@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+include(${PROJECT_SOURCE_DIR}/cmake/LAOXTests.cmake)
 add_subdirectory(Cxx)
 add_subdirectory(Cli)
 add_subdirectory(Performance)

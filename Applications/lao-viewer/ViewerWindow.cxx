@@ -223,6 +223,16 @@ void ViewerWindow::buildMenus() {
           [this](bool on) { setClipMode(on ? ClipMode::Context : ClipMode::Cropped); });
 }
 
+bool ViewerWindow::guarded(const std::function<void()>& action) {
+  try {
+    action();
+    return true;
+  } catch (const Error& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
 void ViewerWindow::reportError(const QString& line) {
   status_->setText(line);
   if (errorHandler_)
@@ -287,7 +297,7 @@ bool ViewerWindow::openPath(const QString& path) {
 }
 
 bool ViewerWindow::setPresetName(const QString& nameOrPath) {
-  try {
+  return guarded([&] {
     Preset p = findPreset(nameOrPath.toStdString());
     p.lao.clipPlanes = preset_.lao.clipPlanes; // the user's planes and mode stay
     p.lao.clipMode = preset_.lao.clipMode;
@@ -295,22 +305,16 @@ bool ViewerWindow::setPresetName(const QString& nameOrPath) {
     presets_->setCurrentText(nameOrPath);
     showInPanel();
     if (ct_) pushToPipeline();
-    return true;
-  } catch (const Error& e) {
-    reportError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 void ViewerWindow::setParameters(const LAOParameters& p) {
-  try {
+  guarded([&] {
     p.validate();
     preset_.lao = p;
     showInPanel();
     if (ct_) pushToPipeline();
-  } catch (const Error& e) {
-    reportError(QString::fromStdString(e.what()));
-  }
+  });
 }
 
 void ViewerWindow::pushToPipeline() {
@@ -381,52 +385,36 @@ bool ViewerWindow::saveScreenshot(const QString& path) {
   RGBImage out(img.width(), img.height());
   for (int y = 0; y < img.height(); ++y)
     std::copy(img.constScanLine(y), img.constScanLine(y) + 3 * img.width(), out.pixel(0, y));
-  try {
+  return guarded([&] {
     writePng(out, path.toStdString()); // atomic
-    return true;
-  } catch (const Error& e) {
-    reportError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 bool ViewerWindow::exportLight(const QString& path) {
-  try {
+  return guarded([&] {
     if (!shown_.light) throw Error("no LAO light yet: open a volume and wait for the first directions");
     writeLightVolume(*shown_.light, path.toStdString());
     status_->setText(QString("wrote %1 (%2 of %3 directions)").arg(path).arg(shown_.done).arg(shown_.total));
-    return true;
-  } catch (const Error& e) {
-    reportError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 bool ViewerWindow::saveParameters(const QString& path) {
-  try {
+  return guarded([&] {
     Preset p = preset_;
     p.hasVolumeProperty = p.hasLao = true;
     writePresetJson(p, path.toStdString());
-    return true;
-  } catch (const Error& e) {
-    reportError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 bool ViewerWindow::loadParameters(const QString& path) {
-  try {
+  return guarded([&] {
     const Preset p =
         path.endsWith(".vp") ? readSlicerVp(path.toStdString()) : readPresetJson(path.toStdString());
     if (p.hasVolumeProperty) preset_.volumeProperty = p.volumeProperty;
     if (p.hasLao) preset_.lao = p.lao;
     showInPanel();
     if (ct_) pushToPipeline();
-    return true;
-  } catch (const Error& e) {
-    reportError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 void ViewerWindow::setClipPlaneEnabled(int index, bool on) {

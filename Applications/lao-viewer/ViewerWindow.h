@@ -72,8 +72,9 @@ private:
   void buildUi();
   void buildMenus();
   void reportError(const QString& line);
-  void pushToPipeline(); // the preset's TFs, LAO parameters and clip planes
-  void showInPanel();    // the preset, LOD and engine in the panel (the model's owner setters: no signals)
+  bool guarded(const std::function<void()>& action); // runs it; a lao::Error becomes reportError, false
+  void pushToPipeline();                             // the preset's TFs, LAO parameters and clip planes
+  void showInPanel(); // the preset, LOD and engine in the panel (the model's owner setters: no signals)
   void connectPanel();
   void updateClipPlanesFromWidgets(bool commit);
   void render();

@@ -4,18 +4,14 @@
 #include "LAOReference.h"
 #include "Phantom.h"
 #include "Pipeline.h"
+#include "TestVolumes.h"
 
 #include <gtest/gtest.h>
 
 using namespace lao;
 
 namespace {
-VolumeProperty boneTF() {
-  VolumeProperty vp;
-  vp.color.points = {{-1000, {0.8, 0.6, 0.5}}, {1500, {1, 1, 0.9}}};
-  vp.scalarOpacity.points = {{-1000, 0.0}, {100, 0.0}, {300, 0.6}, {1500, 0.9}};
-  return vp;
-}
+using test::boneTF;
 
 LightSnapshot lightOf(Engine engine, LODMode mode, std::string* renderer = nullptr) {
   Pipeline p;

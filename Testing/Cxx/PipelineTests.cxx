@@ -14,13 +14,7 @@
 using namespace lao;
 
 namespace {
-// Bone-like TF over the head phantom: skull opaque, soft tissue faint.
-VolumeProperty boneTF() {
-  VolumeProperty vp;
-  vp.color.points = {{-1000, {0.8, 0.6, 0.5}}, {1500, {1, 1, 0.9}}};
-  vp.scalarOpacity.points = {{-1000, 0.0}, {100, 0.0}, {300, 0.6}, {1500, 0.9}};
-  return vp;
-}
+using test::boneTF;
 
 LAOParameters smallLAO() {
   LAOParameters p;

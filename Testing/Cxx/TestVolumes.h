@@ -42,4 +42,12 @@ inline VolumeProperty stepOpacity(double edge, double width) {
   return vp;
 }
 
+// Bone-like TF over the head phantom (Phantom.h): skull opaque, soft tissue transparent.
+inline VolumeProperty boneTF() {
+  VolumeProperty vp;
+  vp.color.points = {{-1000, {0.8, 0.6, 0.5}}, {1500, {1, 1, 0.9}}};
+  vp.scalarOpacity.points = {{-1000, 0.0}, {100, 0.0}, {300, 0.6}, {1500, 0.9}};
+  return vp;
+}
+
 } // namespace lao::test

@@ -17,12 +17,7 @@ add_executable(LAOWidgetsTests
 )
 target_compile_definitions(LAOWidgetsTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(LAOWidgetsTests PRIVATE LAOWidgets LAOIO Qt5::Test X11::X11 GTest::gtest)
-find_program(XVFB_RUN xvfb-run)
-if(XVFB_RUN)
-  set_target_properties(LAOWidgetsTests PROPERTIES
-    CROSSCOMPILING_EMULATOR "${XVFB_RUN};-a;-s;-screen 0 1280x1024x24 -noreset")
-endif()
-gtest_discover_tests(LAOWidgetsTests TEST_PREFIX "Widgets." PROPERTIES LABELS gui DISCOVERY_TIMEOUT 120)
+lao_add_x_tests(LAOWidgetsTests "Widgets." gui)
 
 # Not a test: shows the panel with the ct-bone preset and a synthetic histogram and writes it to a PNG.
 #   xvfb-run -a -s "-screen 0 1280x1024x24" build/Testing/Widgets/lao-panel-screenshot panel.png
