@@ -2,6 +2,8 @@
 
 #include "Error.h"
 
+#include <algorithm>
+
 namespace lao::viewer {
 
 LAOWorker::LAOWorker(Pipeline& pipeline, double stepSeconds)
@@ -51,6 +53,14 @@ void LAOWorker::run() {
       const LightSnapshot s = pipeline_.light();
       emit progress(s.light ? s.done : 0, p.total);
       if (s.light) emit lightReady(s);
+      const LODSelection* sel = pipeline_.lodSelection();
+      emit info(
+          QString::fromStdString(pipeline_.engineReason()),
+          sel ? QString("auto LOD: %1% of the blocks at full resolution, data %2x smaller (%3 MiB)")
+                    .arg(100.0 * sel->histogram[0] / std::max<std::size_t>(1, sel->level.size()), 0, 'f', 0)
+                    .arg(sel->reduction, 0, 'f', 1)
+                    .arg(sel->bytes / 1048576.0, 0, 'f', 0)
+              : QString("full resolution"));
     } catch (const Error& e) {
       complete = true; // nothing to do until the next change
       emit failed(QString::fromStdString(e.what()));

@@ -27,6 +27,8 @@ signals:
   void progress(int done, int total);
   void lightReady(lao::LightSnapshot snapshot);
   void failed(QString line); // the pipeline threw: one line, the worker waits for the next change
+  // After each step: why this engine, and what the LOD chose (read on the worker, where they live).
+  void info(QString engine, QString lod);
 
 private:
   void run();

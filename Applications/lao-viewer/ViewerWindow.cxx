@@ -61,6 +61,13 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
   connect(worker_.get(), &LAOWorker::lightReady, this, &ViewerWindow::onLight, Qt::QueuedConnection);
   connect(worker_.get(), &LAOWorker::progress, this, &ViewerWindow::onProgress, Qt::QueuedConnection);
   connect(worker_.get(), &LAOWorker::failed, this, &ViewerWindow::onFailed, Qt::QueuedConnection);
+  connect(
+      worker_.get(), &LAOWorker::info, this,
+      [this](const QString& engine, const QString& lod) {
+        panel_->setEngineInfo(engine);
+        panel_->setLODInfo(lod);
+      },
+      Qt::QueuedConnection);
   LODOptions lod; // auto LOD: a TF change reaches the first LAO frame fastest (BENCHMARKS.md)
   lod.mode = LODMode::Auto;
   lod.settings.budgetBytes = 256u << 20;
