@@ -14,6 +14,15 @@ endif()
 # pipeline's threading tests).
 set(LAO_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON (= address), address or thread")
 option(LAO_BUILD_TESTING "Build the GoogleTest suites and benchmarks" ON)
+# The test command turns this on: a part that would be skipped for a missing package fails the configure
+# instead, so CI cannot pass without the VTK, Qt and GUI suites.
+option(LAO_REQUIRE_ALL "Fail the configure when an optional part (VTK renderer, Qt widgets, viewer) cannot be built" OFF)
+function(lao_part_missing text)
+  if(LAO_REQUIRE_ALL)
+    message(FATAL_ERROR "LAO: ${text} (LAO_REQUIRE_ALL is on; scripts/bootstrap installs what is missing)")
+  endif()
+  message(STATUS "LAO: ${text}")
+endfunction()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -21,8 +30,39 @@ if(CCACHE_PROGRAM)
   set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
+# Slicer extension metadata (read by Slicer's extension build: UseSlicer, the description and packaging).
+set(EXTENSION_NAME LAO)
+set(EXTENSION_HOMEPAGE "https://github.com/lao-project/lao")
+set(EXTENSION_CATEGORY "Rendering")
+set(EXTENSION_CONTRIBUTORS "LAO developers")
+set(EXTENSION_DESCRIPTION "Local ambient occlusion (Hernell, Ljung and Ynnerman, IEEE TVCG 2010) for CT volume \
+rendering: soft, gradient-free ambient shadows, an emission transfer function that makes chosen tissue glow, an \
+absorption transfer function for faint tissue, and clip planes whose cut faces are lit correctly.")
+set(EXTENSION_ICONURL "https://raw.githubusercontent.com/lao-project/lao/main/Resources/Icons/LAO.png")
+set(EXTENSION_SCREENSHOTURLS
+  "https://raw.githubusercontent.com/lao-project/lao/main/docs/images/viewer-pancreas-vessels.png")
+set(EXTENSION_DEPENDS "NA")
+
+# Slicer mode when the Slicer build tree is found (-DSlicer_DIR=...); standalone otherwise
+# (docs/ARCHITECTURE.md). Slicer mode is the extension build.
+find_package(Slicer QUIET)
+if(Slicer_FOUND)
+  set(LAO_SLICER_MODE ON)
+  include(${Slicer_USE_FILE})
+  # The project's static libraries are linked into Slicer's shared module libraries.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  message(STATUS "LAO: building as a 3D Slicer loadable module (Slicer ${Slicer_VERSION} at ${Slicer_DIR})")
+else()
+  set(LAO_SLICER_MODE OFF)
+  message(STATUS "LAO: building standalone (3D Slicer not found)")
+endif()
+
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+  # Slicer's own headers warn under -Wpedantic (10-25 times a file): standalone only.
+  add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+  if(NOT LAO_SLICER_MODE)
+    add_compile_options(-Wpedantic)
+  endif()
   if(LAO_SANITIZE STREQUAL "thread")
     add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
     add_link_options(-fsanitize=thread)
@@ -32,28 +72,30 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   endif()
 endif()
 
-# Slicer mode when the Slicer build tree is found; standalone otherwise (DESIGN.md).
-find_package(Slicer QUIET)
-if(Slicer_FOUND)
-  set(LAO_SLICER_MODE ON)
-  include(${Slicer_USE_FILE})
-  message(STATUS "LAO: building as a 3D Slicer loadable module")
-else()
-  set(LAO_SLICER_MODE OFF)
-  message(STATUS "LAO: building standalone (3D Slicer not found)")
-endif()
-
 set(LAO_RESOURCES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/Resources)
 
 add_subdirectory(Logic)
 add_subdirectory(MRML)
-add_subdirectory(Widgets)
+# The Qt widgets serve the viewer and the module panel; the Slicer library subset has no Qt module to host them.
+if(NOT LAO_SLICER_MODE OR NOT Slicer_SUBSET)
+  add_subdirectory(Widgets)
+endif()
 add_subdirectory(LAOModule)
 if(NOT LAO_SLICER_MODE)
   add_subdirectory(Applications)
 endif()
 
-if(LAO_BUILD_TESTING AND NOT LAO_SLICER_MODE)
+if(LAO_BUILD_TESTING)
   enable_testing()
   add_subdirectory(Testing)
+endif()
+
+# Extension packaging: needs a full Slicer build tree (the library subset has no packaging).
+if(LAO_SLICER_MODE)
+  if(DEFINED Slicer_EXTENSION_GENERATE_CONFIG AND DEFINED Slicer_EXTENSION_CPACK)
+    include(${Slicer_EXTENSION_GENERATE_CONFIG})
+    include(${Slicer_EXTENSION_CPACK})
+  else()
+    message(STATUS "LAO: this Slicer build tree has no extension packaging (Slicer_EXTENSION_CPACK): not packaged")
+  endif()
 endif()

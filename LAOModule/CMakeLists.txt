@@ -3,6 +3,11 @@
 if(NOT LAO_SLICER_MODE)
   return()
 endif()
+if(Slicer_SUBSET)
+  message(STATUS "LAO: the Qt module (LAOModule/) needs a full 3D Slicer build (CTK, qSlicerBase); "
+                 "the Slicer library subset builds MRML and Logic only: skipped")
+  return()
+endif()
 
 set(MODULE_NAME LAO) # Slicer's macros derive the IDE folder from it
 
@@ -12,11 +17,11 @@ slicerMacroBuildLoadableModule(
   EXPORT_DIRECTIVE "Q_SLICER_QTMODULES_LAO_EXPORT"
   # Logic/ and MRML/ are sibling folders, not Slicer's usual module subfolders.
   INCLUDE_DIRECTORIES
-    ${LAO_SOURCE_DIR}/Logic
-    ${LAO_BINARY_DIR}/Logic
-    ${LAO_SOURCE_DIR}/MRML
-    ${LAO_BINARY_DIR}/MRML
-    ${LAO_SOURCE_DIR}/Logic/Core
+    ${PROJECT_SOURCE_DIR}/Logic
+    ${PROJECT_BINARY_DIR}/Logic
+    ${PROJECT_SOURCE_DIR}/MRML
+    ${PROJECT_BINARY_DIR}/MRML
+    ${PROJECT_SOURCE_DIR}/Logic/Core
   SRCS
     qSlicerLAOModule.cxx
     qSlicerLAOModule.h

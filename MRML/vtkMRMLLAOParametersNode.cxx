@@ -1,44 +1,127 @@
 #include "vtkMRMLLAOParametersNode.h"
 
+// LAO includes
+#include "Error.h"
+#include "Pipeline.h"
+#include "RayDirections.h"
+#include "VTKAdapters.h"
+
 // MRML includes
+#include <vtkMRMLMarkupsNode.h>
+#include <vtkMRMLMarkupsPlaneNode.h>
 #include <vtkMRMLScalarVolumeNode.h>
+#include <vtkMRMLTransformableNode.h>
 
 // VTK includes
+#include <vtkColorTransferFunction.h>
+#include <vtkCommand.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkPiecewiseFunction.h>
 
 // STD includes
+#include <cmath>
 #include <exception>
+
+namespace {
+// Attribute names of the two pipeline choices the node adds to LAOParameters' own attributes.
+const char* const kMultiresolutionKey = "multiresolution";
+const char* const kBudgetKey = "multiresolutionBudgetMB";
+const char* const kEngineKey = "engine";
+constexpr double kBudgetMin = 1.0, kBudgetMax = 1 << 20; // MB, as the CLI's --budget
+
+glm::dvec3 rasToLPS(const double v[3]) {
+  return {-v[0], -v[1], v[2]};
+}
+} // namespace
 
 //----------------------------------------------------------------------------
 vtkMRMLNodeNewMacro(vtkMRMLLAOParametersNode);
 
 const char* vtkMRMLLAOParametersNode::VolumeReferenceRole = "volume";
 const char* vtkMRMLLAOParametersNode::VolumePropertyReferenceRole = "volumeProperty";
+const char* vtkMRMLLAOParametersNode::ClipPlaneReferenceRole = "clipPlane";
 
 //----------------------------------------------------------------------------
-vtkMRMLLAOParametersNode::vtkMRMLLAOParametersNode() {
-  // Explicit attribute names so that saved scenes read like Slicer's own (e.g. volumePropertyNodeID).
+vtkMRMLLAOParametersNode::vtkMRMLLAOParametersNode()
+    : EmissionColor(vtkSmartPointer<vtkColorTransferFunction>::New()),
+      EmissionStrength(vtkSmartPointer<vtkPiecewiseFunction>::New()),
+      AbsorptionOpacity(vtkSmartPointer<vtkPiecewiseFunction>::New()) {
   this->AddNodeReferenceRole(VolumeReferenceRole, "volumeNodeRef");
   this->AddNodeReferenceRole(VolumePropertyReferenceRole, "volumePropertyNodeRef");
+  // A plane moves through its control points (PointModifiedEvent) or its parent transform.
+  vtkNew<vtkIntArray> planeEvents;
+  planeEvents->InsertNextValue(vtkCommand::ModifiedEvent);
+  planeEvents->InsertNextValue(vtkMRMLMarkupsNode::PointModifiedEvent);
+  planeEvents->InsertNextValue(vtkMRMLTransformableNode::TransformModifiedEvent);
+  this->AddNodeReferenceRole(ClipPlaneReferenceRole, "clipPlaneNodeRef", planeEvents);
+  for (vtkObject* f :
+       {static_cast<vtkObject*>(this->EmissionColor), static_cast<vtkObject*>(this->EmissionStrength),
+        static_cast<vtkObject*>(this->AbsorptionOpacity)})
+    this->MRMLObserverManager->ObserveObject(f); // ModifiedEvent
+  this->PushFunctionsToVTK();
 }
 
 //----------------------------------------------------------------------------
-vtkMRMLLAOParametersNode::~vtkMRMLLAOParametersNode() = default;
+vtkMRMLLAOParametersNode::~vtkMRMLLAOParametersNode() {
+  for (vtkObject* f :
+       {static_cast<vtkObject*>(this->EmissionColor), static_cast<vtkObject*>(this->EmissionStrength),
+        static_cast<vtkObject*>(this->AbsorptionOpacity)})
+    this->MRMLObserverManager->RemoveObjectEvents(f);
+}
 
 //----------------------------------------------------------------------------
 void vtkMRMLLAOParametersNode::ReadXMLAttributes(const char** atts) {
   MRMLNodeModifyBlocker blocker(this);
   this->Superclass::ReadXMLAttributes(atts);
 
-  // Pass every pair on: fromAttributes() ignores keys it does not know (id, name, references...).
+  // Pass every pair on: fromAttributes() ignores keys it does not know (id, name, references...) and keeps
+  // the current value of every key the file lacks.
   lao::AttributeMap attributes;
   for (const char** att = atts; att[0] != nullptr && att[1] != nullptr; att += 2) attributes[att[0]] = att[1];
   try {
-    this->Parameters = lao::LAOParameters::fromAttributes(attributes);
-    this->Modified();
+    const lao::LAOParameters read = lao::LAOParameters::fromAttributes(attributes, this->Parameters);
+    if (!this->ApplyPipelineAttributes(attributes)) return;
+    this->SetParameters(read);
   } catch (const std::exception& e) {
-    vtkErrorMacro("ReadXMLAttributes: " << e.what() << " (keeping the previous LAO parameters)");
+    vtkErrorMacro("ReadXMLAttributes: " << e.what() << " (the node keeps its previous LAO parameters)");
   }
+}
+
+//----------------------------------------------------------------------------
+bool vtkMRMLLAOParametersNode::ApplyPipelineAttributes(const lao::AttributeMap& attributes) {
+  std::string multires = this->Multiresolution, engine = this->Engine;
+  double budget = this->MultiresolutionBudgetMB;
+  try {
+    if (auto it = attributes.find(kMultiresolutionKey); it != attributes.end()) multires = it->second;
+    if (multires != "full" && multires != "auto")
+      throw lao::Error(lao::cat(kMultiresolutionKey, " '", multires, "': expected full or auto"));
+    if (auto it = attributes.find(kBudgetKey); it != attributes.end()) {
+      std::size_t used = 0;
+      budget = std::stod(it->second, &used);
+      if (used != it->second.size()) throw std::invalid_argument(it->second);
+    }
+    if (!(budget >= kBudgetMin && budget <= kBudgetMax))
+      throw lao::Error(
+          lao::cat(kBudgetKey, " ", budget, ": expected [", kBudgetMin, ", ", kBudgetMax, "] MB"));
+    if (auto it = attributes.find(kEngineKey); it != attributes.end()) engine = it->second;
+    lao::parseEngine(engine); // throws naming the choices
+  } catch (const std::invalid_argument&) {
+    vtkErrorMacro("ReadXMLAttributes: " << kBudgetKey << " '" << attributes.at(kBudgetKey)
+                                        << "': expected a number of MB (the node keeps its previous values)");
+    return false;
+  } catch (const std::exception& e) {
+    vtkErrorMacro("ReadXMLAttributes: " << e.what() << " (the node keeps its previous values)");
+    return false;
+  }
+  if (multires == this->Multiresolution && engine == this->Engine && budget == this->MultiresolutionBudgetMB)
+    return true;
+  this->Multiresolution = multires;
+  this->Engine = engine;
+  this->MultiresolutionBudgetMB = budget;
+  this->Modified();
+  return true;
 }
 
 //----------------------------------------------------------------------------
@@ -47,6 +130,9 @@ void vtkMRMLLAOParametersNode::WriteXML(ostream& of, int nIndent) {
   // Values are already decoded when ReadXMLAttributes receives them, so encoding here is symmetric.
   for (const auto& [key, value] : this->Parameters.toAttributes())
     of << " " << key << "=\"" << this->XMLAttributeEncodeString(value) << "\"";
+  of << " " << kMultiresolutionKey << "=\"" << this->Multiresolution << "\"";
+  of << " " << kBudgetKey << "=\"" << lao::formatDouble(this->MultiresolutionBudgetMB) << "\"";
+  of << " " << kEngineKey << "=\"" << this->Engine << "\"";
 }
 
 //----------------------------------------------------------------------------
@@ -55,8 +141,12 @@ void vtkMRMLLAOParametersNode::CopyContent(vtkMRMLNode* anode, bool deepCopy /*=
   this->Superclass::CopyContent(anode, deepCopy);
   vtkMRMLLAOParametersNode* node = vtkMRMLLAOParametersNode::SafeDownCast(anode);
   if (!node) return;
-  if (!(this->Parameters == node->Parameters)) {
-    this->Parameters = node->Parameters;
+  this->SetParameters(node->Parameters);
+  if (this->Multiresolution != node->Multiresolution || this->Engine != node->Engine ||
+      this->MultiresolutionBudgetMB != node->MultiresolutionBudgetMB) {
+    this->Multiresolution = node->Multiresolution;
+    this->Engine = node->Engine;
+    this->MultiresolutionBudgetMB = node->MultiresolutionBudgetMB;
     this->Modified();
   }
 }
@@ -66,6 +156,9 @@ void vtkMRMLLAOParametersNode::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
   for (const auto& [key, value] : this->Parameters.toAttributes())
     os << indent << key << ": " << value << "\n";
+  os << indent << kMultiresolutionKey << ": " << this->Multiresolution << "\n";
+  os << indent << kBudgetKey << ": " << this->MultiresolutionBudgetMB << "\n";
+  os << indent << kEngineKey << ": " << this->Engine << "\n";
 }
 
 //----------------------------------------------------------------------------
@@ -73,24 +166,183 @@ bool vtkMRMLLAOParametersNode::SetParameters(const lao::LAOParameters& parameter
   try {
     parameters.validate();
   } catch (const std::exception& e) {
-    vtkErrorMacro("SetParameters: " << e.what());
+    vtkErrorMacro("SetParameters: " << e.what() << " (the node keeps its previous LAO parameters)");
     return false;
   }
   if (parameters == this->Parameters) return true;
   this->Parameters = parameters;
+  this->PushFunctionsToVTK();
   this->Modified();
   return true;
+}
+
+//----------------------------------------------------------------------------
+template <typename Edit> void vtkMRMLLAOParametersNode::EditParameters(const char* what, Edit edit) {
+  lao::LAOParameters p = this->Parameters;
+  try {
+    edit(p);
+  } catch (const std::exception& e) {
+    vtkErrorMacro(<< what << ": " << e.what() << " (unchanged)");
+    return;
+  }
+  this->SetParameters(p);
+}
+
+//----------------------------------------------------------------------------
+void vtkMRMLLAOParametersNode::PushFunctionsToVTK() {
+  // The VTK objects mirror the lao TFs; their ModifiedEvents while we fill them are not edits.
+  this->PushingToVTK = true;
+  lao::vtk::toVTK(this->Parameters.emission.color, this->EmissionColor);
+  lao::vtk::toVTK(this->Parameters.emission.strength, this->EmissionStrength);
+  lao::vtk::toVTK(this->Parameters.absorption.opacity, this->AbsorptionOpacity);
+  this->PushingToVTK = false;
+}
+
+//----------------------------------------------------------------------------
+void vtkMRMLLAOParametersNode::PullFunctionFromVTK(vtkObject* function) {
+  lao::LAOParameters p = this->Parameters;
+  if (function == this->EmissionColor.GetPointer())
+    p.emission.color = lao::vtk::fromVTK(this->EmissionColor.GetPointer());
+  else if (function == this->EmissionStrength.GetPointer())
+    p.emission.strength = lao::vtk::fromVTK(this->EmissionStrength.GetPointer());
+  else
+    p.absorption.opacity = lao::vtk::fromVTK(this->AbsorptionOpacity.GetPointer());
+  if (!this->SetParameters(p)) this->PushFunctionsToVTK(); // an invalid edit is undone in the object too
+}
+
+//----------------------------------------------------------------------------
+void vtkMRMLLAOParametersNode::ProcessMRMLEvents(vtkObject* caller, unsigned long event, void* callData) {
+  if (caller == this->EmissionColor.GetPointer() || caller == this->EmissionStrength.GetPointer() ||
+      caller == this->AbsorptionOpacity.GetPointer()) {
+    if (event == vtkCommand::ModifiedEvent && !this->PushingToVTK) this->PullFunctionFromVTK(caller);
+    return;
+  }
+  this->Superclass::ProcessMRMLEvents(caller, event, callData);
+  if (vtkMRMLMarkupsPlaneNode::SafeDownCast(caller) &&
+      this->HasNodeReferenceID(ClipPlaneReferenceRole, vtkMRMLNode::SafeDownCast(caller)->GetID()))
+    this->UpdateClipPlanesFromNodes();
+}
+
+//----------------------------------------------------------------------------
+void vtkMRMLLAOParametersNode::UpdateClipPlanesFromNodes() {
+  const int n = this->GetNumberOfClipPlaneNodes();
+  if (n == 0) return; // the saved planes stay
+  std::vector<lao::ClipPlane> planes;
+  for (int i = 0; i < n; ++i) {
+    vtkMRMLMarkupsPlaneNode* plane = this->GetNthClipPlaneNode(i);
+    if (!plane || !plane->GetIsPlaneValid()) continue; // not placed yet
+    double origin[3], normal[3];
+    plane->GetOriginWorld(origin);
+    plane->GetNormalWorld(normal);
+    planes.push_back({rasToLPS(origin), rasToLPS(normal)});
+  }
+  this->EditParameters("clip plane nodes", [&](lao::LAOParameters& p) { p.clipPlanes = planes; });
+}
+
+void vtkMRMLLAOParametersNode::OnNodeReferenceAdded(vtkMRMLNodeReference* reference) {
+  this->Superclass::OnNodeReferenceAdded(reference);
+  if (std::string(reference->GetReferenceRole()) == ClipPlaneReferenceRole) this->UpdateClipPlanesFromNodes();
+}
+
+void vtkMRMLLAOParametersNode::OnNodeReferenceRemoved(vtkMRMLNodeReference* reference) {
+  this->Superclass::OnNodeReferenceRemoved(reference);
+  if (std::string(reference->GetReferenceRole()) == ClipPlaneReferenceRole) this->UpdateClipPlanesFromNodes();
+}
+
+void vtkMRMLLAOParametersNode::OnNodeReferenceModified(vtkMRMLNodeReference* reference) {
+  this->Superclass::OnNodeReferenceModified(reference);
+  if (std::string(reference->GetReferenceRole()) == ClipPlaneReferenceRole) this->UpdateClipPlanesFromNodes();
+}
+
+//----------------------------------------------------------------------------
+// One Set/Get per parameter: each edits a copy and goes through SetParameters (validation, one Modified).
+#define LAO_NODE_PARAMETER(Name, type, field)                                                                \
+  void vtkMRMLLAOParametersNode::Set##Name(type v) {                                                         \
+    this->EditParameters("Set" #Name, [&](lao::LAOParameters& p) { p.field = v; });                          \
+  }                                                                                                          \
+  type vtkMRMLLAOParametersNode::Get##Name() {                                                               \
+    return this->Parameters.field;                                                                           \
+  }
+LAO_NODE_PARAMETER(Radius, double, radius)
+LAO_NODE_PARAMETER(Offset, double, offset)
+LAO_NODE_PARAMETER(StepFactor, double, stepFactor)
+LAO_NODE_PARAMETER(RaySubdivision, int, subdivision)
+LAO_NODE_PARAMETER(WeightBias, double, weightBias)
+LAO_NODE_PARAMETER(EmissionEnabled, bool, emission.enabled)
+LAO_NODE_PARAMETER(EmissionGain, double, emission.gain)
+LAO_NODE_PARAMETER(AbsorptionEnabled, bool, absorption.enabled)
+#undef LAO_NODE_PARAMETER
+
+void vtkMRMLLAOParametersNode::SetRayFamily(const char* family) {
+  this->EditParameters("SetRayFamily", [&](lao::LAOParameters& p) {
+    p.rayFamily = lao::parseRayFamily(family ? family : "");
+  });
+}
+const char* vtkMRMLLAOParametersNode::GetRayFamily() {
+  return lao::toString(this->Parameters.rayFamily);
+}
+int vtkMRMLLAOParametersNode::GetNumberOfRays() {
+  return static_cast<int>(
+      lao::rayDirections(this->Parameters.rayFamily, this->Parameters.subdivision).size());
+}
+void vtkMRMLLAOParametersNode::SetWeightDirectionRAS(double r, double a, double s) {
+  this->EditParameters("SetWeightDirectionRAS", [&](lao::LAOParameters& p) {
+    p.weightDirection = {-r, -a, s};
+  });
+}
+void vtkMRMLLAOParametersNode::GetWeightDirectionRAS(double direction[3]) {
+  const glm::dvec3& d = this->Parameters.weightDirection;
+  direction[0] = -d.x;
+  direction[1] = -d.y;
+  direction[2] = d.z;
+}
+void vtkMRMLLAOParametersNode::SetClipMode(const char* mode) {
+  this->EditParameters("SetClipMode",
+                       [&](lao::LAOParameters& p) { p.clipMode = lao::parseClipMode(mode ? mode : ""); });
+}
+const char* vtkMRMLLAOParametersNode::GetClipMode() {
+  return lao::toString(this->Parameters.clipMode);
+}
+int vtkMRMLLAOParametersNode::GetNumberOfClipPlanes() {
+  return static_cast<int>(this->Parameters.clipPlanes.size());
+}
+vtkColorTransferFunction* vtkMRMLLAOParametersNode::GetEmissionColor() {
+  return this->EmissionColor;
+}
+vtkPiecewiseFunction* vtkMRMLLAOParametersNode::GetEmissionStrength() {
+  return this->EmissionStrength;
+}
+vtkPiecewiseFunction* vtkMRMLLAOParametersNode::GetAbsorptionOpacity() {
+  return this->AbsorptionOpacity;
+}
+
+//----------------------------------------------------------------------------
+void vtkMRMLLAOParametersNode::SetMultiresolution(const char* mode) {
+  this->ApplyPipelineAttributes({{kMultiresolutionKey, mode ? mode : ""}});
+}
+const char* vtkMRMLLAOParametersNode::GetMultiresolution() {
+  return this->Multiresolution.c_str();
+}
+void vtkMRMLLAOParametersNode::SetMultiresolutionBudgetMB(double megabytes) {
+  this->ApplyPipelineAttributes({{kBudgetKey, lao::formatDouble(megabytes)}});
+}
+double vtkMRMLLAOParametersNode::GetMultiresolutionBudgetMB() {
+  return this->MultiresolutionBudgetMB;
+}
+void vtkMRMLLAOParametersNode::SetEngine(const char* engine) {
+  this->ApplyPipelineAttributes({{kEngineKey, engine ? engine : ""}});
+}
+const char* vtkMRMLLAOParametersNode::GetEngine() {
+  return this->Engine.c_str();
 }
 
 //----------------------------------------------------------------------------
 void vtkMRMLLAOParametersNode::SetAndObserveVolumeNodeID(const char* volumeNodeID) {
   this->SetAndObserveNodeReferenceID(VolumeReferenceRole, volumeNodeID);
 }
-
 const char* vtkMRMLLAOParametersNode::GetVolumeNodeID() {
   return this->GetNodeReferenceID(VolumeReferenceRole);
 }
-
 vtkMRMLScalarVolumeNode* vtkMRMLLAOParametersNode::GetVolumeNode() {
   return vtkMRMLScalarVolumeNode::SafeDownCast(this->GetNodeReference(VolumeReferenceRole));
 }
@@ -99,12 +351,31 @@ vtkMRMLScalarVolumeNode* vtkMRMLLAOParametersNode::GetVolumeNode() {
 void vtkMRMLLAOParametersNode::SetAndObserveVolumePropertyNodeID(const char* volumePropertyNodeID) {
   this->SetAndObserveNodeReferenceID(VolumePropertyReferenceRole, volumePropertyNodeID);
 }
-
 const char* vtkMRMLLAOParametersNode::GetVolumePropertyNodeID() {
   return this->GetNodeReferenceID(VolumePropertyReferenceRole);
 }
-
 vtkMRMLNode* vtkMRMLLAOParametersNode::GetVolumePropertyNode() {
   vtkMRMLNode* node = this->GetNodeReference(VolumePropertyReferenceRole);
   return node && node->IsA("vtkMRMLVolumePropertyNode") ? node : nullptr;
+}
+
+//----------------------------------------------------------------------------
+void vtkMRMLLAOParametersNode::AddAndObserveClipPlaneNodeID(const char* planeNodeID) {
+  this->AddAndObserveNodeReferenceID(ClipPlaneReferenceRole, planeNodeID);
+}
+void vtkMRMLLAOParametersNode::RemoveClipPlaneNodeID(const char* planeNodeID) {
+  for (int i = this->GetNumberOfClipPlaneNodes() - 1; i >= 0; --i) {
+    const char* id = this->GetNthNodeReferenceID(ClipPlaneReferenceRole, i);
+    if (id && planeNodeID && std::string(id) == planeNodeID)
+      this->RemoveNthNodeReferenceID(ClipPlaneReferenceRole, i);
+  }
+}
+void vtkMRMLLAOParametersNode::RemoveAllClipPlaneNodeIDs() {
+  this->RemoveNodeReferenceIDs(ClipPlaneReferenceRole);
+}
+int vtkMRMLLAOParametersNode::GetNumberOfClipPlaneNodes() {
+  return this->GetNumberOfNodeReferences(ClipPlaneReferenceRole);
+}
+vtkMRMLMarkupsPlaneNode* vtkMRMLLAOParametersNode::GetNthClipPlaneNode(int n) {
+  return vtkMRMLMarkupsPlaneNode::SafeDownCast(this->GetNthNodeReference(ClipPlaneReferenceRole, n));
 }

@@ -5,7 +5,7 @@ find_package(Qt5 QUIET COMPONENTS Widgets)
 find_package(VTK QUIET COMPONENTS GUISupportQt ChartsCore ViewsContext2D RenderingContextOpenGL2
   RenderingOpenGL2 RenderingFreeType InteractionStyle)
 if(NOT Qt5Widgets_FOUND OR NOT VTK_FOUND OR NOT TARGET LAOVTK)
-  message(STATUS "LAO: Qt5 Widgets, VTK's GUISupportQt/ChartsCore or LAOVTK not found, LAOWidgets not built")
+  lao_part_missing("Qt5 Widgets, VTK's GUISupportQt/ChartsCore or LAOVTK not found, LAOWidgets not built")
   return()
 endif()
 

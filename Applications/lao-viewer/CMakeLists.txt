@@ -2,7 +2,7 @@
 find_package(Qt5 QUIET COMPONENTS Widgets)
 find_package(VTK QUIET COMPONENTS GUISupportQt InteractionStyle InteractionWidgets)
 if(NOT Qt5_FOUND OR NOT VTK_FOUND OR NOT TARGET LAOVTKRendering OR NOT TARGET LAOWidgets)
-  message(STATUS "LAO: Qt5, VTK's Qt support or the VTK renderer missing: lao-viewer is not built")
+  lao_part_missing("Qt5, VTK's Qt support or the VTK renderer missing: lao-viewer is not built")
   return()
 endif()
 set(CMAKE_AUTOMOC ON)

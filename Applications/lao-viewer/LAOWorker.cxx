@@ -3,12 +3,12 @@
 #include "Error.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace lao::viewer {
 
 LAOWorker::LAOWorker(Pipeline& pipeline, double stepSeconds)
     : pipeline_(pipeline), stepSeconds_(stepSeconds) {
-  qRegisterMetaType<lao::LightSnapshot>();
   thread_ = std::thread([this] { run(); });
 }
 
@@ -36,6 +36,24 @@ bool LAOWorker::idle() const {
   return idle_ && !wake_;
 }
 
+ReadyLight LAOWorker::takeLight() {
+  std::lock_guard<std::mutex> lock(mailboxMutex_);
+  return std::exchange(mailbox_, ReadyLight{});
+}
+
+void LAOWorker::publish(int total) {
+  const std::shared_ptr<const Volume> ct = pipeline_.volume(); // before light(): see Pipeline.h's guard
+  const LightSnapshot s = pipeline_.light();
+  emit progress(s.light ? s.done : 0, total);
+  if (!s.light || !ct || !s.light->geometry.sameGrid(ct->geometry, 1e-4)) return;
+  ReadyLight ready{s, lao::vtk::packLight(*ct, *s.light)};
+  {
+    std::lock_guard<std::mutex> lock(mailboxMutex_);
+    mailbox_ = std::move(ready); // an untaken older light is dropped here
+  }
+  emit lightReady();
+}
+
 void LAOWorker::run() {
   bool complete = true;
   for (;;) {
@@ -50,9 +68,7 @@ void LAOWorker::run() {
     try {
       const PipelineProgress p = pipeline_.step(stepSeconds_);
       complete = p.complete() && !p.cancelled;
-      const LightSnapshot s = pipeline_.light();
-      emit progress(s.light ? s.done : 0, p.total);
-      if (s.light) emit lightReady(s);
+      publish(p.total);
       const LODSelection* sel = pipeline_.lodSelection();
       emit info(
           QString::fromStdString(pipeline_.engineReason()),

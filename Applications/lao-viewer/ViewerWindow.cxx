@@ -1,5 +1,6 @@
 #include "ViewerWindow.h"
 
+#include "Classification.h"
 #include "DicomSeriesReader.h"
 #include "Error.h"
 #include "LAOPanel.h"
@@ -38,6 +39,8 @@
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
 #include <vtkVolume.h>
+
+#include <utility>
 
 namespace lao::viewer {
 
@@ -120,6 +123,7 @@ void ViewerWindow::buildUi() {
   view_->setRenderWindow(window_);
   vtkNew<vtkInteractorStyleTrackballCamera> style; // left: rotate, middle/shift: pan, right/wheel: zoom
   view_->interactor()->SetInteractorStyle(style);
+  observeInteraction(style);
   // Interaction: the mapper lowers its sample and image resolution to keep the frame rate (VTK's own).
   laoVolume_.mapper()->AutoAdjustSampleDistancesOn();
   setCentralWidget(view_);
@@ -182,7 +186,27 @@ void ViewerWindow::buildUi() {
     });
     clip_[i]->AddObserver(vtkCommand::InteractionEvent, moved);
     clip_[i]->AddObserver(vtkCommand::EndInteractionEvent, committed);
+    observeInteraction(clip_[i]);
   }
+}
+
+void ViewerWindow::observeInteraction(vtkObject* o) {
+  vtkNew<vtkCallbackCommand> start, end;
+  start->SetClientData(this);
+  start->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    static_cast<ViewerWindow*>(self)->setInteracting(true);
+  });
+  end->SetClientData(this);
+  end->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    static_cast<ViewerWindow*>(self)->setInteracting(false);
+  });
+  o->AddObserver(vtkCommand::StartInteractionEvent, start);
+  o->AddObserver(vtkCommand::EndInteractionEvent, end);
+}
+
+void ViewerWindow::setInteracting(bool on) {
+  interacting_ = on;
+  if (!on && held_.snapshot.light) showLight(std::exchange(held_, ReadyLight{}));
 }
 
 void ViewerWindow::buildMenus() {
@@ -335,17 +359,29 @@ void ViewerWindow::pushToPipeline() {
   // A = 1/2, so with exposure 2 the TF colour itself).
   laoVolume_.setLight(nullptr, static_cast<float>(0.5));
   shown_ = {};
+  held_ = {};
   progress_->setValue(0);
   worker_->wake();
   render();
 }
 
-void ViewerWindow::onLight(LightSnapshot s) {
-  // A snapshot of an older state, or older than the one shown, is dropped (queued signals pile up while a
-  // frame renders).
+void ViewerWindow::onLight() {
+  ReadyLight r = worker_->takeLight();
+  if (!r.snapshot.light) return; // taken with an earlier signal
+  // During a drag the light waits for the release: a refresh re-uploads the volume texture, a freeze the
+  // drag would feel; the newest one is kept.
+  if (interacting_)
+    held_ = std::move(r);
+  else
+    showLight(std::move(r));
+}
+
+void ViewerWindow::showLight(ReadyLight r) {
+  const LightSnapshot& s = r.snapshot;
+  // Light of an older state, or older than the one shown, is dropped.
   if (!s.light || s.generation != pipeline_.generation()) return;
   if (shown_.light && shown_.generation == s.generation && shown_.done >= s.done) return;
-  laoVolume_.setLight(s.light.get());
+  laoVolume_.setLight(r.texture);
   shown_ = s;
   ++lightUpdates_;
   render();
@@ -367,14 +403,30 @@ bool ViewerWindow::lightComplete() const {
 
 void ViewerWindow::setView(ViewPreset v) {
   if (!ct_) return;
-  const Camera cam = Camera::fromView(v, ct_->geometry, Projection::Perspective);
+  glm::ivec3 lo(0), hi = ct_->geometry.dims - 1;
+  visibleIndexBox(*ct_, preset_.volumeProperty, &lo, &hi); // the tissue the TF shows; else the volume
+  const Camera cam = Camera::fromView(v, ct_->geometry, Projection::Perspective, lo, hi);
   lao::vtk::applyCamera(cam, renderer_->GetActiveCamera());
   renderer_->ResetCameraClippingRange();
   render();
 }
 
 void ViewerWindow::resetCamera() {
-  renderer_->ResetCamera(); // fits the volume's bounds, keeping the direction of view
+  // Fits the visible tissue (the whole volume when the TF shows nothing), keeping the direction of view.
+  if (!ct_) return;
+  glm::ivec3 lo(0), hi = ct_->geometry.dims - 1;
+  visibleIndexBox(*ct_, preset_.volumeProperty, &lo, &hi);
+  double bounds[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 ijk((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+    const glm::dvec3 lps = ct_->geometry.indexToPhysical(ijk);
+    const double ras[3] = {-lps.x, -lps.y, lps.z};
+    for (int a = 0; a < 3; ++a) {
+      bounds[2 * a] = std::min(bounds[2 * a], ras[a]);
+      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], ras[a]);
+    }
+  }
+  renderer_->ResetCamera(bounds);
   render();
 }
 

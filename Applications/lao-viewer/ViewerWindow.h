@@ -26,6 +26,7 @@ class ParametersModel;
 } // namespace lao::widgets
 class vtkGenericOpenGLRenderWindow;
 class vtkImplicitPlaneWidget2;
+class vtkObject;
 class vtkRenderer;
 
 namespace lao::viewer {
@@ -44,9 +45,10 @@ public:
   std::shared_ptr<const Volume> volume() const { return ct_; }
   const Preset& preset() const { return preset_; }
   Pipeline& pipeline() { return pipeline_; }
-  QImage grabView();                                         // the 3D view as rendered now
-  int lightUpdates() const { return lightUpdates_; }         // light snapshots shown so far
-  widgets::ParametersModel* model() const { return model_; } // what the panel edits
+  QImage grabView();                                                // the 3D view as rendered now
+  int lightUpdates() const { return lightUpdates_; }                // light snapshots shown so far
+  const LightSnapshot& heldLight() const { return held_.snapshot; } // arrived during a drag, not yet shown
+  widgets::ParametersModel* model() const { return model_; }        // what the panel edits
 
 public slots:
   bool openPath(const QString& path); // DICOM folder (series chooser when several) or volume file
@@ -62,9 +64,12 @@ public slots:
   void setClipMode(lao::ClipMode mode);
   // Moves plane `index` (LPS origin and normal) as a drag of its widget does: commit = the mouse release.
   void moveClipPlane(int index, const glm::dvec3& origin, const glm::dvec3& normal, bool commit);
+  // A camera drag or plane drag in progress (the interactor's Start/EndInteractionEvent): light that
+  // arrives meanwhile is shown at the release.
+  void setInteracting(bool on);
 
 private slots:
-  void onLight(lao::LightSnapshot snapshot);
+  void onLight(); // the worker's mailbox has light
   void onProgress(int done, int total);
   void onFailed(const QString& line);
 
@@ -78,6 +83,8 @@ private:
   void connectPanel();
   void updateClipPlanesFromWidgets(bool commit);
   void render();
+  void showLight(ReadyLight r);
+  void observeInteraction(vtkObject* o); // Start/EndInteractionEvent -> setInteracting
 
   Pipeline pipeline_;
   std::unique_ptr<LAOWorker> worker_;
@@ -96,6 +103,8 @@ private:
   QLabel* status_ = nullptr;
   std::function<void(const QString&)> errorHandler_;
   LightSnapshot shown_;
+  ReadyLight held_; // arrived during a drag
+  bool interacting_ = false;
   int lightUpdates_ = 0;
 };
 

@@ -21,10 +21,16 @@ const char* toString(ViewPreset v) {
 }
 
 Camera Camera::fromView(ViewPreset view, const Geometry& g, Projection projection) {
+  return fromView(view, g, projection, glm::ivec3(0), g.dims - 1);
+}
+
+Camera Camera::fromView(ViewPreset view, const Geometry& g, Projection projection, const glm::ivec3& boxLo,
+                        const glm::ivec3& boxHi) {
   // Bounding box corners in LPS give the centre and the radius of the bounding sphere.
   glm::dvec3 lo(1e300), hi(-1e300);
   for (int c = 0; c < 8; ++c) {
-    const glm::dvec3 ijk((c & 1) ? g.dims.x - 1 : 0, (c & 2) ? g.dims.y - 1 : 0, (c & 4) ? g.dims.z - 1 : 0);
+    const glm::dvec3 ijk((c & 1) ? boxHi.x : boxLo.x, (c & 2) ? boxHi.y : boxLo.y,
+                         (c & 4) ? boxHi.z : boxLo.z);
     const glm::dvec3 p = g.indexToPhysical(ijk);
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);

@@ -27,6 +27,9 @@ struct Camera {
 
   // Fits the whole volume's bounding sphere in the view, from the preset's side.
   static Camera fromView(ViewPreset view, const Geometry& g, Projection projection);
+  // The same for the voxel box [lo, hi] only (e.g. the visible tissue, visibleIndexBox).
+  static Camera fromView(ViewPreset view, const Geometry& g, Projection projection, const glm::ivec3& lo,
+                         const glm::ivec3& hi);
 
   // World-space ray through the centre of pixel (x, y) of a width x height image.
   void ray(int x, int y, int width, int height, glm::dvec3* origin, glm::dvec3* direction) const;

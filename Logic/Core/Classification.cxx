@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace lao {
 
@@ -88,6 +89,27 @@ LookupTable<RenderSample> makeRenderTable(const VolumeProperty& vp, const LAOPar
     e.emission = glm::vec3(ecolor * s);
   }
   return t;
+}
+
+bool visibleIndexBox(const Volume& v, const VolumeProperty& vp, glm::ivec3* lo, glm::ivec3* hi,
+                     double threshold) {
+  const HURange r = scalarRange(v);
+  std::vector<std::uint8_t> shown(static_cast<std::size_t>(r.hi - r.lo + 1));
+  for (int hu = r.lo; hu <= r.hi; ++hu) shown[hu - r.lo] = vp.scalarOpacity.evaluate(hu) > threshold;
+  const glm::ivec3 d = v.geometry.dims;
+  glm::ivec3 a(d), b(-1);
+  std::size_t i = 0;
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y)
+      for (int x = 0; x < d.x; ++x, ++i)
+        if (shown[v.voxels[i] - r.lo]) {
+          a = glm::min(a, glm::ivec3(x, y, z));
+          b = glm::max(b, glm::ivec3(x, y, z));
+        }
+  if (b.x < 0) return false;
+  *lo = a;
+  *hi = b;
+  return true;
 }
 
 } // namespace lao

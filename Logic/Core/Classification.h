@@ -54,4 +54,9 @@ bool nearKept(const std::vector<glm::vec4>& planes, const glm::vec3& ijk, float 
 double laoOpacity(const VolumeProperty& vp, const LAOParameters& p, double hu);
 double emissionStrength(const LAOParameters& p, double hu, glm::dvec3* color);
 
+// The index box [lo, hi] of the voxels the main TF shows (opacity above `threshold`): what a camera reset
+// frames. False (lo, hi untouched) when no voxel is visible.
+bool visibleIndexBox(const Volume& v, const VolumeProperty& vp, glm::ivec3* lo, glm::ivec3* hi,
+                     double threshold = 0.01);
+
 } // namespace lao

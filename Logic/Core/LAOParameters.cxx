@@ -22,13 +22,13 @@ AttributeMap LAOParameters::toAttributes() const {
   return m;
 }
 
-LAOParameters LAOParameters::fromAttributes(const AttributeMap& m) {
+LAOParameters LAOParameters::fromAttributes(const AttributeMap& m, const LAOParameters& base) {
   if (const auto v = m.find("version"); v != m.end()) {
     const int version = parseInt(v->second, "LAOParameters version");
     if (version < 1 || version > Version)
       throw Error(cat("LAOParameters version ", version, ": this build reads versions 1 to ", Version));
   }
-  LAOParameters p;
+  LAOParameters p = base;
   for (const ParameterField& f : parameterFields())
     if (const auto v = m.find(f.key); v != m.end()) parseField(f, p, v->second);
   p.validate();

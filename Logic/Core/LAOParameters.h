@@ -78,7 +78,9 @@ struct LAOParameters {
   // All four are loops over the field table (ParameterTable.h), where each field is declared once.
   void validate() const; // throws lao::Error naming the field, the value and the accepted range
   AttributeMap toAttributes() const;
-  static LAOParameters fromAttributes(const AttributeMap& m); // missing keys keep defaults
+  // Missing keys keep base's values (defaults unless given).
+  static LAOParameters fromAttributes(const AttributeMap& m, const LAOParameters& base);
+  static LAOParameters fromAttributes(const AttributeMap& m) { return fromAttributes(m, LAOParameters{}); }
   bool operator==(const LAOParameters& o) const;
 };
 

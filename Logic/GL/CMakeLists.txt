@@ -8,13 +8,13 @@ set(LAO_SHADER_FILES
   ${LAO_RESOURCES_DIR}/Shaders/lao_packed.comp
   ${LAO_RESOURCES_DIR}/Shaders/packed_field.glsl
   ${LAO_RESOURCES_DIR}/Shaders/raycast.comp
-  ${CMAKE_SOURCE_DIR}/Logic/Core/MultiresConstants.h
+  ${PROJECT_SOURCE_DIR}/Logic/Core/MultiresConstants.h
 )
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedFiles.cxx)
 string(REPLACE ";" "|" shader_list "${LAO_SHADER_FILES}")
 add_custom_command(OUTPUT ${embedded}
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} "-DFILES=${shader_list}" -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
-  DEPENDS ${LAO_SHADER_FILES} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} "-DFILES=${shader_list}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${LAO_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
   COMMENT "Embedding shaders"
   VERBATIM)
 

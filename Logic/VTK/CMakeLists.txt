@@ -2,7 +2,7 @@
 # and LAO_HAVE_VTK is OFF, so the rest of the build and its tests do not depend on VTK.
 find_package(VTK QUIET COMPONENTS CommonCore CommonDataModel CommonMath RenderingCore)
 if(NOT VTK_FOUND)
-  message(STATUS "LAO: VTK not found, LAOVTK adapters not built")
+  lao_part_missing("VTK not found, LAOVTK adapters not built")
   set(LAO_HAVE_VTK OFF CACHE INTERNAL "LAOVTK adapters are built")
   return()
 endif()
@@ -28,5 +28,5 @@ if(VTK_FOUND AND X11_FOUND)
   # Registers VTK's OpenGL implementations (vtkGPUVolumeRayCastMapper::New -> the OpenGL2 mapper).
   vtk_module_autoinit(TARGETS LAOVTKRendering MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 else()
-  message(STATUS "LAO: VTK's OpenGL volume rendering or X11 not found, the VTK renderer is not built")
+  lao_part_missing("VTK's OpenGL volume rendering or X11 not found, the VTK renderer is not built")
 endif()

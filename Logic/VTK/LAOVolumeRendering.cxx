@@ -125,6 +125,11 @@ void LAOVolume::setVolume(const Volume& ct) {
   image_->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
   image_->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
   image_->SetOrigin(0.0, 0.0, 0.0);
+  if (texture_) { // back to a buffer of the array's own (the packed one stays with its owner)
+    scalars_->Initialize();
+    scalars_->SetNumberOfComponents(4);
+    texture_.reset();
+  }
   scalars_->SetNumberOfTuples(static_cast<vtkIdType>(ct.voxels.size()));
   short* d = scalars_->GetPointer(0);
   for (std::size_t i = 0; i < ct.voxels.size(); ++i) {
@@ -144,26 +149,63 @@ void LAOVolume::setVolume(const Volume& ct) {
   scalars_->Modified();
 }
 
-void LAOVolume::setLight(const LightVolume* light, float fill) {
-  if (light && !light->geometry.sameGrid(geometry_, 1e-4))
-    throw Error(cat("LAO light on a ", light->geometry.dims.x, "x", light->geometry.dims.y, "x",
-                    light->geometry.dims.z, " grid: expected the CT's ", geometry_.dims.x, "x",
-                    geometry_.dims.y, "x", geometry_.dims.z, " grid"));
-  // 16 bits per channel, as the HU: 8 bytes a voxel, half of RGBA32F's texture traffic per sample. The unit
-  // is the largest light value (at least 1), so the step is at most unit / 32767 (3e-5 for light <= 1).
-  const std::size_t n = static_cast<std::size_t>(scalars_->GetNumberOfTuples());
+namespace {
+void requireGrid(const Geometry& light, const Geometry& ct) {
+  if (!light.sameGrid(ct, 1e-4))
+    throw Error(cat("LAO light on a ", light.dims.x, "x", light.dims.y, "x", light.dims.z,
+                    " grid: expected the CT's ", ct.dims.x, "x", ct.dims.y, "x", ct.dims.z, " grid"));
+}
+// 16 bits per channel, as the HU: 8 bytes a voxel, half of RGBA32F's texture traffic per sample. The unit
+// is the largest light value (at least 1), so the step is at most unit / 32767 (3e-5 for light <= 1).
+float lightUnit(const LightVolume* light, float fill) {
   float unit = std::max(1.0f, fill);
   if (light)
     for (const glm::vec3& l : light->voxels) unit = std::max({unit, l.x, l.y, l.z});
+  return unit;
+}
+// Writes the light channels (1..3) of n interleaved voxels; null light: `fill` everywhere.
+void writeLight(short* d, std::size_t n, const LightVolume* light, float fill, float unit) {
   const float scale = 32767.0f / unit;
-  short* d = scalars_->GetPointer(0);
   const short f = static_cast<short>(std::max(0.0f, fill) * scale + 0.5f); // light >= 0: rounds
   for (std::size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c)
       d[4 * i + 1 + c] =
           light ? static_cast<short>(std::lround(std::max(0.0f, light->voxels[i][c]) * scale)) : f;
+}
+} // namespace
+
+LightTexture packLight(const Volume& ct, const LightVolume& light) {
+  requireGrid(light.geometry, ct.geometry);
+  LightTexture t;
+  t.geometry = ct.geometry;
+  t.unit = lightUnit(&light, 1.0f);
+  const std::size_t n = ct.voxels.size();
+  t.data = std::make_shared<std::vector<short>>(4 * n);
+  short* d = t.data->data();
+  for (std::size_t i = 0; i < n; ++i) d[4 * i] = ct.voxels[i];
+  writeLight(d, n, &light, 1.0f, t.unit);
+  return t;
+}
+
+void LAOVolume::setLight(const LightVolume* light, float fill) {
+  if (light) requireGrid(light->geometry, geometry_);
+  const float unit = lightUnit(light, fill);
+  writeLight(scalars_->GetPointer(0), static_cast<std::size_t>(scalars_->GetNumberOfTuples()), light, fill,
+             unit);
   volume_->GetShaderProperty()->GetFragmentCustomUniforms()->SetUniformf("u_laoLightUnit", unit);
   scalars_->Modified(); // the mapper re-uploads the texture at the next render
+}
+
+void LAOVolume::setLight(const LightTexture& t) {
+  requireGrid(t.geometry, geometry_);
+  const vtkIdType n = scalars_->GetNumberOfTuples();
+  if (!t.data || t.data->size() != static_cast<std::size_t>(4 * n))
+    throw Error(cat("packed LAO light of ", t.data ? t.data->size() : 0, " values: expected ", 4 * n));
+  // save = 1: VTK does not free the buffer; texture_ keeps it alive while the array reads it.
+  scalars_->SetVoidArray(t.data->data(), 4 * n, 1);
+  texture_ = t.data;
+  volume_->GetShaderProperty()->GetFragmentCustomUniforms()->SetUniformf("u_laoLightUnit", t.unit);
+  scalars_->Modified();
 }
 
 void LAOVolume::setTransferFunctions(const VolumeProperty& vp, const LAOParameters& p) {

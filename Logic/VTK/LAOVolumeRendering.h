@@ -41,6 +41,16 @@ namespace lao::vtk {
 // Our LPS camera as a VTK camera in RAS (same position, focal point, up, angle or parallel scale).
 void applyCamera(const Camera& camera, vtkCamera* out);
 
+// The texture data of LAOVolume, 4 x int16 per voxel: HU, then the light RGB in 16-bit fixed point
+// (light = value * unit / 32767). Made on any thread (the viewer's worker), so that the UI thread only hands
+// the buffer to VTK: no conversion and no copy there.
+struct LightTexture {
+  std::shared_ptr<std::vector<short>> data;
+  float unit = 1.0f; // the largest light value, at least 1
+  Geometry geometry;
+};
+LightTexture packLight(const Volume& ct, const LightVolume& light); // the grids must match (lao::Error)
+
 class LAOVolume {
 public:
   LAOVolume();
@@ -51,6 +61,9 @@ public:
   // The light on the CT grid (a Pipeline snapshot); null: `fill` everywhere. Re-uploads the 4-component
   // texture.
   void setLight(const LightVolume* light, float fill = 1.0f);
+  // The same from packed data of the current CT (its grid; lao::Error otherwise): VTK reads the buffer in
+  // place, which this object keeps alive until the next set*().
+  void setLight(const LightTexture& texture);
   // Main TF (component 0) and emission (component 1, Eq. 8), opacity unit distance Delta_0 in mm.
   void setTransferFunctions(const VolumeProperty& vp, const LAOParameters& p);
   // Shading: LAO (the replacement) or None (component 0's TF colour alone, VTK's own per-sample code
@@ -70,6 +83,7 @@ private:
   bool emissionOn_ = false, emissionDrawn_ = true; // the preset's emission TF; RenderSettings::emission
   vtkSmartPointer<vtkImageData> image_;
   vtkSmartPointer<vtkShortArray> scalars_;
+  std::shared_ptr<std::vector<short>> texture_; // the buffer scalars_ reads while set by setLight(texture)
   vtkSmartPointer<vtkGPUVolumeRayCastMapper> mapper_;
   vtkSmartPointer<vtkVolumeProperty> property_;
   vtkSmartPointer<vtkVolume> volume_;

@@ -1,5 +1,5 @@
 # Tests that read ../shared/data find it through LAO_SHARED_DATA (default: the folder beside the checkout).
-set(LAO_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared CT data folder")
+set(LAO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared CT data folder")
 
 add_executable(LAOCoreTests
   LAOReferenceTests.cxx
@@ -30,7 +30,7 @@ target_link_libraries(LAOPresetDataTests PRIVATE LAOIO GTest::gtest_main)
 gtest_discover_tests(LAOPresetDataTests TEST_PREFIX "PresetData." PROPERTIES LABELS data DISCOVERY_TIMEOUT 60)
 
 add_executable(LAORenderTests RenderGoldenTests.cxx)
-target_compile_definitions(LAORenderTests PRIVATE LAO_BASELINE_DIR="${CMAKE_SOURCE_DIR}/Testing/Data/Baselines")
+target_compile_definitions(LAORenderTests PRIVATE LAO_BASELINE_DIR="${PROJECT_SOURCE_DIR}/Testing/Data/Baselines")
 target_link_libraries(LAORenderTests PRIVATE LAOIO GTest::gtest_main)
 gtest_discover_tests(LAORenderTests TEST_PREFIX "Render." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -112,6 +112,17 @@ TEST(LAOParameters, DefaultsAreValidAndMissingKeysKeepThem) {
   EXPECT_TRUE(LAOParameters::fromAttributes({}) == LAOParameters());
 }
 
+// As 3D Slicer's nodes read a file: each attribute the file lacks keeps the value the object had.
+TEST(LAOParameters, MissingKeysKeepTheBaseValues) {
+  const LAOParameters base = allFieldsSet();
+  EXPECT_TRUE(LAOParameters::fromAttributes({}, base) == base);
+  const LAOParameters q = LAOParameters::fromAttributes({{"radius", "7"}}, base);
+  EXPECT_EQ(q.radius, 7.0);
+  LAOParameters expected = base;
+  expected.radius = 7.0;
+  EXPECT_TRUE(q == expected);
+}
+
 TEST(LAOParameters, MalformedAttributesNameFieldAndValue) {
   const AttributeMap good = allFieldsSet().toAttributes();
   struct Bad {

@@ -128,3 +128,22 @@ TEST(Renderer, RejectsMissingLightVolume) {
   bad.width = 0;
   EXPECT_THROW(renderVolume(v, grey(), laoParams(), nullptr, cam, bad), Error);
 }
+
+// What a camera reset frames: the voxels the TF shows, not the scanned box.
+TEST(Renderer, VisibleIndexBoxIsTheShownTissue) {
+  const Volume v = test::makeVolume(test::cube(32), [](const glm::dvec3& p) {
+    return p.x >= 3 && p.x <= 9 && p.y >= 20 && p.y <= 30 && p.z >= 5 && p.z <= 6 ? 500.0 : -1000.0;
+  });
+  glm::ivec3 lo, hi;
+  ASSERT_TRUE(visibleIndexBox(v, test::stepOpacity(0.0, 100.0), &lo, &hi));
+  EXPECT_EQ(lo, glm::ivec3(3, 20, 5));
+  EXPECT_EQ(hi, glm::ivec3(9, 30, 6));
+  // A TF that shows nothing: no box, the outputs stay.
+  EXPECT_FALSE(visibleIndexBox(v, test::stepOpacity(1000.0, 100.0), &lo, &hi));
+  EXPECT_EQ(lo, glm::ivec3(3, 20, 5));
+  // The framing follows: the box's camera is closer than the volume's.
+  const Camera all = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective);
+  const Camera box = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective, lo, hi);
+  EXPECT_LT(glm::length(box.position - box.focalPoint), 0.5 * glm::length(all.position - all.focalPoint));
+  EXPECT_NEAR(box.focalPoint.x, 6.0, 1e-9);
+}

@@ -12,6 +12,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <vtkCamera.h>
+#include <vtkInteractorStyle.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
@@ -85,9 +86,11 @@ int main(int argc, char** argv) {
   timer.start(10);
   clock.restart();
   frames = 0;
-  // As the interactor does between a button press and release: the desired (interactive) update rate, so
-  // the mapper lowers its sample and image resolution to keep up.
-  window->SetDesiredUpdateRate(w.findChild<QVTKOpenGLNativeWidget*>()->interactor()->GetDesiredUpdateRate());
+  // A left-button drag as the trackball style runs it: StartRotate sets the interactive update rate (the
+  // mapper lowers its sample and image resolution) and fires StartInteractionEvent, EndRotate the reverse.
+  auto* style = vtkInteractorStyle::SafeDownCast(
+      w.findChild<QVTKOpenGLNativeWidget*>()->interactor()->GetInteractorStyle());
+  style->StartRotate();
   while (clock.elapsed() < seconds * 1000) {
     renderer->GetActiveCamera()->Azimuth(1.0);
     window->Render();
@@ -95,7 +98,7 @@ int main(int argc, char** argv) {
     QApplication::processEvents(QEventLoop::AllEvents, 5);
   }
   timer.stop();
-  window->SetDesiredUpdateRate(w.findChild<QVTKOpenGLNativeWidget*>()->interactor()->GetStillUpdateRate());
+  style->EndRotate();
   std::sort(late.begin(), late.end());
   const double p99 = late.empty() ? 0.0 : late[static_cast<std::size_t>(0.99 * (late.size() - 1))];
   std::printf("drag while LAO computes (%.0f s): %.2f frames/s, UI lateness max %.0f ms, p99 %.0f ms, "

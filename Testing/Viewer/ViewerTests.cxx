@@ -15,8 +15,10 @@
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include <vtkInteractorStyle.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
+#include <vtkRenderWindowInteractor.h>
 
 #include <gtest/gtest.h>
 
@@ -173,6 +175,30 @@ TEST_F(Viewer, ClipPlaneMoveRestartsLAOOncePerCommittedMove) {
   ASSERT_TRUE(waitForLight(*w));
   EXPECT_EQ(w->pipeline().counters().laoRestarts, restarts + 1);
   EXPECT_LT(psnr(before, toRGB(w->grabView())), 30.0); // the cut moved: the image changed
+}
+
+// A drag is never interrupted by a light refresh (a texture upload and a full frame): light that arrives
+// while the trackball style rotates waits, and the newest is shown at the release.
+TEST_F(Viewer, LightArrivingDuringADragIsShownAtTheRelease) {
+  REQUIRE_DISPLAY();
+  if (!fs::exists(headCT())) GTEST_SKIP() << headCT() << " is absent (the shared CT data)";
+  ASSERT_TRUE(w->openPath(QString::fromStdString(headCT())));
+  auto* style = vtkInteractorStyle::SafeDownCast(
+      w->findChild<QVTKOpenGLNativeWidget*>()->interactor()->GetInteractorStyle());
+  ASSERT_NE(style, nullptr);
+  const int shown = w->lightUpdates();
+  style->StartRotate(); // StartInteractionEvent, as a left-button press does
+  QElapsedTimer t;
+  t.start();
+  auto heldComplete = [&] { return w->heldLight().light && w->heldLight().done == w->heldLight().total; };
+  while (!heldComplete() && t.elapsed() < 300000) QApplication::processEvents(QEventLoop::AllEvents, 50);
+  ASSERT_TRUE(heldComplete());
+  EXPECT_EQ(w->lightUpdates(), shown) << "no refresh during the drag";
+  EXPECT_FALSE(w->lightComplete());
+  style->EndRotate(); // the release
+  EXPECT_EQ(w->lightUpdates(), shown + 1);
+  EXPECT_TRUE(w->lightComplete());
+  EXPECT_FALSE(w->heldLight().light);
 }
 
 TEST_F(Viewer, BadFolderIsReportedAndThePreviousVolumeStays) {

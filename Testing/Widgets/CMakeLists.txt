@@ -6,7 +6,7 @@ endif()
 find_package(Qt5 QUIET COMPONENTS Test)
 find_package(X11)
 if(NOT Qt5Test_FOUND OR NOT X11_FOUND)
-  message(STATUS "LAO: Qt5Test or X11 not found, LAOWidgetsTests not built")
+  lao_part_missing("Qt5Test or X11 not found, LAOWidgetsTests not built")
   return()
 endif()
 

@@ -1,0 +1,192 @@
+// vtkSlicerLAOLogic on a real MRML scene: the light volume node equals lao::Pipeline's result voxel for
+// voxel on an oblique, anisotropic volume and keeps the input's geometry; a moved clip plane restarts LAO
+// once; errors are one line; closing the scene leaves no observers behind.
+#include "SlicerTest.h"
+#include "vtkMRMLLAOParametersNode.h"
+#include "vtkSlicerLAOLogic.h"
+
+#include "Pipeline.h"
+#include "VTKAdapters.h"
+
+#include <vtkMRMLMarkupsPlaneNode.h>
+#include <vtkMRMLScalarVolumeNode.h>
+#include <vtkMRMLScene.h>
+#include <vtkMRMLVectorVolumeNode.h>
+#include <vtkMRMLVolumePropertyNode.h>
+
+#include <vtkColorTransferFunction.h>
+#include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkVolumeProperty.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+
+using lao::test::SlicerTest;
+
+namespace {
+// An oblique (rotated about two axes), anisotropic CT: a bone shell with a cavity, in air.
+lao::Volume obliqueCT() {
+  lao::Geometry g;
+  g.dims = {22, 20, 12};
+  g.spacing = {0.8, 0.9, 2.0};
+  g.origin = {-30.0, 12.5, 40.0};
+  const glm::dmat4 r =
+      glm::rotate(glm::rotate(glm::dmat4(1.0), 0.4, glm::dvec3(0, 0, 1)), 0.25, glm::dvec3(1, 0, 0));
+  g.direction = glm::dmat3(r);
+  lao::Volume v(g);
+  const glm::dvec3 centre = g.indexToPhysical(glm::dvec3(g.dims - 1) * 0.5);
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i) {
+        const double d = glm::length(g.indexToPhysical(glm::dvec3(i, j, k)) - centre);
+        v.at(i, j, k) = static_cast<std::int16_t>(d < 4 ? 0 : d < 8 ? 1200 : -1000);
+      }
+  return v;
+}
+
+lao::VolumeProperty boneTF() {
+  lao::VolumeProperty vp;
+  vp.color.points = {{-1000, {0.8, 0.6, 0.5}}, {1500, {1, 1, 0.9}}};
+  vp.scalarOpacity.points = {{-1000, 0.0}, {100, 0.0}, {300, 0.6}, {1500, 0.9}};
+  return vp;
+}
+
+// A scene as 3D Slicer holds it: the CT as a scalar volume node (geometry in IJKToRAS, image at origin 0
+// and spacing 1), a volume property node with the main TF, and an LAO parameters node referencing both.
+struct SlicerScene {
+  vtkNew<vtkMRMLScene> scene;
+  vtkNew<vtkSlicerLAOLogic> logic;
+  vtkMRMLScalarVolumeNode* volume = nullptr;
+  vtkMRMLVolumePropertyNode* property = nullptr;
+  vtkMRMLLAOParametersNode* node = nullptr;
+  lao::Volume ct = obliqueCT();
+
+  SlicerScene() {
+    scene->RegisterNodeClass(vtkNew<vtkMRMLVolumePropertyNode>().GetPointer());
+    scene->RegisterNodeClass(vtkNew<vtkMRMLMarkupsPlaneNode>().GetPointer());
+    logic->SetMRMLScene(scene); // registers the parameters node class
+    volume = vtkMRMLScalarVolumeNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLScalarVolumeNode", "CT"));
+    vtkSmartPointer<vtkImageData> image = lao::vtk::toImageData(ct);
+    image->SetOrigin(0, 0, 0);
+    image->SetSpacing(1, 1, 1);
+    vtkNew<vtkMatrix3x3> identity;
+    image->SetDirectionMatrix(identity);
+    volume->SetIJKToRASMatrix(lao::vtk::ijkToRAS(ct.geometry));
+    volume->SetAndObserveImageData(image);
+    property = vtkMRMLVolumePropertyNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLVolumePropertyNode"));
+    vtkNew<vtkColorTransferFunction> color;
+    vtkNew<vtkPiecewiseFunction> opacity;
+    lao::vtk::toVTK(boneTF().color, color);
+    lao::vtk::toVTK(boneTF().scalarOpacity, opacity);
+    property->GetVolumeProperty()->SetColor(color);
+    property->GetVolumeProperty()->SetScalarOpacity(opacity);
+    property->GetVolumeProperty()->SetScalarOpacityUnitDistance(0.8);
+    node = logic->CreateParametersNode(volume);
+    node->SetAndObserveVolumePropertyNodeID(property->GetID());
+    node->SetRadius(6.0);
+    node->SetEngine("cpu");
+    logic->SetActiveParametersNode(node);
+  }
+  // What lao::Pipeline computes for the same CT, TF and parameters, without Slicer.
+  std::shared_ptr<const lao::LightVolume> reference() {
+    lao::Pipeline p;
+    p.setEngine(lao::Engine::CPU);
+    p.setVolume(std::make_shared<lao::Volume>(ct));
+    p.setVolumeProperty(boneTF());
+    lao::LAOParameters lp = node->GetParameters();
+    lp.opacityUnitDistance = 0.8; // the volume property's unit distance
+    p.setParameters(lp);
+    p.computeAll();
+    return p.light().light;
+  }
+};
+} // namespace
+
+TEST_F(SlicerTest, LightVolumeNodeEqualsThePipelineOnTheInputGrid) {
+  SlicerScene s;
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  EXPECT_EQ(s.logic->GetNumberOfDirectionsDone(), 18);
+  EXPECT_EQ(s.logic->GetNumberOfDirections(), 18);
+  vtkMRMLVectorVolumeNode* out = s.logic->GetLightVolumeNode();
+  ASSERT_NE(out, nullptr);
+  EXPECT_STREQ(out->GetName(), "CT LAO light");
+  // Same geometry as the input, as Slicer stores it.
+  vtkNew<vtkMatrix4x4> in, got;
+  s.volume->GetIJKToRASMatrix(in);
+  out->GetIJKToRASMatrix(got);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(got->GetElement(r, c), in->GetElement(r, c)) << r << "," << c;
+  vtkImageData* image = out->GetImageData();
+  ASSERT_NE(image, nullptr);
+  int dims[3];
+  image->GetDimensions(dims);
+  EXPECT_EQ(glm::ivec3(dims[0], dims[1], dims[2]), s.ct.geometry.dims);
+  ASSERT_EQ(image->GetNumberOfScalarComponents(), 3);
+
+  const auto ref = s.reference();
+  ASSERT_TRUE(ref);
+  std::size_t differ = 0, lit = 0;
+  const float* v = static_cast<const float*>(image->GetScalarPointer());
+  for (std::size_t i = 0; i < ref->voxels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      differ += v[3 * i + c] != ref->voxels[i][c];
+      lit += ref->voxels[i][c] < 0.99f;
+    }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(lit, 100u) << "the shell occludes: the test would not see a wrong TF otherwise";
+}
+
+TEST_F(SlicerTest, MovingAClipPlaneRestartsLAOOnce) {
+  SlicerScene s;
+  auto* plane = vtkMRMLMarkupsPlaneNode::SafeDownCast(s.scene->AddNewNodeByClass("vtkMRMLMarkupsPlaneNode"));
+  const glm::dvec3 c = s.ct.geometry.indexToPhysical(glm::dvec3(s.ct.geometry.dims - 1) * 0.5);
+  plane->SetOriginWorld(-c.x, -c.y, c.z); // RAS
+  plane->SetNormalWorld(0, 0, 1);
+  s.node->AddAndObserveClipPlaneNodeID(plane->GetID());
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  const auto cut = s.logic->GetPipeline().light().light;
+  const long restarts = s.logic->GetNumberOfLAORestarts();
+
+  // A drag: several positions before the next Step(); then one restart.
+  for (double dz : {0.5, 1.0, 1.5}) plane->SetOriginWorld(-c.x, -c.y, c.z + dz);
+  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts) << "events only record the change";
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts + 1);
+  EXPECT_NEAR(s.logic->GetPipeline().parameters().clipPlanes.at(0).origin.z, c.z + 1.5, 1e-9);
+  EXPECT_NE(s.logic->GetPipeline().light().light->voxels, cut->voxels) << "the cut moved, the light changed";
+  // Nothing changed: no restart.
+  ASSERT_TRUE(s.logic->Compute());
+  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts + 1);
+}
+
+TEST_F(SlicerTest, AMissingInputIsOneErrorLine) {
+  SlicerScene s;
+  s.node->SetAndObserveVolumeNodeID(nullptr);
+  EXPECT_EQ(s.logic->Step(1.0), -1);
+  expectVTKMessages(1);
+  EXPECT_STREQ(s.logic->GetLastError(), "the LAO parameters node references no scalar volume");
+  EXPECT_EQ(s.logic->GetLightVolumeNode(), nullptr);
+}
+
+TEST_F(SlicerTest, SceneCloseLeavesNoObservers) {
+  SlicerScene s;
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  vtkSmartPointer<vtkMRMLScalarVolumeNode> volume = s.volume;
+  vtkSmartPointer<vtkMRMLLAOParametersNode> node = s.node;
+  vtkSmartPointer<vtkMRMLVolumePropertyNode> property = s.property;
+  ASSERT_TRUE(volume->HasObserver(vtkMRMLVolumeNode::ImageDataModifiedEvent));
+  ASSERT_TRUE(node->HasObserver(vtkMRMLNode::ReferenceAddedEvent));
+  s.scene->Clear(0);
+  EXPECT_EQ(s.logic->GetActiveParametersNode(), nullptr);
+  EXPECT_FALSE(volume->HasObserver(vtkMRMLVolumeNode::ImageDataModifiedEvent));
+  EXPECT_FALSE(volume->HasObserver(vtkCommand::ModifiedEvent));
+  EXPECT_FALSE(node->HasObserver(vtkMRMLNode::ReferenceAddedEvent));
+  EXPECT_FALSE(node->HasObserver(vtkCommand::ModifiedEvent));
+  EXPECT_FALSE(property->HasObserver(vtkCommand::ModifiedEvent));
+  EXPECT_EQ(volume->GetReferenceCount(), 1) << "nothing but this test holds the volume";
+}

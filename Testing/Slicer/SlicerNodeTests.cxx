@@ -1,0 +1,225 @@
+// vtkMRMLLAOParametersNode inside 3D Slicer's own MRML: the basic MRML methods, scene save and reload,
+// CopyContent, absent and malformed attributes, the observed TF objects and the clip plane references.
+#include "SlicerTest.h"
+#include "vtkMRMLLAOParametersNode.h"
+
+#include "VTKAdapters.h"
+
+#include <vtkMRMLCoreTestingMacros.h>
+#include <vtkMRMLMarkupsPlaneNode.h>
+#include <vtkMRMLScalarVolumeNode.h>
+#include <vtkMRMLScene.h>
+
+#include <vtkCallbackCommand.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+
+#include <sstream>
+
+using lao::test::SlicerTest;
+
+namespace {
+// Every LAO parameter away from its default (so a dropped attribute fails the reload test).
+void setAll(vtkMRMLLAOParametersNode* n) {
+  n->SetRadius(12.5);
+  n->SetOffset(0.75);
+  n->SetStepFactor(0.3);
+  n->SetRayFamily("icosahedron-faces");
+  n->SetRaySubdivision(2);
+  n->SetWeightBias(0.4);
+  n->SetWeightDirectionRAS(0.6, 0.0, 0.8);
+  n->SetClipMode("context");
+  // TFs first: switching emission or absorption on needs points (one clear error otherwise).
+  n->GetEmissionColor()->AddRGBPoint(100, 1, 0.2, 0.1);
+  n->GetEmissionColor()->AddRGBPoint(300.5, 0.9, 0.8, 0.1);
+  n->GetEmissionStrength()->AddPoint(200, 1.5);
+  n->SetEmissionEnabled(true);
+  n->SetEmissionGain(3.0);
+  n->GetAbsorptionOpacity()->AddPoint(-500, 0);
+  n->GetAbsorptionOpacity()->AddPoint(400, 0.5);
+  n->SetAbsorptionEnabled(true);
+  n->SetMultiresolution("auto");
+  n->SetMultiresolutionBudgetMB(64);
+  n->SetEngine("cpu");
+}
+
+bool sameNode(vtkMRMLLAOParametersNode* a, vtkMRMLLAOParametersNode* b) {
+  return a->GetParameters() == b->GetParameters() &&
+         std::string(a->GetMultiresolution()) == b->GetMultiresolution() &&
+         a->GetMultiresolutionBudgetMB() == b->GetMultiresolutionBudgetMB() &&
+         std::string(a->GetEngine()) == b->GetEngine();
+}
+
+struct ModifiedCounter {
+  vtkNew<vtkCallbackCommand> command;
+  int count = 0;
+  explicit ModifiedCounter(vtkObject* o) {
+    command->SetClientData(this);
+    command->SetCallback(
+        [](vtkObject*, unsigned long, void* self, void*) { ++static_cast<ModifiedCounter*>(self)->count; });
+    o->AddObserver(vtkCommand::ModifiedEvent, command);
+  }
+};
+
+int exercise() {
+  vtkNew<vtkMRMLLAOParametersNode> node;
+  EXERCISE_ALL_BASIC_MRML_METHODS(node.GetPointer());
+  return EXIT_SUCCESS;
+}
+} // namespace
+
+TEST_F(SlicerTest, NodePassesSlicersBasicMRMLMethods) {
+  EXPECT_EQ(exercise(), EXIT_SUCCESS);
+}
+
+TEST_F(SlicerTest, NodeSurvivesSceneSaveAndReload) {
+  vtkNew<vtkMRMLScene> scene;
+  scene->RegisterNodeClass(vtkNew<vtkMRMLLAOParametersNode>().GetPointer());
+  vtkMRMLScalarVolumeNode* volume =
+      vtkMRMLScalarVolumeNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLScalarVolumeNode", "CT"));
+  auto* node = vtkMRMLLAOParametersNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLLAOParametersNode"));
+  ASSERT_NE(node, nullptr);
+  setAll(node);
+  node->SetAndObserveVolumeNodeID(volume->GetID());
+  ASSERT_TRUE(node->GetParameters().emission.enabled);
+  ASSERT_EQ(node->GetParameters().emission.color.points.size(), 2u);
+
+  scene->SetSaveToXMLString(1);
+  ASSERT_TRUE(scene->Commit());
+  const std::string xml = scene->GetSceneXMLString();
+  EXPECT_NE(xml.find("emissionColor"), std::string::npos) << xml;
+
+  vtkNew<vtkMRMLScene> reloaded;
+  reloaded->RegisterNodeClass(vtkNew<vtkMRMLLAOParametersNode>().GetPointer());
+  reloaded->SetLoadFromXMLString(1);
+  reloaded->SetSceneXMLString(xml);
+  ASSERT_TRUE(reloaded->Import());
+  auto* back =
+      vtkMRMLLAOParametersNode::SafeDownCast(reloaded->GetFirstNodeByClass("vtkMRMLLAOParametersNode"));
+  ASSERT_NE(back, nullptr);
+  EXPECT_TRUE(sameNode(node, back));
+  ASSERT_NE(back->GetVolumeNode(), nullptr);
+  EXPECT_STREQ(back->GetVolumeNode()->GetName(), "CT");
+  // The TF objects carry what was saved.
+  EXPECT_TRUE(lao::vtk::fromVTK(back->GetEmissionColor()) == node->GetParameters().emission.color);
+  EXPECT_TRUE(lao::vtk::fromVTK(back->GetAbsorptionOpacity()) == node->GetParameters().absorption.opacity);
+}
+
+TEST_F(SlicerTest, CopyContentCopiesEverything) {
+  vtkNew<vtkMRMLLAOParametersNode> a, b;
+  setAll(a);
+  ASSERT_FALSE(sameNode(a, b));
+  ModifiedCounter modified(b);
+  b->CopyContent(a);
+  EXPECT_TRUE(sameNode(a, b));
+  EXPECT_EQ(modified.count, 1);
+  EXPECT_TRUE(lao::vtk::fromVTK(b->GetEmissionStrength()) == a->GetParameters().emission.strength);
+}
+
+TEST_F(SlicerTest, AttributesAbsentFromAFileKeepTheirValues) {
+  vtkNew<vtkMRMLLAOParametersNode> node;
+  setAll(node);
+  const lao::LAOParameters before = node->GetParameters();
+  const char* atts[] = {"name", "LAO", "radius", "7", nullptr};
+  node->ReadXMLAttributes(atts);
+  lao::LAOParameters expected = before;
+  expected.radius = 7;
+  EXPECT_TRUE(node->GetParameters() == expected);
+  EXPECT_STREQ(node->GetEngine(), "cpu");
+  EXPECT_EQ(node->GetMultiresolutionBudgetMB(), 64);
+}
+
+TEST_F(SlicerTest, MalformedAttributeIsReportedAndChangesNothing) {
+  vtkNew<vtkMRMLLAOParametersNode> node;
+  setAll(node);
+  vtkNew<vtkMRMLLAOParametersNode> reference;
+  reference->CopyContent(node);
+  ModifiedCounter modified(node);
+  for (const char* bad : {"radius", "engine", "multiresolutionBudgetMB", "emissionColor", "clipMode"}) {
+    const char* atts[] = {"radius", "9", bad, "1 2 x", nullptr};
+    const int before = logged();
+    node->ReadXMLAttributes(atts);
+    expectVTKMessages(1);
+    EXPECT_EQ(logged() - before, 1) << bad;
+    EXPECT_TRUE(sameNode(node, reference)) << bad;
+  }
+  EXPECT_EQ(modified.count, 0);
+}
+
+TEST_F(SlicerTest, EditingATFObjectFiresOneModified) {
+  vtkNew<vtkMRMLLAOParametersNode> node;
+  ModifiedCounter modified(node);
+  node->GetEmissionColor()->AddRGBPoint(150, 1, 0.5, 0);
+  EXPECT_EQ(modified.count, 1);
+  ASSERT_EQ(node->GetParameters().emission.color.points.size(), 1u);
+  EXPECT_EQ(node->GetParameters().emission.color.points[0].x, 150);
+
+  // A batch: three edits, one Modified.
+  const int wasModifying = node->StartModify();
+  node->GetEmissionStrength()->AddPoint(100, 0);
+  node->GetEmissionStrength()->AddPoint(300, 2);
+  node->GetAbsorptionOpacity()->AddPoint(0, 0.2);
+  node->EndModify(wasModifying);
+  EXPECT_EQ(modified.count, 2);
+  EXPECT_EQ(node->GetParameters().emission.strength.points.size(), 2u);
+  EXPECT_EQ(node->GetParameters().absorption.opacity.points.size(), 1u);
+
+  // An invalid edit (opacity above 1) is reported and undone in the object as well.
+  node->GetAbsorptionOpacity()->AddPoint(50, 3.0);
+  expectVTKMessages(1);
+  EXPECT_EQ(modified.count, 2);
+  EXPECT_EQ(node->GetAbsorptionOpacity()->GetSize(), 1);
+}
+
+TEST_F(SlicerTest, SettersValidateAndFireOnce) {
+  vtkNew<vtkMRMLLAOParametersNode> node;
+  ModifiedCounter modified(node);
+  node->SetRadius(14);
+  EXPECT_EQ(node->GetRadius(), 14);
+  EXPECT_EQ(modified.count, 1);
+  node->SetRadius(14); // unchanged: no event
+  EXPECT_EQ(modified.count, 1);
+  node->SetOffset(20); // offset must stay below the radius
+  node->SetRayFamily("cube");
+  node->SetEngine("quantum");
+  expectVTKMessages(3);
+  EXPECT_EQ(node->GetOffset(), 0.5);
+  EXPECT_STREQ(node->GetRayFamily(), "octahedron-vertices");
+  EXPECT_STREQ(node->GetEngine(), "auto");
+  EXPECT_EQ(modified.count, 1);
+  EXPECT_EQ(node->GetNumberOfRays(), 18);
+  node->SetRaySubdivision(2);
+  EXPECT_EQ(node->GetNumberOfRays(), 66);
+  double ras[3];
+  node->SetWeightDirectionRAS(0, 0.6, 0.8);
+  node->GetWeightDirectionRAS(ras);
+  EXPECT_EQ(ras[1], 0.6);
+  EXPECT_EQ(node->GetParameters().weightDirection.y, -0.6); // LPS inside
+}
+
+TEST_F(SlicerTest, ClipPlanesFollowTheReferencedPlaneNodes) {
+  vtkNew<vtkMRMLScene> scene;
+  scene->RegisterNodeClass(vtkNew<vtkMRMLLAOParametersNode>().GetPointer());
+  scene->RegisterNodeClass(vtkNew<vtkMRMLMarkupsPlaneNode>().GetPointer());
+  auto* node = vtkMRMLLAOParametersNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLLAOParametersNode"));
+  auto* plane = vtkMRMLMarkupsPlaneNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLMarkupsPlaneNode"));
+  ASSERT_TRUE(node && plane);
+  plane->SetOriginWorld(10, 20, 30);
+  plane->SetNormalWorld(1, 0, 0);
+  node->AddAndObserveClipPlaneNodeID(plane->GetID());
+  ASSERT_EQ(node->GetNumberOfClipPlanes(), 1);
+  const lao::ClipPlane& c = node->GetParameters().clipPlanes[0];
+  EXPECT_NEAR(c.origin.x, -10, 1e-9); // LPS
+  EXPECT_NEAR(c.origin.y, -20, 1e-9);
+  EXPECT_NEAR(c.origin.z, 30, 1e-9);
+  EXPECT_NEAR(c.normal.x, -1, 1e-9);
+
+  ModifiedCounter modified(node);
+  plane->SetOriginWorld(12, 20, 30); // the clinician moves the plane
+  EXPECT_GE(modified.count, 1);
+  EXPECT_NEAR(node->GetParameters().clipPlanes[0].origin.x, -12, 1e-9);
+
+  node->RemoveClipPlaneNodeID(plane->GetID());
+  EXPECT_EQ(node->GetNumberOfClipPlaneNodes(), 0);
+}
