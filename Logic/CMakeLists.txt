@@ -22,5 +22,6 @@ if(LAO_SLICER_MODE)
       vtkSlicerVolumeRenderingModuleMRML
       LAOPipeline
       LAOVTK
+      LAOVTKRendering
     )
 endif()

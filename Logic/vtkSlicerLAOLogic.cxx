@@ -1,14 +1,18 @@
 #include "vtkSlicerLAOLogic.h"
 
 // LAO includes
+#include "Classification.h"
 #include "Error.h"
+#include "LAOVolumeRendering.h"
 #include "Pipeline.h"
 #include "VTKAdapters.h"
 #include "vtkMRMLLAOParametersNode.h"
 
 // MRML includes
+#include <vtkMRMLGPURayCastVolumeRenderingDisplayNode.h>
 #include <vtkMRMLScalarVolumeNode.h>
 #include <vtkMRMLScene.h>
+#include <vtkMRMLShaderPropertyNode.h>
 #include <vtkMRMLTransformNode.h>
 #include <vtkMRMLVectorVolumeNode.h>
 #include <vtkMRMLVolumePropertyNode.h>
@@ -24,10 +28,13 @@
 #include <vtkObjectFactory.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
+#include <vtkShaderProperty.h>
+#include <vtkShortArray.h>
 #include <vtkVolumeProperty.h>
 
 // STD includes
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace {
@@ -204,8 +211,14 @@ bool vtkSlicerLAOLogic::SyncPipeline() {
     vtkVolumeProperty* vp = vpNode->GetVolumeProperty();
     this->Pipeline->setVolumeProperty(toLAO(vp));
     lao::LAOParameters p = node->GetParameters();
-    // Opacities refer to the property's unit distance, as in Slicer's own volume rendering.
-    p.opacityUnitDistance = vp->GetScalarOpacityUnitDistance(0);
+    // Opacities refer to the property's unit distance. Slicer's volume rendering measures it (and the
+    // sample distance) in voxels, as its actor's matrix carries the spacing; the LAO pass measures in mm:
+    // one unit is the property's value times the mean spacing (cube root of the voxel volume), exact for
+    // isotropic voxels and between the axes' values otherwise.
+    double spacing[3];
+    this->ObservedVolume->GetSpacing(spacing);
+    p.opacityUnitDistance =
+        vp->GetScalarOpacityUnitDistance(0) * std::cbrt(spacing[0] * spacing[1] * spacing[2]);
     this->Pipeline->setParameters(p);
     this->Pipeline->setLOD(lodOf(node));
     this->Pipeline->setEngine(lao::parseEngine(node->GetEngine()));
@@ -282,8 +295,109 @@ void vtkSlicerLAOLogic::WriteLight() {
   image->SetDirectionMatrix(identity);
   vtkNew<vtkMatrix4x4> ijkToRAS;
   volume->GetIJKToRASMatrix(ijkToRAS);
-  MRMLNodeModifyBlocker blocker(out);
-  out->SetIJKToRASMatrix(ijkToRAS);
-  out->SetAndObserveTransformNodeID(volume->GetTransformNodeID());
-  out->SetAndObserveImageData(image);
+  {
+    MRMLNodeModifyBlocker blocker(out);
+    out->SetIJKToRASMatrix(ijkToRAS);
+    out->SetAndObserveTransformNodeID(volume->GetTransformNodeID());
+    out->SetAndObserveImageData(image);
+  }
+  if (this->ShowInThreeDViews) this->UpdateRendering();
+}
+
+//----------------------------------------------------------------------------
+bool vtkSlicerLAOLogic::SetShowInThreeDViews(bool show) {
+  this->ShowInThreeDViews = show;
+  if (this->RenderDisplayNode) this->RenderDisplayNode->SetVisibility(show);
+  return !show || !this->Pipeline->light().light || this->UpdateRendering();
+}
+bool vtkSlicerLAOLogic::GetShowInThreeDViews() {
+  return this->ShowInThreeDViews;
+}
+vtkMRMLVectorVolumeNode* vtkSlicerLAOLogic::GetRenderVolumeNode() {
+  return this->RenderVolumeNode;
+}
+vtkMRMLVolumeRenderingDisplayNode* vtkSlicerLAOLogic::GetRenderDisplayNode() {
+  return this->RenderDisplayNode;
+}
+
+namespace {
+// A node of `className` named `name` in the scene, made when `node` is null or no longer in it.
+template <typename T>
+T* ensureNode(vtkMRMLScene* scene, vtkWeakPointer<T>& node, const char* className, const std::string& name) {
+  if (!node || !scene->IsNodePresent(node)) node = T::SafeDownCast(scene->AddNewNodeByClass(className, name));
+  if (!node)
+    throw lao::Error(
+        lao::cat("the scene cannot make a ", className, " (is the Volume Rendering module's logic set up?)"));
+  return node;
+}
+} // namespace
+
+bool vtkSlicerLAOLogic::UpdateRendering() {
+  vtkMRMLScene* scene = this->GetMRMLScene();
+  const lao::LightSnapshot s = this->Pipeline->light();
+  const std::shared_ptr<const lao::Volume> ct = this->Pipeline->volume();
+  if (!scene || !s.light || !ct || !this->ObservedVolume || !this->ObservedVolumeProperty) return false;
+  try {
+    const std::string base = this->ObservedVolume->GetName() ? this->ObservedVolume->GetName() : "volume";
+    // The data: HU and the light (grey), 2 x int16 on the input's grid.
+    const lao::vtk::LightTexture t = lao::vtk::packGreyLight(*ct, *s.light);
+    vtkNew<vtkShortArray> scalars;
+    scalars->SetNumberOfComponents(2);
+    scalars->SetNumberOfTuples(static_cast<vtkIdType>(ct->voxels.size()));
+    std::copy(t.data->begin(), t.data->end(), scalars->GetPointer(0));
+    vtkNew<vtkImageData> image;
+    image->SetDimensions(ct->geometry.dims.x, ct->geometry.dims.y, ct->geometry.dims.z);
+    image->GetPointData()->SetScalars(scalars);
+    vtkMRMLVectorVolumeNode* volume =
+        ensureNode(scene, this->RenderVolumeNode, "vtkMRMLVectorVolumeNode", base + " LAO render");
+    vtkNew<vtkMatrix4x4> ijkToRAS;
+    this->ObservedVolume->GetIJKToRASMatrix(ijkToRAS);
+    {
+      MRMLNodeModifyBlocker blocker(volume);
+      volume->SetIJKToRASMatrix(ijkToRAS);
+      volume->SetAndObserveTransformNodeID(this->ObservedVolume->GetTransformNodeID());
+      volume->SetAndObserveImageData(image);
+    }
+    // Component 0: the main TF as Slicer holds it (shading off: LAO replaces it); component 1: c_E over its
+    // own data range (Slicer's mapper builds each table over its component's range), no opacity.
+    vtkMRMLVolumePropertyNode* property = ensureNode(
+        scene, this->RenderPropertyNode, "vtkMRMLVolumePropertyNode", base + " LAO render property");
+    vtkVolumeProperty* vp = property->GetVolumeProperty();
+    {
+      MRMLNodeModifyBlocker blocker(property);
+      vp->DeepCopy(this->ObservedVolumeProperty->GetVolumeProperty());
+      vp->ShadeOff();
+      vp->SetInterpolationTypeToLinear(); // the light is reconstructed trilinearly, as the HU
+      const lao::HURange r = lao::scalarRange(*ct);
+      const lao::LAOParameters& p = this->Pipeline->parameters();
+      vtkNew<vtkColorTransferFunction> emission;
+      const double l0 = t.lightRange[0], l1 = std::max<double>(t.lightRange[1], l0 + 1.0);
+      lao::vtk::emissionToVTK(p, r.lo, r.hi, l0, l1, emission);
+      vp->SetColor(1, emission);
+      vtkNew<vtkPiecewiseFunction> none;
+      none->AddPoint(l0, 0.0);
+      none->AddPoint(l1, 0.0);
+      vp->SetScalarOpacity(1, none);
+      vp->SetShade(1, 0);
+      property->Modified();
+    }
+    vtkMRMLShaderPropertyNode* shader =
+        ensureNode(scene, this->ShaderPropertyNode, "vtkMRMLShaderPropertyNode", base + " LAO shading");
+    lao::vtk::setUpLAOShading(shader->GetShaderProperty(), false);
+    lao::vtk::setLAOUniforms(shader->GetShaderProperty(), lao::RenderSettings{}, t,
+                             this->Pipeline->parameters().emission.enabled);
+    shader->Modified();
+    vtkMRMLVolumeRenderingDisplayNode* display =
+        ensureNode(scene, this->RenderDisplayNode, "vtkMRMLGPURayCastVolumeRenderingDisplayNode",
+                   base + " LAO rendering");
+    MRMLNodeModifyBlocker blocker(display);
+    display->SetAndObserveVolumePropertyNodeID(property->GetID());
+    display->SetAndObserveShaderPropertyNodeID(shader->GetID());
+    display->SetVisibility(this->ShowInThreeDViews);
+    if (volume->GetDisplayNode() != display) volume->AddAndObserveDisplayNodeID(display->GetID());
+  } catch (const std::exception& e) {
+    this->Fail(e.what());
+    return false;
+  }
+  return true;
 }

@@ -23,8 +23,10 @@
 
 class vtkMRMLLAOParametersNode;
 class vtkMRMLScalarVolumeNode;
+class vtkMRMLShaderPropertyNode;
 class vtkMRMLVectorVolumeNode;
 class vtkMRMLVolumePropertyNode;
+class vtkMRMLVolumeRenderingDisplayNode;
 namespace lao {
 class Pipeline;
 }
@@ -62,6 +64,16 @@ public:
   /// named "<volume> LAO light"; null before.
   vtkMRMLVectorVolumeNode* GetLightVolumeNode();
 
+  /// Shows LAO in the 3D views through 3D Slicer's own volume rendering (the Volume Rendering module's
+  /// nodes; its logic registers them): a render volume "<volume> LAO render" (HU and the light, two
+  /// independent components, on the input's grid), a GPU ray cast display node, a volume property node
+  /// (component 0: the main TF; component 1: the emission) and a shader property node with the LAO shading.
+  /// Updated at each Step(). Off hides the display node. False (GetLastError) when the nodes cannot be made.
+  bool SetShowInThreeDViews(bool show);
+  bool GetShowInThreeDViews();
+  vtkMRMLVectorVolumeNode* GetRenderVolumeNode();
+  vtkMRMLVolumeRenderingDisplayNode* GetRenderDisplayNode();
+
 #ifndef __VTK_WRAP__
   lao::Pipeline& GetPipeline();
 #endif
@@ -84,7 +96,8 @@ private:
   void ObserveInputs(); // the active node's volume and volume property (references may change)
   bool SyncPipeline();  // scene -> pipeline; false (LastError set) when an input is unusable
   bool SyncVolume();
-  void WriteLight(); // pipeline light -> light volume node
+  void WriteLight();      // pipeline light -> light volume node
+  bool UpdateRendering(); // pipeline light -> render volume and its volume rendering nodes
   void Fail(const std::string& line);
 
   std::unique_ptr<lao::Pipeline> Pipeline;
@@ -93,6 +106,11 @@ private:
   vtkMRMLScalarVolumeNode* ObservedVolume = nullptr;
   vtkMRMLVolumePropertyNode* ObservedVolumeProperty = nullptr;
   vtkWeakPointer<vtkMRMLVectorVolumeNode> LightVolumeNode;
+  bool ShowInThreeDViews = false;
+  vtkWeakPointer<vtkMRMLVectorVolumeNode> RenderVolumeNode;
+  vtkWeakPointer<vtkMRMLVolumeRenderingDisplayNode> RenderDisplayNode;
+  vtkWeakPointer<vtkMRMLVolumePropertyNode> RenderPropertyNode;
+  vtkWeakPointer<vtkMRMLShaderPropertyNode> ShaderPropertyNode;
   vtkMTimeType VolumeMTime = 0; // image data and IJKToRAS of the volume the pipeline holds
   bool InputsChanged = true;
   int Done = 0, Total = 0;

@@ -34,9 +34,9 @@ glm::dvec3 toRAS(const glm::dvec3& lps) {
 }
 
 // Per sample (replaces VTK's //VTK::Shading::Impl; composite blend, premultiplied accumulation in
-// g_fragColor as VTK's own code). The texture is VTK_SHORT x 4, which VTK uploads normalised (SNORM16:
-// t = value / 32767): in_volume_scale/bias turn t.x into the TF tables' coordinate over the HU data range
-// (VTK's own mapping), and the light is t.yzw * u_laoLightUnit (setLight stores light * 32767 / unit).
+// g_fragColor as VTK's own code). The texture is VTK_SHORT x 4 (or x 2), which VTK uploads normalised
+// (SNORM16: t = value / 32767): in_volume_scale/bias turn t.x into the TF tables' coordinate over the HU data
+// range (VTK's own mapping), and the light is t.yzw (or t.y) * u_laoLightUnit (stored light * 32767 / unit).
 const char* kShadingImpl = R"(
     if (!g_skip)
     {
@@ -48,7 +48,7 @@ const char* kShadingImpl = R"(
         vec3 laoAlbedo = texture2D(in_colorTransferFunc_0[0], vec2(laoS, 0.0)).rgb;
         vec3 laoEmission = vec3(0.0); // a uniform branch: presets without emission skip the fetch
         if (u_laoEmission > 0.0) laoEmission = texture2D(in_colorTransferFunc_0[1], vec2(laoS, 0.0)).rgb;
-        vec3 laoLight = mix(vec3(1.0), (u_laoExposure * u_laoLightUnit) * laoRaw.yzw, u_laoUseLight);
+        vec3 laoLight = mix(vec3(1.0), u_laoExposure * LAO_LIGHT, u_laoUseLight);
         vec3 laoRGB = laoAlbedo * laoLight + laoEmission;
         g_srcColor = vec4(laoRGB * laoAlpha, laoAlpha);
         g_fragColor += (1.0 - g_fragColor.a) * g_srcColor;
@@ -56,19 +56,21 @@ const char* kShadingImpl = R"(
     }
 )";
 
-// A colour function over HU as one over u = (HU - lo) / (hi - lo) in [0, 1], with nodes at exactly 0 and 1:
-// the mapper builds colour tables over the function's own range (ColorRangeType NATIVE) and the shader
-// indexes them with u, so the table does not depend on the other components' data ranges.
+// A colour function over HU [lo, hi] as one over x = x0 + (HU - lo) / (hi - lo) * (x1 - x0), with nodes at
+// exactly x0 and x1. LAOVolume uses [0, 1]: the mapper builds colour tables over the function's own range
+// (ColorRangeType NATIVE) and the shader indexes them with u, so the table does not depend on the other
+// components' data ranges. 3D Slicer's mapper builds them over each component's data range instead
+// (ColorRangeType SCALAR): there [x0, x1] is that component's range.
 template <typename Eval>
-void normalisedColor(const std::vector<double>& nodes, double lo, double hi, const Eval& eval,
-                     vtkColorTransferFunction* out) {
+void remappedColor(const std::vector<double>& nodes, double lo, double hi, double x0, double x1,
+                   const Eval& eval, vtkColorTransferFunction* out) {
   out->RemoveAllPoints();
   out->SetColorSpaceToRGB();
   out->ClampingOn();
   const double width = std::max(hi - lo, 1e-6);
   auto add = [&](double hu) {
     const glm::dvec3 c = eval(hu);
-    out->AddRGBPoint((hu - lo) / width, c.r, c.g, c.b);
+    out->AddRGBPoint(x0 + (hu - lo) / width * (x1 - x0), c.r, c.g, c.b);
   };
   add(lo);
   for (double x : nodes)
@@ -101,12 +103,7 @@ LAOVolume::LAOVolume()
   volume_->SetMapper(mapper_);
   volume_->SetProperty(property_);
   vtkShaderProperty* sp = volume_->GetShaderProperty();
-  sp->AddFragmentShaderReplacement("//VTK::Shading::Impl", true, kShadingImpl, false);
-  vtkUniforms* u = sp->GetFragmentCustomUniforms();
-  u->SetUniformf("u_laoExposure", 2.0f);
-  u->SetUniformf("u_laoLightUnit", 1.0f);
-  u->SetUniformf("u_laoUseLight", 1.0f);
-  u->SetUniformf("u_laoEmission", 1.0f);
+  setUpLAOShading(sp, true);
 }
 
 LAOVolume::~LAOVolume() = default;
@@ -174,6 +171,30 @@ void writeLight(short* d, std::size_t n, const LightVolume* light, float fill, f
 }
 } // namespace
 
+void emissionToVTK(const LAOParameters& p, double lo, double hi, double x0, double x1,
+                   vtkColorTransferFunction* out) {
+  // c_E = gain * strength * colour (Eq. 8): a product of two piecewise-linear functions, so nodes at both
+  // functions' points and 8 between each pair keep it within the CPU table's per-HU interpolation.
+  std::vector<double> enodes;
+  if (p.emission.enabled) {
+    std::vector<double> xs;
+    for (const ColorPoint& c : p.emission.color.points) xs.push_back(c.x);
+    for (const ScalarPoint& s : p.emission.strength.points) xs.push_back(s.x);
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i)
+      for (int k = 0; k < 8; ++k) enodes.push_back(xs[i] + (xs[i + 1] - xs[i]) * k / 8.0);
+    if (!xs.empty()) enodes.push_back(xs.back());
+  }
+  remappedColor(
+      enodes, lo, hi, x0, x1,
+      [&](double hu) {
+        if (!p.emission.enabled) return glm::dvec3(0.0);
+        return p.emission.color.evaluate(hu) *
+               (p.emission.gain * std::max(0.0, p.emission.strength.evaluate(hu)));
+      },
+      out);
+}
+
 LightTexture packLight(const Volume& ct, const LightVolume& light) {
   requireGrid(light.geometry, ct.geometry);
   LightTexture t;
@@ -185,6 +206,58 @@ LightTexture packLight(const Volume& ct, const LightVolume& light) {
   for (std::size_t i = 0; i < n; ++i) d[4 * i] = ct.voxels[i];
   writeLight(d, n, &light, 1.0f, t.unit);
   return t;
+}
+
+LightTexture packGreyLight(const Volume& ct, const LightVolume& light) {
+  requireGrid(light.geometry, ct.geometry);
+  LightTexture t;
+  t.geometry = ct.geometry;
+  t.components = 2;
+  t.unit = lightUnit(&light, 1.0f);
+  const float scale = 32767.0f / t.unit;
+  const std::size_t n = ct.voxels.size();
+  t.data = std::make_shared<std::vector<short>>(2 * n);
+  short* d = t.data->data();
+  t.lightRange[0] = 32767;
+  t.lightRange[1] = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec3 l = glm::max(light.voxels[i], glm::vec3(0.0f));
+    const short g = static_cast<short>(std::lround((l.x + l.y + l.z) / 3.0f * scale));
+    d[2 * i] = ct.voxels[i];
+    d[2 * i + 1] = g;
+    t.lightRange[0] = std::min(t.lightRange[0], g);
+    t.lightRange[1] = std::max(t.lightRange[1], g);
+  }
+  return t;
+}
+
+std::string laoShadingImpl(bool rgbLight) {
+  std::string s = kShadingImpl;
+  const std::string token = "LAO_LIGHT";
+  // Grey: VTK's own mapping of component 1 to [0, 1] over its data range, then that range in light units.
+  s.replace(
+      s.find(token), token.size(),
+      rgbLight
+          ? "u_laoLightUnit * laoRaw.yzw"
+          : "vec3(mix(u_laoLightLo, u_laoLightHi, laoRaw.y * in_volume_scale[0].y + in_volume_bias[0].y))");
+  return s;
+}
+
+void setUpLAOShading(vtkShaderProperty* sp, bool rgbLight) {
+  sp->ClearAllFragmentShaderReplacements();
+  sp->AddFragmentShaderReplacement("//VTK::Shading::Impl", true, laoShadingImpl(rgbLight), false);
+  setLAOUniforms(sp, RenderSettings{}, LightTexture{}, true);
+}
+
+void setLAOUniforms(vtkShaderProperty* sp, const RenderSettings& rs, const LightTexture& light,
+                    bool emission) {
+  vtkUniforms* u = sp->GetFragmentCustomUniforms();
+  u->SetUniformf("u_laoExposure", static_cast<float>(rs.exposure));
+  u->SetUniformf("u_laoLightUnit", light.unit);
+  u->SetUniformf("u_laoLightLo", light.lightRange[0] * light.unit / 32767.0f);
+  u->SetUniformf("u_laoLightHi", light.lightRange[1] * light.unit / 32767.0f);
+  u->SetUniformf("u_laoUseLight", rs.shading == Shading::LAO ? 1.0f : 0.0f);
+  u->SetUniformf("u_laoEmission", rs.emission && emission ? 1.0f : 0.0f);
 }
 
 void LAOVolume::setLight(const LightVolume* light, float fill) {
@@ -213,8 +286,8 @@ void LAOVolume::setTransferFunctions(const VolumeProperty& vp, const LAOParamete
   std::vector<double> nodes;
   for (const ColorPoint& c : vp.color.points) nodes.push_back(c.x);
   vtkNew<vtkColorTransferFunction> color;
-  normalisedColor(
-      nodes, lo, hi, [&](double hu) { return vp.color.evaluate(hu); }, color);
+  remappedColor(
+      nodes, lo, hi, 0.0, 1.0, [&](double hu) { return vp.color.evaluate(hu); }, color);
   vtkNew<vtkPiecewiseFunction> opacity; // over HU (ScalarOpacityRangeType SCALAR: the HU data range)
   opacity->ClampingOn();
   for (const ScalarPoint& s : vp.scalarOpacity.points) opacity->AddPoint(s.x, std::clamp(s.y, 0.0, 1.0));
@@ -222,27 +295,8 @@ void LAOVolume::setTransferFunctions(const VolumeProperty& vp, const LAOParamete
   property_->SetScalarOpacity(0, opacity);
   property_->SetScalarOpacityUnitDistance(0, opacityUnitDistance(p, geometry_)); // Delta_0
 
-  // c_E = gain * strength * colour (Eq. 8): a product of two piecewise-linear functions, so nodes at both
-  // functions' points and 8 between each pair keep it within the CPU table's per-HU interpolation.
-  std::vector<double> enodes;
-  if (p.emission.enabled) {
-    std::vector<double> xs;
-    for (const ColorPoint& c : p.emission.color.points) xs.push_back(c.x);
-    for (const ScalarPoint& s : p.emission.strength.points) xs.push_back(s.x);
-    std::sort(xs.begin(), xs.end());
-    for (std::size_t i = 0; i + 1 < xs.size(); ++i)
-      for (int k = 0; k < 8; ++k) enodes.push_back(xs[i] + (xs[i + 1] - xs[i]) * k / 8.0);
-    if (!xs.empty()) enodes.push_back(xs.back());
-  }
   vtkNew<vtkColorTransferFunction> emission;
-  normalisedColor(
-      enodes, lo, hi,
-      [&](double hu) {
-        if (!p.emission.enabled) return glm::dvec3(0.0);
-        return p.emission.color.evaluate(hu) *
-               (p.emission.gain * std::max(0.0, p.emission.strength.evaluate(hu)));
-      },
-      emission);
+  emissionToVTK(p, lo, hi, 0.0, 1.0, emission);
   property_->SetColor(1, emission);
   emissionOn_ = p.emission.enabled;
   volume_->GetShaderProperty()->GetFragmentCustomUniforms()->SetUniformf(

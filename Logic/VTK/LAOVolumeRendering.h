@@ -25,14 +25,17 @@
 #include <vtkSmartPointer.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 class vtkCamera;
+class vtkColorTransferFunction;
 class vtkShortArray;
 class vtkGPUVolumeRayCastMapper;
 class vtkImageData;
 class vtkRenderWindow;
 class vtkRenderer;
+class vtkShaderProperty;
 class vtkVolume;
 class vtkVolumeProperty;
 
@@ -46,10 +49,30 @@ void applyCamera(const Camera& camera, vtkCamera* out);
 // the buffer to VTK: no conversion and no copy there.
 struct LightTexture {
   std::shared_ptr<std::vector<short>> data;
-  float unit = 1.0f; // the largest light value, at least 1
+  int components = 4; // 4: HU + RGB light (LAOVolume); 2: HU + grey light (packGreyLight)
+  float unit = 1.0f;  // the largest light value, at least 1
   Geometry geometry;
+  short lightRange[2] = {0, 32767}; // the stored light values' [min, max] (packGreyLight)
 };
 LightTexture packLight(const Volume& ct, const LightVolume& light); // the grids must match (lao::Error)
+// HU + the mean of the light's RGB: 3D Slicer's volume rendering draws a 4-component volume as RGBA but
+// keeps 2 components independent, so this is the layout its displayable manager can draw with LAO. The light
+// loses only the tint emission gives it (grey without emission anyway).
+LightTexture packGreyLight(const Volume& ct, const LightVolume& light);
+
+// The LAO per-sample shading (Eq. 2 with LAO as the ambient term, Eq. 8) as the GLSL that replaces VTK's
+// //VTK::Shading::Impl; rgbLight: the light is texture components 1..3, else component 1 (grey).
+std::string laoShadingImpl(bool rgbLight);
+// Installs it on a shader property (LAOVolume's, or a vtkMRMLShaderPropertyNode's in 3D Slicer) with the
+// default uniforms; setLAOUniforms sets exposure, the light's unit and range, shading (lao or none) and
+// emission.
+void setUpLAOShading(vtkShaderProperty* sp, bool rgbLight);
+void setLAOUniforms(vtkShaderProperty* sp, const RenderSettings& rs, const LightTexture& light,
+                    bool emission);
+// c_E (Eq. 8, black when emission is off) over HU [lo, hi] as a colour function over [x0, x1]: the colour
+// table of component 1, which the shading indexes with component 0's coordinate.
+void emissionToVTK(const LAOParameters& p, double lo, double hi, double x0, double x1,
+                   vtkColorTransferFunction* out);
 
 class LAOVolume {
 public:

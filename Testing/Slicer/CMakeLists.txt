@@ -4,11 +4,15 @@
 add_executable(LAOSlicerTests
   SlicerNodeTests.cxx
   SlicerLogicTests.cxx
+  SlicerRenderTests.cxx
   SlicerTestMain.cxx
 )
 target_include_directories(LAOSlicerTests PRIVATE
-  ${MRMLCore_INCLUDE_DIRS} ${MRMLLogic_INCLUDE_DIRS} ${vtkAddon_INCLUDE_DIRS} ${Slicer_Base_INCLUDE_DIRS}
+  ${MRMLCore_INCLUDE_DIRS} ${MRMLLogic_INCLUDE_DIRS} ${MRMLDisplayableManager_INCLUDE_DIRS} ${vtkAddon_INCLUDE_DIRS}
+  ${Slicer_Base_INCLUDE_DIRS}
   ${Slicer_ModuleMRML_INCLUDE_DIRS} ${Slicer_ModuleLogic_INCLUDE_DIRS}
   ${PROJECT_SOURCE_DIR}/MRML ${PROJECT_BINARY_DIR}/MRML ${PROJECT_SOURCE_DIR}/Logic ${PROJECT_BINARY_DIR}/Logic)
-target_link_libraries(LAOSlicerTests PRIVATE vtkSlicerLAOModuleLogic vtkSlicerLAOModuleMRML GTest::gtest)
+target_link_libraries(LAOSlicerTests PRIVATE vtkSlicerLAOModuleLogic vtkSlicerLAOModuleMRML
+  vtkSlicerVolumeRenderingModuleLogic vtkSlicerVolumeRenderingModuleMRMLDisplayableManager LAOIO GTest::gtest)
+target_compile_definitions(LAOSlicerTests PRIVATE LAO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 lao_add_x_tests(LAOSlicerTests "Slicer." slicer)

@@ -99,7 +99,9 @@ struct SlicerScene {
     p.setVolume(std::make_shared<lao::Volume>(ct));
     p.setVolumeProperty(boneTF());
     lao::LAOParameters lp = node->GetParameters();
-    lp.opacityUnitDistance = 0.8; // the volume property's unit distance
+    // The volume property's unit distance is in voxels (as Slicer's volume rendering draws it): times the
+    // mean spacing in mm.
+    lp.opacityUnitDistance = 0.8 * std::cbrt(0.8 * 0.9 * 2.0);
     p.setParameters(lp);
     p.computeAll();
     return p.light().light;
