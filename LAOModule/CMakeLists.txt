@@ -22,6 +22,10 @@ slicerMacroBuildLoadableModule(
     ${PROJECT_SOURCE_DIR}/MRML
     ${PROJECT_BINARY_DIR}/MRML
     ${PROJECT_SOURCE_DIR}/Logic/Core
+    ${PROJECT_SOURCE_DIR}/Logic/IO
+    ${PROJECT_SOURCE_DIR}/Logic/Pipeline
+    ${PROJECT_SOURCE_DIR}/Logic/VTK
+    ${PROJECT_SOURCE_DIR}/Widgets
   SRCS
     qSlicerLAOModule.cxx
     qSlicerLAOModule.h
@@ -35,5 +39,7 @@ slicerMacroBuildLoadableModule(
   TARGET_LIBRARIES
     vtkSlicerLAOModuleLogic
     vtkSlicerLAOModuleMRML
+    LAOWidgets
+    LAOIO
   WITH_GENERIC_TESTS
   )

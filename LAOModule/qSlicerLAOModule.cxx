@@ -12,9 +12,13 @@ qSlicerLAOModule::~qSlicerLAOModule() = default;
 
 //-----------------------------------------------------------------------------
 QString qSlicerLAOModule::helpText() const {
-  return tr("Local Ambient Occlusion (Hernell, Ljung and Ynnerman, IEEE TVCG 16(4), 2010) for direct volume "
-            "rendering. Select a scalar volume and a parameter node; the radius R and the offset a (both in "
-            "mm) bound the neighbourhood that occludes each voxel.");
+  return tr(
+      "Local Ambient Occlusion (Hernell, Ljung and Ynnerman, IEEE TVCG 16(4), 2010) for direct volume "
+      "rendering. Select a scalar volume and a parameters node, pick a preset, and check \"Show with LAO\": "
+      "the 3D views draw the volume with soft ambient shadows, computed progressively. The emission TF "
+      "makes chosen tissue glow and light its surroundings; the absorption TF sets how strongly tissue "
+      "occludes without changing how it is drawn. Markups planes referenced by the parameters node cut "
+      "the volume (cropped or context mode).");
 }
 
 //-----------------------------------------------------------------------------
@@ -35,8 +39,10 @@ QStringList qSlicerLAOModule::categories() const {
 
 //-----------------------------------------------------------------------------
 QStringList qSlicerLAOModule::dependencies() const {
-  // The main transfer function is VolumeRendering's vtkMRMLVolumePropertyNode.
-  return QStringList() << "VolumeRendering";
+  // The main transfer function is VolumeRendering's vtkMRMLVolumePropertyNode, LAO is drawn by its
+  // displayable manager, and clip planes are Markups plane nodes.
+  return QStringList() << "VolumeRendering"
+                       << "Markups";
 }
 
 //-----------------------------------------------------------------------------

@@ -1,7 +1,10 @@
 #ifndef __qSlicerLAOModuleWidget_h
 #define __qSlicerLAOModuleWidget_h
-// Module panel: input volume, parameter node, radius and offset. The parameter node is the only state;
-// the widget writes to it and redraws from it (on its ModifiedEvent).
+// Module panel: input volume and parameters node selectors, a preset selector, the Widgets/ TF editors and
+// LAO controls (lao::widgets::LAOPanel) bound to the parameters node and the main volume property node,
+// progress, and "show in 3D views". The nodes are the only state: panel edits go to them (one write per
+// committed edit), node changes redraw the panel. A timer steps the logic (progressive LAO, Eq. 9) on the
+// main thread while the light of the current state is incomplete.
 
 #include "qSlicerLAOModuleExport.h"
 
@@ -20,14 +23,19 @@ public:
   ~qSlicerLAOModuleWidget() override;
 
 public slots:
-  /// Accepts only vtkMRMLLAOParametersNode (or null).
+  /// Accepts only vtkMRMLLAOParametersNode (or null); makes it the logic's active node.
   void setParameterNode(vtkMRMLNode* node);
   void updateWidgetFromMRML();
+  void applyPreset(const QString& name);
+  void setShowInThreeDViews(bool show);
 
 protected slots:
   void onVolumeNodeChanged(vtkMRMLNode* node);
-  void onRadiusChanged(double radius);
-  void onOffsetChanged(double offset);
+  void onPanelParametersChanged();
+  void onPanelVolumePropertyChanged();
+  void onPanelLODChanged();
+  void onPanelEngineChanged();
+  void step(); // the timer: one logic Step(), progress and errors
 
 protected:
   QScopedPointer<qSlicerLAOModuleWidgetPrivate> d_ptr;

@@ -34,6 +34,7 @@
 
 // STD includes
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -188,14 +189,18 @@ bool vtkSlicerLAOLogic::SyncVolume() {
   if (!volume || !volume->GetImageData())
     throw lao::Error(volume ? lao::cat("volume node ", volume->GetID(), " has no image data")
                             : std::string("the LAO parameters node references no scalar volume"));
-  const vtkMTimeType mtime = std::max(volume->GetImageData()->GetMTime(), volume->GetMTime());
-  if (mtime == this->VolumeMTime) return false;
-  // Slicer keeps the geometry in IJKToRAS (the image has origin 0, spacing 1); the pipeline takes LPS.
+  // Data level only when the voxels or the geometry changed: the node's own Modified (a rename, a display
+  // change) is not a new volume. Slicer keeps the geometry in IJKToRAS (the image has origin 0, spacing 1).
   vtkNew<vtkMatrix4x4> ijkToRAS;
   volume->GetIJKToRASMatrix(ijkToRAS);
+  std::array<double, 16> geometry;
+  std::copy(&ijkToRAS->Element[0][0], &ijkToRAS->Element[0][0] + 16, geometry.begin());
+  const vtkMTimeType mtime = volume->GetImageData()->GetMTime();
+  if (mtime == this->VolumeMTime && geometry == this->VolumeIJKToRAS) return false;
   auto ct = std::make_shared<lao::Volume>(lao::vtk::fromImageData(volume->GetImageData(), ijkToRAS));
   this->Pipeline->setVolume(std::move(ct));
   this->VolumeMTime = mtime;
+  this->VolumeIJKToRAS = geometry;
   return true;
 }
 

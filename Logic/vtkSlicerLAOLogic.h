@@ -18,6 +18,7 @@
 #include <vtkWeakPointer.h>
 
 // STD includes
+#include <array>
 #include <memory>
 #include <string>
 
@@ -111,7 +112,8 @@ private:
   vtkWeakPointer<vtkMRMLVolumeRenderingDisplayNode> RenderDisplayNode;
   vtkWeakPointer<vtkMRMLVolumePropertyNode> RenderPropertyNode;
   vtkWeakPointer<vtkMRMLShaderPropertyNode> ShaderPropertyNode;
-  vtkMTimeType VolumeMTime = 0; // image data and IJKToRAS of the volume the pipeline holds
+  vtkMTimeType VolumeMTime = 0;            // image data of the volume the pipeline holds
+  std::array<double, 16> VolumeIJKToRAS{}; // and its geometry
   bool InputsChanged = true;
   int Done = 0, Total = 0;
   std::string LastError, EngineReason;

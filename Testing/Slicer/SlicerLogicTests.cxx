@@ -83,8 +83,8 @@ struct SlicerScene {
     vtkNew<vtkPiecewiseFunction> opacity;
     lao::vtk::toVTK(boneTF().color, color);
     lao::vtk::toVTK(boneTF().scalarOpacity, opacity);
-    property->GetVolumeProperty()->SetColor(color);
-    property->GetVolumeProperty()->SetScalarOpacity(opacity);
+    property->SetColor(color); // through the node, which then observes it
+    property->SetScalarOpacity(opacity);
     property->GetVolumeProperty()->SetScalarOpacityUnitDistance(0.8);
     node = logic->CreateParametersNode(volume);
     node->SetAndObserveVolumePropertyNodeID(property->GetID());
@@ -191,4 +191,35 @@ TEST_F(SlicerTest, SceneCloseLeavesNoObservers) {
   EXPECT_FALSE(node->HasObserver(vtkCommand::ModifiedEvent));
   EXPECT_FALSE(property->HasObserver(vtkCommand::ModifiedEvent));
   EXPECT_EQ(volume->GetReferenceCount(), 1) << "nothing but this test holds the volume";
+}
+
+// Each node change costs what its invalidation level says (docs/ARCHITECTURE.md), counted by the pipeline.
+TEST_F(SlicerTest, NodeChangesRestartOnlyWhatTheyInvalidate) {
+  SlicerScene s;
+  s.node->SetMultiresolution("auto");
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  auto counters = [&] { return s.logic->GetPipeline().counters(); };
+  const lao::PipelineCounters c0 = counters();
+
+  s.volume->SetName("renamed"); // a node change that touches no input of LAO
+  ASSERT_TRUE(s.logic->Compute());
+  EXPECT_EQ(counters().volumes, c0.volumes);
+  EXPECT_EQ(counters().laoRestarts, c0.laoRestarts);
+
+  s.node->SetRadius(7.0); // LAO parameter: LAO restart only
+  ASSERT_TRUE(s.logic->Compute());
+  EXPECT_EQ(counters().laoRestarts, c0.laoRestarts + 1);
+  EXPECT_EQ(counters().lodSelections, c0.lodSelections);
+  EXPECT_EQ(counters().volumes, c0.volumes);
+
+  s.property->GetVolumeProperty()->GetScalarOpacity()->AddPoint(600, 0.8); // main TF: LOD + LAO
+  ASSERT_TRUE(s.logic->Compute());
+  EXPECT_EQ(counters().lodSelections, c0.lodSelections + 1);
+  EXPECT_EQ(counters().laoRestarts, c0.laoRestarts + 2);
+  EXPECT_EQ(counters().volumes, c0.volumes);
+
+  s.volume->GetImageData()->Modified(); // data: everything
+  ASSERT_TRUE(s.logic->Compute());
+  EXPECT_EQ(counters().volumes, c0.volumes + 1);
+  EXPECT_EQ(counters().laoRestarts, c0.laoRestarts + 3);
 }

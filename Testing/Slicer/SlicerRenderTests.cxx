@@ -114,8 +114,8 @@ struct SlicerView {
     vtkNew<vtkPiecewiseFunction> opacity;
     lao::vtk::toVTK(tf.color, color);
     lao::vtk::toVTK(tf.scalarOpacity, opacity);
-    property->GetVolumeProperty()->SetColor(color);
-    property->GetVolumeProperty()->SetScalarOpacity(opacity);
+    property->SetColor(color); // through the node, which then observes it
+    property->SetScalarOpacity(opacity);
     property->GetVolumeProperty()->SetScalarOpacityUnitDistance(1.0); // one voxel: Slicer's default
     vtkMRMLLAOParametersNode* node = logic->CreateParametersNode(volume);
     node->SetParameters(lao);
