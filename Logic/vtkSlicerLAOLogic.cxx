@@ -345,7 +345,21 @@ bool vtkSlicerLAOLogic::UpdateRendering() {
   try {
     const std::string base = this->ObservedVolume->GetName() ? this->ObservedVolume->GetName() : "volume";
     // The data: HU and the light (grey), 2 x int16 on the input's grid.
-    const lao::vtk::LightTexture t = lao::vtk::packGreyLight(*ct, *s.light);
+    lao::vtk::LightTexture t = lao::vtk::packGreyLight(*ct, *s.light);
+    // The clip planes cut what is drawn in both clip modes (context mode differs in the light only): removed
+    // voxels get the lowest HU and no light, as Slicer's own clipping masks voxels.
+    lao::LAOParameters cut = this->Pipeline->parameters();
+    cut.clipMode = lao::ClipMode::Cropped;
+    const std::vector<glm::vec4> planes = lao::laoClipPlanesInIndexSpace(cut, ct->geometry);
+    if (!planes.empty()) {
+      const short air = static_cast<short>(lao::scalarRange(*ct).lo);
+      const glm::ivec3 d = ct->geometry.dims;
+      short* v = t.data->data();
+      for (int k = 0, i = 0; k < d.z; ++k)
+        for (int j = 0; j < d.y; ++j)
+          for (int x = 0; x < d.x; ++x, ++i)
+            if (lao::removedByClip(planes, glm::vec3(x, j, k))) v[2 * i] = air, v[2 * i + 1] = 0;
+    }
     vtkNew<vtkShortArray> scalars;
     scalars->SetNumberOfComponents(2);
     scalars->SetNumberOfTuples(static_cast<vtkIdType>(ct->voxels.size()));

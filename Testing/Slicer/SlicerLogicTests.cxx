@@ -8,9 +8,11 @@
 #include "Pipeline.h"
 #include "VTKAdapters.h"
 
+#include <vtkMRMLGPURayCastVolumeRenderingDisplayNode.h>
 #include <vtkMRMLMarkupsPlaneNode.h>
 #include <vtkMRMLScalarVolumeNode.h>
 #include <vtkMRMLScene.h>
+#include <vtkMRMLShaderPropertyNode.h>
 #include <vtkMRMLVectorVolumeNode.h>
 #include <vtkMRMLVolumePropertyNode.h>
 
@@ -69,6 +71,8 @@ struct SlicerScene {
   SlicerScene() {
     scene->RegisterNodeClass(vtkNew<vtkMRMLVolumePropertyNode>().GetPointer());
     scene->RegisterNodeClass(vtkNew<vtkMRMLMarkupsPlaneNode>().GetPointer());
+    scene->RegisterNodeClass(vtkNew<vtkMRMLGPURayCastVolumeRenderingDisplayNode>().GetPointer());
+    scene->RegisterNodeClass(vtkNew<vtkMRMLShaderPropertyNode>().GetPointer());
     logic->SetMRMLScene(scene); // registers the parameters node class
     volume = vtkMRMLScalarVolumeNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLScalarVolumeNode", "CT"));
     vtkSmartPointer<vtkImageData> image = lao::vtk::toImageData(ct);
@@ -164,6 +168,27 @@ TEST_F(SlicerTest, MovingAClipPlaneRestartsLAOOnce) {
   // Nothing changed: no restart.
   ASSERT_TRUE(s.logic->Compute());
   EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts + 1);
+
+  // What Slicer's 3D view draws is cut too: below the plane (normal +S) the render volume holds air.
+  ASSERT_TRUE(s.logic->SetShowInThreeDViews(true)) << s.logic->GetLastError();
+  vtkImageData* drawn = s.logic->GetRenderVolumeNode()->GetImageData();
+  const lao::Geometry& g = s.ct.geometry;
+  int kept = 0, removed = 0;
+  const int i = g.dims.x / 2, j = g.dims.y / 2;
+  for (int k = 0; k < g.dims.z; ++k) {
+    const double z = g.indexToPhysical(glm::dvec3(i, j, k)).z;
+    const double hu = drawn->GetScalarComponentAsDouble(i, j, k, 0);
+    if (z < c.z + 1.0) {
+      ++removed;
+      EXPECT_EQ(hu, -1000) << k;
+      EXPECT_EQ(drawn->GetScalarComponentAsDouble(i, j, k, 1), 0) << k;
+    } else if (z > c.z + 2.0) {
+      ++kept;
+      EXPECT_EQ(hu, s.ct.at(i, j, k)) << k;
+    }
+  }
+  EXPECT_GT(removed, 2);
+  EXPECT_GT(kept, 2);
 }
 
 TEST_F(SlicerTest, AMissingInputIsOneErrorLine) {
