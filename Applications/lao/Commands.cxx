@@ -64,6 +64,7 @@ void refuseOverwritingInput(const std::string& input, const std::string& output)
                     "': choose another folder"));
   if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
     throw Error(cat("output folder '", out.parent_path().string(), "' does not exist"));
+  checkWritable(output);
 }
 
 std::string lodSummary(const LODSelection& sel) {

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -61,7 +62,9 @@ int main(int argc, char** argv) {
     return fail("error: " + lao::cli::parseErrorLine(e), 1);
   } catch (const lao::EnvironmentError& e) { // the machine lacks something: exit 2
     return fail(std::string("error: ") + e.what(), 2);
-  } catch (const lao::Error& e) { // bad input: exit 1
+  } catch (const lao::Error& e) { // bad input: exit 1; the library's own report with --verbose only
+    if (!e.detail().empty() && std::find(argv, argv + argc, std::string("--verbose")) != argv + argc)
+      std::cerr << e.detail() << "\n";
     return fail(std::string("error: ") + e.what(), 1);
   } catch (const std::exception& e) {
     return fail(std::string("internal error: ") + e.what(), 3);

@@ -3,12 +3,19 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace lao {
 
 class Error : public std::runtime_error {
 public:
-  explicit Error(const std::string& what) : std::runtime_error(what) {}
+  // what: the one line a user sees; detail: a library's own report (ITK, Teem, GDCM), for --verbose only.
+  explicit Error(const std::string& what, std::string detail = {})
+      : std::runtime_error(what), detail_(std::move(detail)) {}
+  const std::string& detail() const { return detail_; }
+
+private:
+  std::string detail_;
 };
 
 // The machine, not the input, is missing something (no X server, no GL when it was forced): the CLI exits

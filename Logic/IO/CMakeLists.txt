@@ -11,6 +11,7 @@ add_library(LAOIO STATIC
   DicomResample.cxx      # irregular stacks onto a regular grid
   VolumeIO.cxx           # ITK files, light volumes, PNG, atomic writes
   Presets.cxx            # LAO JSON presets/parameters, Slicer presets.xml and .vp
+  LibraryMessages.cxx    # ITK/Teem/GDCM reports as one line (the whole text for --verbose)
 )
 target_include_directories(LAOIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(LAOIO PUBLIC LAOCore PRIVATE ${ITK_LIBRARIES} nlohmann_json::nlohmann_json pugixml::pugixml)

@@ -50,7 +50,7 @@ std::string findUnreadable(const std::vector<std::string>& files) {
     try {
       reader->Update();
     } catch (const itk::ExceptionObject& e) {
-      return cat("'", f, "': ", e.GetDescription());
+      return cat("'", f, "': ", detail::libraryCause(e.GetDescription()));
     }
   }
   return {};
@@ -94,8 +94,9 @@ FloatVolume::Pointer readStack(const detail::SeriesScan& s) {
     reader->Update();
   } catch (const itk::ExceptionObject& e) {
     const std::string bad = findUnreadable(s.info.files);
-    throw Error(cat("reading DICOM series ", s.info.uid, " in '", s.folder,
-                    "' failed: ", bad.empty() ? std::string(e.GetDescription()) : "cannot read " + bad));
+    throw Error(cat("reading DICOM series ", s.info.uid, " in '", s.folder, "' failed: ",
+                    bad.empty() ? detail::libraryCause(e.GetDescription()) : "cannot read " + bad),
+                e.GetDescription());
   }
   FloatVolume::Pointer image = reader->GetOutput();
   const auto size = image->GetLargestPossibleRegion().GetSize();
@@ -109,6 +110,7 @@ FloatVolume::Pointer readStack(const detail::SeriesScan& s) {
 } // namespace
 
 LoadedVolume readDicomSeries(const std::string& folder, const ReadOptions& options) {
+  const detail::QuietLibraries quiet; // GDCM's own traces; the errors below say what is wrong
   const std::vector<detail::SeriesScan> scans = detail::scanDicomFolder(folder);
   const detail::SeriesScan& s = chooseSeries(scans, options.seriesUid, folder);
 

@@ -20,7 +20,7 @@ namespace {
 
 const gdcm::Tag kSeriesUid(0x0020, 0x000e), kModality(0x0008, 0x0060), kDescription(0x0008, 0x103e),
     kIpp(0x0020, 0x0032), kIop(0x0020, 0x0037), kPixelSpacing(0x0028, 0x0030), kRows(0x0028, 0x0010),
-    kColumns(0x0028, 0x0011);
+    kColumns(0x0028, 0x0011), kSamplesPerPixel(0x0028, 0x0002), kPhotometric(0x0028, 0x0004);
 
 // Parses a backslash-separated DICOM DS/IS value; returns how many numbers were read.
 int parseNumbers(const char* text, double* out, int maxCount) {
@@ -62,6 +62,8 @@ SliceHeader readHeader(const gdcm::Scanner& s, const std::string& file) {
   }
   if (parseNumbers(s.GetValue(file.c_str(), kRows), v, 1) == 1) h.rows = static_cast<int>(v[0]);
   if (parseNumbers(s.GetValue(file.c_str(), kColumns), v, 1) == 1) h.columns = static_cast<int>(v[0]);
+  if (parseNumbers(s.GetValue(file.c_str(), kSamplesPerPixel), v, 1) == 1) h.samples = static_cast<int>(v[0]);
+  if (const char* p = s.GetValue(file.c_str(), kPhotometric)) h.photometric = trim(p);
   return h;
 }
 
@@ -118,6 +120,7 @@ struct QuietITK {
 } // namespace
 
 std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
+  const QuietLibraries gdcmQuiet; // GDCM prints its own multi-line errors (a duplicated slice position)
   std::error_code ec;
   if (!fs::exists(folder, ec)) throw Error(cat("DICOM folder '", folder, "' does not exist"));
   if (!fs::is_directory(folder, ec)) throw Error(cat("'", folder, "' is not a folder"));
@@ -143,7 +146,7 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
     names->SetDirectory(folder);
     for (const std::string& uid : names->GetSeriesUIDs()) groups.push_back(names->GetFileNames(uid));
   } catch (const itk::ExceptionObject& e) {
-    throw Error(cat("scanning DICOM folder '", folder, "' failed: ", e.GetDescription()));
+    throw detail::readError(cat("scanning DICOM folder '", folder, "' failed"), e.GetDescription());
   }
   groups.erase(std::remove_if(groups.begin(), groups.end(), [](const auto& g) { return g.empty(); }),
                groups.end());
@@ -151,7 +154,8 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
     throw Error(cat("no DICOM files among the ", allFiles.size(), " files in folder '", folder, "'"));
 
   gdcm::Scanner scanner;
-  for (const gdcm::Tag& t : {kSeriesUid, kModality, kDescription, kIpp, kIop, kPixelSpacing, kRows, kColumns})
+  for (const gdcm::Tag& t : {kSeriesUid, kModality, kDescription, kIpp, kIop, kPixelSpacing, kRows, kColumns,
+                             kSamplesPerPixel, kPhotometric})
     scanner.AddTag(t);
   std::vector<std::string> claimed;
   for (const auto& g : groups) claimed.insert(claimed.end(), g.begin(), g.end());
@@ -205,6 +209,10 @@ SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample) {
   const auto& sl = series.slices;
   const std::string what = cat("DICOM series ", series.info.uid, " in '", series.folder, "'");
   for (const SliceHeader& h : sl) {
+    if (h.samples != 1) // colour (RGB, YBR) pixels: a photo or a screenshot, not CT values
+      throw Error(cat(what, ": '", h.file, "' has ", h.samples, " samples per pixel (",
+                      h.photometric.empty() ? std::string("colour") : h.photometric,
+                      "): expected 1, a grey CT slice"));
     if (!h.hasIpp) throw Error(cat(what, ": '", h.file, "' has no ImagePositionPatient (0020,0032)"));
     if (!h.hasIop) throw Error(cat(what, ": '", h.file, "' has no ImageOrientationPatient (0020,0037)"));
     if (!h.hasPixelSpacing) throw Error(cat(what, ": '", h.file, "' has no PixelSpacing (0028,0030)"));

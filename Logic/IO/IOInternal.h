@@ -6,10 +6,31 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <vector>
 
+namespace lao {
+class Error;
+}
+
 namespace lao::detail {
+
+// A library's report (ITK's exception text with Teem's chain of "[nrrd]" lines, GDCM's traces) as one
+// line in words: "axis 2 has size 0, expected at least 1 voxel", "data ends after 3390 of 8192 bytes".
+std::string libraryCause(const std::string& libraryText);
+// Error("<what>: <cause>") carrying the whole report as its detail (printed with --verbose only).
+Error readError(const std::string& what, const std::string& libraryText);
+
+// While it lives, GDCM's error and warning traces (which it prints to std::cerr itself, e.g. "position is
+// not unique" for a duplicated slice) go to `captured` instead; the project reports its own line.
+struct QuietLibraries {
+  QuietLibraries();
+  ~QuietLibraries();
+  QuietLibraries(const QuietLibraries&) = delete;
+  QuietLibraries& operator=(const QuietLibraries&) = delete;
+  std::ostringstream captured;
+};
 
 // Header fields of one DICOM file that decide where its pixels lie.
 struct SliceHeader {
@@ -18,6 +39,8 @@ struct SliceHeader {
   glm::dvec3 row{1, 0, 0}, col{0, 1, 0}; // ImageOrientationPatient (0020,0037) [0..2], [3..5]
   glm::dvec2 pixelSpacing{1.0};          // (0028,0030) as stored: [0] between rows, [1] between columns
   int rows = 0, columns = 0;
+  int samples = 1;         // SamplesPerPixel (0028,0002): 1 for CT, 3 for RGB
+  std::string photometric; // PhotometricInterpretation (0028,0004)
   bool hasIpp = false, hasIop = false, hasPixelSpacing = false;
   double position = 0.0; // dot(ipp, normal), the sort key
 };

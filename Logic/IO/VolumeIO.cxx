@@ -89,6 +89,20 @@ std::string tempPathFor(const std::string& path) {
   return (p.parent_path() / cat(".", stem, ".tmp-", ::getpid(), ext)).string();
 }
 
+} // namespace
+
+void checkWritable(const std::string& path) {
+  const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  const std::string tmp = tempPathFor(path);
+  std::FILE* probe = std::fopen(tmp.c_str(), "wb");
+  if (!probe)
+    throw Error(cat("cannot write '", path, "': cannot create a file in folder '", dir.string(), "' (",
+                    std::strerror(errno), ")"));
+  std::fclose(probe);
+  std::remove(tmp.c_str());
+}
+
+namespace {
 // Writes through a temporary in the target folder (same extension, so ITK picks the same IO), then renames
 // it onto path: readers never see a partial file and a failure leaves nothing behind.
 template <typename WriteFn> void atomicWrite(const std::string& path, WriteFn&& write) {
@@ -97,12 +111,13 @@ template <typename WriteFn> void atomicWrite(const std::string& path, WriteFn&& 
   if (!fs::is_directory(dir, ec))
     throw Error(cat("cannot write '", path, "': folder '", dir.string(), "' does not exist"));
   if (fs::is_directory(path, ec)) throw Error(cat("cannot write '", path, "': it is a folder"));
+  checkWritable(path);
   const std::string tmp = tempPathFor(path);
   try {
     write(tmp);
   } catch (const itk::ExceptionObject& e) {
     std::remove(tmp.c_str());
-    throw Error(cat("writing '", path, "' failed: ", e.GetDescription()));
+    throw detail::readError(cat("writing '", path, "' failed"), e.GetDescription());
   } catch (const std::exception& e) {
     std::remove(tmp.c_str());
     throw Error(cat("writing '", path, "' failed: ", e.what()));
@@ -153,13 +168,13 @@ itk::ImageIOBase::Pointer openImage(const std::string& path, unsigned components
   try {
     io->ReadImageInformation();
   } catch (const itk::ExceptionObject& e) {
-    throw Error(cat("cannot read '", path, "': ", e.GetDescription()));
+    throw detail::readError(cat("cannot read '", path, "'"), e.GetDescription());
   }
   if (io->GetNumberOfComponents() != components)
     throw Error(cat("'", path, "' has ", io->GetNumberOfComponents(), " components per voxel, expected ",
                     components));
   if (io->GetNumberOfDimensions() < 2 || io->GetNumberOfDimensions() > 3)
-    throw Error(cat("'", path, "' has ", io->GetNumberOfDimensions(), " dimensions, expected 2 or 3"));
+    throw Error(cat("'", path, "' has ", io->GetNumberOfDimensions(), " dimensions, expected 3"));
   return io;
 }
 
@@ -170,7 +185,7 @@ template <typename ImageT> typename ImageT::Pointer readImage(const std::string&
   try {
     reader->Update();
   } catch (const itk::ExceptionObject& e) {
-    throw Error(cat("cannot read '", path, "': ", e.GetDescription()));
+    throw detail::readError(cat("cannot read '", path, "'"), e.GetDescription());
   }
   return reader->GetOutput();
 }
@@ -229,6 +244,10 @@ LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options)
   itk::ImageIOBase::Pointer io = openImage(path, 1);
   glm::ivec3 dims(1);
   for (unsigned a = 0; a < io->GetNumberOfDimensions(); ++a) dims[a] = static_cast<int>(io->GetDimensions(a));
+  // Occlusion needs a neighbourhood in 3D: a single image has none.
+  if (io->GetNumberOfDimensions() == 2)
+    throw Error(cat("'", path, "' is a 2D image (", dims.x, " x ", dims.y,
+                    " pixels): expected a 3D volume (a CT series or a 3D file)"));
   detail::checkBudget(dims, options.maxBytes, cat("'", path, "'"));
   FloatVolume::Pointer image = readImage<FloatVolume>(path, io);
   LoadedVolume out;
@@ -254,7 +273,7 @@ LoadedVolume readVolume(const std::string& pathOrFolder, const ReadOptions& opti
       try {
         gdcm->ReadImageInformation();
       } catch (const itk::ExceptionObject& e) {
-        throw Error(cat("cannot read DICOM file '", pathOrFolder, "': ", e.GetDescription()));
+        throw detail::readError(cat("cannot read DICOM file '", pathOrFolder, "'"), e.GetDescription());
       }
       std::string uid;
       gdcm->GetValueFromTag("0020|000e", uid);
@@ -333,7 +352,7 @@ RGBImage readPng(const std::string& path) {
   try {
     reader->Update();
   } catch (const itk::ExceptionObject& e) {
-    throw Error(cat("cannot read '", path, "': ", e.GetDescription()));
+    throw detail::readError(cat("cannot read '", path, "'"), e.GetDescription());
   }
   const auto size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
   RGBImage out(static_cast<int>(size[0]), static_cast<int>(size[1]));

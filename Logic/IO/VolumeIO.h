@@ -41,6 +41,9 @@ void writeVolume(const Volume& volume, const std::string& path); // .nrrd, .mha,
 void writeLightVolume(const LightVolume& light, const std::string& path);
 LightVolume readLightVolume(const std::string& path);
 void writePng(const RGBImage& image, const std::string& path); // through ITK PNGImageIO
-RGBImage readPng(const std::string& path);                     // grey / RGBA PNGs become RGB
+// Throws lao::Error (one line: the folder and why) unless a file can be created beside `path`: outputs are
+// checked before any work, so a long compute does not end in "cannot write".
+void checkWritable(const std::string& path);
+RGBImage readPng(const std::string& path); // grey / RGBA PNGs become RGB
 
 } // namespace lao

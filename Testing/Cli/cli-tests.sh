@@ -133,6 +133,35 @@ check1 params-offset 1 "LAOParameters offset \\(mm\\) = 20, expected \\[0, 9\\.9
 check compute-clip-repeat 0 "wrote" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-c.nrrd" --rays octahedron-vertices:0 --radius 6 \
   --clip left:0.2 --clip 0,0,0,0,0,1 --clip-mode context --threads 2
 rm -f "$tmp/params.json" "$tmp/light-c.nrrd"
+# Broken inputs: exactly one line naming the file and the cause in words (ITK's and Teem's reports with
+# --verbose only), exit 1, nothing written.
+nrrd() { printf 'NRRD0004\ntype: short\ndimension: %s\nsizes: %s\nencoding: raw\nendian: little\n%s\n' "$2" "$3" "$4" >"$tmp/$1"; }
+nrrd zero.nrrd 3 "4 4 0" ""
+check1 nrrd-zero-axis 1 "^lao: error: cannot read '.*zero\.nrrd': axis 2 has size 0" -- "$lao" compute "$tmp/zero.nrrd" -o "$tmp/x.nrrd"
+nrrd trunc.nrrd 3 "16 16 16" "" && head -c 3391 /dev/zero >>"$tmp/trunc.nrrd"
+check1 nrrd-truncated 1 "^lao: error: cannot read '.*trunc\.nrrd': data ends after 3390 of 8192 bytes$" -- \
+  "$lao" compute "$tmp/trunc.nrrd" -o "$tmp/x.nrrd"
+nrrd missing.nhdr 3 "4 4 4" "data file: nothere.raw"
+check1 nhdr-missing-data 1 "^lao: error: cannot read '.*missing\.nhdr': its data file '.*nothere\.raw' cannot be opened" -- \
+  "$lao" compute "$tmp/missing.nhdr" -o "$tmp/x.nrrd"
+nrrd flat.nrrd 2 "8 8" "" && head -c 128 /dev/zero >>"$tmp/flat.nrrd"
+check1 nrrd-2d 1 "^lao: error: '.*flat\.nrrd' is a 2D image \(8 x 8 pixels\): expected a 3D volume" -- \
+  "$lao" compute "$tmp/flat.nrrd" -o "$tmp/x.nrrd"
+nrrd four.nrrd 4 "4 4 4 2" "" && head -c 256 /dev/zero >>"$tmp/four.nrrd"
+check1 nrrd-4d 1 "^lao: error: '.*four\.nrrd' has 4 dimensions, expected 3$" -- "$lao" compute "$tmp/four.nrrd" -o "$tmp/x.nrrd"
+check nrrd-verbose 1 "_nrrdSizeCheck: axis 2 size is zero" -- "$lao" compute "$tmp/zero.nrrd" -o "$tmp/x.nrrd" --verbose
+check1 unwritable-output 1 "^lao: error: cannot write '/proc/lao-x\.nrrd': cannot create a file in folder '/proc'" -- \
+  "$lao" compute "$tmp/ph.nrrd" -o /proc/lao-x.nrrd --rays octahedron-vertices:0 --progressive 1
+head_ct=$(dirname "$0")/../../../shared/data/ct/slicer_ctheadaxial_64
+if [ -d "$head_ct" ]; then # a duplicated slice: GDCM's own multi-line report stays quiet
+  mkdir "$tmp/dup" && cp "$head_ct"/*.dcm "$tmp/dup/" && cp "$tmp/dup/CTHead10.dcm" "$tmp/dup/CTHead10copy.dcm"
+  check1 dicom-duplicate-slice 1 "^lao: error: DICOM series .* 'CTHead10\.dcm' and 'CTHead10copy\.dcm' lie at the same position" -- \
+    "$lao" compute "$tmp/dup" -o "$tmp/x.nrrd"
+  rm -rf "$tmp/dup"
+else
+  echo "skip dicom-duplicate-slice: $head_ct is absent (the shared CT data)"
+fi
+rm -f "$tmp"/zero.nrrd "$tmp"/trunc.nrrd "$tmp"/missing.nhdr "$tmp"/flat.nrrd "$tmp"/four.nrrd
 check no-partial-output 0 "^$" -- sh -c "ls -A '$tmp' | grep -E '^x\\.|tmp-' || true"
 
 echo "$pass passed, $fail failed"

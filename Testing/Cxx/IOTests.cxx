@@ -1,8 +1,10 @@
 // LAOIO unit tests: synthetic DICOM series written with ITK GDCMImageIO, volume/light/PNG round trips.
 #include "DicomSeriesReader.h"
+#include "TestHelpers.h"
 #include "VolumeIO.h"
 
 #include <gdcmReader.h>
+#include <gdcmTrace.h>
 #include <gdcmWriter.h>
 #include <gtest/gtest.h>
 #include <itkGDCMImageIO.h>
@@ -10,6 +12,7 @@
 #include <itkImageFileWriter.h>
 #include <itkMetaDataObject.h>
 #include <itkNrrdImageIO.h>
+#include <itkRGBPixel.h>
 
 #include <unistd.h>
 
@@ -19,6 +22,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <iostream>
 #include <random>
 #include <sstream>
 
@@ -177,16 +181,7 @@ Synth oblique() {
   return s;
 }
 
-// Runs f, expects lao::Error, returns its message.
-template <typename F> std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected lao::Error";
-  return {};
-}
+using test::errorOf; // TestHelpers.h
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
 
@@ -523,6 +518,71 @@ TEST(DicomSeries, CorruptSliceIsNamed) {
   const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
   EXPECT_CONTAINS(m, "'" + bad + "' is truncated");
   EXPECT_CONTAINS(m, "needs 8192 bytes");
+}
+
+// A slice copied under another name: one line naming both files and the position, GDCM's own report quiet.
+TEST(DicomSeries, DuplicatedSliceNamesBothFiles) {
+  TempDir dir;
+  Synth s;
+  writeSeries(s, dir.str());
+  fs::copy_file(dir / s.fileName(3), dir / "copy.dcm");
+  std::ostringstream gdcmText;
+  gdcm::Trace::SetErrorStream(gdcmText); // would GDCM still print? it goes here, not to the user
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  gdcm::Trace::SetErrorStream(std::cerr);
+  EXPECT_CONTAINS(m, "'copy.dcm'");
+  EXPECT_CONTAINS(m, s.fileName(3));
+  EXPECT_CONTAINS(m, "same position");
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
+// One slice of another size: refused, naming it and both sizes.
+TEST(DicomSeries, MixedImageSizesAreRefused) {
+  TempDir dir;
+  Synth s;
+  writeSeries(s, dir.str());
+  Synth wide = s;
+  wide.columns = 16;
+  writeSlice(wide, 2, dir / s.fileName(2)); // replaces slice 2
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, s.fileName(2));
+  EXPECT_CONTAINS(m, "16");
+  EXPECT_CONTAINS(m, "12");
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
+// Colour (RGB) pixels are not CT: refused in one line.
+TEST(DicomSeries, RGBSeriesIsRefused) {
+  TempDir dir;
+  Synth s;
+  using RGBSlice = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+  for (int k = 0; k < 3; ++k) {
+    auto image = RGBSlice::New();
+    RGBSlice::SizeType size;
+    size[0] = s.columns;
+    size[1] = s.rows;
+    image->SetRegions(size);
+    image->Allocate();
+    image->FillBuffer(itk::RGBPixel<unsigned char>(static_cast<unsigned char>(40 * k)));
+    auto io = itk::GDCMImageIO::New();
+    io->KeepOriginalUIDOn();
+    itk::MetaDataDictionary& d = io->GetMetaDataDictionary();
+    itk::EncapsulateMetaData<std::string>(d, "0008|0060", "OT");
+    itk::EncapsulateMetaData<std::string>(d, "0020|000e", s.uid);
+    itk::EncapsulateMetaData<std::string>(d, "0020|0032", ds(s.ipp(k)));
+    itk::EncapsulateMetaData<std::string>(d, "0020|0037", ds(s.row) + "\\" + ds(s.col));
+    image->SetMetaDataDictionary(d);
+    auto writer = itk::ImageFileWriter<RGBSlice>::New();
+    writer->SetImageIO(io);
+    writer->SetInput(image);
+    writer->SetFileName(dir / cat("rgb", k, ".dcm"));
+    writer->Update();
+  }
+  const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
+  EXPECT_CONTAINS(m, "3 samples per pixel (RGB)");
+  EXPECT_CONTAINS(m, "rgb");
+  EXPECT_CONTAINS(m, dir.str());
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
 }
 
 TEST(DicomSeries, ReadVolumeOnOneFileLoadsItsSeries) {
