@@ -6,6 +6,8 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 
 namespace lao::gl {
 
@@ -35,7 +37,20 @@ EGLDisplay deviceDisplay(std::string* why) {
 }
 } // namespace
 
+bool faultInjected(const char* name) {
+  const char* f = std::getenv("LAO_GL_FAULT");
+  return f && std::strcmp(f, name) == 0;
+}
+
+bool softwareGLAsGPU() {
+  const char* v = std::getenv("LAO_GL_AS_GPU");
+  return v && std::strcmp(v, "1") == 0;
+}
+
 std::unique_ptr<HeadlessContext> HeadlessContext::create() {
+  if (faultInjected("no-device"))
+    throw Error("no headless OpenGL: device platform: no EGL devices; surfaceless platform: no display "
+                "(LAO_GL_FAULT=no-device)");
   std::unique_ptr<HeadlessContext> c(new HeadlessContext);
   std::string whyDevice, whySurfaceless;
   EGLDisplay dpy = deviceDisplay(&whyDevice);
@@ -52,10 +67,11 @@ std::unique_ptr<HeadlessContext> HeadlessContext::create() {
   }
   c->display_ = dpy;
   if (!eglBindAPI(EGL_OPENGL_API)) throw Error(eglError("eglBindAPI(EGL_OPENGL_API)"));
+  const bool impossible = faultInjected("context"); // a version no driver offers: the real failure path
   const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
-                               4,
+                               impossible ? 9 : 4,
                                EGL_CONTEXT_MINOR_VERSION,
-                               3,
+                               impossible ? 9 : 3,
                                EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                EGL_NONE};
@@ -109,10 +125,10 @@ void checkCapabilities(int w, int h, int d) {
   if (epoxy_is_desktop_gl() == 0 || i.major * 10 + i.minor < 43)
     throw Error(cat("OpenGL ", i.version, " (", i.renderer,
                     "): LAO needs desktop OpenGL 4.3 or newer for compute shaders"));
-  const int need = std::max({w, h, d});
-  if (need > i.max3DTextureSize)
+  const int need = std::max({w, h, d}), largest = faultInjected("texture-size") ? 16 : i.max3DTextureSize;
+  if (need > largest)
     throw Error(cat("volume of ", w, "x", h, "x", d, " voxels exceeds the largest 3D texture of ", i.renderer,
-                    " (", i.max3DTextureSize, " per side)"));
+                    " (", largest, " per side)"));
 }
 
 } // namespace lao::gl

@@ -35,4 +35,14 @@ GLInfo currentInfo();
 // texture of the given size; the message names what is missing and what was found.
 void checkCapabilities(int width, int height, int depth);
 
+// The GL failure paths, forced for tests through the environment: LAO_GL_FAULT=<name> makes that step fail
+// for real where it can (context: an OpenGL 9.9 context is requested; shader: the compiler gets a line that
+// is not GLSL) and reports the failure it stands for otherwise (no-device: no EGL display; out-of-memory:
+// GL_OUT_OF_MEMORY after an upload; texture-size: a largest 3D texture of 16). Each failure is a lao::Error
+// the pipeline falls back from (engine auto) or passes on (engine gl).
+bool faultInjected(const char* name);
+// LAO_GL_AS_GPU=1: engine auto takes a software OpenGL (llvmpipe) like a GPU, so the tests reach the GL
+// fallbacks on machines without one.
+bool softwareGLAsGPU();
+
 } // namespace lao::gl

@@ -2,6 +2,7 @@
 
 #include "EmbeddedFiles.h"
 #include "Error.h"
+#include "GLContext.h"
 
 #include <cstdlib>
 #include <fstream>
@@ -57,7 +58,15 @@ std::string nameLog(const std::string& log, const std::vector<std::string>& file
   return out;
 }
 
-GLProgram compile(const std::string& text, const std::vector<std::string>& files) {
+// The compiler's log in one line for the user: its first message; the whole log is the error's detail.
+std::string firstLine(const std::string& log) {
+  const std::string line = log.substr(0, log.find('\n'));
+  return line.empty() ? std::string("no log") : line;
+}
+
+GLProgram compile(std::string text, const std::vector<std::string>& files) {
+  if (faultInjected("shader")) // the real compiler fails on it (LAO_GL_FAULT, GLContext.h)
+    text.insert(text.find('\n') + 1, "this line is not GLSL (LAO_GL_FAULT=shader);\n");
   const GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
   const char* src = text.c_str();
   glShaderSource(shader, 1, &src, nullptr);
@@ -69,7 +78,8 @@ GLProgram compile(const std::string& text, const std::vector<std::string>& files
   glGetShaderInfoLog(shader, length, nullptr, log.data());
   if (!ok) {
     glDeleteShader(shader);
-    throw Error(cat("compiling ", files.front(), " failed:\n", nameLog(log.c_str(), files)));
+    const std::string named = nameLog(log.c_str(), files);
+    throw Error(cat("compiling shader ", files.front(), " failed: ", firstLine(named)), named);
   }
   Program p(glCreateProgram());
   glAttachShader(p.id(), shader);
@@ -80,7 +90,8 @@ GLProgram compile(const std::string& text, const std::vector<std::string>& files
     glGetProgramiv(p.id(), GL_INFO_LOG_LENGTH, &length);
     std::string plog(static_cast<std::size_t>(std::max(length, 1)), '\0');
     glGetProgramInfoLog(p.id(), length, nullptr, plog.data());
-    throw Error(cat("linking ", files.front(), " failed:\n", nameLog(plog.c_str(), files)));
+    const std::string named = nameLog(plog.c_str(), files);
+    throw Error(cat("linking shader ", files.front(), " failed: ", firstLine(named)), named);
   }
   return GLProgram(std::move(p), files.front());
 }

@@ -49,6 +49,14 @@ Buffer uploadBuffer(const void* data, std::size_t bytes) {
   return b;
 }
 
+namespace {
+// glGetError after an upload; LAO_GL_FAULT=out-of-memory reports GL_OUT_OF_MEMORY (GLContext.h).
+GLenum uploadError() {
+  const GLenum e = glGetError();
+  return e == GL_NO_ERROR && faultInjected("out-of-memory") ? GL_OUT_OF_MEMORY : e;
+}
+} // namespace
+
 GLVolumeTexture::GLVolumeTexture(const Volume& ct) : geometry_(ct.geometry) {
   ct.geometry.validate("GL input volume");
   const glm::ivec3 d = ct.dims();
@@ -61,7 +69,7 @@ GLVolumeTexture::GLVolumeTexture(const Volume& ct) : geometry_(ct.geometry) {
   range_ = scalarRange(ct);
   texture_ = uploadTexture3D(GL_R16I, d, GL_RED_INTEGER, GL_SHORT, ct.voxels.data(),
                              ct.voxels.size() * sizeof(std::int16_t));
-  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+  if (const GLenum e = uploadError(); e != GL_NO_ERROR)
     throw Error(cat("GL upload of a ", d.x, "x", d.y, "x", d.z, " volume failed (GL error 0x", std::hex, e,
                     "): out of GPU memory?"));
 }
@@ -93,7 +101,7 @@ void GLPackedTextures::update(const PackedVolume& pv) {
   pv_ = &pv;
   atlasSize_ = as;
   range_ = scalarRange(pv.pyramid()); // the range LAOSetup and the packed renderers' tables cover
-  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+  if (const GLenum e = uploadError(); e != GL_NO_ERROR)
     throw Error(cat("GL upload of a ", as.x, "x", as.y, "x", as.z, " atlas failed (GL error 0x", std::hex, e,
                     "): out of GPU memory?"));
 }

@@ -276,12 +276,12 @@ void resolveEngine(Engine asked, const LODOptions& lod, Engine* resolved, std::s
   try {
     *context = gl::HeadlessContext::create();
   } catch (const Error& e) {
-    if (asked == Engine::GL) throw;
+    if (asked == Engine::GL) throw EnvironmentError(e.what()); // forced GL the machine lacks: exit 2
     *reason = cat("the CPU engine: GL unavailable (", e.what(), ")");
     return;
   }
   const gl::GLInfo info = (*context)->info(); // a copy: the context may be released below
-  if (asked == Engine::Auto && softwareRenderer(info.renderer)) {
+  if (asked == Engine::Auto && softwareRenderer(info.renderer) && !gl::softwareGLAsGPU()) {
     context->reset();
     *reason = cat("the CPU engine: OpenGL is software rendering (", info.renderer,
                   "), where the CPU engine is faster; engine gl forces GL");
@@ -351,7 +351,7 @@ void Pipeline::apply(unsigned* taken) {
       if (w.autoLOD() && !w.glPacked) w.glPacked = std::make_unique<gl::GLPackedTextures>(*w.packed);
       if (!w.autoLOD() && !w.glVolume) w.glVolume = std::make_unique<gl::GLVolumeTexture>(*s.ct);
     } catch (const Error& e) {
-      if (s.engine == Engine::GL) throw;
+      if (s.engine == Engine::GL) throw EnvironmentError(e.what());
       w.glPacked.reset();
       w.glVolume.reset();
       w.context.reset();
@@ -368,14 +368,28 @@ void Pipeline::ensurePass() {
   if (w.directionCount() > 0) return;
   const State& s = w.state;
   if (w.context) w.context->makeCurrent();
-  if (w.resolved == Engine::GL && w.autoLOD())
-    w.glPackedLAO = std::make_unique<gl::GLPackedLAOPass>(*w.glPacked, s.vp, s.lao);
-  else if (w.resolved == Engine::GL)
-    w.glFull = std::make_unique<gl::GLLAOPass>(*w.glVolume, s.vp, s.lao);
-  else if (w.autoLOD())
-    w.cpuPacked = std::make_unique<PackedLAO>(*w.packed, s.vp, s.lao, PackedLAOMethod::Fast, s.lod.light);
-  else
-    w.cpuFull = std::make_unique<LAOReference>(*s.ct, s.vp, s.lao);
+  if (w.resolved == Engine::GL) {
+    try { // the passes compile their shaders here: a driver that cannot is a GL failure like the others
+      if (w.autoLOD())
+        w.glPackedLAO = std::make_unique<gl::GLPackedLAOPass>(*w.glPacked, s.vp, s.lao);
+      else
+        w.glFull = std::make_unique<gl::GLLAOPass>(*w.glVolume, s.vp, s.lao);
+    } catch (const Error& e) {
+      if (s.engine == Engine::GL) throw EnvironmentError(e.what());
+      w.resetLAO();
+      w.glPacked.reset();
+      w.glVolume.reset();
+      w.context.reset();
+      w.resolved = Engine::CPU;
+      w.reason = cat("the CPU engine: GL failed to build its LAO pass (", e.what(), ")");
+    }
+  }
+  if (w.resolved == Engine::CPU) {
+    if (w.autoLOD())
+      w.cpuPacked = std::make_unique<PackedLAO>(*w.packed, s.vp, s.lao, PackedLAOMethod::Fast, s.lod.light);
+    else
+      w.cpuFull = std::make_unique<LAOReference>(*s.ct, s.vp, s.lao);
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   ++counters_.laoRestarts;
 }
@@ -471,6 +485,8 @@ RGBImage Pipeline::render(const Camera& camera, const RenderSettings& settings, 
 
 void Pipeline::prepare() {
   sync();
+  // On GL the pass is built (its shaders compiled) here, so a GL failure settles the engine now.
+  if (work_->resolved == Engine::GL) ensurePass();
 }
 
 int Pipeline::directionCount() {

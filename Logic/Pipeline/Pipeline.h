@@ -102,10 +102,13 @@ public:
 
   // ---- the worker thread ----
   // Applies pending changes, then runs directions for about `seconds` (at least one while any remain),
-  // stopping at maxDirections in all (0: the whole ray set). Throws lao::Error (no volume, forced GL
-  // missing).
+  // stopping at maxDirections in all (0: the whole ray set). Throws lao::Error (no volume) or
+  // lao::EnvironmentError (engine gl forced and the GL fails: no device, no context, a shader that does not
+  // compile, out of GPU memory, a volume above the largest 3D texture; engine auto falls back to the CPU).
   PipelineProgress step(double seconds, int maxDirections = 0);
-  void prepare(); // applies pending changes (engine, LOD selection), builds no LAO pass, traces nothing
+  // Applies pending changes (engine, LOD selection) and traces nothing; on GL it builds the LAO pass (its
+  // shaders), so engine() and engineReason() are final after it, GL fallbacks included.
+  void prepare();
   PipelineProgress computeAll(int maxDirections = 0) { return step(1e30, maxDirections); }
   LightSnapshot light(); // empty when the state changed since the light was computed
   // One frame of the project's own ray caster (CPU or GL, as the engine): LAO light as it stands.

@@ -1,2 +1,2 @@
 add_test(NAME CLI.EndToEnd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli-tests.sh $<TARGET_FILE:lao>)
-set_tests_properties(CLI.EndToEnd PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(CLI.EndToEnd PROPERTIES LABELS gl TIMEOUT 300) # it runs the GL engine too

@@ -162,6 +162,17 @@ else
   echo "skip dicom-duplicate-slice: $head_ct is absent (the shared CT data)"
 fi
 rm -f "$tmp"/zero.nrrd "$tmp"/trunc.nrrd "$tmp"/missing.nhdr "$tmp"/flat.nrrd "$tmp"/four.nrrd
+# GL failures, forced (LAO_GL_FAULT; LAO_GL_AS_GPU makes engine auto take llvmpipe like a GPU): auto falls
+# back to the CPU engine saying why in one line; gl fails with that line, exit 2 (the machine), nothing written.
+for fault in no-device:"no headless OpenGL" context:"eglCreateContext failed" shader:"compiling shader .* failed" \
+  out-of-memory:"out of GPU memory" texture-size:"exceeds the largest 3D texture"; do
+  name=${fault%%:*} why=${fault#*:}
+  check "gl-fault-$name-auto" 0 "^lao: the CPU engine: .*$why" -- env LAO_GL_FAULT="$name" LAO_GL_AS_GPU=1 \
+    "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-f.nrrd" --rays octahedron-vertices:0 --radius 6
+  check1 "gl-fault-$name-gl" 2 "^lao: error: .*$why" -- env LAO_GL_FAULT="$name" \
+    "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --rays octahedron-vertices:0 --radius 6 --backend gl
+done
+rm -f "$tmp/light-f.nrrd"
 check no-partial-output 0 "^$" -- sh -c "ls -A '$tmp' | grep -E '^x\\.|tmp-' || true"
 
 echo "$pass passed, $fail failed"

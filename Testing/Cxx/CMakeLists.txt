@@ -47,6 +47,12 @@ gtest_discover_tests(LAOGLTests TEST_PREFIX "GL." PROPERTIES LABELS gl DISCOVERY
 add_executable(LAOPipelineGLTests PipelineGLTests.cxx)
 target_link_libraries(LAOPipelineGLTests PRIVATE LAOPipeline GTest::gtest_main)
 gtest_discover_tests(LAOPipelineGLTests PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)
+# Without a GL context the GL suites skip, saying why, instead of failing (forced: no EGL device).
+foreach(suite LAOGLTests LAOPipelineGLTests)
+  add_test(NAME GL.${suite}SkipWithoutOpenGL COMMAND ${suite})
+  set_tests_properties(GL.${suite}SkipWithoutOpenGL PROPERTIES LABELS gl ENVIRONMENT LAO_GL_FAULT=no-device
+    PASS_REGULAR_EXPRESSION "no OpenGL here: no headless OpenGL" FAIL_REGULAR_EXPRESSION "FAILED|Failure")
+endforeach()
 
 # --- LAOVTK adapters (Logic/VTK): built only when VTK is found. No X server needed (data objects only).
 if(TARGET LAOVTK)

@@ -29,6 +29,21 @@ gl::HeadlessContext& context() {
   return *c;
 }
 
+// Why no OpenGL 4.3 context can be made here ("" when one can): then every GL test skips, saying why.
+std::string glMissing() {
+  static const std::string why = [] {
+    try {
+      context();
+      return std::string();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+  }();
+  return why;
+}
+#define REQUIRE_GL()                                                                                         \
+  if (const std::string why = glMissing(); !why.empty()) GTEST_SKIP() << "no OpenGL here: " << why
+
 Volume blobs(int n) {
   return test::makeVolume(test::cube(n), [n](const glm::dvec3& p) {
     const double s = n / 32.0;
@@ -72,6 +87,7 @@ LightVolume cpu(const Volume& v, const VolumeProperty& vp, const LAOParameters& 
 } // namespace
 
 TEST(GLContext, HeadlessCoreContextWithComputeShaders) {
+  REQUIRE_GL();
   const gl::GLInfo& i = context().info();
   std::printf("%s: %s, OpenGL %s\n", i.platform.c_str(), i.renderer.c_str(), i.version.c_str());
   EXPECT_GE(i.major * 10 + i.minor, 43);
@@ -88,6 +104,7 @@ TEST(GLContext, HeadlessCoreContextWithComputeShaders) {
 // Bound 1e-3: float arithmetic on both sides (the CPU row kernel accumulates in float too) and a different
 // summation order; both read the same int16 voxels and the same tables.
 TEST(GLLAOPass, MatchesCPUReference) {
+  REQUIRE_GL();
   context();
   const Volume v = blobs(32);
   VolumeProperty vp = test::stepOpacity(0.0, 800.0);
@@ -106,6 +123,7 @@ TEST(GLLAOPass, MatchesCPUReference) {
 }
 
 TEST(GLLAOPass, ClipPlanesMatchCPU) {
+  REQUIRE_GL();
   context();
   const Volume v = blobs(32);
   const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
@@ -121,6 +139,7 @@ TEST(GLLAOPass, ClipPlanesMatchCPU) {
 
 // After k directions the GL result is the CPU's Eq. 9 mean of the same k directions.
 TEST(GLLAOPass, ProgressiveMatchesCPUAfterEachStep) {
+  REQUIRE_GL();
   context();
   const Volume v = blobs(24);
   const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
@@ -137,6 +156,7 @@ TEST(GLLAOPass, ProgressiveMatchesCPUAfterEachStep) {
 }
 
 TEST(GLLAOPass, HeadCTMatchesCPUReference) {
+  REQUIRE_GL();
   const fs::path head = fs::path(LAO_SHARED_DATA) / "ct" / "slicer_ctheadaxial_64";
   if (!fs::is_directory(head))
     GTEST_SKIP() << "head CT not found at '" << head.string() << "' (set LAO_SHARED_DATA)";
@@ -157,6 +177,7 @@ TEST(GLLAOPass, HeadCTMatchesCPUReference) {
 // The packed GL pass on the real head CT under a budget that mixes levels, against the CPU exact method on
 // the same layout. Bound as in MatchesCPUExactMethod: one half-float store (4.9e-4 for light below 1).
 TEST(GLPackedLAOPass, HeadCTMatchesCPUExactMethod) {
+  REQUIRE_GL();
   const fs::path head = fs::path(LAO_SHARED_DATA) / "ct" / "slicer_ctheadaxial_64";
   if (!fs::is_directory(head))
     GTEST_SKIP() << "head CT not found at '" << head.string() << "' (set LAO_SHARED_DATA)";
@@ -192,21 +213,26 @@ TEST(GLPackedLAOPass, HeadCTMatchesCPUExactMethod) {
 }
 
 TEST(GLProgram, CompileErrorsNameFileAndLine) {
+  REQUIRE_GL();
   context();
   try {
     gl::computeProgramFromText(
         "#version 430 core\nlayout(local_size_x = 1) in;\nvoid main() { undefinedCall(); }\n", "broken.comp");
     FAIL() << "broken shader compiled";
   } catch (const Error& e) {
+    // One line: the file, the driver's first message with its line; the whole log for --verbose.
     const std::string m = e.what();
-    EXPECT_NE(m.find("compiling broken.comp failed"), std::string::npos) << m;
+    EXPECT_NE(m.find("compiling shader broken.comp failed"), std::string::npos) << m;
     EXPECT_NE(m.find("broken.comp:3"), std::string::npos) << m; // the driver's line, with the file name
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_NE(e.detail().find("broken.comp:3"), std::string::npos) << e.detail();
   }
   EXPECT_THROW(gl::computeProgram("no_such_shader.comp"), Error);
 }
 
 // Uniform names are checked: a misspelt one throws naming itself and the program, in every build type.
 TEST(GLProgram, MisspeltUniformThrowsNamingIt) {
+  REQUIRE_GL();
   context();
   const gl::GLProgram prog =
       gl::computeProgramFromText("#version 430 core\nlayout(local_size_x = 1) in;\n"
@@ -230,6 +256,7 @@ TEST(GLProgram, MisspeltUniformThrowsNamingIt) {
 // float rounding (1e-4 index units), and the same removed / near-kept decisions wherever a point is not
 // within 1e-4 of a decision boundary.
 TEST(GLClipPlanes, MatchCPUProjectionOntoKeptRegion) {
+  REQUIRE_GL();
   context();
   Geometry g = test::cube(32);
   g.spacing = {0.8, 1.1, 2.0};
@@ -294,6 +321,7 @@ TEST(GLClipPlanes, MatchCPUProjectionOntoKeptRegion) {
 // The GL ray caster against the CPU renderer: same camera model and shading, PSNR >= 45 dB (float vs double
 // ray setup moves a few edge samples by one grid step; everything else is the same arithmetic).
 TEST(GLRenderPass, MatchesCPURenderer) {
+  REQUIRE_GL();
   context();
   const Volume v = blobs(32);
   VolumeProperty vp = test::stepOpacity(0.0, 800.0);
@@ -330,6 +358,7 @@ TEST(GLRenderPass, MatchesCPURenderer) {
 // A slab cut in half: in cropped mode the removed half casts no ambient shadow on the cut face, so the face
 // is brighter than in context mode, where the removed tissue still occludes it.
 TEST(GLRenderPass, CutFaceBrighterInCroppedMode) {
+  REQUIRE_GL();
   context();
   const Volume v = test::makeVolume(test::cube(32), [](const glm::dvec3& p) {
     return p.y > 8 && p.y < 24 && p.z > 4 && p.z < 28 ? 1000.0 : -1000.0;
@@ -354,6 +383,7 @@ TEST(GLRenderPass, CutFaceBrighterInCroppedMode) {
 // The packed GL pass against PackedLAO's exact method (same blend, adaptive steps and tables): every used
 // atlas texel and every unstored block's light within 1e-3, at a budget that mixes 16^3, 8^3 and 4^3 blocks.
 TEST(GLPackedLAOPass, MatchesCPUExactMethod) {
+  REQUIRE_GL();
   context();
   const Volume v = blobs(40);
   const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
@@ -394,6 +424,7 @@ TEST(GLPackedLAOPass, MatchesCPUExactMethod) {
 // The packed GL ray caster against the CPU's exact packed renderer (per-sample blend, same adaptive steps
 // and empty-block skipping), with the light of the matching LAO passes; PSNR >= 45 dB.
 TEST(GLRenderPass, PackedMatchesCPUExactPackedRenderer) {
+  REQUIRE_GL();
   context();
   const Volume v = blobs(40);
   VolumeProperty vp = test::stepOpacity(0.0, 800.0);
@@ -426,6 +457,7 @@ TEST(GLRenderPass, PackedMatchesCPUExactPackedRenderer) {
 // tables; a TF change the new tables plus the new LOD's atlas and indices, into the shared textures, after
 // which both passes match the CPU on the new layout.
 TEST(GLVolumeTextures, EachChangeUploadsOnlyWhatItInvalidates) {
+  REQUIRE_GL();
   context();
   const Volume v = blobs(40);
   const VolumeProperty vp = test::stepOpacity(0.0, 800.0);
@@ -489,6 +521,7 @@ TEST(GLVolumeTextures, EachChangeUploadsOnlyWhatItInvalidates) {
 // directions (each addDirections call is one half-float store of at most 4.9e-4 here, where the light stays
 // below 1; Eq. 9 scales the earlier stores' errors by k0 / k); asking for more than are left runs the rest.
 TEST(GLPackedLAOPass, ProgressiveMatchesCPUAfterEachStep) {
+  REQUIRE_GL();
   context();
   const Volume v = blobs(24);
   const VolumeProperty vp = test::stepOpacity(0.0, 800.0);

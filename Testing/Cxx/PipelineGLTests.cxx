@@ -13,6 +13,24 @@ using namespace lao;
 namespace {
 using test::boneTF;
 
+// Why the GL engine cannot run here ("" when it can): then every test here skips, saying why.
+std::string glMissing() {
+  static const std::string why = [] {
+    Pipeline p;
+    p.setEngine(Engine::GL);
+    p.setVolume(std::make_shared<const Volume>(makeHeadPhantom(32)));
+    try {
+      p.prepare();
+      return std::string();
+    } catch (const EnvironmentError& e) {
+      return std::string(e.what());
+    }
+  }();
+  return why;
+}
+#define REQUIRE_GL()                                                                                         \
+  if (const std::string why = glMissing(); !why.empty()) GTEST_SKIP() << "no OpenGL here: " << why
+
 LightSnapshot lightOf(Engine engine, LODMode mode, std::string* renderer = nullptr) {
   Pipeline p;
   LODOptions lod;
@@ -43,6 +61,7 @@ double maxVisibleDifference(const LightVolume& a, const LightVolume& b,
 } // namespace
 
 TEST(PipelineGL, GLEngineMatchesCPUEngine) {
+  REQUIRE_GL();
   for (LODMode mode : {LODMode::Full, LODMode::Auto}) {
     std::string renderer;
     const LightSnapshot gl = lightOf(Engine::GL, mode, &renderer), cpu = lightOf(Engine::CPU, mode);
@@ -57,6 +76,7 @@ TEST(PipelineGL, GLEngineMatchesCPUEngine) {
 }
 
 TEST(PipelineGL, AutoPrefersCPUOnSoftwareGLAndSaysWhy) {
+  REQUIRE_GL();
   Pipeline p;
   p.setVolume(std::make_shared<const Volume>(makeHeadPhantom(16)));
   p.prepare();
