@@ -1,8 +1,9 @@
 #pragma once
-// Adaptive sampling over a packed multiresolution volume (LAO-method.md, Sec. 4.2). Sample positions are
-// always on the base grid t_m = t0 + m * Delta; inside a block of level L the ray advances 2^L base steps,
-// but never past the first base-grid position inside the next block, so a fine block after a coarse one
-// is never skipped (Fig. 3's failure case). Each sample's extent s_i is half the steps on either side.
+// Adaptive sampling over a packed multiresolution volume (docs/METHOD.md, "Adaptive sampling"). Sample
+// positions are always on the base grid t_m = t0 + m * Delta; inside a block of level L the ray advances 2^L
+// base steps, but never past the first base-grid position inside the next block, so a fine block after a
+// coarse one is never skipped (Fig. 3's failure case). Each sample's extent s_i is half the steps on either
+// side.
 #include "PackedVolume.h"
 
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Flat multiresolution blocking (LAO-method.md, "Multiresolution"; Ljung et al.): the volume cut into
+// Flat multiresolution blocking (docs/METHOD.md, "Block pyramid"; Ljung et al.): the volume cut into
 // 16^3 blocks, each kept at all levels 16^3, 8^3, 4^3, 2^3, 1^3, with the statistics LOD selection needs so
 // that a TF change never re-reads the full-resolution voxels. Built once per volume.
 #include "MultiresConstants.h"

@@ -1,4 +1,4 @@
-# Plain C++17 + GLM: no VTK, ITK or Qt here (DESIGN.md).
+# Plain C++17 + GLM: no VTK, ITK or Qt here (docs/ARCHITECTURE.md, "Layers").
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 

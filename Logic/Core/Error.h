@@ -1,5 +1,5 @@
 #pragma once
-// Engine errors: what failed, the offending value and what was expected (DESIGN.md, "Errors").
+// Engine errors: what failed, the offending value and what was expected (docs/ARCHITECTURE.md, "Errors").
 #include <sstream>
 #include <stdexcept>
 #include <string>

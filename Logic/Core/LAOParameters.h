@@ -1,6 +1,6 @@
 #pragma once
 // Every LAO setting in one plain object. vtkMRMLLAOParametersNode stores exactly toAttributes(), the CLI's
-// JSON file holds the same fields; LAO-method.md gives the equations each one enters.
+// JSON file holds the same fields; docs/METHOD.md gives the equations each one enters.
 #include "AttributeMap.h"
 #include "TransferFunction.h"
 
@@ -11,7 +11,7 @@
 
 namespace lao {
 
-// Ray direction sets from subdivided polyhedra (LAO-method.md, "Ray directions").
+// Ray direction sets from subdivided polyhedra (docs/METHOD.md, "Ray directions and weights").
 enum class RayFamily {
   TetrahedronVertices,
   OctahedronVertices,

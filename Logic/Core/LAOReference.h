@@ -1,5 +1,5 @@
 #pragma once
-// CPU reference of Local Ambient Occlusion on the full-resolution volume (LAO-method.md, Eq. 3-9).
+// CPU reference of Local Ambient Occlusion on the full-resolution volume (docs/METHOD.md, Eq. 3-9).
 // It is the ground truth the multiresolution and GL paths are tested against, so it favours exactness:
 // double-precision setup, float accumulation, no approximations beyond the stated discretisation.
 #include "Classification.h"

@@ -1,8 +1,9 @@
 #pragma once
-// TF-driven level-of-detail selection under a memory budget (LAO-method.md, "Multiresolution"; ours,
+// TF-driven level-of-detail selection under a memory budget (docs/METHOD.md, "LOD selection"; ours,
 // after Ljung et al.): a block's significance is the TF-domain error of each level, estimated from its
-// joint histograms; the budget goes greedily to the best error reduction per byte. Redone on every TF or
-// crop change; never reads the full-resolution voxels.
+// joint histograms; the budget goes greedily to the best error reduction per byte. Redone on every main TF
+// change and on absorption or emission changes that alter the significance, not on clip changes; never
+// reads the full-resolution voxels.
 #include "BlockPyramid.h"
 #include "LAOParameters.h"
 #include "VolumeProperty.h"

@@ -1,5 +1,5 @@
 #pragma once
-// LAO on the packed multiresolution layout (LAO-method.md, Sec. 4.1-4.2): one incident-light value per
+// LAO on the packed multiresolution layout (docs/METHOD.md, "Packed LAO"): one incident-light value per
 // atlas texel (the light atlas has the CT atlas' layout, so LOD selection reduces LAO work directly) and
 // one per empty block (at its centre). Rays sample the interblock-interpolated field with adaptive steps.
 #include "AdaptiveSampling.h"

@@ -1,5 +1,5 @@
 #pragma once
-// The selected blocks packed into one brick atlas (LAO-method.md, "Packing"), laid out exactly as the GL
+// The selected blocks packed into one brick atlas (docs/METHOD.md, "Packing"), laid out exactly as the GL
 // textures will be:
 //   atlas          R16I, atlas.x x atlas.y x atlas.z texels: HU samples, no border replication
 //   forward index  RGBA16UI, one texel per block: (atlas x, atlas y, atlas z, level); level 16 + L = empty

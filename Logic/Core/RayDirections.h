@@ -1,6 +1,6 @@
 #pragma once
-// Near-uniform ray directions from subdivided polyhedra (LAO-method.md, "Ray directions"; Tarini et al.)
-// and the directional weights w_k of Eq. 7.
+// Near-uniform ray directions from subdivided polyhedra (Tarini et al.) and the directional weights w_k of
+// Eq. 7 (docs/METHOD.md, "Ray directions and weights").
 #include "LAOParameters.h"
 
 #include <glm/glm.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// The LAO pass on the GPU over the packed multiresolution layout (LAO-method.md, Sec. 4.1-4.2): the atlas,
+// The LAO pass on the GPU over the packed multiresolution layout (docs/METHOD.md, Sec. 4.1-4.2): the atlas,
 // forward index, reverse index and block constants uploaded as PackedVolume lays them out (R16I, RGBA16UI,
 // RGBA16UI, R16I), up to LAO_MAX_DIRECTIONS_PER_DISPATCH directions per dispatch over the atlas texels (and
 // over the blocks that are not in the atlas), summed in float and stored by Eq. 9 into RGBA16F images of

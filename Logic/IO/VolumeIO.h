@@ -1,8 +1,9 @@
 #pragma once
-// Volume files in and out of the engine (DESIGN.md "Load"). Every reader returns HU as int16 with ITK/DICOM
-// geometry in LPS patient coordinates (mm): physical = origin + direction * (spacing .* index). 3D Slicer
-// shows RAS = diag(-1,-1,1) * LPS; NRRD files written here say "space: left-posterior-superior", so Slicer
-// converts on load. Nothing here writes next to an input unless the caller names that path.
+// Volume files in and out of the engine (docs/ARCHITECTURE.md, "Data flow": Load). Every reader returns HU
+// as int16 with ITK/DICOM geometry in LPS patient coordinates (mm): physical = origin + direction *
+// (spacing .* index). 3D Slicer shows RAS = diag(-1,-1,1) * LPS; NRRD files written here say "space:
+// left-posterior-superior", so Slicer converts on load. Nothing here writes next to an input unless the
+// caller names that path.
 #include "RGBImage.h"
 #include "Volume.h"
 

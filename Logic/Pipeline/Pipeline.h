@@ -1,7 +1,7 @@
 #pragma once
 // lao::Pipeline: the one object every front end drives (the `lao` CLI, the viewer, the Slicer logic). It owns
 // the CT, the main TF, the LAO parameters, the multiresolution settings and the engine, and knows what each
-// change invalidates (docs/ARCHITECTURE.md, "Invalidation levels"):
+// change invalidates (docs/ARCHITECTURE.md, "The pipeline"):
 //   camera                      -> render only (no LAO work; the pipeline is not even told)
 //   main TF                     -> LOD reselect (auto LOD) + LAO restart
 //   LAO parameter               -> LAO restart; LOD reselect only when the absorption or emission TF changes

@@ -1,4 +1,4 @@
-// Analytic cases for the CPU LAO reference (LAO-method.md, Eq. 3-9).
+// Analytic cases for the CPU LAO reference (docs/METHOD.md, Eq. 3-9).
 #include "LAOReference.h"
 #include "LAOSetup.h"
 #include "RayDirections.h"

@@ -1,5 +1,5 @@
 // Flat multiresolution blocking: pyramid, TF-driven LOD under a budget, packing and indices, interblock
-// interpolation (LAO-method.md, "Multiresolution").
+// interpolation (docs/METHOD.md, "Multiresolution").
 #include "BlockPyramid.h"
 #include "LODSelection.h"
 #include "PackedVolume.h"

@@ -1,4 +1,5 @@
-// Adaptive sampling and LAO / rendering on the packed layout (LAO-method.md, Sec. 4.1-4.2).
+// Adaptive sampling and LAO / rendering on the packed layout (docs/METHOD.md, "Adaptive sampling",
+// "Packed LAO").
 #include "AdaptiveSampling.h"
 #include "ImageMetrics.h"
 #include "LAOReference.h"
