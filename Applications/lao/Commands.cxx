@@ -34,6 +34,7 @@ struct ComputeArgs {
   InputOptions input;
   LAOOptions lao;
   std::string output;
+  bool allVoxels = false;
 };
 struct RenderArgs {
   InputOptions input;
@@ -148,11 +149,18 @@ void runCompute(const ComputeArgs& a) {
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
   LoadedVolume v = load(a.input);
   const Setup s = makeSetup(a.lao, v.volume.geometry);
+  if (a.allVoxels && s.lod.mode == LODMode::Auto)
+    throw Error("--all-voxels traces the full-resolution grid: it works with --lod full only");
   Pipeline p;
+  p.setTraceAllVoxels(a.allVoxels);
   configure(p, std::make_shared<const Volume>(std::move(v.volume)), s);
   computeLAO(p, s);
   const LightVolume& light = *p.light().light; // on the CT grid (packed: interblock interpolation)
-  writeLightVolume(light, a.output);
+  // Says in the file whether every voxel was traced (readers of the light outside a renderer need it).
+  writeLightVolume(light, a.output,
+                   {{"lao_traced", p.tracesAllVoxels() ? "all voxels"
+                                                       : "voxels a visible cell reads; the others hold 1.0 "
+                                                         "(lao compute --all-voxels traces every voxel)"}});
   std::cerr << "wrote " << a.output << "\n";
 }
 
@@ -284,15 +292,20 @@ void addInfo(CLI::App& app) {
 
 void addCompute(CLI::App& app) {
   auto a = std::make_shared<ComputeArgs>();
-  CLI::App* c =
-      addCommand(app, "compute", "compute the LAO incident-light volume (RGB NRRD, opens in 3D Slicer)",
-                 "<input> -o lao.nrrd",
-                 "Computes the LAO incident-light volume (RGB: ambient light + gathered emission, Eq. 3-9) "
-                 "on the CT grid and "
-                 "writes it as a 3-component NRRD that 3D Slicer opens as a vector volume.");
+  CLI::App* c = addCommand(
+      app, "compute", "compute the LAO incident-light volume (RGB NRRD, opens in 3D Slicer)",
+      "<input> -o lao.nrrd",
+      "Computes the LAO incident-light volume (RGB: ambient light + gathered emission, Eq. 3-9) "
+      "on the CT grid and writes it as a 3-component NRRD that 3D Slicer opens as a vector volume. "
+      "By default only the voxels a visible cell reads are traced (the renderer samples no "
+      "others); the rest hold 1.0 and the header's lao_traced key says so. --all-voxels traces "
+      "every voxel (--lod full).");
   addInputOptions(*c, a->input);
   c->add_option("-o", a->output, "output incident-light volume (.nrrd or .mha); required")
       ->type_name("FILE")
+      ->group("output");
+  c->add_flag("--all-voxels", a->allVoxels,
+              "trace every voxel, also those no visible cell reads (they hold 1.0 otherwise); --lod full")
       ->group("output");
   addLAOOptions(*c, a->lao);
   setRun(*c, [a] { runCompute(*a); });

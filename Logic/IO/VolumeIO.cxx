@@ -6,6 +6,7 @@
 #include <itkImage.h>
 #include <itkImageFileReader.h>
 #include <itkImageFileWriter.h>
+#include <itkMetaDataObject.h>
 #include <itkMetaImageIO.h>
 #include <itkNiftiImageIO.h>
 #include <itkNrrdImageIO.h>
@@ -297,11 +298,13 @@ void writeVolume(const Volume& volume, const std::string& path) {
   writeImage(image.GetPointer(), io, path);
 }
 
-void writeLightVolume(const LightVolume& light, const std::string& path) {
+void writeLightVolume(const LightVolume& light, const std::string& path, const AttributeMap& keys) {
   checkVoxelCount(light.geometry, light.voxels.size(), "writeLightVolume");
   itk::ImageIOBase::Pointer io = volumeIOForWrite(path, false);
   auto image = makeItkImage<VectorVolume>(light.geometry);
   image->Allocate();
+  for (const auto& [key, value] : keys) // NrrdImageIO writes string entries as "key:=value"
+    itk::EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), key, value);
   itk::Vector<float, 3>* dst = image->GetBufferPointer();
   for (std::size_t n = 0; n < light.voxels.size(); ++n)
     for (unsigned c = 0; c < 3; ++c) dst[n][c] = light.voxels[n][c];

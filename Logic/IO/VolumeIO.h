@@ -4,6 +4,7 @@
 // (spacing .* index). 3D Slicer shows RAS = diag(-1,-1,1) * LPS; NRRD files written here say "space:
 // left-posterior-superior", so Slicer converts on load. Nothing here writes next to an input unless the
 // caller names that path.
+#include "AttributeMap.h"
 #include "RGBImage.h"
 #include "Volume.h"
 
@@ -39,7 +40,8 @@ LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options 
 // (.nhdr/.mhd) are refused because their data file could not be renamed with the header.
 void writeVolume(const Volume& volume, const std::string& path); // .nrrd, .mha, .nii, .nii.gz; int16
 // 3-component float vector image; .nrrd (Slicer loads it as a vector volume) or .mha.
-void writeLightVolume(const LightVolume& light, const std::string& path);
+// `keys` become NRRD key/value pairs ("key:=value") in the header.
+void writeLightVolume(const LightVolume& light, const std::string& path, const AttributeMap& keys = {});
 LightVolume readLightVolume(const std::string& path);
 void writePng(const RGBImage& image, const std::string& path); // through ITK PNGImageIO
 // Throws lao::Error (one line: the folder and why) unless a file can be created beside `path`: outputs are

@@ -51,6 +51,7 @@ struct Pipeline::State {
   LODOptions lod;
   Engine engine = Engine::Auto;
   unsigned threads = 0;
+  bool traceAll = false; // CPU full LOD: trace the voxels no visible cell reads too
   std::function<void(double)> progress;
 };
 
@@ -220,6 +221,20 @@ void Pipeline::setThreads(unsigned threads) {
   std::lock_guard<std::mutex> lock(mutex_);
   wanted_->threads = threads; // no invalidation: the result does not depend on it
   work_->state.threads = threads;
+}
+
+void Pipeline::setTraceAllVoxels(bool all) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (wanted_->traceAll == all) return;
+  wanted_->traceAll = all;
+  markDirty(kDirtyLAO);
+}
+
+bool Pipeline::tracesAllVoxels() const {
+  // GL's full-resolution pass lights every voxel; the CPU one skips the unread ones unless asked; the
+  // packed passes light what the renderer can read.
+  const Work& w = *work_;
+  return !w.autoLOD() && (w.resolved == Engine::GL || w.state.traceAll);
 }
 
 void Pipeline::setProgressCallback(std::function<void(double)> f) {
@@ -408,6 +423,7 @@ PipelineProgress Pipeline::step(double seconds, int maxDirections) {
   LAOComputeOptions o;
   o.threads = w.state.threads;
   o.cancel = &cancel_;
+  o.skipEmpty = !w.state.traceAll;
   while (w.directionsDone() < target) {
     const int before = w.directionsDone(), n = std::min(chunk, target - before);
     if (w.state.progress)

@@ -90,6 +90,9 @@ public:
   void setLOD(const LODOptions& lod);               // validated; light LOD needs auto LOD
   void setEngine(Engine e);
   void setThreads(unsigned threads); // 0 = all cores
+  // Full LOD, CPU engine: also trace the voxels no visible cell reads (by default they keep light 1, as
+  // nothing drawn samples them). LAO restart. The GL full pass and the packed passes ignore it.
+  void setTraceAllVoxels(bool all);
   // Called on the worker thread with the fraction of the current step's work done (a progress bar).
   void setProgressCallback(std::function<void(double)> f);
   void cancel(); // stops a running step within one work chunk; the light stays at its last full step
@@ -119,6 +122,7 @@ public:
   std::string renderer() const;             // "CPU" or the GL renderer string
   const LODSelection* lodSelection() const; // null with full LOD
   double raySamples() const;                // samples of the current LAO pass so far (statistics)
+  bool tracesAllVoxels() const;             // the light holds a traced value at every voxel
   std::size_t pointsTraced() const;         // voxels or atlas points the LAO pass lights
 
 private:

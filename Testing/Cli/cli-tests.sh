@@ -49,6 +49,16 @@ check phantom 0 "wrote" -- "$lao" phantom -o "$tmp/ph.nrrd" --size 32
 check info 0 "dimensions: 32 x 32 x 32" -- "$lao" info "$tmp/ph.nrrd"
 check compute 0 "wrote" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light.nrrd" --rays octahedron-vertices:0 --radius 6
 check light-header 0 "kinds: vector domain domain domain" -- awk 'NF == 0 { exit } { print }' "$tmp/light.nrrd"
+check compute-cpu 0 "wrote" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-cpu.nrrd" --backend cpu \
+  --rays octahedron-vertices:0 --radius 6
+check light-traced-key 0 "^lao_traced:=voxels a visible cell reads; the others hold 1.0" -- \
+  awk 'NF == 0 { exit } { print }' "$tmp/light-cpu.nrrd"
+check compute-all-voxels 0 "wrote" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-all.nrrd" --backend cpu \
+  --rays octahedron-vertices:0 --radius 6 --all-voxels
+check light-all-key 0 "^lao_traced:=all voxels$" -- awk 'NF == 0 { exit } { print }' "$tmp/light-all.nrrd"
+check1 all-voxels-lod 1 "^lao: error: --all-voxels traces the full-resolution grid: it works with --lod full only$" -- \
+  "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --all-voxels --lod auto
+rm -f "$tmp/light-all.nrrd" "$tmp/light-cpu.nrrd"
 check render 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" --lao "$tmp/light.nrrd" -o "$tmp/img.png" --size 40x30 \
   --rays octahedron-vertices:0 --radius 6
 check png-signature 0 "^89504e470d0a1a0a0000000d4948445200000028" -- sh -c "head -c 24 '$tmp/img.png' | od -An -tx1 | tr -d ' \n'"

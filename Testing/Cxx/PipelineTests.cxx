@@ -247,3 +247,32 @@ TEST(Pipeline, WorkerStepsWhileAnotherThreadChangesParameters) {
   EXPECT_LE(maxDifference(*s.light, ref.result()), 1e-5);
   std::printf("snapshots that a later change made stale: %d\n", stale.load());
 }
+
+// Air beside tissue, but in no cell with opacity (so no visible cell reads it): by default it keeps light 1
+// (not traced); setTraceAllVoxels traces it too: the tissue within R occludes it. lao compute's lao_traced
+// key says which.
+TEST(Pipeline, TraceAllVoxelsLightsAirThatNoVisibleCellReads) {
+  auto ct = std::make_shared<const Volume>(test::makeVolume(test::cube(24), [](const glm::dvec3& p) {
+    return glm::all(glm::greaterThan(p, glm::dvec3(3.5))) && glm::all(glm::lessThan(p, glm::dvec3(19.5)))
+               ? 1000.0
+               : -1000.0;
+  }));
+  auto besideTheCube = [&](bool all) {
+    Pipeline p;
+    p.setEngine(Engine::CPU);
+    p.setVolume(ct);
+    p.setVolumeProperty(test::stepOpacity(0.0, 100.0));
+    LAOParameters l;
+    l.radius = 4.0;
+    l.subdivision = 0;
+    p.setParameters(l);
+    p.setTraceAllVoxels(all);
+    EXPECT_TRUE(p.computeAll().complete());
+    EXPECT_EQ(p.tracesAllVoxels(), all);
+    return p.light().light->at(12, 12, 1).x; // 3 voxels below the cube's face at z = 4
+  };
+  EXPECT_EQ(besideTheCube(false), 1.0f);
+  const float traced = besideTheCube(true);
+  EXPECT_LT(traced, 0.95f); // the ray towards +z meets the cube within R
+  EXPECT_GT(traced, 0.5f);
+}
