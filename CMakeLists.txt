@@ -14,6 +14,8 @@ endif()
 # pipeline's threading tests).
 set(LAO_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON (= address), address or thread")
 option(LAO_BUILD_TESTING "Build the GoogleTest suites and benchmarks" ON)
+# libFuzzer targets of the input parsers (scripts/fuzz): clang, ASan + UBSan, only Core, IO and the targets.
+option(LAO_FUZZ "Build the libFuzzer targets (clang) instead of the project" OFF)
 # The test command turns this on: a part that would be skipped for a missing package fails the configure
 # instead, so CI cannot pass without the VTK, Qt and GUI suites.
 option(LAO_REQUIRE_ALL "Fail the configure when an optional part (VTK renderer, Qt widgets, viewer) cannot be built" OFF)
@@ -28,6 +30,24 @@ find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
   set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+if(LAO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LAO_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  # Coverage for libFuzzer everywhere, and the sanitizers that turn a bad read into a finding.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  set(LAO_RESOURCES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/Resources)
+  # Debian's ITK headers know GCC only: a shim, included first, reads their compiler-feature header as GCC
+  # would; ITK's own later include of it is then a no-op.
+  add_compile_options(-include ${CMAKE_CURRENT_SOURCE_DIR}/Testing/Fuzz/compat/ITKCompilerDetectionForClang.h)
+  add_subdirectory(Logic/Core)
+  add_subdirectory(Logic/IO)
+  enable_testing()
+  add_subdirectory(Testing/Fuzz)
+  return()
 endif()
 
 # Slicer extension metadata (read by Slicer's extension build: UseSlicer, the description and packaging).

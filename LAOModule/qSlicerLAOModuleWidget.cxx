@@ -33,22 +33,6 @@
 #include <algorithm>
 #include <exception>
 
-namespace {
-// The main TF as the panel edits it: component 0 of the property node's vtkVolumeProperty.
-lao::VolumeProperty fromNode(vtkMRMLVolumePropertyNode* node) {
-  lao::VolumeProperty vp;
-  vtkVolumeProperty* p = node->GetVolumeProperty();
-  vp.color = lao::vtk::fromVTK(p->GetRGBTransferFunction(0));
-  vp.scalarOpacity = lao::vtk::fromVTK(p->GetScalarOpacity(0));
-  vp.shade = p->GetShade(0) != 0;
-  vp.ambient = p->GetAmbient(0);
-  vp.diffuse = p->GetDiffuse(0);
-  vp.specular = p->GetSpecular(0);
-  vp.specularPower = p->GetSpecularPower(0);
-  return vp;
-}
-} // namespace
-
 //-----------------------------------------------------------------------------
 class qSlicerLAOModuleWidgetPrivate : public Ui_qSlicerLAOModuleWidget {
 public:
@@ -143,7 +127,7 @@ void qSlicerLAOModuleWidget::updateWidgetFromMRML() {
     lod.settings.budgetBytes = static_cast<std::size_t>(node->GetMultiresolutionBudgetMB() * 1048576.0);
     d->Model->setLOD(lod);
     d->Model->setEngine(lao::parseEngine(node->GetEngine()));
-    if (property) d->Model->setVolumeProperty(fromNode(property));
+    if (property) d->Model->setVolumeProperty(lao::vtk::fromVTK(property->GetVolumeProperty()));
   } catch (const std::exception& e) {
     d->StatusLabel->setText(QString::fromStdString(e.what()));
   }

@@ -39,19 +39,6 @@
 #include <cstring>
 
 namespace {
-// The main TF as the pipeline takes it: component 0 of the node's vtkVolumeProperty (what Slicer's volume
-// rendering draws), Slicer's shading coefficients.
-lao::VolumeProperty toLAO(vtkVolumeProperty* p) {
-  lao::VolumeProperty vp;
-  vp.color = lao::vtk::fromVTK(p->GetRGBTransferFunction(0));
-  vp.scalarOpacity = lao::vtk::fromVTK(p->GetScalarOpacity(0));
-  vp.shade = p->GetShade(0) != 0;
-  vp.ambient = p->GetAmbient(0);
-  vp.diffuse = p->GetDiffuse(0);
-  vp.specular = p->GetSpecular(0);
-  vp.specularPower = p->GetSpecularPower(0);
-  return vp;
-}
 
 lao::LODOptions lodOf(vtkMRMLLAOParametersNode* node) {
   lao::LODOptions lod;
@@ -214,7 +201,7 @@ bool vtkSlicerLAOLogic::SyncPipeline() {
       throw lao::Error(lao::cat("LAO parameters node ", node->GetID(),
                                 " references no volume property node (the main transfer function)"));
     vtkVolumeProperty* vp = vpNode->GetVolumeProperty();
-    this->Pipeline->setVolumeProperty(toLAO(vp));
+    this->Pipeline->setVolumeProperty(lao::vtk::fromVTK(vp));
     lao::LAOParameters p = node->GetParameters();
     // Opacities refer to the property's unit distance. Slicer's volume rendering measures it (and the
     // sample distance) in voxels, as its actor's matrix carries the spacing; the LAO pass measures in mm:

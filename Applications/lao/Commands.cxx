@@ -40,6 +40,8 @@ struct RenderArgs {
   InputOptions input;
   LAOOptions lao;
   std::string output, view = "anterior", projection = "orthographic", size, light, background;
+  std::string fit = "tissue";
+  double zoom = 1.0;
   std::string shading = toString(RenderSettings().shading);
   std::string renderer = "own";
   RenderSettings rs;
@@ -187,9 +189,13 @@ void runRender(const RenderArgs& a) {
   rs.threads = s.threads;
   rs.validate();
   const bool needLight = rs.shading == Shading::LAO || rs.shading == Shading::LAOPhong;
+  // The view frames the tissue the TF shows (the scanned box when it shows nothing, or with --fit volume).
+  glm::ivec3 lo(0), hi = v.volume.geometry.dims - 1;
+  if (a.fit == "tissue") visibleIndexBox(v.volume, s.preset.volumeProperty, &lo, &hi);
   const Camera cam =
-      Camera::fromView(view, v.volume.geometry,
-                       a.projection == "perspective" ? Projection::Perspective : Projection::Orthographic);
+      Camera::fitBox(view, v.volume.geometry,
+                     a.projection == "perspective" ? Projection::Perspective : Projection::Orthographic, lo,
+                     hi, static_cast<double>(rs.width) / rs.height, 0.02, a.zoom);
   RenderStats stats;
   RGBImage img;
   const auto t0 = std::chrono::steady_clock::now();
@@ -328,6 +334,14 @@ void addRender(CLI::App& app) {
   c->add_option("--projection", a->projection, "orthographic (default) or perspective")
       ->type_name("P")
       ->check(oneOf({"orthographic", "perspective"}))
+      ->group("render");
+  c->add_option("--fit", a->fit,
+                "what the view frames: tissue (default: the voxels the TF shows) or volume (the scanned box)")
+      ->type_name("WHAT")
+      ->check(oneOf({"tissue", "volume"}))
+      ->group("render");
+  ranged(c->add_option("--zoom", a->zoom, "magnification after the fit, about its centre"), {0.1, 100.0},
+         false, "1")
       ->group("render");
   const auto shadings = names({Shading::None, Shading::LAO, Shading::Phong, Shading::LAOPhong});
   c->add_option("--shading", a->shading, "shading: " + orList(shadings) + " (default " + a->shading + ")")

@@ -30,6 +30,11 @@ struct Camera {
   // The same for the voxel box [lo, hi] only (e.g. the visible tissue, visibleIndexBox).
   static Camera fromView(ViewPreset view, const Geometry& g, Projection projection, const glm::ivec3& lo,
                          const glm::ivec3& hi);
+  // Frames the voxel box [lo, hi] tightly for an image of the given aspect (width / height): the box's
+  // projection touches the image's edges (plus `margin`, a fraction of the view), so tissue that fills the
+  // box fills the view; `zoom` > 1 then magnifies about the box's centre.
+  static Camera fitBox(ViewPreset view, const Geometry& g, Projection projection, const glm::ivec3& lo,
+                       const glm::ivec3& hi, double aspect, double margin = 0.02, double zoom = 1.0);
 
   // World-space ray through the centre of pixel (x, y) of a width x height image.
   void ray(int x, int y, int width, int height, glm::dvec3* origin, glm::dvec3* direction) const;

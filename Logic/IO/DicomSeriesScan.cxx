@@ -11,7 +11,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <set>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -108,6 +110,46 @@ bool hasPart10Magic(const std::string& file) {
   return in.read(magic, 4) && std::string(magic, 4) == "DICM";
 }
 
+// GDCM (Debian's 3.0) asserts, aborting the process, on a Part 10 file whose file meta information (group
+// 0002, explicit VR little endian after the preamble) ends early or is malformed. Checked here first: the
+// reason in words, or "" when the group reads to its end.
+std::string damagedMetaInformation(const std::string& file) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  std::streamoff at = 132; // preamble + "DICM"
+  auto u16 = [](const unsigned char* b) { return static_cast<unsigned>(b[0] | (b[1] << 8)); };
+  auto tag = [](unsigned element) {
+    std::ostringstream t;
+    t << "(0002," << std::hex << std::setw(4) << std::setfill('0') << element << ")";
+    return t.str();
+  };
+  for (int elements = 0;; ++elements) {
+    unsigned char h[12];
+    in.seekg(at);
+    if (at + 8 > size)
+      return elements ? std::string() : cat("it ends at byte ", size, " inside its file meta information");
+    in.read(reinterpret_cast<char*>(h), 8);
+    if (u16(h) != 0x0002)
+      return elements ? std::string() : "its file meta information (group 0002) is missing";
+    if (!std::isupper(h[4]) || !std::isupper(h[5]))
+      return cat("element ", tag(u16(h + 2)), " at byte ", at, " has no valid VR");
+    const std::string vr(reinterpret_cast<const char*>(h + 4), 2);
+    const bool longLength = vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" ||
+                            vr == "UN" || vr == "UC" || vr == "UR" || vr == "OD" || vr == "OL" || vr == "OV";
+    std::streamoff length = u16(h + 6), header = 8;
+    if (longLength) {
+      if (at + 12 > size) return cat("it ends at byte ", size, " inside its file meta information");
+      in.read(reinterpret_cast<char*>(h + 8), 4);
+      length =
+          static_cast<std::streamoff>(h[8] | (h[9] << 8) | (h[10] << 16)) + (std::streamoff(h[11]) << 24);
+      header = 12;
+    }
+    if (at + header + length > size)
+      return cat("element ", tag(u16(h + 2)), " of ", length, " bytes runs past its end at byte ", size);
+    at += header + length;
+  }
+}
+
 // Turns ITK's warnings off for a scope (they are process-wide) and restores the previous setting.
 struct QuietITK {
   bool was = itk::Object::GetGlobalWarningDisplay();
@@ -129,6 +171,12 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
     if (e.is_regular_file(ec)) allFiles.insert(e.path().string());
   if (ec) throw Error(cat("cannot list DICOM folder '", folder, "': ", ec.message()));
   if (allFiles.empty()) throw Error(cat("DICOM folder '", folder, "' is empty (no files)"));
+
+  for (const std::string& f : allFiles)
+    if (hasPart10Magic(f))
+      if (const std::string why = damagedMetaInformation(f); !why.empty())
+        throw Error(cat("DICOM folder '", folder, "': '", fileName(f), "' is damaged (", why,
+                        "): the DICOM reader cannot skip it; move it out of the folder"));
 
   // Group by SeriesInstanceUID only: UseSeriesDetails would split one series by extra tags (series number,
   // thickness, ...), but users name series by UID; consistency within a series is checked in

@@ -253,6 +253,8 @@ Preset presetFromJsonText(const std::string& text, const std::string& source) {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw Error(cat(source, ": not valid JSON (", e.what(), ")"));
+  } catch (const json::exception& e) { // e.g. a number beyond double: "number overflow parsing '1e309'"
+    throw Error(cat(source, ": not valid JSON (", e.what(), ")"));
   }
   const Reader r{source};
   r.onlyKeys(j, {"format", "version", "name", "description", "volumeProperty", "lao"}, "top level");

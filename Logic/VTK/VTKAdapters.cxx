@@ -10,6 +10,7 @@
 #include <vtkPointData.h>
 #include <vtkType.h>
 #include <vtkVersion.h>
+#include <vtkVolumeProperty.h>
 
 #include <array>
 #include <cmath>
@@ -326,6 +327,18 @@ void toVTK(const ScalarFunction& in, vtkPiecewiseFunction* out) {
 #endif
   const std::vector<double> x = nudgedX(in.points);
   for (std::size_t i = 0; i < x.size(); ++i) out->AddPoint(x[i], in.points[i].y);
+}
+
+VolumeProperty fromVTK(vtkVolumeProperty* p) {
+  VolumeProperty vp;
+  vp.color = fromVTK(p->GetRGBTransferFunction(0));
+  vp.scalarOpacity = fromVTK(p->GetScalarOpacity(0));
+  vp.shade = p->GetShade(0) != 0;
+  vp.ambient = p->GetAmbient(0);
+  vp.diffuse = p->GetDiffuse(0);
+  vp.specular = p->GetSpecular(0);
+  vp.specularPower = p->GetSpecularPower(0);
+  return vp;
 }
 
 } // namespace vtk

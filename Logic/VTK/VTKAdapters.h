@@ -6,6 +6,7 @@
 // RAS = diag(-1,-1,1) * LPS. vtkImageData geometry uses SetDirectionMatrix (VTK >= 9.0).
 #include "TransferFunction.h"
 #include "Volume.h"
+#include "VolumeProperty.h"
 
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
@@ -15,6 +16,7 @@
 
 class vtkColorTransferFunction;
 class vtkPiecewiseFunction;
+class vtkVolumeProperty;
 
 namespace lao {
 // VTK has a global namespace vtk (vtkMeta.h): after `using namespace lao`, write lao::vtk:: in full.
@@ -55,7 +57,10 @@ vtkSmartPointer<vtkImageData> toImageData(const LightVolume& light);
 ColorFunction fromVTK(vtkColorTransferFunction* f);
 ScalarFunction fromVTK(vtkPiecewiseFunction* f);
 void toVTK(const ColorFunction& in, vtkColorTransferFunction* out); // ClampingOn, RGB colour space
-void toVTK(const ScalarFunction& in, vtkPiecewiseFunction* out);    // ClampingOn
+// The main TF and shading coefficients of component 0 of a vtkVolumeProperty (3D Slicer's
+// vtkMRMLVolumePropertyNode holds one), as the pipeline takes them.
+VolumeProperty fromVTK(vtkVolumeProperty* p);
+void toVTK(const ScalarFunction& in, vtkPiecewiseFunction* out); // ClampingOn
 
 } // namespace vtk
 } // namespace lao

@@ -171,6 +171,10 @@ if [ -d "$head_ct" ]; then # a duplicated slice: GDCM's own multi-line report st
 else
   echo "skip dicom-duplicate-slice: $head_ct is absent (the shared CT data)"
 fi
+mkdir "$tmp/damaged" && cp "$(dirname "$0")/../Fuzz/regressions/FuzzDicom/truncated-meta-information.dcm" "$tmp/damaged/"
+check1 dicom-damaged-meta 1 "^lao: error: DICOM folder '.*damaged': 'truncated-meta-information\.dcm' is damaged \(element \(0002,0003\)" -- \
+  "$lao" info "$tmp/damaged"
+rm -rf "$tmp/damaged"
 rm -f "$tmp"/zero.nrrd "$tmp"/trunc.nrrd "$tmp"/missing.nhdr "$tmp"/flat.nrrd "$tmp"/four.nrrd
 # GL failures, forced (LAO_GL_FAULT; LAO_GL_AS_GPU makes engine auto take llvmpipe like a GPU): auto falls
 # back to the CPU engine saying why in one line; gl fails with that line, exit 2 (the machine), nothing written.

@@ -147,3 +147,41 @@ TEST(Renderer, VisibleIndexBoxIsTheShownTissue) {
   EXPECT_LT(glm::length(box.position - box.focalPoint), 0.5 * glm::length(all.position - all.focalPoint));
   EXPECT_NEAR(box.focalPoint.x, 6.0, 1e-9);
 }
+
+// Framing (`lao render --fit tissue`): tissue in one corner of the scanned box fills at least 80% of the
+// image along the side that limits the fit (the shorter side for a square box), in both projections and for a
+// wide image; the volume's bounding sphere (the old default) leaves it small. Measured: the bounding box of
+// the pixels that are not background.
+TEST(Renderer, FitTissueFillsTheView) {
+  const Volume v = test::makeVolume(test::cube(64), [](const glm::dvec3& p) {
+    return p.x >= 4 && p.x <= 22 && p.y >= 40 && p.y <= 58 && p.z >= 6 && p.z <= 20 ? 1000.0 : -1000.0;
+  });
+  const VolumeProperty vp = test::stepOpacity(0.0, 100.0);
+  glm::ivec3 lo, hi;
+  ASSERT_TRUE(visibleIndexBox(v, vp, &lo, &hi));
+  auto filled = [&](const Camera& cam, int w, int h) {
+    RenderSettings rs;
+    rs.width = w;
+    rs.height = h;
+    rs.shading = Shading::None;
+    const RGBImage img = renderVolume(v, vp, LAOParameters{}, nullptr, cam, rs);
+    int x0 = w, x1 = -1, y0 = h, y1 = -1;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (img.pixel(x, y)[0] > 20)
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    // The side that limits the fit: the tissue spans that much of the image there.
+    return std::max((x1 - x0 + 1) / static_cast<double>(w), (y1 - y0 + 1) / static_cast<double>(h));
+  };
+  for (Projection pr : {Projection::Orthographic, Projection::Perspective})
+    for (const glm::ivec2 size : {glm::ivec2(64, 64), glm::ivec2(96, 48)}) {
+      const Camera cam =
+          Camera::fitBox(ViewPreset::Anterior, v.geometry, pr, lo, hi, static_cast<double>(size.x) / size.y);
+      const double f = filled(cam, size.x, size.y);
+      EXPECT_GE(f, 0.8) << (pr == Projection::Perspective ? "perspective " : "orthographic ") << size.x << "x"
+                        << size.y;
+      EXPECT_LE(f, 1.0);
+    }
+  const Camera sphere = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Orthographic);
+  EXPECT_LT(filled(sphere, 64, 64), 0.4);
+}

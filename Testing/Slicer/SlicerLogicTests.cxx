@@ -74,22 +74,8 @@ struct SlicerScene {
     scene->RegisterNodeClass(vtkNew<vtkMRMLGPURayCastVolumeRenderingDisplayNode>().GetPointer());
     scene->RegisterNodeClass(vtkNew<vtkMRMLShaderPropertyNode>().GetPointer());
     logic->SetMRMLScene(scene); // registers the parameters node class
-    volume = vtkMRMLScalarVolumeNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLScalarVolumeNode", "CT"));
-    vtkSmartPointer<vtkImageData> image = lao::vtk::toImageData(ct);
-    image->SetOrigin(0, 0, 0);
-    image->SetSpacing(1, 1, 1);
-    vtkNew<vtkMatrix3x3> identity;
-    image->SetDirectionMatrix(identity);
-    volume->SetIJKToRASMatrix(lao::vtk::ijkToRAS(ct.geometry));
-    volume->SetAndObserveImageData(image);
-    property = vtkMRMLVolumePropertyNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLVolumePropertyNode"));
-    vtkNew<vtkColorTransferFunction> color;
-    vtkNew<vtkPiecewiseFunction> opacity;
-    lao::vtk::toVTK(boneTF().color, color);
-    lao::vtk::toVTK(boneTF().scalarOpacity, opacity);
-    property->SetColor(color); // through the node, which then observes it
-    property->SetScalarOpacity(opacity);
-    property->GetVolumeProperty()->SetScalarOpacityUnitDistance(0.8);
+    volume = lao::test::addVolumeNode(scene, ct, "CT");
+    property = lao::test::addVolumePropertyNode(scene, boneTF(), 0.8);
     node = logic->CreateParametersNode(volume);
     node->SetAndObserveVolumePropertyNodeID(property->GetID());
     node->SetRadius(6.0);

@@ -99,24 +99,8 @@ struct SlicerView {
     app->SetMRMLScene(scene);
     volumeRendering->SetMRMLScene(scene);
     logic->SetMRMLScene(scene);
-    auto* volume =
-        vtkMRMLScalarVolumeNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLScalarVolumeNode", "CT"));
-    vtkSmartPointer<vtkImageData> image = lao::vtk::toImageData(ct);
-    image->SetOrigin(0, 0, 0);
-    image->SetSpacing(1, 1, 1);
-    vtkNew<vtkMatrix3x3> identity;
-    image->SetDirectionMatrix(identity);
-    volume->SetIJKToRASMatrix(lao::vtk::ijkToRAS(ct.geometry));
-    volume->SetAndObserveImageData(image);
-    auto* property =
-        vtkMRMLVolumePropertyNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLVolumePropertyNode"));
-    vtkNew<vtkColorTransferFunction> color;
-    vtkNew<vtkPiecewiseFunction> opacity;
-    lao::vtk::toVTK(tf.color, color);
-    lao::vtk::toVTK(tf.scalarOpacity, opacity);
-    property->SetColor(color); // through the node, which then observes it
-    property->SetScalarOpacity(opacity);
-    property->GetVolumeProperty()->SetScalarOpacityUnitDistance(1.0); // one voxel: Slicer's default
+    auto* volume = lao::test::addVolumeNode(scene, ct, "CT");
+    auto* property = lao::test::addVolumePropertyNode(scene, tf, 1.0); // one voxel: Slicer's default
     vtkMRMLLAOParametersNode* node = logic->CreateParametersNode(volume);
     node->SetParameters(lao);
     node->SetAndObserveVolumePropertyNodeID(property->GetID());
