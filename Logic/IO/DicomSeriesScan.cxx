@@ -2,13 +2,22 @@
 // normal and the regularity checks that decide between a plain stack, resampling and refusal.
 #include "IOInternal.h"
 
+#include <gdcmImageReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
 #include <itkGDCMSeriesFileNames.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -116,7 +125,7 @@ bool hasPart10Magic(const std::string& file) {
 std::string damagedMetaInformation(const std::string& file) {
   std::ifstream in(file, std::ios::binary | std::ios::ate);
   const std::streamoff size = in.tellg();
-  std::streamoff at = 132; // preamble + "DICM"
+  std::streamoff at = 132, groupEnd = -1; // after preamble + "DICM"; (0002,0000) says where the group ends
   auto u16 = [](const unsigned char* b) { return static_cast<unsigned>(b[0] | (b[1] << 8)); };
   auto tag = [](unsigned element) {
     std::ostringstream t;
@@ -126,11 +135,18 @@ std::string damagedMetaInformation(const std::string& file) {
   for (int elements = 0;; ++elements) {
     unsigned char h[12];
     in.seekg(at);
-    if (at + 8 > size)
-      return elements ? std::string() : cat("it ends at byte ", size, " inside its file meta information");
+    if (at + 8 > size) // GDCM asserts on a file that ends with its meta information, too
+      return elements
+                 ? cat("it ends at byte ", size, " right after its file meta information, with no data set")
+                 : cat("it ends at byte ", size, " inside its file meta information");
     in.read(reinterpret_cast<char*>(h), 8);
-    if (u16(h) != 0x0002)
-      return elements ? std::string() : "its file meta information (group 0002) is missing";
+    if (u16(h) != 0x0002) {
+      if (!elements) return "its file meta information (group 0002) is missing";
+      if (groupEnd >= 0 && groupEnd != at) // GDCM reads the group by its stated length, and asserts
+        return cat("its group length (0002,0000) says the meta information ends at byte ", groupEnd, ", not ",
+                   at);
+      return {};
+    }
     if (!std::isupper(h[4]) || !std::isupper(h[5]))
       return cat("element ", tag(u16(h + 2)), " at byte ", at, " has no valid VR");
     const std::string vr(reinterpret_cast<const char*>(h + 4), 2);
@@ -146,8 +162,70 @@ std::string damagedMetaInformation(const std::string& file) {
     }
     if (at + header + length > size)
       return cat("element ", tag(u16(h + 2)), " of ", length, " bytes runs past its end at byte ", size);
+    if (u16(h + 2) == 0 && vr == "UL" && length == 4) {
+      unsigned char v[4];
+      in.read(reinterpret_cast<char*>(v), 4);
+      groupEnd = at + header + length + static_cast<std::streamoff>(v[0] | (v[1] << 8) | (v[2] << 16)) +
+                 (std::streamoff(v[3]) << 24);
+    }
     at += header + length;
   }
+}
+
+// GDCM (Debian's 3.0) asserts on some damaged files beyond the meta information (a data set it cannot
+// follow), which would abort this process. So GDCM first reads every file in a child process, which
+// reports through a pipe which file it is at: a child that dies names the file. Returns "" when all read,
+// or the file's name. The child only reads and leaves with _exit; if it does not finish in time (a lock
+// another thread of this process held at the fork), the probe is given up and the scan goes on as before.
+std::string fileThatCrashesGDCM(const std::vector<std::string>& files) {
+  int fds[2];
+  if (::pipe(fds) != 0) return {};
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return {};
+  }
+  if (child == 0) {
+    ::close(fds[0]);
+    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2); // its assert's text
+
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const std::uint32_t index = static_cast<std::uint32_t>(i);
+      if (::write(fds[1], &index, sizeof index) != sizeof index) ::_exit(0);
+      gdcm::ImageReader reader;
+      reader.SetFileName(files[i].c_str());
+      reader.Read();
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::uint32_t last = 0, index = 0;
+  bool started = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30 + files.size() / 10);
+  for (;;) {
+    pollfd p{fds[0], POLLIN, 0};
+    if (::poll(&p, 1, 200) > 0) {
+      const ssize_t n = ::read(fds[0], &index, sizeof index);
+      if (n == sizeof index) {
+        last = index;
+        started = true;
+        continue;
+      }
+      if (n == 0) break; // the child closed the pipe: it exited
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(child, SIGKILL);
+      ::waitpid(child, nullptr, 0);
+      ::close(fds[0]);
+      return {};
+    }
+  }
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  if (WIFEXITED(status) || !started) return {};
+  return files[last];
 }
 
 // Turns ITK's warnings off for a scope (they are process-wide) and restores the previous setting.
@@ -177,6 +255,9 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
       if (const std::string why = damagedMetaInformation(f); !why.empty())
         throw Error(cat("DICOM folder '", folder, "': '", fileName(f), "' is damaged (", why,
                         "): the DICOM reader cannot skip it; move it out of the folder"));
+  if (const std::string bad = fileThatCrashesGDCM({allFiles.begin(), allFiles.end()}); !bad.empty())
+    throw Error(cat("DICOM folder '", folder, "': '", fileName(bad),
+                    "' is damaged (the DICOM library stops on it): move it out of the folder"));
 
   // Group by SeriesInstanceUID only: UseSeriesDetails would split one series by extra tags (series number,
   // thickness, ...), but users name series by UID; consistency within a series is checked in

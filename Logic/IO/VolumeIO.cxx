@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 namespace fs = std::filesystem;
 
@@ -145,10 +146,10 @@ itk::ImageIOBase::Pointer volumeIOForWrite(const std::string& path, bool allowNi
 
 // Explicit IO objects rather than ITK's factory registry, so a static link cannot lose a format.
 itk::ImageIOBase::Pointer ioForRead(const std::string& path) {
+  // No PNG: a volume is never one, and ITK's PNG reader aborts the process on a damaged file.
   const std::vector<itk::ImageIOBase::Pointer> candidates = {
       itk::NrrdImageIO::New().GetPointer(), itk::MetaImageIO::New().GetPointer(),
-      itk::NiftiImageIO::New().GetPointer(), itk::PNGImageIO::New().GetPointer(),
-      itk::GDCMImageIO::New().GetPointer()};
+      itk::NiftiImageIO::New().GetPointer(), itk::GDCMImageIO::New().GetPointer()};
   for (const auto& io : candidates)
     if (io->CanReadFile(path.c_str())) return io;
   throw Error(
@@ -345,10 +346,36 @@ void writePng(const RGBImage& rgb, const std::string& path) {
   });
 }
 
+namespace {
+// libpng, through ITK's PNG reader, aborts the process on a damaged chunk: the chunk structure is walked
+// first (signature, then length, a type of 4 letters and a CRC that fit in the file, up to IEND).
+std::string damagedPng(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  unsigned char b[8];
+  in.seekg(0);
+  if (size < 8 || !in.read(reinterpret_cast<char*>(b), 8) || std::memcmp(b, "\x89PNG\r\n\x1a\n", 8) != 0)
+    return "no PNG signature";
+  for (std::streamoff at = 8;;) {
+    if (at + 8 > size) return cat("it ends at byte ", size, " before its IEND chunk");
+    in.seekg(at);
+    in.read(reinterpret_cast<char*>(b), 8);
+    const std::streamoff length = (std::streamoff(b[0]) << 24) | (b[1] << 16) | (b[2] << 8) | b[3];
+    for (int i = 4; i < 8; ++i)
+      if (!std::isalpha(b[i])) return cat("the chunk at byte ", at, " has no valid type");
+    if (at + 12 + length > size) return cat("the chunk at byte ", at, " runs past its end");
+    if (std::memcmp(b + 4, "IEND", 4) == 0) return {};
+    at += 12 + length;
+  }
+}
+} // namespace
+
 RGBImage readPng(const std::string& path) {
   checkReadable(path);
   auto io = itk::PNGImageIO::New();
   if (!io->CanReadFile(path.c_str())) throw Error(cat("'", path, "' is not a PNG file"));
+  if (const std::string why = damagedPng(path); !why.empty())
+    throw Error(cat("'", path, "' is a damaged PNG file (", why, ")"));
   auto reader = itk::ImageFileReader<RGBRaster>::New();
   reader->SetImageIO(io);
   reader->SetFileName(path);
