@@ -58,6 +58,15 @@ struct CompareArgs {
   std::vector<std::string> images;
 };
 
+// The measured cost of each command per voxel (Options.h, CommandCost; BENCHMARKS.md, "Memory").
+CommandCost costOf(const char* command, const LAOOptions& o) {
+  const bool packed = o.lod == "auto" || (o.lod.empty() && o.budget && o.budget->count() > 0);
+  if (std::string(command) == "info") return {"lao info", 8};
+  if (std::string(command) == "compute")
+    return packed ? CommandCost{"lao compute --lod auto", 36} : CommandCost{"lao compute --lod full", 64};
+  return packed ? CommandCost{"lao render --lod auto", 28} : CommandCost{"lao render --lod full", 27};
+}
+
 void refuseOverwritingInput(const std::string& input, const std::string& output) {
   std::error_code ec;
   const fs::path in = fs::weakly_canonical(input, ec), out = fs::weakly_canonical(output, ec);
@@ -120,7 +129,7 @@ void runInfo(const InfoArgs& a) {
       std::cout << "  " << s.uid << "  " << s.modality << "  " << s.sliceCount << " slices  " << s.columns
                 << "x" << s.rows << "  \"" << s.description << "\"\n";
   }
-  const LoadedVolume v = load(a.input);
+  const LoadedVolume v = load(a.input, costOf("info", a.lao));
   const Geometry& g = v.volume.geometry;
   const HURange r = scalarRange(v.volume);
   std::cout << "source:     " << v.source << "\n";
@@ -149,7 +158,7 @@ void runInfo(const InfoArgs& a) {
 void runCompute(const ComputeArgs& a) {
   if (a.output.empty()) throw Error("compute needs -o FILE for the incident-light volume");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
-  LoadedVolume v = load(a.input);
+  LoadedVolume v = load(a.input, costOf("compute", a.lao));
   const Setup s = makeSetup(a.lao, v.volume.geometry);
   if (a.allVoxels && s.lod.mode == LODMode::Auto)
     throw Error("--all-voxels traces the full-resolution grid: it works with --lod full only");
@@ -184,7 +193,7 @@ void runRender(const RenderArgs& a) {
     throw Error(
         cat("--shading '", a.shading, "': --renderer vtk draws lao or none (phong is the own renderer's)"));
   if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
-  LoadedVolume v = load(a.input);
+  LoadedVolume v = load(a.input, costOf("render", a.lao));
   const Setup s = makeSetup(a.lao, v.volume.geometry);
   rs.threads = s.threads;
   rs.validate();

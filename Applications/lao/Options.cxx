@@ -321,19 +321,23 @@ void addInputOptions(CLI::App& app, InputOptions& o) {
   app.add_flag("--resample", o.resample,
                "resample tilted or irregularly spaced series onto a regular grid instead of refusing")
       ->group("input");
-  ranged(app.add_option("--max-memory", o.maxMemoryMB, "refuse volumes larger than this, in MB"), kMegabytes,
-         false, "4096")
+  ranged(app.add_option("--max-memory", o.maxMemoryMB,
+                        "refuse, before reading, a volume whose run would need more memory than this (MB)"),
+         kMegabytes, false, "4096")
       ->type_name("MB")
       ->group("input");
 }
 
-LoadedVolume load(const InputOptions& o) {
+LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
   if (o.inputs.size() != 1)
     throw Error(cat("expected exactly one input (DICOM folder or volume file), got ", o.inputs.size()));
   ReadOptions r;
   r.seriesUid = o.series;
   r.resample = o.resample;
   r.maxBytes = static_cast<std::size_t>(o.maxMemoryMB * 1024 * 1024);
+  r.bytesPerVoxel = cost.bytesPerVoxel;
+  r.cost = cat("for ", cost.what, " (about ", cost.bytesPerVoxel, " bytes a voxel)");
+  r.limitName = "--max-memory";
   LoadedVolume v = readVolume(o.inputs[0], r);
   for (const std::string& w : v.warnings) std::cerr << "lao: warning: " << w << "\n";
   return v;

@@ -64,7 +64,16 @@ struct InputOptions {
   double maxMemoryMB = 4096;
 };
 void addInputOptions(CLI::App& app, InputOptions& o);
-LoadedVolume load(const InputOptions& o); // exactly one input; prints the reader's warnings
+// What a command's run costs per voxel of the input in all: the volume, the reader's float buffer, the
+// LAO pass, the light and the renderer's tables. Measured peak RSS on a 256^3 phantom (BENCHMARKS.md,
+// "Memory"), the larger of the CPU and GL engines, rounded up.
+struct CommandCost {
+  const char* what;
+  double bytesPerVoxel;
+};
+// Exactly one input; refuses it from its header when cost x voxels is over --max-memory; prints the
+// reader's warnings.
+LoadedVolume load(const InputOptions& o, const CommandCost& cost);
 
 // The preset, the LAO parameters given as options, the LOD and the engine (info, compute, render).
 struct LAOOptions {

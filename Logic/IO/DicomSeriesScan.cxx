@@ -188,7 +188,8 @@ std::string fileThatCrashesGDCM(const std::vector<std::string>& files) {
   }
   if (child == 0) {
     ::close(fds[0]);
-    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2); // its assert's text
+    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2);    // its assert's text
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(sig, SIG_DFL); // die, not report
 
     for (std::size_t i = 0; i < files.size(); ++i) {
       const std::uint32_t index = static_cast<std::uint32_t>(i);

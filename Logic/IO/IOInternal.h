@@ -76,8 +76,8 @@ std::vector<float> resampleSlices(const float* slices, const SeriesScan& series,
 std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const glm::ivec3& dims,
                                   const std::string& source);
 
-// Throws when dims need more than maxBytes as int16.
-void checkBudget(const glm::ivec3& dims, std::size_t maxBytes, const std::string& source);
+// Throws when dims need more than options.maxBytes at options.bytesPerVoxel (one line with the sum).
+void checkBudget(const glm::ivec3& dims, const ReadOptions& options, const std::string& source);
 
 std::string trim(const std::string& s);
 

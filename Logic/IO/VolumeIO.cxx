@@ -24,6 +24,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -53,12 +55,20 @@ std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const 
   return out;
 }
 
-void checkBudget(const glm::ivec3& dims, std::size_t maxBytes, const std::string& source) {
-  const double bytes = 2.0 * dims.x * dims.y * dims.z;
-  if (bytes > double(maxBytes))
-    throw Error(cat(source, ": ", dims.x, " x ", dims.y, " x ", dims.z, " voxels need ", bytes / 1048576.0,
-                    " MiB as int16, over the budget of ", double(maxBytes) / 1048576.0,
-                    " MiB (ReadOptions::maxBytes)"));
+void checkBudget(const glm::ivec3& dims, const ReadOptions& o, const std::string& source) {
+  const double voxels = double(dims.x) * dims.y * dims.z, bytes = voxels * std::max(2.0, o.bytesPerVoxel);
+  auto mib = [](double b) { // whole MiB, or 3 significant digits below 10 MiB
+    std::ostringstream t;
+    if (b >= 10.0 * 1048576.0)
+      t << std::lround(b / 1048576.0);
+    else
+      t << std::setprecision(3) << b / 1048576.0;
+    return t.str();
+  };
+  if (bytes > double(o.maxBytes))
+    throw Error(cat(source, ": ", dims.x, " x ", dims.y, " x ", dims.z, " voxels need about ", mib(bytes),
+                    " MiB ", o.cost, ", over the limit of ", mib(double(o.maxBytes)), " MiB (", o.limitName,
+                    ")"));
 }
 
 } // namespace detail
@@ -250,7 +260,7 @@ LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options)
   if (io->GetNumberOfDimensions() == 2)
     throw Error(cat("'", path, "' is a 2D image (", dims.x, " x ", dims.y,
                     " pixels): expected a 3D volume (a CT series or a 3D file)"));
-  detail::checkBudget(dims, options.maxBytes, cat("'", path, "'"));
+  detail::checkBudget(dims, options, cat("'", path, "'"));
   FloatVolume::Pointer image = readImage<FloatVolume>(path, io);
   LoadedVolume out;
   out.source = path;

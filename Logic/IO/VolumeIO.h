@@ -25,7 +25,13 @@ struct ReadOptions {
   std::string seriesUid; // empty: the CT series with most slices (any modality if there is no CT)
   bool resample =
       false; // resample tilted / non-uniform / gapped series onto a regular grid instead of refusing
-  std::size_t maxBytes = std::size_t(4) << 30; // refuse volumes whose int16 voxels need more
+  std::size_t maxBytes = std::size_t(4)
+                         << 30; // refuse volumes whose voxels need more (checked on the header)
+  // What a voxel costs the caller in all (the int16 volume alone: 2) and what that covers, for the message:
+  // a command that will allocate light and passes sets its own figure, so it refuses before any of it.
+  double bytesPerVoxel = 2.0;
+  std::string cost = "as int16";
+  std::string limitName = "ReadOptions::maxBytes";
 };
 
 // Folder -> DICOM series (readDicomSeries). A .dcm file -> the series it belongs to, from its folder.

@@ -187,6 +187,9 @@ for fault in no-device:"no headless OpenGL" context:"eglCreateContext failed" sh
     "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --rays octahedron-vertices:0 --radius 6 --backend gl
 done
 rm -f "$tmp/light-f.nrrd"
+# Memory: a run that would need more than --max-memory is refused from the header, before any work.
+check1 max-memory 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 2 MiB for lao compute --lod full \(about 64 bytes a voxel\), over the limit of 1 MiB \(--max-memory\)$" -- \
+  "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --max-memory 1
 check no-partial-output 0 "^$" -- sh -c "ls -A '$tmp' | grep -E '^x\\.|tmp-' || true"
 
 echo "$pass passed, $fail failed"

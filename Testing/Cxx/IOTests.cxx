@@ -443,7 +443,7 @@ TEST(DicomSeries, VolumeOverBudgetIsRefused) {
   o.maxBytes = 1024; // the series needs 12*10*7*2 = 1680 bytes
   const std::string m = errorOf([&] { readDicomSeries(dir.str(), o); });
   EXPECT_CONTAINS(m, "12 x 10 x 7 voxels");
-  EXPECT_CONTAINS(m, "budget of 0.000976562 MiB");
+  EXPECT_CONTAINS(m, "need about 0.0016 MiB as int16, over the limit of 0.000977 MiB");
   EXPECT_CONTAINS(m, "maxBytes");
 }
 
