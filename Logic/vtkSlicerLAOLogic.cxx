@@ -184,7 +184,9 @@ bool vtkSlicerLAOLogic::SyncVolume() {
   std::copy(&ijkToRAS->Element[0][0], &ijkToRAS->Element[0][0] + 16, geometry.begin());
   const vtkMTimeType mtime = volume->GetImageData()->GetMTime();
   if (mtime == this->VolumeMTime && geometry == this->VolumeIJKToRAS) return false;
-  auto ct = std::make_shared<lao::Volume>(lao::vtk::fromImageData(volume->GetImageData(), ijkToRAS));
+  lao::Volume input = lao::vtk::fromImageData(volume->GetImageData(), ijkToRAS);
+  this->SlicesSubdivided = lao::sliceSubdivision(input.geometry, this->SliceSubdivision);
+  auto ct = std::make_shared<lao::Volume>(lao::subdivideSlices(input, this->SlicesSubdivided));
   this->Pipeline->setVolume(std::move(ct));
   this->VolumeMTime = mtime;
   this->VolumeIJKToRAS = geometry;
@@ -259,6 +261,28 @@ const char* vtkSlicerLAOLogic::GetLastError() {
 const char* vtkSlicerLAOLogic::GetEngineReason() {
   return this->EngineReason.c_str();
 }
+void vtkSlicerLAOLogic::SetSliceSubdivision(int n) {
+  if (n < 0 || n > 4) {
+    vtkErrorMacro("SetSliceSubdivision(" << n << "): expected 0 (auto) or 1 to 4");
+    return;
+  }
+  if (n == this->SliceSubdivision) return;
+  this->SliceSubdivision = n;
+  this->VolumeMTime = 0; // the next sync reloads the volume
+  this->InputsChanged = true;
+}
+int vtkSlicerLAOLogic::GetSliceSubdivision() {
+  return this->SliceSubdivision;
+}
+
+namespace {
+// The input's IJKToRAS for a grid with n times its slices (the k column divided by n).
+void subdividedIJKToRAS(vtkMRMLScalarVolumeNode* input, int n, vtkMatrix4x4* out) {
+  input->GetIJKToRASMatrix(out);
+  for (int r = 0; r < 3; ++r) out->SetElement(r, 2, out->GetElement(r, 2) / n);
+}
+} // namespace
+
 vtkMRMLVectorVolumeNode* vtkSlicerLAOLogic::GetLightVolumeNode() {
   return this->LightVolumeNode;
 }
@@ -286,7 +310,7 @@ void vtkSlicerLAOLogic::WriteLight() {
   vtkNew<vtkMatrix3x3> identity;
   image->SetDirectionMatrix(identity);
   vtkNew<vtkMatrix4x4> ijkToRAS;
-  volume->GetIJKToRASMatrix(ijkToRAS);
+  subdividedIJKToRAS(volume, this->SlicesSubdivided, ijkToRAS);
   {
     MRMLNodeModifyBlocker blocker(out);
     out->SetIJKToRASMatrix(ijkToRAS);
@@ -357,7 +381,7 @@ bool vtkSlicerLAOLogic::UpdateRendering() {
     vtkMRMLVectorVolumeNode* volume =
         ensureNode(scene, this->RenderVolumeNode, "vtkMRMLVectorVolumeNode", base + " LAO render");
     vtkNew<vtkMatrix4x4> ijkToRAS;
-    this->ObservedVolume->GetIJKToRASMatrix(ijkToRAS);
+    subdividedIJKToRAS(this->ObservedVolume, this->SlicesSubdivided, ijkToRAS);
     {
       MRMLNodeModifyBlocker blocker(volume);
       volume->SetIJKToRASMatrix(ijkToRAS);

@@ -61,8 +61,15 @@ public:
   /// Why the engine was chosen, in words (after the first Step()).
   const char* GetEngineReason();
 
-  /// The incident light (3 float components, RGB) on the input's grid, created at the first Step() and
-  /// named "<volume> LAO light"; null before.
+  /// Linear slices put between every two of the input for the LAO light (lao::sliceSubdivision: 0 = auto,
+  /// the default: the slice spacing over the in-plane spacing, rounded, 1 below 1.5; 1 = off; up to 4).
+  /// Thick slices otherwise show stripes at the slice period. The light and render volumes then have
+  /// (slices - 1) n + 1 slices in the input's physical extent. A change reloads the volume.
+  void SetSliceSubdivision(int n);
+  int GetSliceSubdivision();
+
+  /// The incident light (3 float components, RGB) on the input's grid (slices subdivided), created at the
+  /// first Step() and named "<volume> LAO light"; null before.
   vtkMRMLVectorVolumeNode* GetLightVolumeNode();
 
   /// Shows LAO in the 3D views through 3D Slicer's own volume rendering (the Volume Rendering module's
@@ -114,6 +121,8 @@ private:
   vtkWeakPointer<vtkMRMLShaderPropertyNode> ShaderPropertyNode;
   vtkMTimeType VolumeMTime = 0;            // image data of the volume the pipeline holds
   std::array<double, 16> VolumeIJKToRAS{}; // and its geometry
+  int SliceSubdivision = 0;                // requested (0: auto)
+  int SlicesSubdivided = 1;                // applied to the volume the pipeline holds
   bool InputsChanged = true;
   int Done = 0, Total = 0;
   std::string LastError, EngineReason;

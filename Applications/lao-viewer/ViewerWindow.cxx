@@ -206,6 +206,7 @@ void ViewerWindow::observeInteraction(vtkObject* o) {
 
 void ViewerWindow::setInteracting(bool on) {
   interacting_ = on;
+  laoVolume_.setInteractive(on);
   if (!on && held_.snapshot.light) showLight(std::exchange(held_, ReadyLight{}));
 }
 
@@ -275,6 +276,7 @@ void ViewerWindow::reportError(const QString& line) {
 bool ViewerWindow::openPath(const QString& path) {
   try {
     ReadOptions options;
+    options.sliceSubdivision = 0; // auto: thick slices get linear ones between them for the light
     const std::string p = path.toStdString();
     if (QFileInfo(path).isDir()) {
       const std::vector<DicomSeriesInfo> series = listDicomSeries(p);

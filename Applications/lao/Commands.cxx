@@ -4,6 +4,7 @@
 #include "DicomSeriesReader.h"
 #include "Error.h"
 #include "ImageMetrics.h"
+#include "LAOError.h"
 #include "LAOReference.h"
 #include "Options.h"
 #include "PackedLAO.h"
@@ -29,6 +30,8 @@ namespace {
 struct InfoArgs {
   InputOptions input;
   LAOOptions lao;
+  bool laoError = false;
+  LAOErrorOptions error;
 };
 struct ComputeArgs {
   InputOptions input;
@@ -45,7 +48,8 @@ struct RenderArgs {
   std::string shading = toString(RenderSettings().shading);
   std::string renderer = "own";
   RenderSettings rs;
-  bool noEmission = false;
+  bool noEmission = false, noJitter = false;
+  std::string lightRead = "quadratic";
 };
 struct PresetsArgs {
   std::string slicerPresets;
@@ -119,6 +123,21 @@ void computeLAO(Pipeline& p, const Setup& s) {
                    " in ", secondsSince(t0), " s on ", p.renderer(), "\n");
 }
 
+std::string statisticsText(const ErrorStatistics& e) {
+  return cat("RMS ", e.rms, " (", 100.0 * e.rms, "%), p95 ", e.p95, ", max ", e.max);
+}
+
+void printLAOError(const Volume& ct, const Setup& s, const LAOErrorOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const LAOErrorReport r = measureLAOError(ct, s.preset.volumeProperty, s.preset.lao, o);
+  std::cout << cat("LAO error:  ", r.directions, " vs ", r.referenceDirections, " rays at ", r.samples.size(),
+                   " of ", r.visibleVoxels, " visible voxels (seed ", o.seed, ", ", secondsSince(t0),
+                   " s)\n");
+  std::cout << "  |dA|      " << statisticsText(r.light) << "; mean A " << r.meanLight << "\n";
+  std::cout << "  |dY|      " << statisticsText(r.luminance) << " (drawn luminance, exposure " << o.exposure
+            << ")\n";
+}
+
 // ---- the commands ----------------------------------------------------------------------------------------
 
 void runInfo(const InfoArgs& a) {
@@ -153,6 +172,7 @@ void runInfo(const InfoArgs& a) {
   std::cout << cat("preset:     ", s.preset.name, " (", s.preset.source, ")\n");
   std::cout << lodSummary(*p.lodSelection()) << " (budget " << s.lod.settings.budgetBytes / 1048576.0
             << " MiB)\n";
+  if (a.laoError) printLAOError(v.volume, s, a.error);
 }
 
 void runCompute(const ComputeArgs& a) {
@@ -187,13 +207,26 @@ void runRender(const RenderArgs& a) {
   }
   if (!a.background.empty()) rs.background = parseColor(a.background);
   rs.emission = !a.noEmission;
+  rs.quadraticLight = a.lightRead == "quadratic";
+  rs.jitter = !a.noJitter;
   const ViewPreset view = parseViewPreset(a.view);
   const bool vtkRenderer = a.renderer == "vtk";
   if (vtkRenderer && rs.shading != Shading::LAO && rs.shading != Shading::None)
     throw Error(
         cat("--shading '", a.shading, "': --renderer vtk draws lao or none (phong is the own renderer's)"));
   if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
-  LoadedVolume v = load(a.input, costOf("render", a.lao));
+  // A precomputed light fixes the grid: with --slice-subdivision auto, the CT's slices are subdivided as
+  // the light's were (lao compute may have chosen fewer under its own --max-memory).
+  InputOptions input = a.input;
+  const bool matchLight = !a.light.empty() && input.sliceSubdivision == "auto";
+  if (matchLight) input.sliceSubdivision = "1";
+  LoadedVolume v = load(input, costOf("render", a.lao));
+  LightVolume light;
+  if (!a.light.empty()) light = readLightVolume(a.light);
+  if (matchLight && v.volume.dims().z > 1) {
+    const int gaps = v.volume.dims().z - 1, n = (light.dims().z - 1) / gaps;
+    if (n > 1 && n <= 4 && gaps * n + 1 == light.dims().z) v.volume = subdivideSlices(v.volume, n);
+  }
   const Setup s = makeSetup(a.lao, v.volume.geometry);
   rs.threads = s.threads;
   rs.validate();
@@ -211,11 +244,10 @@ void runRender(const RenderArgs& a) {
   if (!a.light.empty()) { // a precomputed light: the CPU renderer on the full-resolution CT
     if (s.lod.mode == LODMode::Auto)
       throw Error("--lao (a full-resolution light volume) works with --lod full only");
-    const LightVolume light = readLightVolume(a.light);
     if (!light.geometry.sameGrid(v.volume.geometry, 1e-4))
       throw Error(cat("--lao '", a.light, "' is on another grid than the CT (", light.geometry.dims.x, "x",
                       light.geometry.dims.y, "x", light.geometry.dims.z,
-                      "): compute it from the same input"));
+                      "): compute it from the same input with the same --slice-subdivision"));
     if (vtkRenderer)
       img = renderWithVTK(v.volume, s.preset, needLight ? &light : nullptr, cam, rs);
     else
@@ -302,6 +334,18 @@ void addInfo(CLI::App& app) {
       "level-of-detail histogram and data reduction the preset's TF gives under --budget.");
   addInputOptions(*c, a->input);
   addLAOOptions(*c, a->lao);
+  c->add_flag(
+       "--lao-error", a->laoError,
+       "trace a seeded sample of visible voxels (own TF opacity > 0) with the preset's ray set and with "
+       "642 directions on the full-resolution CT, and print RMS, 95th percentile and max of |dA| and of "
+       "the drawn luminance exposure x c(HU) x A")
+      ->group("LAO error");
+  ranged(c->add_option("--samples", a->error.samples, "voxels --lao-error traces"), {1, 1e7}, true, "2000")
+      ->type_name("N")
+      ->group("LAO error");
+  c->add_option("--seed", a->error.seed, "seed of the --lao-error sample (default 1)")
+      ->type_name("N")
+      ->group("LAO error");
   setRun(*c, [a] { runInfo(*a); });
 }
 
@@ -382,6 +426,17 @@ void addRender(CLI::App& app) {
       ->type_name("X")
       ->group("render");
   c->add_flag("--no-emission", a->noEmission, "do not add the emission TF in the rendering pass")
+      ->group("render");
+  c->add_option("--light-read", a->lightRead,
+                "how a sample reads the light grid: quadratic = the mean of 8 trilinear reads at +-1/2 voxel "
+                "(about 3x weaker rings and slice stripes), linear = one trilinear read (default quadratic)")
+      ->type_name("quadratic|linear")
+      ->check(oneOf({"quadratic", "linear"}))
+      ->group("render");
+  c->add_flag(
+       "--no-jitter", a->noJitter,
+       "sample every pixel's ray on the same planes (wood-grain rings on surfaces) instead of a hashed "
+       "fraction of a step apart")
       ->group("render");
   c->add_option(
        "--renderer", a->renderer,

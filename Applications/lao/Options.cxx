@@ -321,6 +321,14 @@ void addInputOptions(CLI::App& app, InputOptions& o) {
   app.add_flag("--resample", o.resample,
                "resample tilted or irregularly spaced series onto a regular grid instead of refusing")
       ->group("input");
+  app.add_option(
+         "--slice-subdivision", o.sliceSubdivision,
+         "linear slices put between every two for the LAO light: auto = the slice spacing over the "
+         "in-plane spacing, rounded (1 below 1.5, at most 4), 1 = off (thick slices then show stripes "
+         "at the slice period; docs/METHOD.md) (default auto)")
+      ->type_name("auto|1|2|3|4")
+      ->check(oneOf({"auto", "1", "2", "3", "4"}))
+      ->group("input");
   ranged(app.add_option("--max-memory", o.maxMemoryMB,
                         "refuse, before reading, a volume whose run would need more memory than this (MB)"),
          kMegabytes, false, "4096")
@@ -338,8 +346,10 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
   r.bytesPerVoxel = cost.bytesPerVoxel;
   r.cost = cat("for ", cost.what, " (about ", cost.bytesPerVoxel, " bytes a voxel)");
   r.limitName = "--max-memory";
+  r.sliceSubdivision = o.sliceSubdivision == "auto" ? 0 : std::stoi(o.sliceSubdivision);
   LoadedVolume v = readVolume(o.inputs[0], r);
   for (const std::string& w : v.warnings) std::cerr << "lao: warning: " << w << "\n";
+  for (const std::string& n : v.notes) std::cerr << "lao: " << n << "\n";
   return v;
 }
 

@@ -62,6 +62,7 @@ struct InputOptions {
   std::string series;
   bool resample = false;
   double maxMemoryMB = 4096;
+  std::string sliceSubdivision = "auto";
 };
 void addInputOptions(CLI::App& app, InputOptions& o);
 // What a command's run costs per voxel of the input in all: the volume, the reader's float buffer, the

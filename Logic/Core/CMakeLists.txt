@@ -9,6 +9,7 @@ add_library(LAOCore STATIC
   Camera.cxx
   Classification.cxx
   ImageMetrics.cxx
+  LAOError.cxx
   LAOParameters.cxx
   ParameterTable.cxx
   LAOReference.cxx

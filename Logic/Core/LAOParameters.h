@@ -64,8 +64,11 @@ struct LAOParameters {
   double offset = 0.5;              // a, mm: start of each ray, avoids self-occlusion (Eq. 3)
   double stepFactor = 0.5;          // base step Delta = stepFactor * min voxel spacing (Sec. 4.2)
   double opacityUnitDistance = 0.0; // Delta_0, mm, the length TF opacities refer to; 0 = min voxel spacing
-  RayFamily rayFamily = RayFamily::OctahedronVertices;
-  int subdivision = 1; // 1->4 subdivisions of the base polyhedron: octahedron level 1 = 18 rays
+  // 20 rays, the icosahedron's face centres: under 2% RMS error against 642 directions on the pancreas CT
+  // for every built-in preset, where octahedron level 1 (18 rays: six along the voxel axes) gives 3.5-3.9%
+  // on bone (BENCHMARKS.md, "LAO error per preset").
+  RayFamily rayFamily = RayFamily::IcosahedronFaces;
+  int subdivision = 0; // 1->4 subdivisions of the base polyhedron
   // Directional weights (Eq. 7): w_k proportional to 1 + weightBias * dot(k, weightDirection), normalised
   // to average 1 (ours). weightBias in [0, 1); 0 = uniform ambient light.
   glm::dvec3 weightDirection{0.0, 0.0, 1.0}; // LPS: +z = superior, "light from above"

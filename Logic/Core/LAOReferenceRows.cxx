@@ -5,6 +5,7 @@
 // float rounding and trace()'s early termination (T < 1e-6).
 #include "LAOReference.h"
 #include "Parallel.h"
+#include "Sampling.h"
 
 #include <algorithm>
 #include <cmath>
@@ -283,9 +284,10 @@ void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weight
     traceRunImpl<false, 0>(run, rays, weights, nRays, out, samples, s);
 }
 
-// Visible voxels: the renderer reads a voxel's light only through the 8 cells around it, and a cell can be
-// visible only if some HU between its corners' min and max has non-zero opacity. The 3x3x3 min/max
-// (separable: x, then y, then z) bounds all 8 cells at once.
+// Visible voxels: a cell can be visible only if some HU between its corners' min and max has non-zero
+// opacity, and the renderer reads a voxel's light from samples in the cells within kLightReadReach of its
+// own 8 (the quadratic read: cells whose corners lie within 2 voxels). The 5x5x5 min/max (separable, each
+// axis as two 3-wide passes) bounds all of them at once.
 std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& vp) {
   const glm::ivec3 d = ct.dims();
   const std::size_t sy = static_cast<std::size_t>(d.x), sz = sy * d.y, N = sz * d.z;
@@ -299,12 +301,13 @@ std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& 
   assignLarge(mn2, N, std::int16_t(0));
   assignLarge(mx2, N, std::int16_t(0));
   const std::int16_t* v = ct.voxels.data();
+  static_assert(kLightReadReach <= 0.5f, "the 5-wide window covers reads up to 1/2 voxel past a sample");
   parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
     const std::size_t b = static_cast<std::size_t>(row) * sy;
     for (int i = 0; i < d.x; ++i) {
       std::int16_t lo = v[b + i], hi = lo;
-      if (i > 0) lo = std::min(lo, v[b + i - 1]), hi = std::max(hi, v[b + i - 1]);
-      if (i + 1 < d.x) lo = std::min(lo, v[b + i + 1]), hi = std::max(hi, v[b + i + 1]);
+      for (int o = std::max(0, i - 2); o <= std::min(d.x - 1, i + 2); ++o)
+        lo = std::min(lo, v[b + o]), hi = std::max(hi, v[b + o]);
       mn[b + i] = lo;
       mx[b + i] = hi;
     }
@@ -323,6 +326,8 @@ std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& 
     });
   };
   pass(mn, mx, mn2, mx2, sy, d.y);
+  pass(mn2, mx2, mn, mx, sy, d.y);
+  pass(mn, mx, mn2, mx2, sz, d.z);
   pass(mn2, mx2, mn, mx, sz, d.z);
   std::vector<std::uint8_t> visible;
   assignLarge(visible, N, std::uint8_t(0));

@@ -2,6 +2,7 @@
 
 #include "Classification.h"
 #include "Parallel.h"
+#include "Sampling.h"
 
 #include <algorithm>
 #include <array>
@@ -64,9 +65,11 @@ AxisWindows axisWindows(const PackedVolume& pv, int block, int axis, int n, floa
     const float c = o + (j + 0.5f) * f - 0.5f;
     const float rlo = j > 0 || below == 0.0f ? f : 0.5f * (f + below);
     const float rhi = j < n - 1 || above == 0.0f ? f : 0.5f * (f + above);
-    // Cells [v, v + 1] inside the volume that meet the open interval (c - rlo, c + rhi), as voxel corners.
-    const int cellLo = std::max(0, static_cast<int>(std::floor(c - rlo - 1.0f)) + 1);
-    const int cellHi = std::min(d - 2, static_cast<int>(std::ceil(c + rhi)) - 1);
+    // Cells [v, v + 1] inside the volume that meet the open interval (c - rlo, c + rhi) widened by the
+    // renderer's light read (kLightReadReach), as voxel corners.
+    const float readLo = c - rlo - kLightReadReach, readHi = c + rhi + kLightReadReach;
+    const int cellLo = std::max(0, static_cast<int>(std::floor(readLo - 1.0f)) + 1);
+    const int cellHi = std::min(d - 2, static_cast<int>(std::ceil(readHi)) - 1);
     w.centre.push_back(c);
     w.lo.push_back(cellLo);
     w.hi.push_back(cellLo > cellHi ? cellLo - 1 : cellHi + 1);

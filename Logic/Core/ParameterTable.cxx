@@ -68,7 +68,7 @@ std::vector<ParameterField> makeTable() {
       field("rayFamily", "rayFamily", rayFamily, {}, "",
             "ray directions: vertices or face centres of a subdivided polyhedron", "--rays"),
       field("subdivision", "subdivision", LAO_FIELD(int, subdivision), {0, 4}, "",
-            "subdivisions of the ray polyhedron (octahedron-vertices: 0 = 6 rays, 1 = 18)", "--rays"),
+            "subdivisions of the ray polyhedron (icosahedron-faces: 0 = 20 rays, 1 = 80)", "--rays"),
       withRule(directionNeedsLength,
                field("weightDirection", "weightDirection", LAO_FIELD(glm::dvec3, weightDirection),
                      {0.0, kInf}, "", "direction the light comes from, LPS (+z superior; Eq. 7)")),

@@ -98,12 +98,25 @@ inline bool rayInterval(const Geometry& g, const RenderContext& ctx, const glm::
 
 // The color of one sample at index position p with TF color c (Eq. 2): LAO incident light as the ambient
 // term, or Blinn-Phong with a two-sided headlight from central differences, or both; view = -ray direction.
+// The light at p as RenderSettings::quadraticLight says: one trilinear read, or the mean of eight at
+// +-1/2 voxel per axis (clamped to the grid: the border repeats).
+template <typename Source>
+glm::vec3 lightAt(const Source& src, const glm::ivec3& d, bool quadratic, const glm::vec3& p) {
+  if (!quadratic) return src.incident(p);
+  glm::vec3 sum(0.0f);
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 o((c & 1) ? 0.5f : -0.5f, (c & 2) ? 0.5f : -0.5f, (c & 4) ? 0.5f : -0.5f);
+    sum += src.incident(glm::clamp(p + o, glm::vec3(0.0f), glm::vec3(d - 1)));
+  }
+  return 0.125f * sum;
+}
+
 template <typename Source>
 glm::vec3 shadeSample(const Source& src, const glm::ivec3& d, const RenderContext& ctx,
                       const RenderSettings& s, const glm::vec3& p, const glm::vec3& c,
                       const glm::vec3& view) {
   glm::vec3 A(1.0f);
-  if (ctx.useLAO) A = ctx.exposure * src.incident(p);
+  if (ctx.useLAO) A = ctx.exposure * lightAt(src, d, s.quadraticLight, p);
   if (ctx.usePhong) {
     // Central differences in index space -> physical gradient; two-sided headlight.
     auto hu = [&](glm::vec3 q) { return src.hu(glm::clamp(q, glm::vec3(0.0f), glm::vec3(d - 1))); };
@@ -134,11 +147,12 @@ RGBImage renderWith(const Source& src, const Geometry& g, const RenderContext& c
     for (int x = 0; x < s.width; ++x) {
       glm::dvec3 o, dir;
       camera.ray(x, static_cast<int>(y), s.width, s.height, &o, &dir);
+      if (s.jitter) o += dir * (static_cast<double>(renderJitter(x, static_cast<int>(y))) * step);
       double t0, t1;
       glm::vec3 color(0.0f);
       float alpha = 0.0f;
       if (rayInterval(g, ctx, o, dir, &t0, &t1)) {
-        // Samples on the global grid t = n * step, so neighbouring pixels sample consistently.
+        // Samples on the grid t = n * step from the (jittered) origin: the packed source counts base steps.
         const glm::vec3 oi(g.physicalToIndex(o)), di(toIndexDir * dir / g.spacing);
         const glm::vec3 view(-dir);
         for (double n = std::ceil(t0 / step); n * step <= t1;) {

@@ -7,6 +7,11 @@
 
 namespace lao {
 
+// How far past a sample's position the renderer reads the light grid, in voxels: its quadratic read takes
+// trilinear reads at +-1/2 voxel (RenderSettings::quadraticLight). The LAO passes light every voxel such a
+// read can reach from a visible cell (visibleVoxels, the packed plan's texel windows).
+constexpr float kLightReadReach = 0.5f;
+
 template <typename T, typename R> inline R trilinear(const Image<T>& img, const glm::vec3& p) {
   const glm::ivec3 d = img.dims();
   // Upper corner clamped so positions on the last plane stay in range.

@@ -57,4 +57,15 @@ template <typename T> struct Image {
 using Volume = Image<std::int16_t>;   // CT in Hounsfield units
 using LightVolume = Image<glm::vec3>; // LAO incident light, RGB (ambient grey + gathered emission)
 
+// Slice subdivision (ours; docs/METHOD.md, "Light reconstruction"). The light lives on the CT grid, and on
+// slices much thicker than the in-plane spacing it cannot follow a surface between two slices: the image
+// steps at the slice period. Subdividing each slice gap into n linear steps keeps the trilinear field
+// exactly (up to rounding to int16) and gives the light n times as many slices.
+// requested: 0 = auto (the slice spacing over the finer in-plane spacing, rounded, 1 below 1.5, at most 4),
+// else that factor (1 = off).
+int sliceSubdivision(const Geometry& g, int requested);
+// The volume with n - 1 linear slices between every two (dims.z -> (dims.z - 1) n + 1, spacing.z / n,
+// same origin and axes). n = 1 returns a copy.
+Volume subdivideSlices(const Volume& v, int n);
+
 } // namespace lao

@@ -165,6 +165,8 @@ void GLRenderPass::setFrameUniforms(const Camera& camera, const RenderSettings& 
   prog.set("laoNorm", ctx.laoNorm);
   prog.set("exposure", ctx.exposure);
   prog.set("terminationOpacity", static_cast<float>(s.terminationOpacity));
+  prog.set("quadraticLight", s.quadraticLight ? 1 : 0);
+  prog.set("jitter", s.jitter ? 1 : 0);
   prog.set("background", glm::vec3(s.background));
   prog.set("planeCount", static_cast<int>(ctx.planes.size()));
   std::vector<glm::vec3> normals, origins;

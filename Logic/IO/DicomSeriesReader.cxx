@@ -132,9 +132,10 @@ LoadedVolume readDicomSeries(const std::string& folder, const ReadOptions& optio
 
   const detail::SeriesLayout layout = detail::planSeriesLayout(s, options.resample);
   const std::string source = cat("DICOM series ", s.info.uid, " in '", folder, "'");
-  detail::checkBudget(layout.geometry.dims, options, source);
+  detail::checkBudget(layout.geometry.dims, layout.geometry.spacing, options, source);
   if (layout.resample) // the input stack is held as well while resampling
-    detail::checkBudget({s.info.columns, s.info.rows, int(s.info.sliceCount)}, options, source);
+    detail::checkBudget({s.info.columns, s.info.rows, int(s.info.sliceCount)}, glm::dvec3(0.0), options,
+                        source);
 
   checkPixelData(s);
   FloatVolume::Pointer stack = readStack(s);

@@ -77,7 +77,13 @@ std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const 
                                   const std::string& source);
 
 // Throws when dims need more than options.maxBytes at options.bytesPerVoxel (one line with the sum).
-void checkBudget(const glm::ivec3& dims, const ReadOptions& options, const std::string& source);
+// ReadOptions::sliceSubdivision resolved for a grid (auto: the largest factor up to the spacing ratio that
+// keeps the voxels within maxBytes); *wanted: the factor before that cut.
+int subdivisionFor(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& o,
+                   int* wanted = nullptr);
+// spacing: for ReadOptions::sliceSubdivision (the subdivided voxels are counted); zero: not subdivided.
+void checkBudget(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& options,
+                 const std::string& source);
 
 std::string trim(const std::string& s);
 

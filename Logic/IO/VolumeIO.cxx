@@ -55,8 +55,28 @@ std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const 
   return out;
 }
 
-void checkBudget(const glm::ivec3& dims, const ReadOptions& o, const std::string& source) {
-  const double voxels = double(dims.x) * dims.y * dims.z, bytes = voxels * std::max(2.0, o.bytesPerVoxel);
+namespace {
+double bytesFor(const glm::ivec3& d, int n, const ReadOptions& o) {
+  return double(d.x) * d.y * ((d.z - 1.0) * n + 1.0) * std::max(2.0, o.bytesPerVoxel);
+}
+} // namespace
+
+int subdivisionFor(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& o, int* wanted) {
+  Geometry g;
+  g.dims = dims;
+  g.spacing = spacing;
+  int n = sliceSubdivision(g, o.sliceSubdivision);
+  if (wanted) *wanted = n;
+  // Auto takes the largest factor that fits the limit; a factor asked for is refused in checkBudget.
+  while (o.sliceSubdivision == 0 && n > 1 && bytesFor(dims, n, o) > double(o.maxBytes)) --n;
+  return n;
+}
+
+void checkBudget(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& o,
+                 const std::string& source) {
+  glm::ivec3 d = dims;
+  if (spacing.x > 0.0) d.z = (dims.z - 1) * subdivisionFor(dims, spacing, o) + 1;
+  const double voxels = double(d.x) * d.y * d.z, bytes = voxels * std::max(2.0, o.bytesPerVoxel);
   auto mib = [](double b) { // whole MiB, or 3 significant digits below 10 MiB
     std::ostringstream t;
     if (b >= 10.0 * 1048576.0)
@@ -66,7 +86,8 @@ void checkBudget(const glm::ivec3& dims, const ReadOptions& o, const std::string
     return t.str();
   };
   if (bytes > double(o.maxBytes))
-    throw Error(cat(source, ": ", dims.x, " x ", dims.y, " x ", dims.z, " voxels need about ", mib(bytes),
+    throw Error(cat(source, ": ", d.x, " x ", d.y, " x ", d.z,
+                    d != dims ? " voxels (slices subdivided)" : " voxels", " need about ", mib(bytes),
                     " MiB ", o.cost, ", over the limit of ", mib(double(o.maxBytes)), " MiB (", o.limitName,
                     ")"));
 }
@@ -260,7 +281,9 @@ LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options)
   if (io->GetNumberOfDimensions() == 2)
     throw Error(cat("'", path, "' is a 2D image (", dims.x, " x ", dims.y,
                     " pixels): expected a 3D volume (a CT series or a 3D file)"));
-  detail::checkBudget(dims, options, cat("'", path, "'"));
+  glm::dvec3 spacing(1.0);
+  for (unsigned a = 0; a < io->GetNumberOfDimensions() && a < 3; ++a) spacing[a] = io->GetSpacing(a);
+  detail::checkBudget(dims, spacing, options, cat("'", path, "'"));
   FloatVolume::Pointer image = readImage<FloatVolume>(path, io);
   LoadedVolume out;
   out.source = path;
@@ -271,7 +294,27 @@ LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options)
   return out;
 }
 
+namespace {
+LoadedVolume subdivided(LoadedVolume v, const ReadOptions& o) {
+  int wanted = 1;
+  const int n = detail::subdivisionFor(v.volume.geometry.dims, v.volume.geometry.spacing, o, &wanted);
+  if (n < wanted)
+    v.notes.push_back(cat("slices subdivided ", n, "x, not ", wanted, "x: that would need more than the ",
+                          o.maxBytes / 1048576, " MiB of ", o.limitName));
+  if (n == 1) return v;
+  const double from = v.volume.geometry.spacing.z;
+  v.volume = subdivideSlices(v.volume, n);
+  v.notes.push_back(cat("slices subdivided ", n, "x for the LAO light (", from, " -> ",
+                        v.volume.geometry.spacing.z, " mm; --slice-subdivision 1 keeps them)"));
+  return v;
+}
+} // namespace
+
 LoadedVolume readVolume(const std::string& pathOrFolder, const ReadOptions& options) {
+  return subdivided(readOriginalVolume(pathOrFolder, options), options);
+}
+
+LoadedVolume readOriginalVolume(const std::string& pathOrFolder, const ReadOptions& options) {
   std::error_code ec;
   if (!fs::exists(pathOrFolder, ec)) throw Error(cat("'", pathOrFolder, "' does not exist"));
   if (fs::is_directory(pathOrFolder, ec)) return readDicomSeries(pathOrFolder, options);

@@ -19,6 +19,7 @@ struct LoadedVolume {
   std::string source;                           // folder or file it came from
   std::string seriesUid, description, modality; // DICOM only (empty for ITK files)
   std::vector<std::string> warnings; // non-fatal findings (non-CT modality, resampling, ignored files)
+  std::vector<std::string> notes;    // what was done to it on purpose (slice subdivision)
 };
 
 struct ReadOptions {
@@ -32,11 +33,16 @@ struct ReadOptions {
   double bytesPerVoxel = 2.0;
   std::string cost = "as int16";
   std::string limitName = "ReadOptions::maxBytes";
+  // readVolume: subdivide the slices (sliceSubdivision() in Volume.h: 0 auto, 1 off, 2-4) after reading;
+  // the budget counts the subdivided voxels.
+  int sliceSubdivision = 1;
 };
 
 // Folder -> DICOM series (readDicomSeries). A .dcm file -> the series it belongs to, from its folder.
-// Any other file -> readVolumeFile.
+// Any other file -> readVolumeFile. Then ReadOptions::sliceSubdivision (a warning says it happened).
 LoadedVolume readVolume(const std::string& pathOrFolder, const ReadOptions& options = {});
+// readVolume without the slice subdivision.
+LoadedVolume readOriginalVolume(const std::string& pathOrFolder, const ReadOptions& options = {});
 // Any ITK-readable scalar image (.nrrd/.nhdr/.mha/.mhd/.nii/.nii.gz): read as float, rounded to int16
 // (values outside int16 are an error), spacing/origin/direction kept. 2D images become one slice.
 LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options = {});

@@ -48,7 +48,21 @@ const char* kShadingImpl = R"(
         vec3 laoAlbedo = texture2D(in_colorTransferFunc_0[0], vec2(laoS, 0.0)).rgb;
         vec3 laoEmission = vec3(0.0); // a uniform branch: presets without emission skip the fetch
         if (u_laoEmission > 0.0) laoEmission = texture2D(in_colorTransferFunc_0[1], vec2(laoS, 0.0)).rgb;
-        vec3 laoLight = mix(vec3(1.0), u_laoExposure * LAO_LIGHT, u_laoUseLight);
+        // RenderSettings::quadraticLight: the mean of eight reads at +-1/2 cell (RendererCore.h, lightAt).
+        vec3 laoRead = LAO_LIGHT(laoRaw);
+        if (u_laoQuadratic > 0.0)
+        {
+          laoRead = vec3(0.0);
+          for (int laoC = 0; laoC < 8; ++laoC)
+          {
+            vec3 laoO = vec3((laoC & 1) != 0 ? 0.5 : -0.5, (laoC & 2) != 0 ? 0.5 : -0.5,
+                             (laoC & 4) != 0 ? 0.5 : -0.5) * in_cellStep[0];
+            vec4 laoAt = texture3D(in_volume[0], g_dataPos + laoO);
+            laoRead += LAO_LIGHT(laoAt);
+          }
+          laoRead *= 0.125;
+        }
+        vec3 laoLight = mix(vec3(1.0), u_laoExposure * laoRead, u_laoUseLight);
         vec3 laoRGB = laoAlbedo * laoLight + laoEmission;
         g_srcColor = vec4(laoRGB * laoAlpha, laoAlpha);
         g_fragColor += (1.0 - g_fragColor.a) * g_srcColor;
@@ -233,13 +247,17 @@ LightTexture packGreyLight(const Volume& ct, const LightVolume& light) {
 
 std::string laoShadingImpl(bool rgbLight) {
   std::string s = kShadingImpl;
-  const std::string token = "LAO_LIGHT";
   // Grey: VTK's own mapping of component 1 to [0, 1] over its data range, then that range in light units.
-  s.replace(
-      s.find(token), token.size(),
-      rgbLight
-          ? "u_laoLightUnit * laoRaw.yzw"
-          : "vec3(mix(u_laoLightLo, u_laoLightHi, laoRaw.y * in_volume_scale[0].y + in_volume_bias[0].y))");
+  const std::string read =
+      rgbLight ? "(u_laoLightUnit * T.yzw)"
+               : "vec3(mix(u_laoLightLo, u_laoLightHi, T.y * in_volume_scale[0].y + in_volume_bias[0].y))";
+  for (std::size_t at; (at = s.find("LAO_LIGHT(")) != std::string::npos;) {
+    const std::size_t close = s.find(')', at);
+    const std::string texel = s.substr(at + 10, close - at - 10);
+    std::string r = read;
+    for (std::size_t t; (t = r.find("T.")) != std::string::npos;) r.replace(t, 1, texel);
+    s.replace(at, close + 1 - at, r);
+  }
   return s;
 }
 
@@ -258,6 +276,7 @@ void setLAOUniforms(vtkShaderProperty* sp, const RenderSettings& rs, const Light
   u->SetUniformf("u_laoLightHi", light.lightRange[1] * light.unit / 32767.0f);
   u->SetUniformf("u_laoUseLight", rs.shading == Shading::LAO ? 1.0f : 0.0f);
   u->SetUniformf("u_laoEmission", rs.emission && emission ? 1.0f : 0.0f);
+  u->SetUniformf("u_laoQuadratic", rs.quadraticLight ? 1.0f : 0.0f);
 }
 
 void LAOVolume::setLight(const LightVolume* light, float fill) {
@@ -325,8 +344,17 @@ void LAOVolume::setShading(const RenderSettings& rs) {
   u->SetUniformf("u_laoUseLight", lao ? 1.0f : 0.0f);
   emissionDrawn_ = rs.emission;
   u->SetUniformf("u_laoEmission", emissionDrawn_ && emissionOn_ ? 1.0f : 0.0f);
+  quadratic_ = rs.quadraticLight;
+  setInteractive(interactive_);
+  mapper_->SetUseJittering(rs.jitter ? 1 : 0); // VTK's own noise texture: not the same pixels as ours
   setSampleDistance(rs.stepFactor *
                     std::min({geometry_.spacing.x, geometry_.spacing.y, geometry_.spacing.z}));
+}
+
+void LAOVolume::setInteractive(bool on) {
+  interactive_ = on;
+  volume_->GetShaderProperty()->GetFragmentCustomUniforms()->SetUniformf(
+      "u_laoQuadratic", quadratic_ && !interactive_ ? 1.0f : 0.0f);
 }
 
 void LAOVolume::setClipPlanes(const std::vector<ClipPlane>& planes) {

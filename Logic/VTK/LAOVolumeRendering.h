@@ -92,6 +92,9 @@ public:
   // Shading: LAO (the replacement) or None (component 0's TF colour alone, VTK's own per-sample code
   // path replaced the same way with light 1 and exposure 1); exposure and emission as in RenderSettings.
   void setShading(const RenderSettings& rs);
+  // During a drag: one trilinear light read instead of RenderSettings::quadraticLight's eight (on a
+  // software OpenGL they cost 1.45x a frame); the still frame after it reads as the settings say.
+  void setInteractive(bool on);
   // Removed half-spaces are never drawn (keep dot(p - origin, n) >= 0, LPS mm), as in the own renderer.
   void setClipPlanes(const std::vector<ClipPlane>& planes);
   void setSampleDistance(double mm);
@@ -104,6 +107,7 @@ private:
   Geometry geometry_;
   HURange range_;
   bool emissionOn_ = false, emissionDrawn_ = true; // the preset's emission TF; RenderSettings::emission
+  bool quadratic_ = true, interactive_ = false;    // RenderSettings::quadraticLight; setInteractive
   vtkSmartPointer<vtkImageData> image_;
   vtkSmartPointer<vtkShortArray> scalars_;
   std::shared_ptr<std::vector<short>> texture_; // the buffer scalars_ reads while set by setLight(texture)

@@ -1,6 +1,6 @@
 #version 430 core
 // Front-to-back ray casting into an RGBA32F image, one invocation per pixel. Mirrors renderWith()
-// (Logic/Core/RendererCore.h): same camera model, clip planes, global sample grid, opacity correction, LAO
+// (Logic/Core/RendererCore.h): same camera model, clip planes, jittered sample grid, opacity correction, LAO
 // as the ambient term (Eq. 2), emission, Blinn-Phong headlight, early ray termination. With LAO_PACKED
 // (defined by the C++ side) it samples the packed multiresolution layout like PackedSource in exact mode:
 // interblock interpolation of CT and light, steps of 2^L base steps in a level-L block but never past the
@@ -35,6 +35,8 @@ uniform float stepLength;      // mm
 uniform int shading;           // LAO_SHADING_* (lao::Shading)
 uniform int addEmission;
 uniform float ka, kd, ks, specularPower, laoNorm, exposure, terminationOpacity;
+uniform int quadraticLight; // RenderSettings::quadraticLight
+uniform int jitter;         // RenderSettings::jitter
 uniform vec3 background;
 uniform int planeCount;
 uniform vec3 planeNormal[LAO_MAX_CLIP_PLANES];
@@ -83,6 +85,28 @@ int advance(vec3 o, vec3 di, float t, float stepLen, out bool skip) {
 }
 #endif
 
+// RendererCore.h's lightAt(): one trilinear read, or the mean of eight at +-1/2 voxel per axis.
+vec3 filteredLight(vec3 p) {
+  if (quadraticLight == 0) return lightAt(p);
+  vec3 sum = vec3(0.0), hi = vec3(dims - 1);
+  for (int c = 0; c < 8; ++c) {
+    vec3 o = vec3((c & 1) != 0 ? 0.5 : -0.5, (c & 2) != 0 ? 0.5 : -0.5, (c & 4) != 0 ? 0.5 : -0.5);
+    sum += lightAt(clamp(p + o, vec3(0.0), hi));
+  }
+  return 0.125 * sum;
+}
+
+// Renderer.h's renderJitter(): the same integer hash.
+float renderJitter(ivec2 px) {
+  uint h = uint(px.x) * 0x9E3779B1u ^ uint(px.y) * 0x85EBCA77u;
+  h ^= h >> 15;
+  h *= 0x2C1B3C6Du;
+  h ^= h >> 12;
+  h *= 0x297A2D39u;
+  h ^= h >> 15;
+  return float(h >> 8) * (1.0 / 16777216.0);
+}
+
 // LookupTable::lookup: clamp to the table, lerp between integer HU.
 void lookup(float h, out vec4 ct, out vec3 e) {
   float t = clamp(h - float(huLo), 0.0, float(tableSize - 1));
@@ -108,6 +132,7 @@ void main() {
     o = camPosition;
     dir = normalize(camForward + camRight * (u * tanHalfAngle) + camUp * (v * tanHalfAngle));
   }
+  if (jitter != 0) o += dir * (renderJitter(px) * stepLength);
   vec3 oi = toIndexDir * o + originIndex, di = toIndexDir * dir;
   float t0 = -1e30, t1 = 1e30;
   bool hit = true;
@@ -147,7 +172,7 @@ void main() {
       vec3 c = ct.rgb, rgb = c, A = vec3(1.0);
       bool useLAO = shading == LAO_SHADING_LAO || shading == LAO_SHADING_LAO_PHONG;
       bool usePhong = shading == LAO_SHADING_PHONG || shading == LAO_SHADING_LAO_PHONG;
-      if (useLAO) A = exposure * lightAt(p);
+      if (useLAO) A = exposure * filteredLight(p);
       if (usePhong) {
         vec3 hi = vec3(dims - 1);
         vec3 gi = vec3(hu(clamp(p + vec3(1, 0, 0), vec3(0.0), hi)) - hu(clamp(p - vec3(1, 0, 0), vec3(0.0), hi)),

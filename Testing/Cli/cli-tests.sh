@@ -157,6 +157,18 @@ check1 nhdr-missing-data 1 "^lao: error: cannot read '.*missing\.nhdr': its data
 nrrd flat.nrrd 2 "8 8" "" && head -c 128 /dev/zero >>"$tmp/flat.nrrd"
 check1 nrrd-2d 1 "^lao: error: '.*flat\.nrrd' is a 2D image \(8 x 8 pixels\): expected a 3D volume" -- \
   "$lao" compute "$tmp/flat.nrrd" -o "$tmp/x.nrrd"
+# Thick slices: auto puts linear slices between them (the light follows surfaces between two slices), and
+# a light computed that way renders with the same grid; --slice-subdivision 1 keeps the file's grid.
+nrrd thick.nrrd 3 "16 16 6" $'spacings: 1 1 3\n' && head -c 3072 /dev/zero >>"$tmp/thick.nrrd"
+check info-subdivided 0 "slices subdivided 3x for the LAO light \(3 -> 1 mm" -- "$lao" info "$tmp/thick.nrrd"
+check info-subdivided-dims 0 "dimensions: 16 x 16 x 16 voxels" -- "$lao" info "$tmp/thick.nrrd"
+check info-not-subdivided 0 "dimensions: 16 x 16 x 6 voxels" -- "$lao" info "$tmp/thick.nrrd" --slice-subdivision 1
+check compute-subdivided 0 "wrote" -- "$lao" compute "$tmp/thick.nrrd" -o "$tmp/thick-light.nrrd" --progressive 1 --radius 4
+check render-subdivided-light 0 "wrote" -- "$lao" render "$tmp/thick.nrrd" --lao "$tmp/thick-light.nrrd" -o "$tmp/thick.png" \
+  --size 16x16
+check1 render-light-other-grid 1 "is on another grid than the CT \(16x16x16\): compute it from the same input with the same --slice-subdivision" -- \
+  "$lao" render "$tmp/thick.nrrd" --lao "$tmp/thick-light.nrrd" -o "$tmp/thick.png" --size 16x16 --slice-subdivision 1
+check1 bad-subdivision 1 "^lao: error: --slice-subdivision '5': expected auto, 1, 2, 3 or 4$" -- "$lao" info "$tmp/thick.nrrd" --slice-subdivision 5
 nrrd four.nrrd 4 "4 4 4 2" "" && head -c 256 /dev/zero >>"$tmp/four.nrrd"
 check1 nrrd-4d 1 "^lao: error: '.*four\.nrrd' has 4 dimensions, expected 3$" -- "$lao" compute "$tmp/four.nrrd" -o "$tmp/x.nrrd"
 check nrrd-verbose 1 "_nrrdSizeCheck: axis 2 size is zero" -- "$lao" compute "$tmp/zero.nrrd" -o "$tmp/x.nrrd" --verbose

@@ -2,11 +2,13 @@
 set(LAO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared CT data folder")
 
 add_executable(LAOCoreTests
+  LAOErrorTests.cxx
   LAOReferenceTests.cxx
   MultiresTests.cxx
   PackedLAOTests.cxx
   ParametersTests.cxx
   RayDirectionTests.cxx
+  StripeTests.cxx
   RendererTests.cxx
 )
 target_link_libraries(LAOCoreTests PRIVATE LAOCore LAOIO GTest::gtest_main)

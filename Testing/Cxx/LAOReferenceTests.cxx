@@ -197,7 +197,8 @@ TEST(LAOReference, ReportsProgressUpToOne) {
   EXPECT_DOUBLE_EQ(last, 1.0);
 }
 
-// Skipping voxels that no visible cell touches must not change any voxel that is rendered.
+// Skipping voxels that no visible cell touches must not change any voxel that is rendered, up to float
+// rounding: a run's first voxel moves, and with it the float sum that places each sample (1 ulp).
 TEST(LAOReference, SkipEmptyKeepsVisibleVoxels) {
   const Geometry g = test::cube(20);
   const Volume v = test::makeVolume(
@@ -212,7 +213,8 @@ TEST(LAOReference, SkipEmptyKeepsVisibleVoxels) {
       for (int i = 1; i < 19; ++i) {
         const bool nearSurface = std::abs(glm::length(glm::dvec3(i, j, k) - glm::dvec3(9.5)) - 5.0) < 1.5;
         if (nearSurface) {
-          EXPECT_EQ(full.result().at(i, j, k), skipping.result().at(i, j, k));
+          for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(full.result().at(i, j, k)[c], skipping.result().at(i, j, k)[c], 1e-6f);
         }
         skipped +=
             skipping.result().at(i, j, k) == glm::vec3(1.0f) && full.result().at(i, j, k) != glm::vec3(1.0f);

@@ -32,7 +32,7 @@ LAOParameters allFieldsSet() {
   p.offset = 0.75;
   p.stepFactor = 0.3;
   p.opacityUnitDistance = 1.25;
-  p.rayFamily = RayFamily::IcosahedronFaces;
+  p.rayFamily = RayFamily::TetrahedronFaces;
   p.subdivision = 2;
   p.weightDirection = {0.1, -0.2, 0.97};
   p.weightBias = 0.4;
@@ -89,7 +89,7 @@ TEST(LAOParameters, AttributesRoundTripEveryField) {
   const LAOParameters p = allFieldsSet();
   const AttributeMap m = p.toAttributes();
   EXPECT_EQ(m.at("version"), "1");
-  EXPECT_EQ(m.at("rayFamily"), "icosahedron-faces");
+  EXPECT_EQ(m.at("rayFamily"), "tetrahedron-faces");
   EXPECT_EQ(m.at("clipMode"), "context");
   const LAOParameters q = LAOParameters::fromAttributes(m);
   EXPECT_TRUE(q == p);

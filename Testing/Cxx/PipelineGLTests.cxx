@@ -42,6 +42,7 @@ LightSnapshot lightOf(Engine engine, LODMode mode, std::string* renderer = nullp
   p.setVolumeProperty(boneTF());
   LAOParameters l;
   l.radius = 12.0;
+  l.rayFamily = RayFamily::OctahedronVertices;
   l.subdivision = 0;
   p.setParameters(l);
   EXPECT_TRUE(p.computeAll().complete());

@@ -19,6 +19,7 @@ using test::boneTF;
 LAOParameters smallLAO() {
   LAOParameters p;
   p.radius = 12.0;
+  p.rayFamily = RayFamily::OctahedronVertices;
   p.subdivision = 0; // 6 rays: quick, and enough for several progressive steps
   return p;
 }
@@ -264,6 +265,7 @@ TEST(Pipeline, TraceAllVoxelsLightsAirThatNoVisibleCellReads) {
     p.setVolumeProperty(test::stepOpacity(0.0, 100.0));
     LAOParameters l;
     l.radius = 4.0;
+    l.rayFamily = RayFamily::OctahedronVertices;
     l.subdivision = 0;
     p.setParameters(l);
     p.setTraceAllVoxels(all);

@@ -80,13 +80,14 @@ struct SlicerScene {
     node->SetAndObserveVolumePropertyNodeID(property->GetID());
     node->SetRadius(6.0);
     node->SetEngine("cpu");
+    logic->SetSliceSubdivision(1); // the input's own grid: the tests compare voxel for voxel
     logic->SetActiveParametersNode(node);
   }
   // What lao::Pipeline computes for the same CT, TF and parameters, without Slicer.
-  std::shared_ptr<const lao::LightVolume> reference() {
+  std::shared_ptr<const lao::LightVolume> reference(int slices = 1) {
     lao::Pipeline p;
     p.setEngine(lao::Engine::CPU);
-    p.setVolume(std::make_shared<lao::Volume>(ct));
+    p.setVolume(std::make_shared<lao::Volume>(lao::subdivideSlices(ct, slices)));
     p.setVolumeProperty(boneTF());
     lao::LAOParameters lp = node->GetParameters();
     // The volume property's unit distance is in voxels (as Slicer's volume rendering draws it): times the
@@ -102,8 +103,8 @@ struct SlicerScene {
 TEST_F(SlicerTest, LightVolumeNodeEqualsThePipelineOnTheInputGrid) {
   SlicerScene s;
   ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
-  EXPECT_EQ(s.logic->GetNumberOfDirectionsDone(), 18);
-  EXPECT_EQ(s.logic->GetNumberOfDirections(), 18);
+  EXPECT_EQ(s.logic->GetNumberOfDirectionsDone(), 20);
+  EXPECT_EQ(s.logic->GetNumberOfDirections(), 20);
   vtkMRMLVectorVolumeNode* out = s.logic->GetLightVolumeNode();
   ASSERT_NE(out, nullptr);
   EXPECT_STREQ(out->GetName(), "CT LAO light");
@@ -131,6 +132,48 @@ TEST_F(SlicerTest, LightVolumeNodeEqualsThePipelineOnTheInputGrid) {
     }
   EXPECT_EQ(differ, 0u);
   EXPECT_GT(lit, 100u) << "the shell occludes: the test would not see a wrong TF otherwise";
+}
+
+// 2 mm slices under 0.8-0.9 mm pixels: auto subdivides each gap (lao::sliceSubdivision of the geometry the
+// node holds: 2 or 3, 2.0 / 0.8 rounds at its edge). The light node has n (slices - 1) + 1 slices over the
+// input's physical extent and equals the pipeline on the subdivided CT.
+TEST_F(SlicerTest, ThickSlicesAreSubdividedWithinTheInputsExtent) {
+  SlicerScene s;
+  const long restarts = s.logic->GetNumberOfLAORestarts();
+  s.logic->SetSliceSubdivision(7);
+  expectVTKMessages(1); // 7: refused, one error
+  EXPECT_EQ(s.logic->GetSliceSubdivision(), 1);
+  s.logic->SetSliceSubdivision(0);
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  EXPECT_GT(s.logic->GetNumberOfLAORestarts(), restarts);
+  vtkMRMLVectorVolumeNode* out = s.logic->GetLightVolumeNode();
+  ASSERT_NE(out, nullptr);
+  int dims[3];
+  out->GetImageData()->GetDimensions(dims);
+  const glm::ivec3 d = s.ct.geometry.dims;
+  vtkNew<vtkMatrix4x4> in, got;
+  s.volume->GetIJKToRASMatrix(in);
+  const int n = lao::sliceSubdivision(lao::vtk::fromImageData(s.volume->GetImageData(), in).geometry, 0);
+  ASSERT_GE(n, 2);
+  EXPECT_EQ(glm::ivec3(dims[0], dims[1], dims[2]), glm::ivec3(d.x, d.y, (d.z - 1) * n + 1));
+  out->GetIJKToRASMatrix(got);
+  for (int k = 0; k < d.z; ++k) { // light slice n k lies on input slice k
+    const double a[4] = {1, 2, double(k), 1}, b[4] = {1, 2, double(n * k), 1};
+    double pa[4], pb[4];
+    in->MultiplyPoint(a, pa);
+    got->MultiplyPoint(b, pb);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(pa[c], pb[c], 1e-9) << k;
+  }
+  const auto ref = s.reference(n);
+  ASSERT_TRUE(ref);
+  ASSERT_EQ(ref->voxels.size(), static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]);
+  const float* v = static_cast<const float*>(out->GetImageData()->GetScalarPointer());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < ref->voxels.size(); ++i) differ += v[3 * i] != ref->voxels[i].x;
+  EXPECT_EQ(differ, 0u);
+  ASSERT_TRUE(s.logic->SetShowInThreeDViews(true)) << s.logic->GetLastError();
+  s.logic->GetRenderVolumeNode()->GetImageData()->GetDimensions(dims);
+  EXPECT_EQ(dims[2], (d.z - 1) * n + 1);
 }
 
 TEST_F(SlicerTest, MovingAClipPlaneRestartsLAOOnce) {

@@ -185,12 +185,12 @@ TEST_F(SlicerTest, SettersValidateAndFireOnce) {
   node->SetEngine("quantum");
   expectVTKMessages(3);
   EXPECT_EQ(node->GetOffset(), 0.5);
-  EXPECT_STREQ(node->GetRayFamily(), "octahedron-vertices");
+  EXPECT_STREQ(node->GetRayFamily(), "icosahedron-faces");
   EXPECT_STREQ(node->GetEngine(), "auto");
   EXPECT_EQ(modified.count, 1);
-  EXPECT_EQ(node->GetNumberOfRays(), 18);
+  EXPECT_EQ(node->GetNumberOfRays(), 20);
   node->SetRaySubdivision(2);
-  EXPECT_EQ(node->GetNumberOfRays(), 66);
+  EXPECT_EQ(node->GetNumberOfRays(), 320);
   double ras[3];
   node->SetWeightDirectionRAS(0, 0.6, 0.8);
   node->GetWeightDirectionRAS(ras);

@@ -199,7 +199,7 @@ TEST_F(PanelTest, AnEditorKeepsAtLeastTwoPointsAsVTKsItemsDo) {
 TEST_F(PanelTest, RaySetShowsItsRayCount) {
   ShownPanel s;
   Spies spies(&s.model);
-  EXPECT_EQ(s.panel->rayCountLabel()->text(), "18 rays") << "octahedron level 1";
+  EXPECT_EQ(s.panel->rayCountLabel()->text(), "20 rays") << "icosahedron faces, level 0";
   const int icosa = s.panel->rayFamilyBox()->findText("icosahedron-vertices");
   ASSERT_GE(icosa, 0);
   s.panel->rayFamilyBox()->setCurrentIndex(icosa);
