@@ -121,8 +121,8 @@ bool hasPart10Magic(const std::string& file) {
 
 // GDCM (Debian's 3.0) asserts, aborting the process, on a Part 10 file whose file meta information (group
 // 0002, explicit VR little endian after the preamble) ends early or is malformed. Checked here first: the
-// reason in words, or "" when the group reads to its end.
-std::string damagedMetaInformation(const std::string& file) {
+// reason in words, or "" when the group reads to its end (*dataSet: where the data set starts).
+std::string damagedMetaInformation(const std::string& file, std::streamoff* dataSet = nullptr) {
   std::ifstream in(file, std::ios::binary | std::ios::ate);
   const std::streamoff size = in.tellg();
   std::streamoff at = 132, groupEnd = -1; // after preamble + "DICM"; (0002,0000) says where the group ends
@@ -145,6 +145,7 @@ std::string damagedMetaInformation(const std::string& file) {
       if (groupEnd >= 0 && groupEnd != at) // GDCM reads the group by its stated length, and asserts
         return cat("its group length (0002,0000) says the meta information ends at byte ", groupEnd, ", not ",
                    at);
+      if (dataSet) *dataSet = at;
       return {};
     }
     if (!std::isupper(h[4]) || !std::isupper(h[5]))
@@ -170,6 +171,59 @@ std::string damagedMetaInformation(const std::string& file) {
     }
     at += header + length;
   }
+}
+
+// GDCM allocates (and zeroes) what an element's length field claims before it reads the value: a 3 kB
+// file whose data set claims 1 GB costs 1 GB and seconds, each time it is read (a fuzz finding). The data
+// set's elements are walked here, into sequences and their items (whose headers carry no VR), and one whose
+// value runs past the end of the file is damaged. The walk stops at the pixel data. VRs are told apart per
+// element: explicit when two letters of a known VR follow the tag, else implicit little endian.
+std::string damagedDataSet(const std::string& file, std::streamoff at) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  static const std::set<std::string> longVRs = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
+                                                "SV", "UC", "UN", "UR", "UT", "UV"};
+  static const std::set<std::string> shortVRs = {"AE", "AS", "AT", "CS", "DA", "DS", "DT",
+                                                 "FD", "FL", "IS", "LO", "LT", "PN", "SH",
+                                                 "SL", "SS", "ST", "TM", "UI", "UL", "US"};
+  while (at + 8 <= size) {
+    unsigned char h[12];
+    in.seekg(at);
+    if (!in.read(reinterpret_cast<char*>(h), 8)) return {};
+    const unsigned group = h[0] | (h[1] << 8), element = h[2] | (h[3] << 8);
+    if (group == 0xFFFE) { // an item or a delimiter: step into the item, past the delimiter
+      at += 8;
+      continue;
+    }
+    // The pixel data ends the walk: its length is checked against the image size with the series
+    // (checkPixelData: "truncated ... needs N bytes").
+    if (group == 0x7FE0 && element == 0x0010) return {};
+    const std::string vr(reinterpret_cast<const char*>(h + 4), 2);
+    std::streamoff header = 8;
+    std::uint64_t length = 0;
+    if (longVRs.count(vr)) {
+      if (at + 12 > size || !in.read(reinterpret_cast<char*>(h + 8), 4)) return {};
+      length = h[8] | (h[9] << 8) | (h[10] << 16) | (std::uint64_t(h[11]) << 24);
+      header = 12;
+    } else if (shortVRs.count(vr)) {
+      length = h[6] | (h[7] << 8);
+    } else {
+      length = h[4] | (h[5] << 8) | (h[6] << 16) | (std::uint64_t(h[7]) << 24); // implicit VR
+    }
+    if (length == 0xFFFFFFFFu || vr == "SQ") { // its items follow
+      at += header;
+      continue;
+    }
+    if (std::uint64_t(at + header) + length > std::uint64_t(size)) {
+      std::ostringstream t;
+      t << "(" << std::hex << std::setw(4) << std::setfill('0') << group << "," << std::setw(4) << element
+        << ")";
+      return cat("element ", t.str(), " at byte ", at, " claims ", length,
+                 " bytes, but the file ends at byte ", size);
+    }
+    at += header + static_cast<std::streamoff>(length);
+  }
+  return {};
 }
 
 // GDCM (Debian's 3.0) asserts on some damaged files beyond the meta information (a data set it cannot
@@ -252,10 +306,14 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
   if (allFiles.empty()) throw Error(cat("DICOM folder '", folder, "' is empty (no files)"));
 
   for (const std::string& f : allFiles)
-    if (hasPart10Magic(f))
-      if (const std::string why = damagedMetaInformation(f); !why.empty())
+    if (hasPart10Magic(f)) {
+      std::streamoff dataSet = -1;
+      std::string why = damagedMetaInformation(f, &dataSet);
+      if (why.empty() && dataSet > 0) why = damagedDataSet(f, dataSet);
+      if (!why.empty())
         throw Error(cat("DICOM folder '", folder, "': '", fileName(f), "' is damaged (", why,
                         "): the DICOM reader cannot skip it; move it out of the folder"));
+    }
   if (const std::string bad = fileThatCrashesGDCM({allFiles.begin(), allFiles.end()}); !bad.empty())
     throw Error(cat("DICOM folder '", folder, "': '", fileName(bad),
                     "' is damaged (the DICOM library stops on it): move it out of the folder"));

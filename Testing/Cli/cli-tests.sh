@@ -187,6 +187,11 @@ mkdir "$tmp/damaged" && cp "$(dirname "$0")/../Fuzz/regressions/FuzzDicom/trunca
 check1 dicom-damaged-meta 1 "^lao: error: DICOM folder '.*damaged': 'truncated-meta-information\.dcm' is damaged \(element \(0002,0003\)" -- \
   "$lao" info "$tmp/damaged"
 rm -rf "$tmp/damaged"
+# An element claiming 800 MB in a 2.7 kB file: GDCM would allocate and zero that much per read (fuzz finding).
+mkdir "$tmp/claim" && cp "$(dirname "$0")/../Fuzz/regressions/FuzzDicom/huge-element-claim-3.dcm" "$tmp/claim/"
+check1 dicom-huge-claim 1 "^lao: error: DICOM folder '.*claim': 'huge-element-claim-3\.dcm' is damaged \(element \(000e,3130\) at byte 888 claims 808464688 bytes, but the file ends at byte 2724\)" -- \
+  "$lao" info "$tmp/claim"
+rm -rf "$tmp/claim"
 rm -f "$tmp"/zero.nrrd "$tmp"/trunc.nrrd "$tmp"/missing.nhdr "$tmp"/flat.nrrd "$tmp"/four.nrrd
 # GL failures, forced (LAO_GL_FAULT; LAO_GL_AS_GPU makes engine auto take llvmpipe like a GPU): auto falls
 # back to the CPU engine saying why in one line; gl fails with that line, exit 2 (the machine), nothing written.
