@@ -276,7 +276,11 @@ void ViewerWindow::reportError(const QString& line) {
 bool ViewerWindow::openPath(const QString& path) {
   try {
     ReadOptions options;
-    options.sliceSubdivision = 0; // auto: thick slices get linear ones between them for the light
+    // Auto: thick slices get linear ones between them for the light, up to 2^26 voxels. The interactive
+    // view packs and uploads the whole grid with every light update: on the pancreas CT (35 M voxels)
+    // 3x made the first LAO frame 25 s instead of 4.7 s on a software OpenGL (BENCHMARKS.md).
+    options.sliceSubdivision = 0;
+    options.maxSubdividedVoxels = std::size_t(1) << 26;
     const std::string p = path.toStdString();
     if (QFileInfo(path).isDir()) {
       const std::vector<DicomSeriesInfo> series = listDicomSeries(p);

@@ -119,6 +119,12 @@ bool hasPart10Magic(const std::string& file) {
   return in.read(magic, 4) && std::string(magic, 4) == "DICM";
 }
 
+// The VRs of DICOM PS3.5 with a 4-byte length (after 2 reserved bytes) and those with a 2-byte one.
+const std::set<std::string> longVRs = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
+                                       "SV", "UC", "UN", "UR", "UT", "UV"};
+const std::set<std::string> shortVRs = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO",
+                                        "LT", "PN", "SH", "SL", "SS", "ST", "TM", "UI", "UL", "US"};
+
 // GDCM (Debian's 3.0) asserts, aborting the process, on a Part 10 file whose file meta information (group
 // 0002, explicit VR little endian after the preamble) ends early or is malformed. Checked here first: the
 // reason in words, or "" when the group reads to its end (*dataSet: where the data set starts).
@@ -148,11 +154,10 @@ std::string damagedMetaInformation(const std::string& file, std::streamoff* data
       if (dataSet) *dataSet = at;
       return {};
     }
-    if (!std::isupper(h[4]) || !std::isupper(h[5]))
-      return cat("element ", tag(u16(h + 2)), " at byte ", at, " has no valid VR");
     const std::string vr(reinterpret_cast<const char*>(h + 4), 2);
-    const bool longLength = vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" ||
-                            vr == "UN" || vr == "UC" || vr == "UR" || vr == "OD" || vr == "OL" || vr == "OV";
+    const bool longLength = longVRs.count(vr) > 0;
+    if (!longLength && !shortVRs.count(vr))
+      return cat("element ", tag(u16(h + 2)), " at byte ", at, " has no valid VR");
     std::streamoff length = u16(h + 6), header = 8;
     if (longLength) {
       if (at + 12 > size) return cat("it ends at byte ", size, " inside its file meta information");
@@ -181,11 +186,6 @@ std::string damagedMetaInformation(const std::string& file, std::streamoff* data
 std::string damagedDataSet(const std::string& file, std::streamoff at) {
   std::ifstream in(file, std::ios::binary | std::ios::ate);
   const std::streamoff size = in.tellg();
-  static const std::set<std::string> longVRs = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
-                                                "SV", "UC", "UN", "UR", "UT", "UV"};
-  static const std::set<std::string> shortVRs = {"AE", "AS", "AT", "CS", "DA", "DS", "DT",
-                                                 "FD", "FL", "IS", "LO", "LT", "PN", "SH",
-                                                 "SL", "SS", "ST", "TM", "UI", "UL", "US"};
   while (at + 8 <= size) {
     unsigned char h[12];
     in.seekg(at);

@@ -68,7 +68,12 @@ int subdivisionFor(const glm::ivec3& dims, const glm::dvec3& spacing, const Read
   int n = sliceSubdivision(g, o.sliceSubdivision);
   if (wanted) *wanted = n;
   // Auto takes the largest factor that fits the limit; a factor asked for is refused in checkBudget.
-  while (o.sliceSubdivision == 0 && n > 1 && bytesFor(dims, n, o) > double(o.maxBytes)) --n;
+  auto over = [&](int f) {
+    const double voxels = double(dims.x) * dims.y * ((dims.z - 1.0) * f + 1.0);
+    return bytesFor(dims, f, o) > double(o.maxBytes) ||
+           (o.maxSubdividedVoxels > 0 && voxels > double(o.maxSubdividedVoxels));
+  };
+  while (o.sliceSubdivision == 0 && n > 1 && over(n)) --n;
   return n;
 }
 
@@ -300,7 +305,8 @@ LoadedVolume subdivided(LoadedVolume v, const ReadOptions& o) {
   const int n = detail::subdivisionFor(v.volume.geometry.dims, v.volume.geometry.spacing, o, &wanted);
   if (n < wanted)
     v.notes.push_back(cat("slices subdivided ", n, "x, not ", wanted, "x: that would need more than the ",
-                          o.maxBytes / 1048576, " MiB of ", o.limitName));
+                          o.maxBytes / 1048576, " MiB of ", o.limitName,
+                          o.maxSubdividedVoxels ? cat(" or ", o.maxSubdividedVoxels, " voxels") : ""));
   if (n == 1) return v;
   const double from = v.volume.geometry.spacing.z;
   v.volume = subdivideSlices(v.volume, n);

@@ -34,8 +34,9 @@ struct ReadOptions {
   std::string cost = "as int16";
   std::string limitName = "ReadOptions::maxBytes";
   // readVolume: subdivide the slices (sliceSubdivision() in Volume.h: 0 auto, 1 off, 2-4) after reading;
-  // the budget counts the subdivided voxels.
+  // the budget counts the subdivided voxels. Auto also stays within maxSubdividedVoxels (0: no cap).
   int sliceSubdivision = 1;
+  std::size_t maxSubdividedVoxels = 0;
 };
 
 // Folder -> DICOM series (readDicomSeries). A .dcm file -> the series it belongs to, from its folder.
