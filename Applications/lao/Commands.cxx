@@ -45,7 +45,7 @@ struct RenderArgs {
   std::string output, view = "anterior", projection = "orthographic", size, light, background;
   std::string fit = "tissue";
   double zoom = 1.0;
-  std::string shading = toString(RenderSettings().shading);
+  std::string shading; // empty: lao+phong on the own renderer, lao on VTK's (kDefaultShading)
   std::string renderer = "own";
   RenderSettings rs;
   bool noEmission = false, noJitter = false;
@@ -61,6 +61,11 @@ struct PhantomArgs {
 struct CompareArgs {
   std::vector<std::string> images;
 };
+
+// The own renderer draws LAO with a diffuse term by default (Eq. 2 with k_d: surfaces read as shapes, the
+// LAO darkens what is occluded; docs/images/look-lao-phong-vtk.png); VTK's replacement shading draws LAO
+// alone.
+constexpr Shading kDefaultShading = Shading::LAOPhong, kDefaultVTKShading = Shading::LAO;
 
 // The measured cost of each command per voxel (Options.h, CommandCost; BENCHMARKS.md, "Memory").
 CommandCost costOf(const char* command, const LAOOptions& o) {
@@ -199,7 +204,9 @@ void runRender(const RenderArgs& a) {
   if (a.output.empty()) throw Error("render needs -o FILE for the PNG image");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
   RenderSettings rs = a.rs; // --step, --exposure
-  rs.shading = parseShading(a.shading);
+  const bool vtkRenderer = a.renderer == "vtk";
+  rs.shading =
+      a.shading.empty() ? (vtkRenderer ? kDefaultVTKShading : kDefaultShading) : parseShading(a.shading);
   if (!a.size.empty()) {
     const glm::ivec2 size = parseSize(a.size);
     rs.width = size.x;
@@ -210,10 +217,9 @@ void runRender(const RenderArgs& a) {
   rs.quadraticLight = a.lightRead == "quadratic";
   rs.jitter = !a.noJitter;
   const ViewPreset view = parseViewPreset(a.view);
-  const bool vtkRenderer = a.renderer == "vtk";
-  if (vtkRenderer && rs.shading != Shading::LAO && rs.shading != Shading::None)
-    throw Error(
-        cat("--shading '", a.shading, "': --renderer vtk draws lao or none (phong is the own renderer's)"));
+  if (vtkRenderer && rs.shading == Shading::LAOPhong)
+    throw Error(cat("--shading '", a.shading,
+                    "': --renderer vtk draws lao, none or phong (VTK's own gradient shading)"));
   if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
   // A precomputed light fixes the grid: with --slice-subdivision auto, the CT's slices are subdivided as
   // the light's were (lao compute may have chosen fewer under its own --max-memory).
@@ -397,7 +403,9 @@ void addRender(CLI::App& app) {
          false, "1")
       ->group("render");
   const auto shadings = names({Shading::None, Shading::LAO, Shading::Phong, Shading::LAOPhong});
-  c->add_option("--shading", a->shading, "shading: " + orList(shadings) + " (default " + a->shading + ")")
+  c->add_option("--shading", a->shading,
+                cat("shading: ", orList(shadings), " (default ", toString(kDefaultShading), "; ",
+                    toString(kDefaultVTKShading), " with --renderer vtk)"))
       ->type_name("MODE")
       ->check(oneOf(shadings))
       ->group("render");
@@ -442,7 +450,8 @@ void addRender(CLI::App& app) {
        "--renderer", a->renderer,
        "own (default): the project's ray caster, on the engine --backend picks; vtk: VTK's GPU ray caster "
        "(the mapper of 3D Slicer's 3D view) with LAO shading, offscreen: needs an X server (exit 2 without "
-       "one) and draws --shading lao or none")
+       "one) and draws --shading lao, none, or phong as VTK's own gradient shading of the CT (3D Slicer's "
+       "default look)")
       ->type_name("own|vtk")
       ->check(oneOf({"own", "vtk"}))
       ->group("render");

@@ -3,6 +3,11 @@
 #include "Error.h"
 #include "LAOVolumeRendering.h"
 
+#include <vtkRenderer.h>
+#include <vtkVolume.h>
+
+#include <algorithm>
+
 namespace lao::cli {
 
 void requireVTKRenderer() {
@@ -11,6 +16,15 @@ void requireVTKRenderer() {
 
 RGBImage renderWithVTK(const Volume& ct, const Preset& preset, const LightVolume* light, const Camera& camera,
                        const RenderSettings& rs) {
+  if (rs.shading == Shading::Phong) { // VTK's own gradient shading of the CT: what 3D Slicer shows by default
+    const Geometry& g = ct.geometry;
+    vtkSmartPointer<vtkVolume> volume =
+        lao::vtk::vtkShadedVolume(ct, preset.volumeProperty, preset.lao,
+                                  rs.stepFactor * std::min({g.spacing.x, g.spacing.y, g.spacing.z}), true);
+    lao::vtk::OffscreenView view(rs.width, rs.height, rs.background);
+    view.renderer()->AddVolume(volume);
+    return view.render(camera);
+  }
   lao::vtk::LAOVolume volume;
   volume.setVolume(ct);
   volume.setLight(light);

@@ -1,11 +1,13 @@
 #include "LAOVolumeRendering.h"
 
 #include "Error.h"
+#include "VTKAdapters.h"
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkGPUVolumeRayCastMapper.h>
 #include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPlane.h>
@@ -31,6 +33,19 @@ namespace lao::vtk {
 namespace {
 glm::dvec3 toRAS(const glm::dvec3& lps) {
   return {-lps.x, -lps.y, lps.z};
+}
+
+// Rigid index-axes -> RAS: the image holds the spacing (origin 0), the volume's matrix the direction and
+// origin (VTK 9.1's GPU ray caster does not apply an image's direction matrix).
+void placeInRAS(vtkVolume* volume, const Geometry& g) {
+  vtkNew<vtkMatrix4x4> m;
+  const glm::dvec3 o = toRAS(g.origin);
+  for (int c = 0; c < 3; ++c) {
+    const glm::dvec3 axis = toRAS(g.direction[c]);
+    for (int r = 0; r < 3; ++r) m->SetElement(r, c, axis[r]);
+    m->SetElement(c, 3, o[c]);
+  }
+  volume->SetUserMatrix(m);
 }
 
 // Per sample (replaces VTK's //VTK::Shading::Impl; composite blend, premultiplied accumulation in
@@ -148,15 +163,7 @@ void LAOVolume::setVolume(const Volume& ct) {
     d[4 * i + 1] = d[4 * i + 2] = d[4 * i + 3] = 32767; // light 1 (unit 1)
   }
   image_->GetPointData()->SetScalars(scalars_);
-  // Rigid index-axes -> RAS: the image holds the spacing, the matrix the direction and origin.
-  vtkNew<vtkMatrix4x4> m;
-  const glm::dvec3 o = toRAS(g.origin);
-  for (int c = 0; c < 3; ++c) {
-    const glm::dvec3 axis = toRAS(g.direction[c]);
-    for (int r = 0; r < 3; ++r) m->SetElement(r, c, axis[r]);
-    m->SetElement(c, 3, o[c]);
-  }
-  volume_->SetUserMatrix(m);
+  placeInRAS(volume_, g);
   scalars_->Modified();
 }
 
@@ -394,6 +401,44 @@ vtkRenderWindow* OffscreenView::window() const {
 }
 vtkRenderer* OffscreenView::renderer() const {
   return renderer_;
+}
+
+vtkSmartPointer<vtkVolume> vtkShadedVolume(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p,
+                                           double sampleDistance, bool shade) {
+  vtkNew<vtkColorTransferFunction> color;
+  toVTK(vp.color, color);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  toVTK(vp.scalarOpacity, opacity);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetInterpolationTypeToLinear();
+  property->SetScalarOpacityUnitDistance(opacityUnitDistance(p, ct.geometry));
+  property->SetAmbient(vp.ambient);
+  property->SetDiffuse(vp.diffuse);
+  property->SetSpecular(vp.specular);
+  property->SetSpecularPower(vp.specularPower);
+  property->SetShade(shade);
+  vtkNew<vtkGPUVolumeRayCastMapper> mapper;
+  vtkSmartPointer<vtkImageData> image = toImageData(ct);
+  image->SetOrigin(0.0, 0.0, 0.0);
+  vtkNew<vtkMatrix3x3> identity;
+  image->SetDirectionMatrix(identity);
+  mapper->SetInputData(image);
+  mapper->AutoAdjustSampleDistancesOff();
+  mapper->SetSampleDistance(static_cast<float>(sampleDistance));
+  for (const ClipPlane& c : p.clipPlanes) { // as LAOVolume::setClipPlanes
+    const glm::dvec3 o = toRAS(c.origin), n = toRAS(glm::normalize(c.normal));
+    vtkNew<vtkPlane> plane;
+    plane->SetOrigin(o.x, o.y, o.z);
+    plane->SetNormal(n.x, n.y, n.z);
+    mapper->AddClippingPlane(plane);
+  }
+  auto volume = vtkSmartPointer<vtkVolume>::New();
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  placeInRAS(volume, ct.geometry);
+  return volume;
 }
 
 void OffscreenView::add(LAOVolume& v) {

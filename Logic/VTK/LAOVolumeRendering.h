@@ -133,6 +133,12 @@ private:
   vtkSmartPointer<vtkRenderer> renderer_;
 };
 
+// VTK's own gradient-shaded (shade on) or unshaded rendering of the CT alone, one int16 component, with
+// the main TF and the shading coefficients of vp: 3D Slicer's default look, the peer LAO is compared with.
+// Clip planes: the mapper's own.
+vtkSmartPointer<vtkVolume> vtkShadedVolume(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p,
+                                           double sampleDistance, bool shade);
+
 // Throws lao::EnvironmentError unless an X display can be opened (VTK would abort without one).
 void requireDisplay();
 

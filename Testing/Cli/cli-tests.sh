@@ -89,10 +89,16 @@ check render-vtk-no-x 2 "needs an X server" -- env -u DISPLAY "$lao" render "$tm
 check bad-renderer 1 "--renderer 'ospray': expected own or vtk" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer ospray
 if command -v xvfb-run >/dev/null; then # the same image through VTK's GPU ray caster (CI installs Xvfb)
   check render-own-64 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/own.png" --size 64x64 --backend cpu \
-    --rays octahedron-vertices:0 --radius 6
+    --rays octahedron-vertices:0 --radius 6 --shading lao
   check render-vtk 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
     -o "$tmp/vtk.png" --size 64x64 --backend cpu --rays octahedron-vertices:0 --radius 6 --renderer vtk
   check vtk-matches-own 0 "PSNR (3[0-9]|[4-9][0-9])" -- "$lao" compare "$tmp/own.png" "$tmp/vtk.png"
+  # VTK's own gradient shading (3D Slicer's default look) against the own Blinn-Phong: close, not equal
+  # (VTK's light model and gradients differ).
+  check render-own-phong 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/own-ph.png" --size 64x64 --shading phong
+  check render-vtk-phong 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
+    -o "$tmp/vtk-ph.png" --size 64x64 --renderer vtk --shading phong
+  check vtk-phong-near-own 0 "PSNR (2[0-9]|[3-9][0-9])" -- "$lao" compare "$tmp/own-ph.png" "$tmp/vtk-ph.png"
 else
   echo "skip render-vtk: xvfb-run is not installed (scripts/bootstrap installs it)"
 fi
@@ -134,8 +140,8 @@ check1 bad-view 1 "^lao: error: --view 'top': expected anterior, posterior" -- "
 check1 given-twice 1 "^lao: error: option --radius given 2 times: expected once$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" \
   --radius 3 --radius 4
 check1 missing-value 1 "^lao: error: option --radius needs a value MM$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --radius
-check1 vtk-shading 1 "--shading 'phong': --renderer vtk draws lao or none" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" \
-  --renderer vtk --shading phong
+check1 vtk-shading 1 "--shading 'lao\+phong': --renderer vtk draws lao, none or phong" -- "$lao" render "$tmp/ph.nrrd" \
+  -o "$tmp/x.png" --renderer vtk --shading lao+phong
 check1 phantom-extra 1 "unexpected argument 'extra'" -- "$lao" phantom -o "$tmp/x.nrrd" extra
 echo '{"lao": {"offset": 20}}' >"$tmp/params.json"
 check1 params-offset 1 "LAOParameters offset \\(mm\\) = 20, expected \\[0, 9\\.99\\]" -- "$lao" compute "$tmp/ph.nrrd" \

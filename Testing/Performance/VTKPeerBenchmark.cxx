@@ -92,26 +92,9 @@ int main(int argc, char** argv) {
 
     // VTK's own modes on the int16 CT (one component), as 3D Slicer's default volume rendering.
     {
-      vtkNew<vtkColorTransferFunction> color;
-      lao::vtk::toVTK(vp.color, color);
-      vtkNew<vtkPiecewiseFunction> opacity;
-      lao::vtk::toVTK(vp.scalarOpacity, opacity);
-      vtkNew<vtkVolumeProperty> property;
-      property->SetColor(color);
-      property->SetScalarOpacity(opacity);
-      property->SetInterpolationTypeToLinear();
-      property->SetScalarOpacityUnitDistance(opacityUnitDistance(preset.lao, g));
-      property->SetAmbient(vp.ambient);
-      property->SetDiffuse(vp.diffuse);
-      property->SetSpecular(vp.specular);
-      property->SetSpecularPower(vp.specularPower);
-      vtkNew<vtkGPUVolumeRayCastMapper> mapper;
-      mapper->SetInputData(lao::vtk::toImageData(*ct));
-      mapper->AutoAdjustSampleDistancesOff();
-      mapper->SetSampleDistance(static_cast<float>(sampleDistance));
-      vtkNew<vtkVolume> volume;
-      volume->SetMapper(mapper);
-      volume->SetProperty(property);
+      vtkSmartPointer<vtkVolume> volume =
+          lao::vtk::vtkShadedVolume(*ct, vp, preset.lao, sampleDistance, false);
+      vtkVolumeProperty* property = volume->GetProperty();
       lao::vtk::OffscreenView view(512, 512, glm::dvec3(0.0));
       view.renderer()->AddVolume(volume);
       lao::vtk::applyCamera(cam, view.renderer()->GetActiveCamera());
