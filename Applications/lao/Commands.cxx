@@ -200,6 +200,22 @@ void runCompute(const ComputeArgs& a) {
   std::cerr << "wrote " << a.output << "\n";
 }
 
+// The CT to render and the --lao light, if given. The light fixes the grid: with --slice-subdivision auto
+// the CT's slices are subdivided as the light's were (lao compute may have chosen fewer under its own
+// --max-memory).
+LoadedVolume loadForRender(const RenderArgs& a, LightVolume* light) {
+  InputOptions input = a.input;
+  const bool matchLight = !a.light.empty() && input.sliceSubdivision == "auto";
+  if (matchLight) input.sliceSubdivision = "1";
+  LoadedVolume v = load(input, costOf("render", a.lao));
+  if (!a.light.empty()) *light = readLightVolume(a.light);
+  if (matchLight && v.volume.dims().z > 1) {
+    const int gaps = v.volume.dims().z - 1, n = (light->dims().z - 1) / gaps;
+    if (n > 1 && n <= 4 && gaps * n + 1 == light->dims().z) v.volume = subdivideSlices(v.volume, n);
+  }
+  return v;
+}
+
 void runRender(const RenderArgs& a) {
   if (a.output.empty()) throw Error("render needs -o FILE for the PNG image");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
@@ -221,18 +237,8 @@ void runRender(const RenderArgs& a) {
     throw Error(cat("--shading '", a.shading,
                     "': --renderer vtk draws lao, none or phong (VTK's own gradient shading)"));
   if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
-  // A precomputed light fixes the grid: with --slice-subdivision auto, the CT's slices are subdivided as
-  // the light's were (lao compute may have chosen fewer under its own --max-memory).
-  InputOptions input = a.input;
-  const bool matchLight = !a.light.empty() && input.sliceSubdivision == "auto";
-  if (matchLight) input.sliceSubdivision = "1";
-  LoadedVolume v = load(input, costOf("render", a.lao));
   LightVolume light;
-  if (!a.light.empty()) light = readLightVolume(a.light);
-  if (matchLight && v.volume.dims().z > 1) {
-    const int gaps = v.volume.dims().z - 1, n = (light.dims().z - 1) / gaps;
-    if (n > 1 && n <= 4 && gaps * n + 1 == light.dims().z) v.volume = subdivideSlices(v.volume, n);
-  }
+  LoadedVolume v = loadForRender(a, &light);
   const Setup s = makeSetup(a.lao, v.volume.geometry);
   rs.threads = s.threads;
   rs.validate();
@@ -337,7 +343,9 @@ void addInfo(CLI::App& app) {
   CLI::App* c = addCommand(
       app, "info", "series, geometry and HU range of a DICOM folder or volume file", "<input>",
       "Prints the DICOM series found, the volume geometry (LPS), the HU range and the multiresolution "
-      "level-of-detail histogram and data reduction the preset's TF gives under --budget.");
+      "level-of-detail histogram and data reduction the preset's TF gives under --budget; with --lao-error, "
+      "how "
+      "far the preset's ray set is from 642 directions on a seeded sample of drawn voxels.");
   addInputOptions(*c, a->input);
   addLAOOptions(*c, a->lao);
   c->add_flag(

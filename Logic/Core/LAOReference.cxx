@@ -73,7 +73,14 @@ LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAO
   ct_ = &ct;
   vp_ = vp;
   padded_ = PaddedField(ct);
-  light_ = LightVolume(ct.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
+}
+
+// The light volume exists from the first result() or addDirections(): incidentLight() alone (lao info
+// --lao-error) needs none, and it is 12 bytes a voxel.
+const LightVolume& LAOReference::result() const {
+  if (light_.voxels.empty() && !pointMode_)
+    light_ = LightVolume(setup_.geometry, glm::vec3(1.0f)); // skipped voxels keep 1 (unoccluded)
+  return light_;
 }
 
 LAOReference::LAOReference(PaddedField field, const LAOSetup& setup, std::vector<Run> points)
@@ -250,6 +257,7 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
   if (opt.cancel && opt.cancel->load()) return false;
 
   // Commit Eq. 9 on the active voxels; the others hold 1 whatever k is.
+  if (!pointMode_) result();
   const float add = 1.0f / k1;
   parallelFor(runs, threads, nullptr, [&](long r) {
     const Run& run = runs_[r];

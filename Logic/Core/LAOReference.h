@@ -78,7 +78,7 @@ public:
   // cancelled, leaving the result at the previous count.
   bool addDirections(int n, const LAOComputeOptions& opt = {});
   bool computeAll(const LAOComputeOptions& opt = {}) { return addDirections(directionCount() - done_, opt); }
-  const LightVolume& result() const { return light_; }
+  const LightVolume& result() const;
   double raySamples() const { return samplesTaken_; } // samples evaluated so far (statistics)
 
   // A_k(x) of Eq. 6 (with Eq. 8's emission) for one voxel and direction, unweighted.
@@ -137,7 +137,7 @@ private:
   int activeFor_ = -1; // skipEmpty value runs_ were built for
   VolumeProperty vp_;  // reference mode: for the visibility mask
   int done_ = 0;
-  LightVolume light_;
+  mutable LightVolume light_; // made by result() when first needed
   bool pointMode_ = false;
   std::vector<glm::vec3> pointLight_;
   std::vector<glm::vec3> scratch_; // the directions of one addDirections call, per active point

@@ -347,7 +347,7 @@ void LAOReference::buildActive(bool skipEmpty) {
   activeCount_ = 0;
   for (int k = 0; k < d.z; ++k)
     for (int j = 0; j < d.y; ++j) {
-      const std::size_t b = light_.index(0, j, k);
+      const std::size_t b = (static_cast<std::size_t>(k) * d.y + j) * d.x;
       auto active = [&](int i) {
         if (skipEmpty && !visible[b + i]) return false;
         return !removedByClip(clip, glm::vec3(i, j, k));
