@@ -204,3 +204,24 @@ TEST(Stripes, TiltedSlabFaceShowsNoPeriodicPattern) {
     EXPECT_LT(quadratic, 0.4 * linear) << toString(family);
   }
 }
+
+// The jitter and the quadratic read are functions of the pixel and the grid: two LAO passes and two renders
+// of the same state are bit-identical (the threads split the work differently each time), and the jitter
+// does move the samples (the image differs without it).
+TEST(Stripes, RendersAndLAOPassesAreDeterministic) {
+  const Volume ct = ball({1, 1, 2}, glm::dvec3(0.3, -0.2, 0.1));
+  const VolumeProperty vp = test::stepOpacity(0.0, 300.0);
+  LAOParameters p;
+  LAOReference a(ct, vp, p), b(ct, vp, p);
+  ASSERT_TRUE(a.computeAll());
+  ASSERT_TRUE(b.computeAll());
+  EXPECT_TRUE(a.result().voxels == b.result().voxels);
+  RenderSettings rs;
+  rs.width = rs.height = 64;
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Perspective);
+  const RGBImage first = renderVolume(ct, vp, p, &a.result(), cam, rs),
+                 second = renderVolume(ct, vp, p, &b.result(), cam, rs);
+  EXPECT_EQ(first.rgb, second.rgb);
+  rs.jitter = false;
+  EXPECT_NE(renderVolume(ct, vp, p, &a.result(), cam, rs).rgb, first.rgb);
+}
