@@ -352,8 +352,8 @@ void LAOVolume::setShading(const RenderSettings& rs) {
   emissionDrawn_ = rs.emission;
   u->SetUniformf("u_laoEmission", emissionDrawn_ && emissionOn_ ? 1.0f : 0.0f);
   quadratic_ = rs.quadraticLight;
+  jitter_ = rs.jitter;
   setInteractive(interactive_);
-  mapper_->SetUseJittering(rs.jitter ? 1 : 0); // VTK's own noise texture: not the same pixels as ours
   setSampleDistance(rs.stepFactor *
                     std::min({geometry_.spacing.x, geometry_.spacing.y, geometry_.spacing.z}));
 }
@@ -362,6 +362,7 @@ void LAOVolume::setInteractive(bool on) {
   interactive_ = on;
   volume_->GetShaderProperty()->GetFragmentCustomUniforms()->SetUniformf(
       "u_laoQuadratic", quadratic_ && !interactive_ ? 1.0f : 0.0f);
+  mapper_->SetUseJittering(jitter_ && !interactive_ ? 1 : 0); // VTK's own noise: not our pixels' hash
 }
 
 void LAOVolume::setClipPlanes(const std::vector<ClipPlane>& planes) {

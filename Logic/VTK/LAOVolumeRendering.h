@@ -93,7 +93,7 @@ public:
   // path replaced the same way with light 1 and exposure 1); exposure and emission as in RenderSettings.
   void setShading(const RenderSettings& rs);
   // During a drag: one trilinear light read instead of RenderSettings::quadraticLight's eight (on a
-  // software OpenGL they cost 1.45x a frame); the still frame after it reads as the settings say.
+  // software OpenGL they cost 1.45x a frame) and no jitter; the still frame after it is as the settings say.
   void setInteractive(bool on);
   // Removed half-spaces are never drawn (keep dot(p - origin, n) >= 0, LPS mm), as in the own renderer.
   void setClipPlanes(const std::vector<ClipPlane>& planes);
@@ -107,7 +107,7 @@ private:
   Geometry geometry_;
   HURange range_;
   bool emissionOn_ = false, emissionDrawn_ = true; // the preset's emission TF; RenderSettings::emission
-  bool quadratic_ = true, interactive_ = false;    // RenderSettings::quadraticLight; setInteractive
+  bool quadratic_ = true, jitter_ = true, interactive_ = false; // RenderSettings; setInteractive
   vtkSmartPointer<vtkImageData> image_;
   vtkSmartPointer<vtkShortArray> scalars_;
   std::shared_ptr<std::vector<short>> texture_; // the buffer scalars_ reads while set by setLight(texture)
