@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -281,7 +282,15 @@ void checkVoxelCount(const Geometry& g, std::size_t n, const char* what) {
 LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options) {
   itk::ImageIOBase::Pointer io = openImage(path, 1);
   glm::ivec3 dims(1);
-  for (unsigned a = 0; a < io->GetNumberOfDimensions(); ++a) dims[a] = static_cast<int>(io->GetDimensions(a));
+  for (unsigned a = 0; a < io->GetNumberOfDimensions(); ++a) {
+    // Checked before the cast: a wrapped size would slip past the memory check (fuzz finding: an axis of
+    // 8888888888881 voxels made ITK allocate 10 GB).
+    const std::size_t n = io->GetDimensions(a);
+    if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw Error(cat("'", path, "': axis ", a, " has ", n, " voxels, expected at most ",
+                      std::numeric_limits<int>::max()));
+    dims[a] = static_cast<int>(n);
+  }
   // Occlusion needs a neighbourhood in 3D: a single image has none.
   if (io->GetNumberOfDimensions() == 2)
     throw Error(cat("'", path, "' is a 2D image (", dims.x, " x ", dims.y,
