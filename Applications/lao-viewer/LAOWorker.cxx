@@ -8,8 +8,10 @@
 namespace lao::viewer {
 
 LAOWorker::LAOWorker(Pipeline& pipeline, double stepSeconds)
-    : pipeline_(pipeline), stepSeconds_(stepSeconds) {
-  thread_ = std::thread([this] { run(); });
+    : pipeline_(pipeline), stepSeconds_(stepSeconds) {}
+
+void LAOWorker::start() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
 }
 
 LAOWorker::~LAOWorker() {
@@ -19,7 +21,7 @@ LAOWorker::~LAOWorker() {
   }
   pipeline_.cancel();
   cv_.notify_all();
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
 void LAOWorker::wake() {

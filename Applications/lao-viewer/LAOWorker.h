@@ -24,7 +24,10 @@ class LAOWorker : public QObject {
   Q_OBJECT
 public:
   explicit LAOWorker(Pipeline& pipeline, double stepSeconds = 0.25);
-  ~LAOWorker() override;  // stops the thread (a running step is cancelled)
+  ~LAOWorker() override; // stops the thread (a running step is cancelled)
+  // Starts the worker thread: after the signals are connected, so no connection is made while the thread
+  // can emit (Qt's connection lists are not for concurrent use).
+  void start();
   void wake();            // after a change to the pipeline: compute again
   bool idle() const;      // sleeping with the light of the current state complete
   ReadyLight takeLight(); // the newest packed light, once (empty snapshot.light when none is waiting)

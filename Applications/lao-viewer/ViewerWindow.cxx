@@ -78,6 +78,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
   model_->setLOD(lod);
   showInPanel();
   connectPanel();
+  worker_->start();
 }
 
 void ViewerWindow::showInPanel() {
