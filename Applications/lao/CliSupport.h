@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ struct Setup {
   Engine engine = Engine::Auto;
   int progressive = 0; // 0: all directions
   bool verbose = false;
+  bool releaseData = false; // the pipeline drops the CT once packed (Pipeline::setReleaseDataFlag)
+  std::size_t memoryLimit = std::numeric_limits<std::size_t>::max(); // --max-memory (renderer caches)
 };
 
 // A progress bar on a terminal; a line per quarter otherwise (logs stay readable).

@@ -56,7 +56,7 @@ struct PresetsArgs {
 };
 struct PhantomArgs {
   std::string output;
-  int size = 128;
+  std::string size = "128";
 };
 struct CompareArgs {
   std::vector<std::string> images;
@@ -68,12 +68,16 @@ struct CompareArgs {
 constexpr Shading kDefaultShading = Shading::LAOPhong, kDefaultVTKShading = Shading::LAO;
 
 // The measured cost of each command per voxel (Options.h, CommandCost; BENCHMARKS.md, "Memory").
+// --lod auto adds the atlases: the budget counts 10 B a texel (int16 CT, RGBA16F light), the CPU engine
+// holds 14 (float RGB light).
 CommandCost costOf(const char* command, const LAOOptions& o) {
   const bool packed = o.lod == "auto" || (o.lod.empty() && o.budget && o.budget->count() > 0);
-  if (std::string(command) == "info") return {"lao info", 8};
+  const double atlases = 1.4 * o.budgetMB * 1048576.0;
+  if (std::string(command) == "info") return {"lao info", 4};
   if (std::string(command) == "compute")
-    return packed ? CommandCost{"lao compute --lod auto", 36} : CommandCost{"lao compute --lod full", 64};
-  return packed ? CommandCost{"lao render --lod auto", 28} : CommandCost{"lao render --lod full", 27};
+    return packed ? CommandCost{"lao compute --lod auto", 36, atlases}
+                  : CommandCost{"lao compute --lod full", 64};
+  return packed ? CommandCost{"lao render --lod auto", 3, atlases} : CommandCost{"lao render --lod full", 27};
 }
 
 void refuseOverwritingInput(const std::string& input, const std::string& output) {
@@ -98,6 +102,8 @@ std::string lodSummary(const LODSelection& sel) {
 // The pipeline for one command: the volume, the preset's TFs, the LAO and LOD settings and the engine.
 void configure(Pipeline& p, std::shared_ptr<const Volume> ct, const Setup& s) {
   p.setThreads(s.threads);
+  p.setReleaseDataFlag(s.releaseData);
+  p.setMemoryLimit(s.memoryLimit);
   p.setEngine(s.engine);
   p.setLOD(s.lod);
   p.setVolume(std::move(ct));
@@ -153,14 +159,15 @@ void runInfo(const InfoArgs& a) {
       std::cout << "  " << s.uid << "  " << s.modality << "  " << s.sliceCount << " slices  " << s.columns
                 << "x" << s.rows << "  \"" << s.description << "\"\n";
   }
-  const LoadedVolume v = load(a.input, costOf("info", a.lao));
-  const Geometry& g = v.volume.geometry;
-  const HURange r = scalarRange(v.volume);
+  LoadedVolume v = load(a.input, costOf("info", a.lao));
+  const auto ct = std::make_shared<const Volume>(std::move(v.volume)); // shared with the pipeline, not copied
+  const Geometry& g = ct->geometry;
+  const HURange r = scalarRange(*ct);
   std::cout << "source:     " << v.source << "\n";
   if (!v.seriesUid.empty())
     std::cout << "series:     " << v.seriesUid << " (" << v.modality << ") \"" << v.description << "\"\n";
   std::cout << cat("dimensions: ", g.dims.x, " x ", g.dims.y, " x ", g.dims.z, " voxels (",
-                   v.volume.voxels.size() * 2 / 1048576.0, " MiB as int16)\n");
+                   ct->voxels.size() * 2 / 1048576.0, " MiB as int16)\n");
   std::cout << cat("spacing:    ", g.spacing.x, " x ", g.spacing.y, " x ", g.spacing.z, " mm\n");
   std::cout << cat("origin:     ", g.origin.x, ", ", g.origin.y, ", ", g.origin.z,
                    " mm (LPS; RAS = ", -g.origin.x, ", ", -g.origin.y, ", ", g.origin.z, ")\n");
@@ -173,18 +180,20 @@ void runInfo(const InfoArgs& a) {
   s.lod.light = {};
   s.engine = Engine::CPU;
   Pipeline p;
-  configure(p, std::make_shared<const Volume>(v.volume), s);
+  configure(p, ct, s);
   std::cout << cat("preset:     ", s.preset.name, " (", s.preset.source, ")\n");
   std::cout << lodSummary(*p.lodSelection()) << " (budget " << s.lod.settings.budgetBytes / 1048576.0
             << " MiB)\n";
-  if (a.laoError) printLAOError(v.volume, s, a.error);
+  if (a.laoError) printLAOError(*ct, s, a.error);
 }
 
 void runCompute(const ComputeArgs& a) {
   if (a.output.empty()) throw Error("compute needs -o FILE for the incident-light volume");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
   LoadedVolume v = load(a.input, costOf("compute", a.lao));
-  const Setup s = makeSetup(a.lao, v.volume.geometry);
+  Setup s = makeSetup(a.lao, v.volume.geometry);
+  s.releaseData = true; // nothing below reads the CT again
+  s.memoryLimit = a.input.maxMemoryBytes();
   if (a.allVoxels && s.lod.mode == LODMode::Auto)
     throw Error("--all-voxels traces the full-resolution grid: it works with --lod full only");
   Pipeline p;
@@ -238,40 +247,43 @@ void runRender(const RenderArgs& a) {
                     "': --renderer vtk draws lao, none or phong (VTK's own gradient shading)"));
   if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
   LightVolume light;
-  LoadedVolume v = loadForRender(a, &light);
-  const Setup s = makeSetup(a.lao, v.volume.geometry);
+  // One copy of the CT for the whole run: the pipeline shares it (1.2 GB for 1024 x 1024 x 600).
+  auto ct = std::make_shared<const Volume>(std::move(loadForRender(a, &light).volume));
+  Setup s = makeSetup(a.lao, ct->geometry);
+  s.releaseData = !vtkRenderer; // VTK draws the CT itself; the own renderer reads the packed volume only
+  s.memoryLimit = a.input.maxMemoryBytes();
   rs.threads = s.threads;
   rs.validate();
   const bool needLight = rs.shading == Shading::LAO || rs.shading == Shading::LAOPhong;
   // The view frames the tissue the TF shows (the scanned box when it shows nothing, or with --fit volume).
-  glm::ivec3 lo(0), hi = v.volume.geometry.dims - 1;
-  if (a.fit == "tissue") visibleIndexBox(v.volume, s.preset.volumeProperty, &lo, &hi);
-  const Camera cam =
-      Camera::fitBox(view, v.volume.geometry,
-                     a.projection == "perspective" ? Projection::Perspective : Projection::Orthographic, lo,
-                     hi, static_cast<double>(rs.width) / rs.height, 0.02, a.zoom);
+  glm::ivec3 lo(0), hi = ct->geometry.dims - 1;
+  if (a.fit == "tissue") visibleIndexBox(*ct, s.preset.volumeProperty, &lo, &hi);
+  const Camera cam = Camera::fitBox(
+      view, ct->geometry, a.projection == "perspective" ? Projection::Perspective : Projection::Orthographic,
+      lo, hi, static_cast<double>(rs.width) / rs.height, 0.02, a.zoom);
   RenderStats stats;
   RGBImage img;
   const auto t0 = std::chrono::steady_clock::now();
   if (!a.light.empty()) { // a precomputed light: the CPU renderer on the full-resolution CT
     if (s.lod.mode == LODMode::Auto)
       throw Error("--lao (a full-resolution light volume) works with --lod full only");
-    if (!light.geometry.sameGrid(v.volume.geometry, 1e-4))
+    if (!light.geometry.sameGrid(ct->geometry, 1e-4))
       throw Error(cat("--lao '", a.light, "' is on another grid than the CT (", light.geometry.dims.x, "x",
                       light.geometry.dims.y, "x", light.geometry.dims.z,
                       "): compute it from the same input with the same --slice-subdivision"));
     if (vtkRenderer)
-      img = renderWithVTK(v.volume, s.preset, needLight ? &light : nullptr, cam, rs);
+      img = renderWithVTK(*ct, s.preset, needLight ? &light : nullptr, cam, rs);
     else
-      img = renderVolume(v.volume, s.preset.volumeProperty, s.preset.lao, needLight ? &light : nullptr, cam,
-                         rs, &stats);
+      img = renderVolume(*ct, s.preset.volumeProperty, s.preset.lao, needLight ? &light : nullptr, cam, rs,
+                         &stats);
   } else {
     Pipeline p;
-    configure(p, std::make_shared<const Volume>(v.volume), s);
+    configure(p, ct, s);
+    if (!vtkRenderer) ct.reset(); // with --lod auto the pipeline has released its own: the CT is freed
     if (needLight) computeLAO(p, s);
     if (vtkRenderer) {
       const LightSnapshot light = needLight ? p.light() : LightSnapshot{};
-      img = renderWithVTK(v.volume, s.preset, light.light.get(), cam, rs);
+      img = renderWithVTK(*ct, s.preset, light.light.get(), cam, rs);
     } else {
       img = p.render(cam, rs, &stats);
     }
@@ -326,7 +338,7 @@ void runCompare(const CompareArgs& a) {
 
 void runPhantom(const PhantomArgs& a) {
   if (a.output.empty()) throw Error("phantom needs -o FILE");
-  writeVolume(makeHeadPhantom(a.size), a.output);
+  writeVolume(makeHeadPhantom(parsePhantomSize(a.size)), a.output);
   std::cerr << "wrote " << a.output << "\n";
 }
 
@@ -484,8 +496,11 @@ void addPhantom(CLI::App& app) {
   c->add_option("-o", a->output, "output volume (.nrrd, .mha, .nii, .nii.gz); required")
       ->type_name("FILE")
       ->group("output");
-  ranged(c->add_option("--size", a->size, "voxels per side"), {16, 1024}, true, std::to_string(a->size))
-      ->type_name("N")
+  c->add_option(
+       "--size", a->size,
+       cat("voxels per side, or along each axis (1024x1024x600: a slab of the head, the same spacing); ",
+           kPhantomSide.text(), " (default ", a->size, ")"))
+      ->type_name("N|WxHxD")
       ->group("output");
   setRun(*c, [a] { runPhantom(*a); });
 }

@@ -201,6 +201,21 @@ glm::ivec2 parseSize(const std::string& s) {
   return {*w, *h};
 }
 
+glm::ivec3 parsePhantomSize(const std::string& s) {
+  std::vector<std::optional<int>> v;
+  std::stringstream in(s);
+  for (std::string tok; std::getline(in, tok, 'x');) v.push_back(asInteger(tok));
+  if (v.size() == 1) v.assign(3, v[0]);
+  const std::string expected = cat("expected N or WxHxD, each in ", kPhantomSide.text(), " voxels");
+  if (v.size() != 3 || s.back() == 'x') throw Error(cat("--size '", s, "': ", expected));
+  glm::ivec3 d;
+  for (int a = 0; a < 3; ++a) {
+    if (!v[a] || !kPhantomSide.contains(*v[a])) throw Error(cat("--size '", s, "': ", expected));
+    d[a] = *v[a];
+  }
+  return d;
+}
+
 glm::dvec3 parseColor(const std::string& s) {
   std::vector<double> v;
   std::stringstream in(s);
@@ -342,9 +357,13 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
   ReadOptions r;
   r.seriesUid = o.series;
   r.resample = o.resample;
-  r.maxBytes = static_cast<std::size_t>(o.maxMemoryMB * 1024 * 1024);
+  r.maxBytes = o.maxMemoryBytes();
   r.bytesPerVoxel = cost.bytesPerVoxel;
-  r.cost = cat("for ", cost.what, " (about ", cost.bytesPerVoxel, " bytes a voxel)");
+  r.fixedBytes = static_cast<std::size_t>(cost.fixedBytes);
+  r.cost =
+      cat("for ", cost.what, " (about ", cost.bytesPerVoxel, " bytes a voxel",
+          cost.fixedBytes > 0 ? cat(" + ", std::lround(cost.fixedBytes / 1048576.0), " MiB of atlases") : "",
+          ")");
   r.limitName = "--max-memory";
   r.sliceSubdivision = o.sliceSubdivision == "auto" ? 0 : std::stoi(o.sliceSubdivision);
   LoadedVolume v = readVolume(o.inputs[0], r);

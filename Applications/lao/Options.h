@@ -6,6 +6,7 @@
 // merged, naming the option.
 #include "CliSupport.h"
 #include "ParameterTable.h"
+#include "Phantom.h"
 #include "VolumeIO.h"
 
 #include <CLI/CLI.hpp>
@@ -45,9 +46,11 @@ CLI::Validator
 validatorOf(std::function<void(const std::string&)> parse); // parse throws lao::Error "VALUE: ..."
 std::string orList(const std::vector<std::string>& names);  // "a, b or c"
 // --size WxH and --background R,G,B (render): one parser each, for the validator and for the command.
-inline const Range kImageSide{1, 16384}; // pixels, W and H
+inline const Range kImageSide{1, 16384};                           // pixels, W and H
+inline const Range kPhantomSide{kPhantomMinSide, kPhantomMaxSide}; // voxels along each axis
 glm::ivec2 parseSize(const std::string& s);
-glm::dvec3 parseColor(const std::string& s); // each component in [0, 1]
+glm::ivec3 parsePhantomSize(const std::string& s); // N or WxHxD (lao phantom --size)
+glm::dvec3 parseColor(const std::string& s);       // each component in [0, 1]
 // `o` checked by numberIn(r, integer); its help gains the range and the default.
 CLI::Option* ranged(CLI::Option* o, const Range& r, bool integer, const std::string& defaultText);
 
@@ -63,14 +66,17 @@ struct InputOptions {
   bool resample = false;
   double maxMemoryMB = 4096;
   std::string sliceSubdivision = "auto";
+  std::size_t maxMemoryBytes() const { return static_cast<std::size_t>(maxMemoryMB * 1048576.0); }
 };
 void addInputOptions(CLI::App& app, InputOptions& o);
-// What a command's run costs per voxel of the input in all: the volume, the reader's float buffer, the
-// LAO pass, the light and the renderer's tables. Measured peak RSS on a 256^3 phantom (BENCHMARKS.md,
-// "Memory"), the larger of the CPU and GL engines, rounded up.
+// What a command's run costs per voxel of the input in all: the volume, the LAO pass, the light and the
+// renderer's tables (the reader adds its float copy for non-int16 files itself). Measured peak RSS on a
+// 256^3 phantom (BENCHMARKS.md, "Memory per voxel"), the larger of the CPU and GL engines, rounded up;
+// --lod auto: the phases' largest (CT and pyramid while packing) plus the atlases.
 struct CommandCost {
   const char* what;
   double bytesPerVoxel;
+  double fixedBytes = 0; // beyond the voxels: the packed atlases (--lod auto)
 };
 // Exactly one input; refuses it from its header when cost x voxels is over --max-memory; prints the
 // reader's warnings.

@@ -10,20 +10,21 @@ namespace lao {
 using namespace multires;
 
 namespace {
-constexpr int kBlockSamples = [] {
-  int n = 0;
-  for (int l = 0; l < kLevels; ++l) n += samplesPerEdge(l) * samplesPerEdge(l) * samplesPerEdge(l);
-  return n;
-}();
+constexpr int cube(int n) {
+  return n * n * n;
+}
+constexpr int kFullSamples = cube(kBlockSize);
+// Offset of a level (1..4) in a block's stored samples.
 constexpr int levelOffset(int level) {
   int n = 0;
-  for (int l = 0; l < level; ++l) n += samplesPerEdge(l) * samplesPerEdge(l) * samplesPerEdge(l);
+  for (int l = 1; l < level; ++l) n += cube(samplesPerEdge(l));
   return n;
 }
+constexpr int kBlockSamples = levelOffset(kLevels); // levels 1..4
 constexpr int kJoint = kHistogramBins * kHistogramBins;
 } // namespace
 
-BlockPyramid::BlockPyramid(const Volume& ct) : geometry_(ct.geometry) {
+BlockPyramid::BlockPyramid(const Volume& ct) : geometry_(ct.geometry), ct_(&ct) {
   const glm::ivec3 d = ct.dims();
   if (d.x < 1 || d.y < 1 || d.z < 1 || ct.voxels.size() != ct.geometry.voxelCount())
     throw Error(
@@ -35,7 +36,8 @@ BlockPyramid::BlockPyramid(const Volume& ct) : geometry_(ct.geometry) {
   joint_.assign(static_cast<std::size_t>(nb) * (kLevels - 1) * kJoint, 0);
   parallelFor(nb, defaultThreadCount(), nullptr, [&](long b) {
     const glm::ivec3 bc = blockCoord(static_cast<int>(b));
-    std::int16_t* full = data_.data() + b * kBlockSamples;
+    std::int16_t full[kFullSamples];
+    copyLevel(static_cast<int>(b), 0, full);
     Stats& st = stats_[b];
     st.min = 32767;
     st.max = -32768;
@@ -43,18 +45,14 @@ BlockPyramid::BlockPyramid(const Volume& ct) : geometry_(ct.geometry) {
       for (int y = 0; y < kBlockSize; ++y)
         for (int x = 0; x < kBlockSize; ++x) {
           const glm::ivec3 v = bc * kBlockSize + glm::ivec3(x, y, z);
-          const bool real = v.x < d.x && v.y < d.y && v.z < d.z;
-          const std::int16_t h =
-              ct.at(std::min(v.x, d.x - 1), std::min(v.y, d.y - 1), std::min(v.z, d.z - 1));
-          full[(z * kBlockSize + y) * kBlockSize + x] = h;
-          if (real) {
-            st.min = std::min(st.min, h);
-            st.max = std::max(st.max, h);
-            ++st.voxels;
-          }
+          if (v.x >= d.x || v.y >= d.y || v.z >= d.z) continue;
+          const std::int16_t h = full[(z * kBlockSize + y) * kBlockSize + x];
+          st.min = std::min(st.min, h);
+          st.max = std::max(st.max, h);
+          ++st.voxels;
         }
     // Each level is the mean of 2x2x2 samples of the one above (box filter), kept in float until rounding.
-    std::vector<float> prev(full, full + kBlockSize * kBlockSize * kBlockSize), next;
+    std::vector<float> prev(full, full + kFullSamples), next;
     for (int l = 1; l < kLevels; ++l) {
       const int n = samplesPerEdge(l), m = 2 * n;
       next.assign(static_cast<std::size_t>(n) * n * n, 0.0f);
@@ -95,11 +93,38 @@ glm::ivec3 BlockPyramid::blockCoord(int i) const {
   return {i % blocks_.x, (i / blocks_.x) % blocks_.y, i / (blocks_.x * blocks_.y)};
 }
 
+void BlockPyramid::releaseData() {
+  std::vector<std::int16_t>().swap(data_);
+  std::vector<std::uint16_t>().swap(joint_);
+  ct_ = nullptr;
+}
+
+std::size_t BlockPyramid::bytes() const {
+  return data_.size() * sizeof(data_[0]) + joint_.size() * sizeof(joint_[0]) + stats_.size() * sizeof(Stats);
+}
+
 const std::int16_t* BlockPyramid::level(int block, int level) const {
+  if (level < 1 || level >= kLevels) throw Error(cat("block pyramid: level ", level, " is not stored"));
+  if (released()) throw Error("block pyramid: its data was released after packing");
   return data_.data() + static_cast<std::size_t>(block) * kBlockSamples + levelOffset(level);
 }
 
+void BlockPyramid::copyLevel(int block, int level, std::int16_t* out) const {
+  if (level > 0) {
+    std::copy_n(this->level(block, level), cube(samplesPerEdge(level)), out);
+    return;
+  }
+  if (released()) throw Error("block pyramid: its data was released after packing");
+  const glm::ivec3 d = geometry_.dims, o = blockCoord(block) * kBlockSize;
+  for (int z = 0; z < kBlockSize; ++z)
+    for (int y = 0; y < kBlockSize; ++y) {
+      const std::int16_t* row = &ct_->at(0, std::min(o.y + y, d.y - 1), std::min(o.z + z, d.z - 1));
+      for (int x = 0; x < kBlockSize; ++x) *out++ = row[std::min(o.x + x, d.x - 1)];
+    }
+}
+
 const std::uint16_t* BlockPyramid::jointHistogram(int block, int level) const {
+  if (released()) throw Error("block pyramid: its data was released after packing");
   return joint_.data() + (static_cast<std::size_t>(block) * (kLevels - 1) + (level - 1)) * kJoint;
 }
 

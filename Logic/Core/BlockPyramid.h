@@ -41,7 +41,8 @@ constexpr float sampleSpacing(int level) {
 
 class BlockPyramid {
 public:
-  // Edge blocks are padded logically: voxels past the volume repeat the last voxel.
+  // Edge blocks are padded logically: voxels past the volume repeat the last voxel. Level 0 is not copied:
+  // it is read from ct, which must outlive the pyramid (the levels below add 1/7 of the volume's bytes).
   explicit BlockPyramid(const Volume& ct);
 
   const Geometry& geometry() const { return geometry_; }
@@ -50,9 +51,11 @@ public:
   int blockIndex(const glm::ivec3& b) const { return (b.z * blocks_.y + b.y) * blocks_.x + b.x; }
   glm::ivec3 blockCoord(int index) const;
 
-  // Samples of one block at one level, x fastest; sample s covers voxels [s * 2^L, (s+1) * 2^L) of the block
-  // and holds their mean (rounded).
+  // Samples of one block at level L in 1..4, x fastest; sample s covers voxels [s * 2^L, (s+1) * 2^L) of
+  // the block and holds their mean (rounded).
   const std::int16_t* level(int block, int level) const;
+  // The (16 >> L)^3 samples of any level, level 0 (the padded voxels) included, into out.
+  void copyLevel(int block, int level, std::int16_t* out) const;
   std::int16_t minimum(int block) const { return stats_[block].min; }
   std::int16_t maximum(int block) const { return stats_[block].max; }
   // Joint histogram of (full-resolution voxel, its level-L sample) over kHistogramBins bins spanning the
@@ -62,14 +65,21 @@ public:
   // Number of real (not padded) voxels of the block.
   int voxelCount(int block) const { return stats_[block].voxels; }
 
+  // Drops the samples and histograms (and the reference to the CT): geometry, blocks and min/max stay, so
+  // what was packed from the pyramid keeps working, but nothing can be selected or packed from it again.
+  void releaseData();
+  bool released() const { return ct_ == nullptr; }
+  std::size_t bytes() const; // what the pyramid holds beyond the CT
+
 private:
   struct Stats {
     std::int16_t min = 0, max = 0;
     int voxels = 0;
   };
   Geometry geometry_;
+  const Volume* ct_;
   glm::ivec3 blocks_{0};
-  std::vector<std::int16_t> data_; // per block: all levels back to back (4681 samples)
+  std::vector<std::int16_t> data_; // per block: levels 1-4 back to back (585 samples)
   std::vector<Stats> stats_;
   std::vector<std::uint16_t> joint_; // per block: 4 levels x bins^2
 };

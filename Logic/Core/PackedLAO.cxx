@@ -36,12 +36,14 @@ PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAO
       if (pv.level(b) == kEmptyLevel)
         items_.push_back({glm::vec3(pv.pyramid().blockCoord(b) * kBlockSize) + 7.5f, atlasTexels + b});
   }
+  points_ = items_.size();
   if (method != PackedLAOMethod::Fast) return;
   PackedLAOPlan plan = planPackedLAO(pv, vp, setup_, lightLOD);
   runSlots_ = std::move(plan.segments);
   coarse_ = std::move(plan.coarse);
   gridLight_.assign(plan.gridPoints, glm::vec3(1.0f));
   engine_ = std::make_unique<LAOReference>(std::move(plan.field), setup_, std::move(plan.runs));
+  points_ = engine_->pointLight().size();
 }
 
 glm::vec3 PackedLAO::directionalLight(const glm::vec3& texel, int k, long* count) const {
@@ -93,7 +95,7 @@ glm::vec3 PackedLAO::directionalLight(const glm::vec3& texel, int k, long* count
 bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
   n = std::clamp(n, 0, directionCount() - done_);
   if (n == 0) return true;
-  if (engine_) { // Fast: the engine keeps Eq. 9; copy its points to their texels
+  if (method_ == PackedLAOMethod::Fast) { // the engine keeps Eq. 9; copy its points to their texels
     const double before = engine_->raySamples();
     if (!engine_->addDirections(n, opt)) return false;
     const std::vector<glm::vec3>& light = engine_->pointLight();
@@ -111,6 +113,8 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
     interpolateCoarseLight();
     done_ += n;
     samples_ += engine_->raySamples() - before;
+    // Complete: nothing reads the engine again, and its field is the CT grid at 2 B a voxel.
+    if (done_ == directionCount()) engine_.reset();
     return true;
   }
   const int k0 = done_, k1 = done_ + n;
@@ -173,6 +177,10 @@ void PackedLAO::interpolateCoarseLight() {
   });
 }
 
+std::size_t PackedLAO::lightBytes() const {
+  return (atlasLight_.size() + blockLight_.size() + gridLight_.size()) * sizeof(glm::vec3);
+}
+
 std::vector<std::uint8_t> PackedLAO::computedMask() const {
   const std::size_t atlasTexels = atlasLight_.size(), gridSlots = atlasTexels + blockLight_.size();
   const glm::ivec3 as = pv_.atlasSize();
@@ -202,15 +210,12 @@ namespace {
 // first base-grid sample of the next block; empty blocks are skipped.
 struct PackedSource {
   const PackedVolume& pv;
-  const PackedLAO* light;
-  const Volume* huCache;         // null: blend per sample
-  const LightVolume* lightCache; // null: blend per sample
-  float hu(const glm::vec3& p) const {
-    return huCache ? trilinear<std::int16_t, float>(*huCache, p) : pv.sample(p);
-  }
+  const std::vector<glm::vec3>*atlasLight, *blockLight; // the light, blended per sample without a cache
+  const BrickCache<std::int16_t>* huCache;              // null: blend per sample
+  const BrickCache<glm::vec3>* lightCache;              // null: blend per sample
+  float hu(const glm::vec3& p) const { return huCache ? huCache->trilinear<float>(p) : pv.sample(p); }
   glm::vec3 incident(const glm::vec3& p) const {
-    return lightCache ? trilinear<glm::vec3, glm::vec3>(*lightCache, p)
-                      : pv.sampleField(light->atlasLight(), light->blockLight(), p);
+    return lightCache ? lightCache->trilinear<glm::vec3>(p) : pv.sampleField(*atlasLight, *blockLight, p);
   }
   int advance(const glm::vec3& o, const glm::vec3& di, double t, double step, bool* skip) const {
     const glm::vec3 p = o + static_cast<float>(t) * di;
@@ -237,7 +242,7 @@ struct PackedSource {
 } // namespace
 
 PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
-                               const PackedLAO* light)
+                               const PackedLAO* light, std::size_t cacheBytes)
     : pv_(pv), vp_(vp), params_(params) {
   vp.validate();
   params.validate();
@@ -253,10 +258,19 @@ PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp,
       for (int y = lo.y; y <= hi.y; ++y)
         for (int x = lo.x; x <= hi.x; ++x) read_[py.blockIndex({x, y, z})] = 1;
   }
-  hu_ = Volume(py.geometry());
-  const std::size_t dx = static_cast<std::size_t>(py.geometry().dims.x);
-  pv.reconstructBlocks(read_, hu_.voxels.data(), dx, dx * py.geometry().dims.y);
+  readBlocks_ = static_cast<std::size_t>(std::count(read_.begin(), read_.end(), 1));
+  huCached_ = BrickCache<std::int16_t>::bytesFor(readBlocks_) <= cacheBytes;
+  lightCached_ = cacheBytesWanted(true) <= cacheBytes;
+  if (huCached_) {
+    hu_ = BrickCache<std::int16_t>(py.geometry(), read_);
+    pv.reconstructBlocks(read_, &hu_);
+  }
   if (light) updateLight(*light);
+}
+
+std::size_t PackedRenderer::cacheBytesWanted(bool light) const {
+  return BrickCache<std::int16_t>::bytesFor(readBlocks_) +
+         (light ? BrickCache<glm::vec3>::bytesFor(readBlocks_) : 0);
 }
 
 void PackedRenderer::updateLight(const std::vector<glm::vec3>& atlasLight,
@@ -265,8 +279,12 @@ void PackedRenderer::updateLight(const std::vector<glm::vec3>& atlasLight,
       static_cast<int>(blockLight.size()) != pv_.pyramid().blockCount())
     throw Error(cat("packed renderer: light for ", atlasLight.size(), " texels and ", blockLight.size(),
                     " blocks, expected ", pv_.atlas().size(), " and ", pv_.pyramid().blockCount()));
-  if (!hasLight_) lightCache_ = LightVolume(pv_.pyramid().geometry());
-  pv_.reconstructField(atlasLight, blockLight, read_, &lightCache_);
+  atlasLight_ = &atlasLight;
+  blockLight_ = &blockLight;
+  if (lightCached_) {
+    if (!hasLight_) lightCache_ = BrickCache<glm::vec3>(pv_.pyramid().geometry(), read_);
+    pv_.reconstructField(atlasLight, blockLight, read_, &lightCache_);
+  }
   hasLight_ = true;
 }
 
@@ -277,7 +295,8 @@ RGBImage PackedRenderer::render(const Camera& camera, const RenderSettings& s, R
   if (useLAO && !hasLight_)
     throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
   const RenderContext ctx(pv_.pyramid().geometry(), vp_, params_, scalarRange(pv_.pyramid()), s);
-  return renderWith(PackedSource{pv_, nullptr, &hu_, hasLight_ ? &lightCache_ : nullptr},
+  return renderWith(PackedSource{pv_, atlasLight_, blockLight_, huCached_ ? &hu_ : nullptr,
+                                 lightCached_ ? &lightCache_ : nullptr},
                     pv_.pyramid().geometry(), ctx, camera, s, stats);
 }
 
@@ -292,8 +311,9 @@ RGBImage renderPacked(const PackedVolume& pv, const VolumeProperty& vp, const LA
   const bool useLAO = s.shading == Shading::LAO || s.shading == Shading::LAOPhong;
   if (useLAO && !light) throw Error(cat("shading '", toString(s.shading), "' needs the packed LAO result"));
   const RenderContext ctx(pv.pyramid().geometry(), vp, params, scalarRange(pv.pyramid()), s);
-  return renderWith(PackedSource{pv, light, nullptr, nullptr}, pv.pyramid().geometry(), ctx, camera, s,
-                    stats);
+  return renderWith(PackedSource{pv, light ? &light->atlasLight() : nullptr,
+                                 light ? &light->blockLight() : nullptr, nullptr, nullptr},
+                    pv.pyramid().geometry(), ctx, camera, s, stats);
 }
 
 } // namespace lao

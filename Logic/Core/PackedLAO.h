@@ -11,6 +11,7 @@
 #include "VolumeProperty.h"
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -55,7 +56,8 @@ public:
   // (PackedLAOPlan.h).
   std::vector<std::uint8_t> computedMask() const;
   // Points traced: needed texels, or light-LOD grid points in their blocks.
-  std::size_t texelCount() const { return engine_ ? engine_->pointLight().size() : items_.size(); }
+  std::size_t texelCount() const { return points_; }
+  std::size_t lightBytes() const; // the light in the packed layout (not the engine's working set)
   int lightLODBlocks() const { return static_cast<int>(coarse_.size()); } // blocks with light on the 9^3 grid
 
   const LAOSetup& setup() const { return setup_; }
@@ -74,7 +76,8 @@ private:
   std::vector<Item> items_;
   std::vector<glm::vec3> atlasLight_, blockLight_;
   PackedLAOMethod method_;
-  std::unique_ptr<LAOReference> engine_;              // Fast: row kernel over the texel rows
+  std::unique_ptr<LAOReference> engine_; // Fast: row kernel over the texel rows; released once complete
+  std::size_t points_ = 0;               // points traced (the engine's, or the exact method's items)
   std::vector<std::pair<std::size_t, int>> runSlots_; // Fast: the engine's points as (first slot, count)
   std::vector<LightLODBlock> coarse_;                 // Fast with light LOD: blocks interpolated from grids
   std::vector<glm::vec3> gridLight_;                  // their 9^3 grid points
@@ -84,28 +87,38 @@ private:
 };
 
 // Renders the packed volume with its light: the CPU renderer's shading, with adaptive sampling (steps follow
-// block levels) and empty-block skipping. The field is the interblock interpolation, read from caches on
-// the CT grid (a CPU strategy: the GL pass samples the atlas), reconstructed only where samples read them:
-// the non-empty blocks and their neighbours. One renderer per LOD (TF); updateLight() after each
-// progressive LAO step refreshes the light cache in place.
+// block levels) and empty-block skipping. The field is the interblock interpolation. A CPU strategy (the GL
+// pass samples the atlas): it is reconstructed at full resolution where samples read it, the non-empty
+// blocks and their neighbours, into brick caches (BrickCache.h: 2 B a voxel of those blocks for the CT,
+// 12 B for the light), as far as cacheBytes allows: the CT's first, then the light's. A field without a
+// cache is blended per sample (about 5x slower a frame, no memory). One renderer per LOD (TF);
+// updateLight() after each progressive LAO step refreshes the light in place.
 class PackedRenderer {
 public:
   // light may be null (no LAO shading until updateLight()).
   PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& params,
-                 const PackedLAO* light);
+                 const PackedLAO* light, std::size_t cacheBytes = std::numeric_limits<std::size_t>::max());
   void updateLight(const PackedLAO& light) { updateLight(light.atlasLight(), light.blockLight()); }
-  // A light in the packed layout: per atlas texel and per block.
+  // A light in the packed layout: per atlas texel and per block. Without a light cache the vectors are read
+  // at every frame: they must stay alive and unchanged until the next updateLight().
   void updateLight(const std::vector<glm::vec3>& atlasLight, const std::vector<glm::vec3>& blockLight);
   RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr) const;
+  bool cachesCT() const { return huCached_; }
+  bool cachesLight() const { return lightCached_; }
+  std::size_t cacheBytes() const { return hu_.bytes() + lightCache_.bytes(); }
+  // What the caches of the blocks samples read would take (before any is made).
+  std::size_t cacheBytesWanted(bool light) const;
 
 private:
   const PackedVolume& pv_;
   VolumeProperty vp_;
   LAOParameters params_;
-  bool hasLight_ = false;
+  bool hasLight_ = false, huCached_ = false, lightCached_ = false;
   std::vector<std::uint8_t> read_; // blocks whose voxels samples read
-  Volume hu_;
-  LightVolume lightCache_;
+  std::size_t readBlocks_ = 0;
+  BrickCache<std::int16_t> hu_;
+  BrickCache<glm::vec3> lightCache_;
+  const std::vector<glm::vec3>*atlasLight_ = nullptr, *blockLight_ = nullptr; // no light cache: read these
 };
 
 // One frame; exact = blend the 8 blocks at every sample instead of reading the reconstructed caches.

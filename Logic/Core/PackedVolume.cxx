@@ -125,7 +125,8 @@ void PackedVolume::place(int b, int levelValue, const glm::ivec3& origin) {
   const glm::ivec3 cg = cellCount();
   forward_[b] = {static_cast<std::uint16_t>(origin.x), static_cast<std::uint16_t>(origin.y),
                  static_cast<std::uint16_t>(origin.z), static_cast<std::uint16_t>(levelValue)};
-  const std::int16_t* src = pyramid_->level(b, L);
+  std::int16_t src[kBlockSize * kBlockSize * kBlockSize];
+  pyramid_->copyLevel(b, L, src);
   for (int z = 0; z < n; ++z)
     for (int y = 0; y < n; ++y)
       std::copy_n(
@@ -539,15 +540,30 @@ LightVolume PackedVolume::reconstructField(const std::vector<glm::vec3>& field,
   return out;
 }
 
+void PackedVolume::reconstructBlocks(const std::vector<std::uint8_t>& mask,
+                                     BrickCache<std::int16_t>* out) const {
+  if (static_cast<int>(mask.size()) != pyramid_->blockCount())
+    throw Error(
+        cat("reconstructBlocks: mask of ", mask.size(), " blocks, expected ", pyramid_->blockCount()));
+  reconstructWith<float>(
+      blockValueF_, [&](std::size_t i) { return static_cast<float>(data_[i]); },
+      [&](int x, int y, int z, float v) { out->put(x, y, z, roundToInt16(v)); }, &mask);
+}
+
 void PackedVolume::reconstructField(const std::vector<glm::vec3>& field,
                                     const std::vector<glm::vec3>& blockField,
-                                    const std::vector<std::uint8_t>& mask, LightVolume* out) const {
-  if (static_cast<int>(mask.size()) != pyramid_->blockCount() ||
-      !out->geometry.sameGrid(pyramid_->geometry()) || out->voxels.size() != out->geometry.voxelCount())
-    throw Error("reconstructField: mask or output does not match the packed volume's grid");
+                                    const std::vector<std::uint8_t>& mask, BrickCache<glm::vec3>* out) const {
+  if (static_cast<int>(mask.size()) != pyramid_->blockCount())
+    throw Error(cat("reconstructField: mask of ", mask.size(), " blocks, expected ", pyramid_->blockCount()));
   reconstructWith<glm::vec3>(
       blockField, [&](std::size_t i) { return field[i]; },
-      [&](int x, int y, int z, const glm::vec3& v) { out->at(x, y, z) = v; }, &mask);
+      [&](int x, int y, int z, const glm::vec3& v) { out->put(x, y, z, v); }, &mask);
+}
+
+std::size_t PackedVolume::bytes() const {
+  return data_.size() * sizeof(data_[0]) + forward_.size() * sizeof(forward_[0]) +
+         blockValue_.size() * sizeof(blockValue_[0]) + blockValueF_.size() * sizeof(float) + uniform_.size() +
+         reverse_.size() * sizeof(reverse_[0]);
 }
 
 float PackedVolume::sample(const glm::vec3& p) const {

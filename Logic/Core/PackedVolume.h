@@ -9,6 +9,7 @@
 //                  packed = level | cellX << 4 | cellY << 6 | cellZ << 8, or 65535 for an unused cell
 // Blocks are placed by buddy allocation in 16^3 slots (largest first), so nothing is wasted but the tail.
 #include "BlockPyramid.h"
+#include "BrickCache.h"
 #include "LODSelection.h"
 
 #include <array>
@@ -25,6 +26,7 @@ public:
   const BlockPyramid& pyramid() const { return *pyramid_; }
   const glm::ivec3& atlasSize() const { return atlas_; }
   const std::vector<std::int16_t>& atlas() const { return data_; }
+  std::size_t bytes() const; // the atlas and its indices
   const std::vector<std::array<std::uint16_t, 4>>& forwardIndex() const { return forward_; }
   const std::vector<std::int16_t>& blockValues() const { return blockValue_; }
   const std::vector<std::array<std::uint16_t, 4>>& reverseIndex() const { return reverse_; }
@@ -59,12 +61,14 @@ public:
   // only give such values (the union of its 8 blocks' [min, max]) is filled with lo instead.
   void reconstructBlocks(const std::vector<std::uint8_t>& mask, std::int16_t* origin, std::size_t rowStride,
                          std::size_t planeStride, const std::function<bool(int, int)>& inert = {}) const;
+  // The same into the bricks of a cache (its stored blocks: the mask it was made with).
+  void reconstructBlocks(const std::vector<std::uint8_t>& mask, BrickCache<std::int16_t>* out) const;
   // The same for a per-texel field (the light atlas), on the CT grid; with a mask, only at the voxels of
-  // the masked blocks of *out (which must be on the CT grid), the others left as they are.
+  // the masked blocks, into the cache made with that mask.
   LightVolume reconstructField(const std::vector<glm::vec3>& atlasField,
                                const std::vector<glm::vec3>& blockField) const;
   void reconstructField(const std::vector<glm::vec3>& atlasField, const std::vector<glm::vec3>& blockField,
-                        const std::vector<std::uint8_t>& mask, LightVolume* out) const;
+                        const std::vector<std::uint8_t>& mask, BrickCache<glm::vec3>* out) const;
 
   // Level of the block holding voxel position p (for adaptive sampling).
   int levelAt(const glm::vec3& p) const;

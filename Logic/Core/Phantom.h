@@ -5,7 +5,14 @@
 
 namespace lao {
 
-// n voxels per side (>= 16), isotropic spacing so the head is about 200 mm wide.
-Volume makeHeadPhantom(int n);
+// The phantom's HU at a point (LPS mm, head centred on 0): the unsampled tissue model.
+double headPhantomHU(const glm::dvec3& p);
+constexpr int kPhantomMinSide = 16, kPhantomMaxSide = 2048;
+// dims voxels (each in [kPhantomMinSide, kPhantomMaxSide]), isotropic spacing 220 mm / the largest side,
+// centred on the head (about 200 mm wide): a shorter side scans a slab of the head. Built on all cores.
+Volume makeHeadPhantom(const glm::ivec3& dims);
+inline Volume makeHeadPhantom(int n) {
+  return makeHeadPhantom(glm::ivec3(n));
+}
 
 } // namespace lao

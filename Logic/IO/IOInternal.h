@@ -76,14 +76,17 @@ std::vector<float> resampleSlices(const float* slices, const SeriesScan& series,
 std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const glm::ivec3& dims,
                                   const std::string& source);
 
+constexpr double kFloatReadBytes = 6.0; // a float image and the int16 volume made from it
 // Throws when dims need more than options.maxBytes at options.bytesPerVoxel (one line with the sum).
 // ReadOptions::sliceSubdivision resolved for a grid (auto: the largest factor up to the spacing ratio that
 // keeps the voxels within maxBytes); *wanted: the factor before that cut.
 int subdivisionFor(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& o,
                    int* wanted = nullptr);
 // spacing: for ReadOptions::sliceSubdivision (the subdivided voxels are counted); zero: not subdivided.
+// readerBytes: what the read itself holds a voxel (int16 read straight: 2; through float: 6), counted
+// when it is more than the run's options.bytesPerVoxel.
 void checkBudget(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& options,
-                 const std::string& source);
+                 const std::string& source, double readerBytes = kFloatReadBytes);
 
 std::string trim(const std::string& s);
 

@@ -58,7 +58,7 @@ std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const 
 
 namespace {
 double bytesFor(const glm::ivec3& d, int n, const ReadOptions& o) {
-  return double(d.x) * d.y * ((d.z - 1.0) * n + 1.0) * std::max(2.0, o.bytesPerVoxel);
+  return double(d.x) * d.y * ((d.z - 1.0) * n + 1.0) * std::max(2.0, o.bytesPerVoxel) + double(o.fixedBytes);
 }
 } // namespace
 
@@ -79,10 +79,12 @@ int subdivisionFor(const glm::ivec3& dims, const glm::dvec3& spacing, const Read
 }
 
 void checkBudget(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& o,
-                 const std::string& source) {
+                 const std::string& source, double readerBytes) {
   glm::ivec3 d = dims;
   if (spacing.x > 0.0) d.z = (dims.z - 1) * subdivisionFor(dims, spacing, o) + 1;
-  const double voxels = double(d.x) * d.y * d.z, bytes = voxels * std::max(2.0, o.bytesPerVoxel);
+  const bool reading = readerBytes > o.bytesPerVoxel;
+  const double voxels = double(d.x) * d.y * d.z,
+               bytes = voxels * std::max({2.0, o.bytesPerVoxel, readerBytes}) + double(o.fixedBytes);
   auto mib = [](double b) { // whole MiB, or 3 significant digits below 10 MiB
     std::ostringstream t;
     if (b >= 10.0 * 1048576.0)
@@ -94,8 +96,12 @@ void checkBudget(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOp
   if (bytes > double(o.maxBytes))
     throw Error(cat(source, ": ", d.x, " x ", d.y, " x ", d.z,
                     d != dims ? " voxels (slices subdivided)" : " voxels", " need about ", mib(bytes),
-                    " MiB ", o.cost, ", over the limit of ", mib(double(o.maxBytes)), " MiB (", o.limitName,
-                    ")"));
+                    " MiB ",
+                    reading ? cat("to be read (", readerBytes,
+                                  " bytes a voxel: a float copy while converting to "
+                                  "int16)")
+                            : o.cost,
+                    ", over the limit of ", mib(double(o.maxBytes)), " MiB (", o.limitName, ")"));
 }
 
 } // namespace detail
@@ -260,6 +266,19 @@ Geometry geometryOf(const itk::ImageBase<3>* image) {
   return g;
 }
 
+// The geometry a reader would give the image, from the header alone.
+Geometry geometryOf(const itk::ImageIOBase& io, const glm::ivec3& dims) {
+  Geometry g;
+  g.dims = dims;
+  for (unsigned c = 0; c < 3; ++c) {
+    g.spacing[c] = io.GetSpacing(c);
+    g.origin[c] = io.GetOrigin(c);
+    const std::vector<double> axis = io.GetDirection(c);
+    for (unsigned r = 0; r < 3; ++r) g.direction[c][r] = axis[r];
+  }
+  return g;
+}
+
 template <typename ImageT> void writeImage(ImageT* image, itk::ImageIOBase* io, const std::string& path) {
   atomicWrite(path, [&](const std::string& tmp) {
     auto writer = itk::ImageFileWriter<ImageT>::New();
@@ -297,10 +316,27 @@ LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options)
                     " pixels): expected a 3D volume (a CT series or a 3D file)"));
   glm::dvec3 spacing(1.0);
   for (unsigned a = 0; a < io->GetNumberOfDimensions() && a < 3; ++a) spacing[a] = io->GetSpacing(a);
-  detail::checkBudget(dims, spacing, options, cat("'", path, "'"));
-  FloatVolume::Pointer image = readImage<FloatVolume>(path, io);
+  const bool int16 = io->GetComponentType() == itk::IOComponentEnum::SHORT;
+  detail::checkBudget(dims, spacing, options, cat("'", path, "'"), int16 ? 2.0 : detail::kFloatReadBytes);
   LoadedVolume out;
   out.source = path;
+  if (int16) {
+    // int16 on disk (a CT's usual type; NIfTI with a rescale slope reports float): read straight into the
+    // volume, 2 B a voxel instead of the float copy's 6.
+    out.volume.geometry = geometryOf(*io, dims);
+    out.volume.geometry.validate(path.c_str());
+    assignLarge(out.volume.voxels, out.volume.geometry.voxelCount(), std::int16_t(0));
+    itk::ImageIORegion region(3);
+    for (unsigned a = 0; a < 3; ++a) region.SetSize(a, static_cast<itk::SizeValueType>(dims[a]));
+    io->SetIORegion(region);
+    try {
+      io->Read(out.volume.voxels.data());
+    } catch (const itk::ExceptionObject& e) {
+      throw detail::readError(cat("cannot read '", path, "'"), e.GetDescription());
+    }
+    return out;
+  }
+  FloatVolume::Pointer image = readImage<FloatVolume>(path, io);
   out.volume.geometry = geometryOf(image);
   out.volume.geometry.validate(path.c_str());
   out.volume.voxels =

@@ -31,6 +31,7 @@ struct ReadOptions {
   // What a voxel costs the caller in all (the int16 volume alone: 2) and what that covers, for the message:
   // a command that will allocate light and passes sets its own figure, so it refuses before any of it.
   double bytesPerVoxel = 2.0;
+  std::size_t fixedBytes = 0; // what the run takes beyond that whatever the volume (packed atlases)
   std::string cost = "as int16";
   std::string limitName = "ReadOptions::maxBytes";
   // readVolume: subdivide the slices (sliceSubdivision() in Volume.h: 0 auto, 1 off, 2-4) after reading;
@@ -44,8 +45,9 @@ struct ReadOptions {
 LoadedVolume readVolume(const std::string& pathOrFolder, const ReadOptions& options = {});
 // readVolume without the slice subdivision.
 LoadedVolume readOriginalVolume(const std::string& pathOrFolder, const ReadOptions& options = {});
-// Any ITK-readable scalar image (.nrrd/.nhdr/.mha/.mhd/.nii/.nii.gz): read as float, rounded to int16
-// (values outside int16 are an error), spacing/origin/direction kept. 2D images become one slice.
+// Any ITK-readable 3D scalar image (.nrrd/.nhdr/.mha/.mhd/.nii/.nii.gz), spacing/origin/direction kept.
+// int16 files are read straight into the volume; other types through float, rounded to int16 (values
+// outside int16 are an error). 2D images are refused.
 LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options = {});
 
 // Writers are atomic: they write "<dir>/.<name>.tmp-<pid>.<ext>" and rename it onto path, removing the

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
 namespace lao {
 
@@ -52,6 +53,8 @@ struct Pipeline::State {
   Engine engine = Engine::Auto;
   unsigned threads = 0;
   bool traceAll = false; // CPU full LOD: trace the voxels no visible cell reads too
+  bool releaseData = false;
+  std::size_t memoryLimit = std::numeric_limits<std::size_t>::max();
   std::function<void(double)> progress;
 };
 
@@ -98,6 +101,7 @@ struct Pipeline::Work {
   // render caches, valid for the current LAO pass
   std::unique_ptr<PackedRenderer> packedRenderer;
   int packedRendererDone = -1;
+  long packedFrames = 0; // frames of the current pass's packed renderer
   std::unique_ptr<gl::GLRenderPass> glRender;
   LightSnapshot snapshot;
 
@@ -112,6 +116,7 @@ struct Pipeline::Work {
     glRender.reset();
     packedRenderer.reset();
     packedRendererDone = -1;
+    packedFrames = 0;
     cpuFull.reset();
     cpuPacked.reset();
     glFull.reset();
@@ -237,6 +242,17 @@ bool Pipeline::tracesAllVoxels() const {
   return !w.autoLOD() && (w.resolved == Engine::GL || w.state.traceAll);
 }
 
+void Pipeline::setReleaseDataFlag(bool release) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  wanted_->releaseData = release; // no invalidation: it changes what is kept, not what is computed
+  work_->state.releaseData = release;
+}
+
+void Pipeline::setMemoryLimit(std::size_t bytes) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  wanted_->memoryLimit = bytes; // takes effect at the next renderer (LAO restart)
+}
+
 void Pipeline::setProgressCallback(std::function<void(double)> f) {
   std::lock_guard<std::mutex> lock(mutex_);
   wanted_->progress = f;
@@ -332,8 +348,12 @@ void Pipeline::apply(unsigned* taken) {
     gen = generation_;
     cancel_ = false;
   }
-  if (!s.ct) throw Error("the pipeline has no volume: load one first");
   Work& w = *work_;
+  const bool released = !s.ct && w.pyramid && w.pyramid->released() && !(d & kDirtyData);
+  if (!s.ct && !released) throw Error("the pipeline has no volume: load one first");
+  if (released && (d & (kDirtyLOD | kDirtyEngine)))
+    throw Error("the pipeline released the CT after packing (release-data flag): set the volume again before "
+                "changing the TF, the LOD or the engine");
   if (w.context) w.context->makeCurrent();
   auto count = [&](long PipelineCounters::*c) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -359,6 +379,7 @@ void Pipeline::apply(unsigned* taken) {
       w.selection = std::make_unique<LODSelection>(selectLOD(*w.pyramid, s.vp, s.lao, s.lod.settings));
       w.packed = std::make_unique<PackedVolume>(*w.pyramid, w.selection->level);
       count(&PipelineCounters::lodSelections);
+      if (s.releaseData) releaseData(s);
     }
   }
   if (w.resolved == Engine::GL) {
@@ -376,6 +397,16 @@ void Pipeline::apply(unsigned* taken) {
   }
   w.resetLAO(); // the pass is built when step(), render() or light() needs it (ensurePass)
   w.generation = gen;
+}
+
+// The release-data flag, right after packing: the packed volume needs neither the CT nor the pyramid's data.
+void Pipeline::releaseData(State& s) {
+  Work& w = *work_;
+  w.pyramid->releaseData();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (wanted_->ct == s.ct) wanted_->ct.reset(); // unless a new volume is already waiting
+  w.state.ct.reset();
+  s.ct.reset();
 }
 
 void Pipeline::ensurePass() {
@@ -480,10 +511,18 @@ RGBImage Pipeline::render(const Camera& camera, const RenderSettings& settings, 
   if (w.cpuFull) {
     img = renderVolume(*s.ct, s.vp, s.lao, needLight ? &w.cpuFull->result() : nullptr, camera, rs, stats);
   } else if (w.cpuPacked) {
-    if (!w.packedRenderer)
-      w.packedRenderer = std::make_unique<PackedRenderer>(*w.packed, s.vp, s.lao, w.cpuPacked.get());
-    else if (w.packedRendererDone != w.cpuPacked->directionsDone())
+    // The first frame of a pass blends per sample: a one-frame run (lao render) never pays for the caches,
+    // which cost more than they save on one frame of a large volume. The second makes them, within the
+    // memory limit.
+    if (!w.packedRenderer || w.packedFrames == 1) {
+      w.packedRenderer.reset();
+      const std::size_t held = bytesHeld(), limit = wantedMemoryLimit();
+      const std::size_t room = w.packedFrames == 0 ? 0 : limit > held ? limit - held : 0;
+      w.packedRenderer = std::make_unique<PackedRenderer>(*w.packed, s.vp, s.lao, w.cpuPacked.get(), room);
+    } else if (w.packedRendererDone != w.cpuPacked->directionsDone()) {
       w.packedRenderer->updateLight(*w.cpuPacked);
+    }
+    ++w.packedFrames;
     w.packedRendererDone = w.cpuPacked->directionsDone();
     img = w.packedRenderer->render(camera, rs, stats);
   } else {
@@ -530,6 +569,21 @@ double Pipeline::raySamples() const {
   if (w.cpuPacked) return w.cpuPacked->raySamples();
   if (w.glFull) return w.glFull->raySamplesPerDirection() * w.glFull->directionsDone(); // upper bound
   return 0.0;
+}
+
+std::size_t Pipeline::wantedMemoryLimit() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return wanted_->memoryLimit;
+}
+
+std::size_t Pipeline::bytesHeld() const {
+  const Work& w = *work_;
+  std::size_t n = w.state.ct ? w.state.ct->voxels.size() * sizeof(std::int16_t) : 0;
+  if (w.pyramid) n += w.pyramid->bytes();
+  if (w.packed) n += w.packed->bytes();
+  if (w.cpuPacked) n += w.cpuPacked->lightBytes();
+  if (w.packedRenderer) n += w.packedRenderer->cacheBytes();
+  return n;
 }
 
 std::size_t Pipeline::pointsTraced() const {

@@ -93,6 +93,14 @@ public:
   // Full LOD, CPU engine: also trace the voxels no visible cell reads (by default they keep light 1, as
   // nothing drawn samples them). LAO restart. The GL full pass and the packed passes ignore it.
   void setTraceAllVoxels(bool all);
+  // Batch runs (as ITK's and VTK's ReleaseDataFlag): with auto LOD, once the LOD is selected and packed, the
+  // pipeline drops its reference to the CT and the block pyramid's data, so a caller that holds no other
+  // reference frees 2.8 B a voxel before the LAO pass. Nothing can be reselected after that: a change that
+  // needs it (main TF, LOD, engine) makes the next step throw lao::Error until setVolume() is called again.
+  void setReleaseDataFlag(bool release);
+  // The most the pipeline's buffers may take with the packed renderer's caches (bytes; default: no limit):
+  // a cache without room is not made, and its field is blended per sample instead (PackedRenderer).
+  void setMemoryLimit(std::size_t bytes);
   // Called on the worker thread with the fraction of the current step's work done (a progress bar).
   void setProgressCallback(std::function<void(double)> f);
   void cancel(); // stops a running step within one work chunk; the light stays at its last full step
@@ -124,6 +132,7 @@ public:
   double raySamples() const;                // samples of the current LAO pass so far (statistics)
   bool tracesAllVoxels() const;             // the light holds a traced value at every voxel
   std::size_t pointsTraced() const;         // voxels or atlas points the LAO pass lights
+  std::size_t bytesHeld() const; // the CT (while held), pyramid, atlas, packed light and renderer caches
 
 private:
   struct State;
@@ -133,6 +142,8 @@ private:
   void sync();                    // the worker's apply step (pending changes stay pending if it throws)
   void apply(unsigned* taken);
   void ensurePass(); // the LAO pass of the applied state, at 0 directions when new
+  void releaseData(State& s);
+  std::size_t wantedMemoryLimit() const;
   mutable std::mutex mutex_;
   std::unique_ptr<State> wanted_; // what the set*() calls asked for (mutex_)
   unsigned dirty_ = kDirtyData | kDirtyEngine;

@@ -3,6 +3,7 @@ set(LAO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared CT
 
 add_executable(LAOCoreTests
   LAOErrorTests.cxx
+  PhantomTests.cxx
   LAOReferenceTests.cxx
   MultiresTests.cxx
   PackedLAOTests.cxx

@@ -440,11 +440,36 @@ TEST(DicomSeries, VolumeOverBudgetIsRefused) {
   const Synth s;
   writeSeries(s, dir.str());
   ReadOptions o;
-  o.maxBytes = 1024; // the series needs 12*10*7*2 = 1680 bytes
+  o.maxBytes = 1024; // the series needs 12*10*7*2 = 1680 bytes as int16, 6 a voxel while read through float
   const std::string m = errorOf([&] { readDicomSeries(dir.str(), o); });
   EXPECT_CONTAINS(m, "12 x 10 x 7 voxels");
-  EXPECT_CONTAINS(m, "need about 0.0016 MiB as int16, over the limit of 0.000977 MiB");
+  EXPECT_CONTAINS(m, "need about 0.00481 MiB to be read (6 bytes a voxel: a float copy while converting to "
+                     "int16), over the limit of 0.000977 MiB");
   EXPECT_CONTAINS(m, "maxBytes");
+}
+
+// An int16 file is read straight into the volume (2 B a voxel); any other type through float (6 B).
+TEST(VolumeFile, BudgetCountsTheReadersOwnCopy) {
+  TempDir dir;
+  Geometry g;
+  g.dims = {16, 16, 16}; // 8 KiB as int16
+  Volume v(g, std::int16_t(100));
+  v.at(3, 4, 5) = -1234;
+  const std::string shorts = dir.str() + "/v.nrrd";
+  writeVolume(v, shorts);
+  ReadOptions o;
+  o.maxBytes = 2 * 8192; // room for int16 (8 KiB), not for a float copy beside it (24 KiB)
+  const LoadedVolume back = readVolumeFile(shorts, o);
+  EXPECT_EQ(back.volume.at(3, 4, 5), -1234);
+  EXPECT_EQ(back.volume.at(0, 0, 0), 100);
+  EXPECT_TRUE(back.volume.geometry.sameGrid(g));
+  const std::string floats = dir.str() + "/f.nrrd";
+  std::ofstream(floats) << "NRRD0004\ntype: float\ndimension: 3\nsizes: 16 16 16\nencoding: raw\n"
+                           "endian: little\n\n"
+                        << std::string(16 * 16 * 16 * 4, '\0');
+  EXPECT_CONTAINS(errorOf([&] { readVolumeFile(floats, o); }), "need about 0.0234 MiB to be read (6 bytes");
+  o.maxBytes = 6 * 4096;
+  EXPECT_EQ(readVolumeFile(floats, o).volume.at(7, 7, 7), 0);
 }
 
 namespace {

@@ -44,6 +44,8 @@ TEST(BlockPyramid, LevelsAreMeansAndStatsCoverRealVoxels) {
   EXPECT_EQ(py.blockCounts(), glm::ivec3(3, 2, 2));
   for (int b = 0; b < py.blockCount(); ++b) {
     const glm::ivec3 bc = py.blockCoord(b);
+    std::int16_t full[4096];
+    py.copyLevel(b, 0, full);
     int lo = 32767, hi = -32768, count = 0;
     double sum = 0.0;
     for (int z = 0; z < 16; ++z)
@@ -54,13 +56,18 @@ TEST(BlockPyramid, LevelsAreMeansAndStatsCoverRealVoxels) {
           const int h = v.at(c.x, c.y, c.z);
           sum += h;
           if (q == c) lo = std::min(lo, h), hi = std::max(hi, h), ++count;
-          EXPECT_EQ(py.level(b, 0)[(z * 16 + y) * 16 + x], h);
+          EXPECT_EQ(full[(z * 16 + y) * 16 + x], h);
         }
     EXPECT_EQ(py.minimum(b), lo);
     EXPECT_EQ(py.maximum(b), hi);
     EXPECT_EQ(py.voxelCount(b), count);
     EXPECT_NEAR(py.level(b, 4)[0], sum / 4096.0, 2.0); // mean of means, rounded at each level
+    // Every level's copy is its stored samples; level 0 is the volume itself, never stored.
+    std::int16_t copy[512];
+    py.copyLevel(b, 1, copy);
+    EXPECT_TRUE(std::equal(copy, copy + 512, py.level(b, 1)));
   }
+  EXPECT_THROW(py.level(0, 0), Error);
 }
 
 TEST(Packing, FullLODReproducesVoxelsExactly) {
@@ -88,6 +95,8 @@ TEST(Packing, ForwardAndReverseIndicesRoundTrip) {
       if (pv.empty(b)) continue;
       const int n = samplesPerEdge(levels[b]);
       used += static_cast<std::size_t>(n) * n * n;
+      std::int16_t samples[4096];
+      py.copyLevel(b, levels[b], samples);
       // Every texel of the block maps back to this block and to the centre of the voxels it averages.
       for (int z = 0; z < n; ++z)
         for (int y = 0; y < n; ++y)
@@ -99,7 +108,7 @@ TEST(Packing, ForwardAndReverseIndicesRoundTrip) {
             EXPECT_EQ(back, b);
             const float f = 16.0f / n;
             EXPECT_EQ(p, glm::vec3(py.blockCoord(b) * 16) + (glm::vec3(x, y, z) + 0.5f) * f - 0.5f);
-            EXPECT_EQ(pv.atlas()[atlasIndex(pv, t)], py.level(b, levels[b])[(z * n + y) * n + x]);
+            EXPECT_EQ(pv.atlas()[atlasIndex(pv, t)], samples[(z * n + y) * n + x]);
           }
     }
     // Cells not claimed by a block are marked unused, and blocks never overlap.

@@ -4,6 +4,7 @@
 #include "ImageMetrics.h"
 #include "LAOReference.h"
 #include "PackedLAO.h"
+#include "Sampling.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>
@@ -385,4 +386,71 @@ TEST(PackedRender, CachesCoverEverythingSamplesRead) {
       const double db = psnr(renderPacked(pv, vp, p, &lao, cam, rs, nullptr, true), renderer.render(cam, rs));
       EXPECT_GE(db, 40.0) << toString(view) << ", " << toString(sh);
     }
+}
+
+// Brick caches read exactly what a full grid holding the voxels of the stored blocks (zero elsewhere) reads,
+// wherever the trilinear cell starts in a stored block, and zero where it does not; at random positions,
+// block faces and the volume's far faces included.
+TEST(BrickCache, TrilinearEqualsTheFullGridItReplaces) {
+  Geometry g;
+  g.dims = {37, 29, 35};
+  const Volume v = test::makeVolume(g, [](const glm::dvec3& q) {
+    return 900.0 * std::sin(q.x * 0.37) * std::cos(q.y * 0.29) + 40.0 * q.z;
+  });
+  const BlockPyramid py(v);
+  std::vector<std::uint8_t> mask(py.blockCount(), 0);
+  for (int b = 0; b < py.blockCount(); b += 2) mask[b] = 1;
+  BrickCache<std::int16_t> cache(v.geometry, mask);
+  Volume dense(v.geometry);
+  for (int z = 0; z < v.dims().z; ++z)
+    for (int y = 0; y < v.dims().y; ++y)
+      for (int x = 0; x < v.dims().x; ++x)
+        if (mask[py.blockIndex(glm::ivec3(x, y, z) / 16)]) {
+          cache.put(x, y, z, v.at(x, y, z));
+          dense.at(x, y, z) = v.at(x, y, z);
+        }
+  const auto storedBlocks = static_cast<std::size_t>(std::count(mask.begin(), mask.end(), 1));
+  EXPECT_EQ(cache.bytes(), BrickCache<std::int16_t>::bytesFor(storedBlocks) + py.blockCount() * 4u);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  long stored = 0;
+  for (int i = 0; i < 20000; ++i) {
+    glm::vec3 p = glm::vec3(u(rng), u(rng), u(rng)) * glm::vec3(v.dims() - 1);
+    if (i % 4 == 0) p.x = std::round(p.x / 16.0f) * 16.0f - (i % 8 == 0 ? 0.0f : 1e-3f); // at block faces
+    p = glm::clamp(p, glm::vec3(0.0f), glm::vec3(v.dims() - 1));
+    const glm::ivec3 base = glm::min(glm::ivec3(p), v.dims() - 2); // the trilinear cell's first corner
+    const bool inStored = mask[py.blockIndex(base / 16)];
+    const float want = inStored ? trilinear<std::int16_t, float>(dense, p) : 0.0f;
+    ASSERT_EQ(cache.trilinear<float>(p), want) << p.x << ", " << p.y << ", " << p.z;
+    stored += inStored;
+  }
+  EXPECT_GT(stored, 5000);
+}
+
+// Without room for caches the renderer blends every sample: the exact renderer's image, bit for bit; with
+// room for the CT only, the light is still blended.
+TEST(PackedRender, WithoutRoomForCachesBlendsPerSample) {
+  const Volume v = blobs();
+  const VolumeProperty vp = test::stepOpacity(-200.0, 400.0);
+  const LAOParameters p = params();
+  const BlockPyramid py(v);
+  const PackedVolume pv(py, selectLOD(py, vp, p, {}).level);
+  PackedLAO lao(pv, vp, p);
+  ASSERT_TRUE(lao.computeAll());
+  const PackedRenderer full(pv, vp, p, &lao);
+  ASSERT_TRUE(full.cachesCT() && full.cachesLight());
+  const PackedRenderer none(pv, vp, p, &lao, 0), ctOnly(pv, vp, p, &lao, full.cacheBytesWanted(false));
+  EXPECT_FALSE(none.cachesCT() || none.cachesLight());
+  EXPECT_EQ(none.cacheBytes(), 0u);
+  EXPECT_TRUE(ctOnly.cachesCT());
+  EXPECT_FALSE(ctOnly.cachesLight());
+  EXPECT_EQ(full.cacheBytes(), full.cacheBytesWanted(true) + 2 * py.blockCount() * 4u);
+  RenderSettings rs;
+  rs.width = rs.height = 48;
+  rs.shading = Shading::LAOPhong;
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective);
+  const RGBImage exact = renderPacked(pv, vp, p, &lao, cam, rs, nullptr, true);
+  EXPECT_EQ(none.render(cam, rs).rgb, exact.rgb);
+  EXPECT_GE(psnr(ctOnly.render(cam, rs), exact), 40.0);
+  EXPECT_GE(psnr(full.render(cam, rs), exact), 40.0);
 }

@@ -1,6 +1,7 @@
 // lao::Pipeline: invalidation levels (counted), progressive stepping, the stale-light guard and its
 // thread rules. CPU engine throughout (no GL needed); the GL engine has its own tests in GLTests.cxx.
 #include "Error.h"
+#include "ImageMetrics.h"
 #include "LAOReference.h"
 #include "Phantom.h"
 #include "Pipeline.h"
@@ -277,4 +278,66 @@ TEST(Pipeline, TraceAllVoxelsLightsAirThatNoVisibleCellReads) {
   const float traced = besideTheCube(true);
   EXPECT_LT(traced, 0.95f); // the ray towards +z meets the cube within R
   EXPECT_GT(traced, 0.5f);
+}
+
+// The release-data flag: once packed, the pipeline holds no reference to the CT (the caller's is the last)
+// and the pyramid's data is gone, yet the LAO and the frames are those of a run without it; LAO parameters
+// may still change, a reselection throws one line until a volume is set again.
+TEST(Pipeline, ReleaseDataFlagFreesTheCTAndKeepsResults) {
+  const auto ct = phantom();
+  RenderSettings rs;
+  rs.width = rs.height = 24;
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, ct->geometry, Projection::Orthographic);
+  Pipeline kept, released;
+  for (Pipeline* p : {&kept, &released}) {
+    configure(*p, LODMode::Auto);
+    p->setVolume(ct);
+  }
+  released.setReleaseDataFlag(true);
+  const std::size_t heldBefore = (kept.prepare(), kept.bytesHeld());
+  const long refs = ct.use_count(); // the caller's, the kept pipeline's, one waiting in `released`
+  released.prepare();
+  EXPECT_EQ(ct.use_count(), refs - 1) << "the released pipeline holds no reference";
+  EXPECT_EQ(released.volume(), nullptr);
+  EXPECT_LT(released.bytesHeld() + ct->voxels.size() * 2, heldBefore);
+  ASSERT_TRUE(kept.computeAll().complete());
+  ASSERT_TRUE(released.computeAll().complete());
+  EXPECT_EQ(kept.render(cam, rs).rgb, released.render(cam, rs).rgb);
+  LAOParameters q = smallLAO();
+  q.radius = 8.0;
+  released.setParameters(q); // an LAO restart needs no CT
+  ASSERT_TRUE(released.computeAll().complete());
+  VolumeProperty vp = boneTF();
+  vp.scalarOpacity.points.back().y = 0.5;
+  released.setVolumeProperty(vp);
+  try {
+    released.step(1.0);
+    FAIL() << "expected lao::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("released the CT"), std::string::npos) << e.what();
+  }
+  released.setVolume(ct);
+  EXPECT_TRUE(released.computeAll().complete());
+}
+
+// The packed renderer's caches: none for a pass's first frame (a one-frame run never pays for them), made
+// at the second, and left out when the memory limit has no room for them; the frames stay the same field.
+TEST(Pipeline, RendererCachesComeWithTheSecondFrameWithinTheMemoryLimit) {
+  Pipeline roomy, tight;
+  RenderSettings rs;
+  rs.width = rs.height = 24;
+  for (Pipeline* p : {&roomy, &tight}) {
+    configure(*p, LODMode::Auto);
+    ASSERT_TRUE(p->computeAll().complete());
+  }
+  tight.setMemoryLimit(tight.bytesHeld()); // no room beyond what it holds
+  const Camera cam = Camera::fromView(ViewPreset::Left, roomy.volume()->geometry, Projection::Orthographic);
+  const std::size_t held = roomy.bytesHeld();
+  const RGBImage first = roomy.render(cam, rs);
+  EXPECT_EQ(roomy.bytesHeld(), held) << "the first frame makes no cache";
+  const RGBImage second = roomy.render(cam, rs), tightSecond = (tight.render(cam, rs), tight.render(cam, rs));
+  EXPECT_GT(roomy.bytesHeld(), held);
+  EXPECT_EQ(tight.bytesHeld(), held);
+  EXPECT_EQ(first.rgb, tightSecond.rgb) << "both blended per sample";
+  EXPECT_GE(psnr(first, second), 40.0);
 }
