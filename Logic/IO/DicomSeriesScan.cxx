@@ -294,6 +294,14 @@ struct QuietITK {
 
 } // namespace
 
+std::string damagedPart10File(const std::string& file) {
+  if (!hasPart10Magic(file)) return {};
+  std::streamoff dataSet = -1;
+  std::string why = damagedMetaInformation(file, &dataSet);
+  if (why.empty() && dataSet > 0) why = damagedDataSet(file, dataSet);
+  return why;
+}
+
 std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
   const QuietLibraries gdcmQuiet; // GDCM prints its own multi-line errors (a duplicated slice position)
   std::error_code ec;
@@ -306,14 +314,9 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
   if (allFiles.empty()) throw Error(cat("DICOM folder '", folder, "' is empty (no files)"));
 
   for (const std::string& f : allFiles)
-    if (hasPart10Magic(f)) {
-      std::streamoff dataSet = -1;
-      std::string why = damagedMetaInformation(f, &dataSet);
-      if (why.empty() && dataSet > 0) why = damagedDataSet(f, dataSet);
-      if (!why.empty())
-        throw Error(cat("DICOM folder '", folder, "': '", fileName(f), "' is damaged (", why,
-                        "): the DICOM reader cannot skip it; move it out of the folder"));
-    }
+    if (const std::string why = damagedPart10File(f); !why.empty())
+      throw Error(cat("DICOM folder '", folder, "': '", fileName(f), "' is damaged (", why,
+                      "): the DICOM reader cannot skip it; move it out of the folder"));
   if (const std::string bad = fileThatCrashesGDCM({allFiles.begin(), allFiles.end()}); !bad.empty())
     throw Error(cat("DICOM folder '", folder, "': '", fileName(bad),
                     "' is damaged (the DICOM library stops on it): move it out of the folder"));

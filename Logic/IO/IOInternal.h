@@ -90,4 +90,9 @@ void checkBudget(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOp
 
 std::string trim(const std::string& s);
 
+// A DICOM Part 10 file ("DICM" at byte 128) that GDCM would abort on, or allocate what a damaged length
+// claims for: the reason in words; "" for a sound one and for any file that is not Part 10. Every path
+// that hands a file to GDCM asks this first.
+std::string damagedPart10File(const std::string& file);
+
 } // namespace lao::detail

@@ -193,8 +193,13 @@ itk::ImageIOBase::Pointer ioForRead(const std::string& path) {
   const std::vector<itk::ImageIOBase::Pointer> candidates = {
       itk::NrrdImageIO::New().GetPointer(), itk::MetaImageIO::New().GetPointer(),
       itk::NiftiImageIO::New().GetPointer(), itk::GDCMImageIO::New().GetPointer()};
-  for (const auto& io : candidates)
+  for (const auto& io : candidates) {
+    // GDCM asserts on a damaged Part 10 file, ending the process (a fuzz finding).
+    if (dynamic_cast<itk::GDCMImageIO*>(io.GetPointer()))
+      if (const std::string why = detail::damagedPart10File(path); !why.empty())
+        throw Error(cat("'", path, "' is a damaged DICOM file (", why, "), not a volume ITK can read"));
     if (io->CanReadFile(path.c_str())) return io;
+  }
   throw Error(
       cat("'", path, "' is not a volume file ITK can read (.nrrd/.nhdr, .mha/.mhd, .nii/.nii.gz, DICOM)"));
 }
@@ -371,6 +376,9 @@ LoadedVolume readOriginalVolume(const std::string& pathOrFolder, const ReadOptio
   if (fs::is_directory(pathOrFolder, ec)) return readDicomSeries(pathOrFolder, options);
   const std::string ext = lower(extensionOf(pathOrFolder));
   auto gdcm = itk::GDCMImageIO::New();
+  if (ext.empty() || ext == ".dcm" || ext == ".dicom") // GDCM reads these next: it asserts on damage
+    if (const std::string why = detail::damagedPart10File(pathOrFolder); !why.empty())
+      throw Error(cat("'", pathOrFolder, "' is a damaged DICOM file (", why, ")"));
   if (ext == ".dcm" || ext == ".dicom" || (ext.empty() && gdcm->CanReadFile(pathOrFolder.c_str()))) {
     // A single DICOM file stands for its series, read from the folder it lies in.
     ReadOptions o = options;

@@ -201,6 +201,14 @@ mkdir "$tmp/claim" && cp "$(dirname "$0")/../Fuzz/regressions/FuzzDicom/huge-ele
 check1 dicom-huge-claim 1 "^lao: error: DICOM folder '.*claim': 'huge-element-claim-3\.dcm' is damaged \(element \(000e,3130\) at byte 888 claims 808464688 bytes, but the file ends at byte 2724\)" -- \
   "$lao" info "$tmp/claim"
 rm -rf "$tmp/claim"
+# A file with "DICM" at byte 128 that ends in its meta information, given as a volume file (a .nrrd name, or
+# none): GDCM asserted on it, a signal instead of a line (fuzz finding).
+r=$(dirname "$0")/../Fuzz/regressions/FuzzVolumeFile/dicm-magic-truncated.nrrd
+check1 dicm-as-volume 1 "^lao: error: '.*dicm-magic-truncated\.nrrd' is a damaged DICOM file \(it ends at byte 133 inside its file meta information\), not a volume ITK can read$" -- \
+  "$lao" info "$r"
+cp "$r" "$tmp/noext"
+check1 dicm-no-extension 1 "^lao: error: '.*noext' is a damaged DICOM file \(it ends at byte 133" -- "$lao" info "$tmp/noext"
+rm -f "$tmp/noext"
 rm -f "$tmp"/zero.nrrd "$tmp"/trunc.nrrd "$tmp"/missing.nhdr "$tmp"/flat.nrrd "$tmp"/four.nrrd
 # GL failures, forced (LAO_GL_FAULT; LAO_GL_AS_GPU makes engine auto take llvmpipe like a GPU): auto falls
 # back to the CPU engine saying why in one line; gl fails with that line, exit 2 (the machine), nothing written.
