@@ -15,6 +15,7 @@
 #include "VolumeIO.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -67,16 +68,28 @@ struct CompareArgs {
 // alone.
 constexpr Shading kDefaultShading = Shading::LAOPhong, kDefaultVTKShading = Shading::LAO;
 
+// Slices of the light written at a time by lao compute: a block row of the packed volume (16 slices).
+constexpr int kSlabSlices = 16;
+
+std::string lowerExtension(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
 // The measured cost of each command per voxel (Options.h, CommandCost; BENCHMARKS.md, "Memory").
 // --lod auto adds the atlases: the budget counts 10 B a texel (int16 CT, RGBA16F light), the CPU engine
 // holds 14 (float RGB light).
-CommandCost costOf(const char* command, const LAOOptions& o) {
+// lao compute writes a .nrrd slab by slab (a .mha from the light on the whole grid: 12 B a voxel and ITK's
+// copy).
+CommandCost costOf(const char* command, const LAOOptions& o, const std::string& output = {}) {
   const bool packed = o.lod == "auto" || (o.lod.empty() && o.budget && o.budget->count() > 0);
   const double atlases = 1.4 * o.budgetMB * 1048576.0;
   if (std::string(command) == "info") return {"lao info", 4};
+  if (std::string(command) == "compute" && !packed) return {"lao compute --lod full", 64};
   if (std::string(command) == "compute")
-    return packed ? CommandCost{"lao compute --lod auto", 36, atlases}
-                  : CommandCost{"lao compute --lod full", 64};
+    return lowerExtension(output) == ".nrrd" ? CommandCost{"lao compute --lod auto", 3, atlases}
+                                             : CommandCost{"lao compute --lod auto to .mha", 36, atlases};
   return packed ? CommandCost{"lao render --lod auto", 3, atlases} : CommandCost{"lao render --lod full", 27};
 }
 
@@ -190,8 +203,9 @@ void runInfo(const InfoArgs& a) {
 void runCompute(const ComputeArgs& a) {
   if (a.output.empty()) throw Error("compute needs -o FILE for the incident-light volume");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
-  LoadedVolume v = load(a.input, costOf("compute", a.lao));
+  LoadedVolume v = load(a.input, costOf("compute", a.lao, a.output));
   Setup s = makeSetup(a.lao, v.volume.geometry);
+  const Geometry grid = v.volume.geometry;
   s.releaseData = true; // nothing below reads the CT again
   s.memoryLimit = a.input.maxMemoryBytes();
   if (a.allVoxels && s.lod.mode == LODMode::Auto)
@@ -200,12 +214,22 @@ void runCompute(const ComputeArgs& a) {
   p.setTraceAllVoxels(a.allVoxels);
   configure(p, std::make_shared<const Volume>(std::move(v.volume)), s);
   computeLAO(p, s);
-  const LightVolume& light = *p.light().light; // on the CT grid (packed: interblock interpolation)
   // Says in the file whether every voxel was traced (readers of the light outside a renderer need it).
-  writeLightVolume(light, a.output,
-                   {{"lao_traced", p.tracesAllVoxels() ? "all voxels"
-                                                       : "voxels a visible cell reads; the others hold 1.0 "
-                                                         "(lao compute --all-voxels traces every voxel)"}});
+  const AttributeMap keys = {{"lao_traced", p.tracesAllVoxels()
+                                                ? "all voxels"
+                                                : "voxels a visible cell reads; the others hold "
+                                                  "1.0 (lao compute --all-voxels traces every voxel)"}};
+  if (lowerExtension(a.output) == ".nrrd") {
+    // Slab by slab (packed: interblock interpolation of each block row), never the whole grid at once.
+    writeLightVolumeSlabs(
+        grid, kSlabSlices,
+        [&](int z0, int z1, glm::vec3* out) {
+          if (!p.lightSlices(z0, z1, out)) throw Error("the LAO light changed while it was written");
+        },
+        a.output, keys);
+  } else {
+    writeLightVolume(*p.light().light, a.output, keys); // on the CT grid
+  }
   std::cerr << "wrote " << a.output << "\n";
 }
 

@@ -560,6 +560,26 @@ void PackedVolume::reconstructField(const std::vector<glm::vec3>& field,
       [&](int x, int y, int z, const glm::vec3& v) { out->put(x, y, z, v); }, &mask);
 }
 
+void PackedVolume::reconstructFieldSlices(const std::vector<glm::vec3>& field,
+                                          const std::vector<glm::vec3>& blockField, int z0, int z1,
+                                          glm::vec3* out) const {
+  const glm::ivec3 d = pyramid_->geometry().dims;
+  if (z0 < 0 || z1 > d.z || z0 >= z1)
+    throw Error(cat("reconstructFieldSlices: slices [", z0, ", ", z1, ") of a grid of ", d.z));
+  std::vector<std::uint8_t> mask(pyramid_->blockCount(), 0); // the blocks the slices cut
+  for (int b = 0; b < pyramid_->blockCount(); ++b) {
+    const int bz = pyramid_->blockCoord(b).z * kBlockSize;
+    mask[b] = bz < z1 && bz + kBlockSize > z0;
+  }
+  const std::size_t plane = static_cast<std::size_t>(d.x) * d.y;
+  reconstructWith<glm::vec3>(
+      blockField, [&](std::size_t i) { return field[i]; },
+      [&](int x, int y, int z, const glm::vec3& v) {
+        if (z >= z0 && z < z1) out[(z - z0) * plane + static_cast<std::size_t>(y) * d.x + x] = v;
+      },
+      &mask);
+}
+
 std::size_t PackedVolume::bytes() const {
   return data_.size() * sizeof(data_[0]) + forward_.size() * sizeof(forward_[0]) +
          blockValue_.size() * sizeof(blockValue_[0]) + blockValueF_.size() * sizeof(float) + uniform_.size() +

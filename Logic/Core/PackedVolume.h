@@ -69,6 +69,9 @@ public:
                                const std::vector<glm::vec3>& blockField) const;
   void reconstructField(const std::vector<glm::vec3>& atlasField, const std::vector<glm::vec3>& blockField,
                         const std::vector<std::uint8_t>& mask, BrickCache<glm::vec3>* out) const;
+  // The same at slices [z0, z1) of the CT grid only, into out (x fastest, slice z0 first).
+  void reconstructFieldSlices(const std::vector<glm::vec3>& atlasField,
+                              const std::vector<glm::vec3>& blockField, int z0, int z1, glm::vec3* out) const;
 
   // Level of the block holding voxel position p (for adaptive sampling).
   int levelAt(const glm::vec3& p) const;

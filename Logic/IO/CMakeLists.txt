@@ -4,6 +4,7 @@ find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKGDCM ITKIOG
 include(${ITK_USE_FILE})
 find_package(nlohmann_json 3 REQUIRED)
 find_package(pugixml REQUIRED)
+find_package(ZLIB REQUIRED) # the light NRRD's gzip stream, written slab by slab
 
 add_library(LAOIO STATIC
   DicomSeriesScan.cxx    # series discovery, header scan, sorting, regularity checks
@@ -14,6 +15,6 @@ add_library(LAOIO STATIC
   LibraryMessages.cxx    # ITK/Teem/GDCM reports as one line (the whole text for --verbose)
 )
 target_include_directories(LAOIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(LAOIO PUBLIC LAOCore PRIVATE ${ITK_LIBRARIES} nlohmann_json::nlohmann_json pugixml::pugixml)
+target_link_libraries(LAOIO PUBLIC LAOCore PRIVATE ${ITK_LIBRARIES} nlohmann_json::nlohmann_json pugixml::pugixml ZLIB::ZLIB)
 # Built-in presets are found beside an installed binary, else in the source tree.
 target_compile_definitions(LAOIO PRIVATE LAO_SOURCE_PRESETS_DIR="${LAO_RESOURCES_DIR}/Presets")

@@ -15,6 +15,7 @@
 #include <itkVector.h>
 
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
@@ -411,8 +412,89 @@ void writeVolume(const Volume& volume, const std::string& path) {
   writeImage(image.GetPointer(), io, path);
 }
 
+namespace {
+// A NRRD header as ITK's NrrdImageIO writes it for a 3-vector float image (readers see no difference).
+std::string lightNrrdHeader(const Geometry& g, const AttributeMap& keys) {
+  std::ostringstream h;
+  h << std::setprecision(17);
+  h << "NRRD0004\n# Complete NRRD file format specification at:\n"
+    << "# http://teem.sourceforge.net/nrrd/format.html\ntype: float\ndimension: 4\n"
+    << "space: left-posterior-superior\nsizes: 3 " << g.dims.x << " " << g.dims.y << " " << g.dims.z
+    << "\nspace directions: none";
+  for (int a = 0; a < 3; ++a) {
+    const glm::dvec3 d = g.direction[a] * g.spacing[a];
+    h << " (" << d.x << "," << d.y << "," << d.z << ")";
+  }
+  h << "\nkinds: vector domain domain domain\nendian: little\nencoding: gzip\nspace origin: (" << g.origin.x
+    << "," << g.origin.y << "," << g.origin.z << ")\n";
+  for (const auto& [key, value] : keys) h << key << ":=" << value << "\n";
+  h << "\n";
+  return h.str();
+}
+
+// gzip (zlib, fastest level: the light is smooth and mostly 1.0, and a large grid is gigabytes) of the
+// slabs, appended to the header.
+void writeGzipSlabs(const std::string& file, const std::string& header, const Geometry& g, int slabSlices,
+                    const LightSlabFill& fill) {
+  std::ofstream out(file, std::ios::binary);
+  out << header;
+  z_stream z{};
+  if (deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw Error("zlib: cannot start a gzip stream");
+  const std::size_t plane = static_cast<std::size_t>(g.dims.x) * g.dims.y;
+  std::vector<glm::vec3> slab(plane * static_cast<std::size_t>(std::min(slabSlices, g.dims.z)));
+  std::vector<unsigned char> buffer(1 << 20);
+  auto pump = [&](int flush) {
+    do {
+      z.next_out = buffer.data();
+      z.avail_out = static_cast<uInt>(buffer.size());
+      deflate(&z, flush);
+      out.write(reinterpret_cast<const char*>(buffer.data()), buffer.size() - z.avail_out);
+    } while (z.avail_out == 0);
+  };
+  static_assert(sizeof(glm::vec3) == 12, "x, y, z floats back to back: the NRRD's 3-vector");
+  for (int z0 = 0; z0 < g.dims.z && out; z0 += slabSlices) {
+    const int z1 = std::min(g.dims.z, z0 + slabSlices);
+    fill(z0, z1, slab.data());
+    const unsigned char* bytes = reinterpret_cast<const unsigned char*>(slab.data());
+    for (std::size_t left = plane * (z1 - z0) * sizeof(glm::vec3); left > 0;) { // uInt-sized pieces
+      const std::size_t n = std::min<std::size_t>(left, 1u << 30);
+      z.next_in = const_cast<unsigned char*>(bytes);
+      z.avail_in = static_cast<uInt>(n);
+      pump(Z_NO_FLUSH);
+      bytes += n;
+      left -= n;
+    }
+  }
+  pump(Z_FINISH);
+  deflateEnd(&z);
+  if (!out.flush()) throw Error(cat("cannot write '", file, "': ", std::strerror(errno)));
+}
+} // namespace
+
+void writeLightVolumeSlabs(const Geometry& g, int slabSlices, const LightSlabFill& fill,
+                           const std::string& path, const AttributeMap& keys) {
+  g.validate("writeLightVolumeSlabs");
+  if (lower(extensionOf(path)) != ".nrrd")
+    throw Error(cat("cannot write '", path, "' slab by slab: expected a .nrrd file"));
+  if (slabSlices < 1) throw Error(cat("writeLightVolumeSlabs: slabs of ", slabSlices, " slices"));
+  atomicWrite(path, [&](const std::string& tmp) {
+    writeGzipSlabs(tmp, lightNrrdHeader(g, keys), g, slabSlices, fill);
+  });
+}
+
 void writeLightVolume(const LightVolume& light, const std::string& path, const AttributeMap& keys) {
   checkVoxelCount(light.geometry, light.voxels.size(), "writeLightVolume");
+  if (lower(extensionOf(path)) == ".nrrd") { // one NRRD writer for whole volumes and slabs
+    const std::size_t plane = static_cast<std::size_t>(light.dims().x) * light.dims().y;
+    writeLightVolumeSlabs(
+        light.geometry, 64,
+        [&](int z0, int z1, glm::vec3* out) {
+          std::copy(light.voxels.begin() + plane * z0, light.voxels.begin() + plane * z1, out);
+        },
+        path, keys);
+    return;
+  }
   itk::ImageIOBase::Pointer io = volumeIOForWrite(path, false);
   auto image = makeItkImage<VectorVolume>(light.geometry);
   image->Allocate();

@@ -9,6 +9,7 @@
 #include "Volume.h"
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,11 @@ void writeVolume(const Volume& volume, const std::string& path); // .nrrd, .mha,
 // 3-component float vector image; .nrrd (Slicer loads it as a vector volume) or .mha.
 // `keys` become NRRD key/value pairs ("key:=value") in the header.
 void writeLightVolume(const LightVolume& light, const std::string& path, const AttributeMap& keys = {});
+// The same .nrrd file written slab by slab, so the light on the whole grid is never held: fill(z0, z1, out)
+// puts slices [z0, z1) of the grid g into out (x fastest), at most slabSlices at a time.
+using LightSlabFill = std::function<void(int z0, int z1, glm::vec3* out)>;
+void writeLightVolumeSlabs(const Geometry& g, int slabSlices, const LightSlabFill& fill,
+                           const std::string& path, const AttributeMap& keys = {});
 LightVolume readLightVolume(const std::string& path);
 void writePng(const RGBImage& image, const std::string& path); // through ITK PNGImageIO
 // Throws lao::Error (one line: the folder and why) unless a file can be created beside `path`: outputs are

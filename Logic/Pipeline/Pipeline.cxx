@@ -101,7 +101,9 @@ struct Pipeline::Work {
   // render caches, valid for the current LAO pass
   std::unique_ptr<PackedRenderer> packedRenderer;
   int packedRendererDone = -1;
-  long packedFrames = 0; // frames of the current pass's packed renderer
+  long packedFrames = 0;                                    // frames of the current pass's packed renderer
+  std::vector<glm::vec3> downloadedAtlas, downloadedBlocks; // GL packed light, for lightSlices()
+  int downloadedDone = -1;
   std::unique_ptr<gl::GLRenderPass> glRender;
   LightSnapshot snapshot;
 
@@ -117,6 +119,9 @@ struct Pipeline::Work {
     packedRenderer.reset();
     packedRendererDone = -1;
     packedFrames = 0;
+    downloadedDone = -1;
+    std::vector<glm::vec3>().swap(downloadedAtlas);
+    std::vector<glm::vec3>().swap(downloadedBlocks);
     cpuFull.reset();
     cpuPacked.reset();
     glFull.reset();
@@ -495,6 +500,33 @@ LightSnapshot Pipeline::light() {
   w.snapshot.total = w.directionCount();
   w.snapshot.generation = w.generation;
   return w.snapshot;
+}
+
+bool Pipeline::lightSlices(int z0, int z1, glm::vec3* out) {
+  Work& w = *work_;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (generation_ != w.generation || w.generation == 0) return false;
+  }
+  ensurePass();
+  if (w.context) w.context->makeCurrent();
+  if (w.cpuPacked) {
+    w.packed->reconstructFieldSlices(w.cpuPacked->atlasLight(), w.cpuPacked->blockLight(), z0, z1, out);
+  } else if (w.glPackedLAO) { // one download for all the slabs of a light
+    if (w.downloadedDone != w.glPackedLAO->directionsDone()) {
+      w.glPackedLAO->download(&w.downloadedAtlas, &w.downloadedBlocks);
+      w.downloadedDone = w.glPackedLAO->directionsDone();
+    }
+    w.packed->reconstructFieldSlices(w.downloadedAtlas, w.downloadedBlocks, z0, z1, out);
+  } else {
+    const LightSnapshot s = light(); // the full grid exists already (or its GL download)
+    const glm::ivec3 d = s.light->dims();
+    if (z0 < 0 || z1 > d.z || z0 >= z1)
+      throw Error(cat("lightSlices: slices [", z0, ", ", z1, ") of a grid of ", d.z));
+    const std::size_t plane = static_cast<std::size_t>(d.x) * d.y;
+    std::copy(s.light->voxels.begin() + plane * z0, s.light->voxels.begin() + plane * z1, out);
+  }
+  return true;
 }
 
 RGBImage Pipeline::render(const Camera& camera, const RenderSettings& settings, RenderStats* stats) {

@@ -122,6 +122,9 @@ public:
   void prepare();
   PipelineProgress computeAll(int maxDirections = 0) { return step(1e30, maxDirections); }
   LightSnapshot light(); // empty when the state changed since the light was computed
+  // Slices [z0, z1) of that light into out (x fastest), false when light() would be empty. With auto LOD
+  // only those slices are reconstructed, so a caller writing slab by slab never holds the whole grid.
+  bool lightSlices(int z0, int z1, glm::vec3* out);
   // One frame of the project's own ray caster (CPU or GL, as the engine): LAO light as it stands.
   RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr);
   int directionCount();  // K of the current ray set (applies pending changes, builds the pass)

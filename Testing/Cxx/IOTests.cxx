@@ -792,3 +792,35 @@ TEST(PngFiles, NonPngIsRefused) {
   EXPECT_CONTAINS(errorOf([&] { readPng(dir / "x.png"); }), "x.png");
   EXPECT_CONTAINS(errorOf([&] { writePng(RGBImage(2, 2), dir / "x.jpg"); }), "expected a .png");
 }
+
+// The slab writer's file is the light volume, read back by ITK exactly, whatever the slab size.
+TEST(LightVolumeFiles, SlabBySlabEqualsTheWholeVolume) {
+  TempDir dir;
+  Geometry g;
+  g.dims = {5, 4, 7};
+  g.spacing = {0.5, 0.75, 2.0};
+  g.origin = {-3.0, 4.5, 10.0};
+  g.direction = glm::dmat3(glm::dvec3(0, 1, 0), glm::dvec3(-1, 0, 0), glm::dvec3(0, 0, 1));
+  LightVolume light(g);
+  for (std::size_t n = 0; n < light.voxels.size(); ++n)
+    light.voxels[n] = glm::vec3(0.01f * n, 1.0f - 0.002f * n, std::sin(float(n)));
+  const std::size_t plane = 5 * 4;
+  const std::string path = dir.str() + "/light.nrrd";
+  int calls = 0;
+  writeLightVolumeSlabs(g, 3,
+                        [&](int z0, int z1, glm::vec3* out) {
+                          ++calls;
+                          EXPECT_LE(z1 - z0, 3);
+                          std::copy(light.voxels.begin() + plane * z0, light.voxels.begin() + plane * z1,
+                                    out);
+                        },
+                        path, {{"lao_traced", "all voxels"}});
+  EXPECT_EQ(calls, 3); // 3 + 3 + 1 slices
+  const LightVolume back = readLightVolume(path);
+  EXPECT_TRUE(back.geometry.sameGrid(g, 1e-12));
+  EXPECT_EQ(back.voxels, light.voxels);
+  std::ifstream in(path, std::ios::binary);
+  std::string header((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_CONTAINS(header.substr(0, 600), "lao_traced:=all voxels");
+  EXPECT_THROW(writeLightVolumeSlabs(g, 3, {}, dir.str() + "/light.nhdr"), Error);
+}

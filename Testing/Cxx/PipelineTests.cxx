@@ -341,3 +341,31 @@ TEST(Pipeline, RendererCachesComeWithTheSecondFrameWithinTheMemoryLimit) {
   EXPECT_EQ(first.rgb, tightSecond.rgb) << "both blended per sample";
   EXPECT_GE(psnr(first, second), 40.0);
 }
+
+// lightSlices() hands out exactly the slices of light(): with auto LOD reconstructed per block row (slabs
+// that cut blocks, and the last partial one, included), with full LOD copied.
+TEST(Pipeline, LightSlicesAreTheSlicesOfTheLight) {
+  for (LODMode mode : {LODMode::Auto, LODMode::Full}) {
+    Pipeline p;
+    configure(p, mode);
+    ASSERT_TRUE(p.computeAll().complete());
+    const LightSnapshot whole = p.light();
+    ASSERT_TRUE(whole.light);
+    const glm::ivec3 d = whole.light->dims();
+    const std::size_t plane = static_cast<std::size_t>(d.x) * d.y;
+    for (const auto& [z0, z1] : {std::pair{0, 16}, std::pair{5, 23}, std::pair{d.z - 3, d.z}}) {
+      std::vector<glm::vec3> slab(plane * (z1 - z0));
+      ASSERT_TRUE(p.lightSlices(z0, z1, slab.data()));
+      EXPECT_TRUE(std::equal(slab.begin(), slab.end(), whole.light->voxels.begin() + plane * z0))
+          << (mode == LODMode::Auto ? "auto" : "full") << ", slices " << z0 << "-" << z1;
+    }
+    EXPECT_THROW(p.lightSlices(3, 2, nullptr), Error);
+    p.setParameters([] {
+      LAOParameters q = smallLAO();
+      q.radius = 7.0;
+      return q;
+    }());
+    std::vector<glm::vec3> slab(plane);
+    EXPECT_FALSE(p.lightSlices(0, 1, slab.data())) << "no light for a changed state";
+  }
+}
