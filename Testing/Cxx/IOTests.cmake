@@ -3,7 +3,7 @@
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKGDCM ITKIOGDCM ITKIONRRD ITKIOMeta
   ITKIONIFTI ITKIOPNG)
 
-add_executable(LAOIOTests ${CMAKE_CURRENT_LIST_DIR}/IOTests.cxx)
+add_executable(LAOIOTests ${CMAKE_CURRENT_LIST_DIR}/IOTests.cxx ${CMAKE_CURRENT_LIST_DIR}/VolumeFileTests.cxx)
 target_include_directories(LAOIOTests PRIVATE ${ITK_INCLUDE_DIRS})
 target_link_libraries(LAOIOTests PRIVATE LAOIO ${ITK_LIBRARIES} GTest::gtest_main)
 gtest_discover_tests(LAOIOTests TEST_PREFIX "IO." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
