@@ -5,7 +5,6 @@
 #include <gdcmImageReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
-#include <itkGDCMSeriesFileNames.h>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -21,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -283,15 +283,6 @@ std::string fileThatCrashesGDCM(const std::vector<std::string>& files) {
   return files[last];
 }
 
-// Turns ITK's warnings off for a scope (they are process-wide) and restores the previous setting.
-struct QuietITK {
-  bool was = itk::Object::GetGlobalWarningDisplay();
-  explicit QuietITK(bool quiet) {
-    if (quiet) itk::Object::GlobalWarningDisplayOff();
-  }
-  ~QuietITK() { itk::Object::SetGlobalWarningDisplay(was); }
-};
-
 } // namespace
 
 std::string damagedPart10File(const std::string& file) {
@@ -300,6 +291,10 @@ std::string damagedPart10File(const std::string& file) {
   std::string why = damagedMetaInformation(file, &dataSet);
   if (why.empty() && dataSet > 0) why = damagedDataSet(file, dataSet);
   return why;
+}
+
+std::string damagedRawDataSet(const std::string& file) {
+  return hasPart10Magic(file) ? std::string() : damagedDataSet(file, 0);
 }
 
 std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
@@ -317,30 +312,31 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
     if (const std::string why = damagedPart10File(f); !why.empty())
       throw Error(cat("DICOM folder '", folder, "': '", fileName(f), "' is damaged (", why,
                       "): the DICOM reader cannot skip it; move it out of the folder"));
-  if (const std::string bad = fileThatCrashesGDCM({allFiles.begin(), allFiles.end()}); !bad.empty())
+  // A file without the Part 10 preamble goes to GDCM as a raw data set, and GDCM allocates what a damaged
+  // length claims (a fuzz finding: 1 GB and seconds for a 3 kB file). One whose walk finds such a claim is
+  // left out, as a stray file (a README beside the series) always was; named in the warning if it is a .dcm.
+  std::vector<std::string> accepted;
+  for (const std::string& f : allFiles)
+    if (damagedRawDataSet(f).empty()) accepted.push_back(f);
+  if (const std::string bad = fileThatCrashesGDCM(accepted); !bad.empty())
     throw Error(cat("DICOM folder '", folder, "': '", fileName(bad),
                     "' is damaged (the DICOM library stops on it): move it out of the folder"));
 
-  // Group by SeriesInstanceUID only: UseSeriesDetails would split one series by extra tags (series number,
-  // thickness, ...), but users name series by UID; consistency within a series is checked in
-  // planSeriesLayout.
-  auto names = itk::GDCMSeriesFileNames::New();
-  names->SetUseSeriesDetails(false);
-  names->SetRecursive(false);
-  names->SetLoadSequences(false);
-  names->SetLoadPrivateTags(false);
-  std::vector<std::vector<std::string>> groups;
-  // Without a single Part 10 file the folder most likely holds no DICOM at all: ITK would print "No Series
-  // were found" before our own error says the same. (Files without the preamble are still scanned.)
-  const QuietITK quiet(std::none_of(allFiles.begin(), allFiles.end(), hasPart10Magic));
-  try {
-    names->SetDirectory(folder);
-    for (const std::string& uid : names->GetSeriesUIDs()) groups.push_back(names->GetFileNames(uid));
-  } catch (const itk::ExceptionObject& e) {
-    throw detail::readError(cat("scanning DICOM folder '", folder, "' failed"), e.GetDescription());
+  // Grouped by SeriesInstanceUID only (the files GDCM cannot parse, or without one, belong to none): extra
+  // tags (series number, thickness, ...) would split a series users name by UID; consistency within a
+  // series is checked in planSeriesLayout.
+  std::map<std::string, std::vector<std::string>> byUid;
+  {
+    gdcm::Scanner uids;
+    uids.AddTag(kSeriesUid);
+    uids.Scan(accepted);
+    for (const std::string& f : accepted)
+      if (uids.IsKey(f.c_str()))
+        if (const char* v = uids.GetValue(f.c_str(), kSeriesUid); v && !detail::trim(v).empty())
+          byUid[detail::trim(v)].push_back(f);
   }
-  groups.erase(std::remove_if(groups.begin(), groups.end(), [](const auto& g) { return g.empty(); }),
-               groups.end());
+  std::vector<std::vector<std::string>> groups;
+  for (auto& [uid, files] : byUid) groups.push_back(std::move(files));
   if (groups.empty())
     throw Error(cat("no DICOM files among the ", allFiles.size(), " files in folder '", folder, "'"));
 

@@ -94,5 +94,8 @@ std::string trim(const std::string& s);
 // claims for: the reason in words; "" for a sound one and for any file that is not Part 10. Every path
 // that hands a file to GDCM asks this first.
 std::string damagedPart10File(const std::string& file);
+// A file without the Part 10 preamble, walked as the raw data set GDCM would read it: the element that
+// claims more than the file holds, in words; "" for Part 10 files and raw data sets that read to the end.
+std::string damagedRawDataSet(const std::string& file);
 
 } // namespace lao::detail

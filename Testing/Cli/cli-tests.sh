@@ -58,7 +58,12 @@ check compute-all-voxels 0 "wrote" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/lig
 check light-all-key 0 "^lao_traced:=all voxels$" -- awk 'NF == 0 { exit } { print }' "$tmp/light-all.nrrd"
 check1 all-voxels-lod 1 "^lao: error: --all-voxels traces the full-resolution grid: it works with --lod full only$" -- \
   "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --all-voxels --lod auto
-rm -f "$tmp/light-all.nrrd" "$tmp/light-cpu.nrrd"
+# --lod auto writes the light slab by slab: the same grid, readable by render --lao.
+check compute-packed 0 "LAO \\(CPU, packed\\)" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-packed.nrrd" --backend cpu \
+  --lod auto --rays octahedron-vertices:0 --radius 6
+check render-packed-light 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" --lao "$tmp/light-packed.nrrd" -o "$tmp/img-p.png" \
+  --size 24x24 --rays octahedron-vertices:0 --radius 6
+rm -f "$tmp/light-all.nrrd" "$tmp/light-cpu.nrrd" "$tmp/light-packed.nrrd" "$tmp/img-p.png"
 check render 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" --lao "$tmp/light.nrrd" -o "$tmp/img.png" --size 40x30 \
   --rays octahedron-vertices:0 --radius 6
 check png-signature 0 "^89504e470d0a1a0a0000000d4948445200000028" -- sh -c "head -c 24 '$tmp/img.png' | od -An -tx1 | tr -d ' \n'"
@@ -222,6 +227,8 @@ for fault in no-device:"no headless OpenGL" context:"eglCreateContext failed" sh
 done
 rm -f "$tmp/light-f.nrrd"
 # Memory: a run that would need more than --max-memory is refused from the header, before any work.
+check1 max-memory-packed 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 358 MiB for lao render --lod auto \(about 3 bytes a voxel \+ 358 MiB of atlases\), over the limit of 100 MiB \(--max-memory\)$" -- \
+  "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --budget 256 --max-memory 100
 check1 max-memory 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 2 MiB for lao compute --lod full \(about 64 bytes a voxel\), over the limit of 1 MiB \(--max-memory\)$" -- \
   "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --max-memory 1
 check no-partial-output 0 "^$" -- sh -c "ls -A '$tmp' | grep -E '^x\\.|tmp-' || true"

@@ -5,6 +5,7 @@ find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKGDCM ITKIOG
 
 add_executable(LAOIOTests ${CMAKE_CURRENT_LIST_DIR}/IOTests.cxx ${CMAKE_CURRENT_LIST_DIR}/VolumeFileTests.cxx)
 target_include_directories(LAOIOTests PRIVATE ${ITK_INCLUDE_DIRS})
+target_compile_definitions(LAOIOTests PRIVATE LAO_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/Testing/Fuzz/regressions")
 target_link_libraries(LAOIOTests PRIVATE LAOIO ${ITK_LIBRARIES} GTest::gtest_main)
 gtest_discover_tests(LAOIOTests TEST_PREFIX "IO." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

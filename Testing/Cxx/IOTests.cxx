@@ -1,6 +1,7 @@
 // LAOIO unit tests: synthetic DICOM series written with ITK GDCMImageIO (volume, light and PNG files:
 // VolumeFileTests.cxx).
 #include "DicomSeriesReader.h"
+#include "IOInternal.h"
 #include "TestHelpers.h"
 #include "VolumeIO.h"
 
@@ -335,6 +336,26 @@ TEST(DicomSeries, UnreadableDicomBesideSeriesIsAWarning) {
   ASSERT_EQ(v.warnings.size(), 1u);
   EXPECT_CONTAINS(v.warnings[0], "1 file(s)");
   EXPECT_CONTAINS(v.warnings[0], "broken.dcm");
+}
+
+// A slice whose "DICM" moved two bytes (no Part 10 file then: GDCM reads it as a raw data set) with an
+// element that cannot fit in the 2.4 kB file (fuzz finding: GDCM allocated 1.3 GB and took 7 s). It is left
+// out before GDCM sees it, like any stray file, and named as not readable.
+TEST(DicomSeries, RawDataSetClaimingMoreThanTheFileIsLeftOut) {
+  TempDir dir;
+  const Synth s;
+  writeSeries(s, dir.str());
+  fs::copy_file(fs::path(LAO_FUZZ_REGRESSIONS) / "FuzzDicom" / "raw-data-set-huge-claim.dcm",
+                dir / "shifted.dcm");
+  EXPECT_CONTAINS(detail::damagedRawDataSet(dir / "shifted.dcm"),
+                  "element (0000,4944) at byte 128 claims 150851 bytes, but the file ends at byte 2378");
+  EXPECT_EQ(detail::damagedRawDataSet(dir / s.fileName(0)), "") << "a Part 10 slice is not a raw data set";
+  std::ofstream(dir / "README.txt") << "ab"; // shorter than an element header: nothing to claim
+  EXPECT_EQ(detail::damagedRawDataSet(dir / "README.txt"), "");
+  const LoadedVolume v = readDicomSeries(dir.str());
+  EXPECT_EQ(v.volume.dims().z, s.slices);
+  ASSERT_EQ(v.warnings.size(), 1u);
+  EXPECT_CONTAINS(v.warnings[0], "shifted.dcm");
 }
 
 TEST(DicomSeries, TiltedSeriesResampledMatchesAnalyticPattern) {
