@@ -195,9 +195,6 @@ std::string damagedDataSet(const std::string& file, std::streamoff at) {
       at += 8;
       continue;
     }
-    // The pixel data ends the walk: its length is checked against the image size with the series
-    // (checkPixelData: "truncated ... needs N bytes").
-    if (group == 0x7FE0 && element == 0x0010) return {};
     const std::string vr(reinterpret_cast<const char*>(h + 4), 2);
     std::streamoff header = 8;
     std::uint64_t length = 0;
@@ -210,17 +207,25 @@ std::string damagedDataSet(const std::string& file, std::streamoff at) {
     } else {
       length = h[4] | (h[5] << 8) | (h[6] << 16) | (std::uint64_t(h[7]) << 24); // implicit VR
     }
+    // The pixel data ends the walk: encapsulated (undefined length) it holds fragments; else its length
+    // is checked against the file here and against the image size with the series (checkPixelData).
+    const bool pixelData = group == 0x7FE0 && element == 0x0010;
+    if (pixelData && length == 0xFFFFFFFFu) return {};
     if (length == 0xFFFFFFFFu || vr == "SQ") { // its items follow
       at += header;
       continue;
     }
     if (std::uint64_t(at + header) + length > std::uint64_t(size)) {
+      if (pixelData) // a cut file, or a claim of gigabytes (a fuzz finding: GDCM allocated 4 GB for it)
+        return cat("its pixel data at byte ", at, " needs ", length, " bytes, but the file ends at byte ",
+                   size, ": it is truncated");
       std::ostringstream t;
       t << "(" << std::hex << std::setw(4) << std::setfill('0') << group << "," << std::setw(4) << element
         << ")";
       return cat("element ", t.str(), " at byte ", at, " claims ", length,
                  " bytes, but the file ends at byte ", size);
     }
+    if (pixelData) return {};
     at += header + static_cast<std::streamoff>(length);
   }
   return {};

@@ -206,6 +206,11 @@ mkdir "$tmp/claim" && cp "$(dirname "$0")/../Fuzz/regressions/FuzzDicom/huge-ele
 check1 dicom-huge-claim 1 "^lao: error: DICOM folder '.*claim': 'huge-element-claim-3\.dcm' is damaged \(element \(000e,3130\) at byte 888 claims 808464688 bytes, but the file ends at byte 2724\)" -- \
   "$lao" info "$tmp/claim"
 rm -rf "$tmp/claim"
+# Pixel data claiming 4 GB in a 2.4 kB file: GDCM allocated it, 4 GB and 18-33 s (fuzz finding).
+mkdir "$tmp/pixels" && cp "$(dirname "$0")/../Fuzz/regressions/FuzzDicom/pixel-data-huge-claim.dcm" "$tmp/pixels/"
+check1 dicom-pixel-claim 1 "^lao: error: DICOM folder '.*pixels': 'pixel-data-huge-claim\.dcm' is damaged \(its pixel data at byte 1396 needs 4261412864 bytes, but the file ends at byte 2467: it is truncated\)" -- \
+  "$lao" info "$tmp/pixels"
+rm -rf "$tmp/pixels"
 # A file with "DICM" at byte 128 that ends in its meta information, given as a volume file (a .nrrd name, or
 # none): GDCM asserted on it, a signal instead of a line (fuzz finding).
 r=$(dirname "$0")/../Fuzz/regressions/FuzzVolumeFile/dicm-magic-truncated.nrrd

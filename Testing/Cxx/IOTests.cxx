@@ -514,10 +514,12 @@ TEST(DicomSeries, CorruptSliceIsNamed) {
   s.columns = s.rows = 64;
   writeSeries(s, dir.str());
   const std::string bad = dir / s.fileName(2);
-  fs::resize_file(bad, fs::file_size(bad) - 4000); // cut into the pixel data
+  const auto size = fs::file_size(bad);
+  fs::resize_file(bad, size - 4000); // cut into the pixel data (64 x 64 x 2 bytes, the file's last element)
   const std::string m = errorOf([&] { readDicomSeries(dir.str()); });
-  EXPECT_CONTAINS(m, "'" + bad + "' is truncated");
-  EXPECT_CONTAINS(m, "needs 8192 bytes");
+  EXPECT_CONTAINS(m, "'" + s.fileName(2) + "' is damaged (its pixel data at byte ");
+  EXPECT_CONTAINS(m, "needs 8192 bytes, but the file ends at byte " + std::to_string(size - 4000) +
+                         ": it is truncated)");
 }
 
 // A slice copied under another name: one line naming both files and the position, GDCM's own report quiet.
