@@ -96,8 +96,9 @@ set(LAO_RESOURCES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/Resources)
 
 add_subdirectory(Logic)
 add_subdirectory(MRML)
-# The Qt widgets serve the viewer and the module panel; the Slicer library subset has no Qt module to host them.
-if(NOT LAO_SLICER_MODE OR NOT Slicer_SUBSET)
+# The Qt widgets serve the viewer and the module panel; a Slicer library subset without its Qt tier has no
+# module to host them.
+if(NOT LAO_SLICER_MODE OR NOT Slicer_SUBSET OR Slicer_SUBSET_QT)
   add_subdirectory(Widgets)
 endif()
 add_subdirectory(LAOModule)

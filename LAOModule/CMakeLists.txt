@@ -3,9 +3,10 @@
 if(NOT LAO_SLICER_MODE)
   return()
 endif()
-if(Slicer_SUBSET)
-  message(STATUS "LAO: the Qt module (LAOModule/) needs a full 3D Slicer build (CTK, qSlicerBase); "
-                 "the Slicer library subset builds MRML and Logic only: skipped")
+# A Slicer library subset without its Qt tier (CTK, qSlicerBaseQTGUI) cannot host the module.
+if(Slicer_SUBSET AND NOT Slicer_SUBSET_QT)
+  message(STATUS "LAO: the Qt module (LAOModule/) needs Slicer's Qt libraries (CTK, qSlicerBase); this "
+                 "Slicer library subset has none (build its qt stage): skipped")
   return()
 endif()
 
@@ -36,6 +37,8 @@ slicerMacroBuildLoadableModule(
     qSlicerLAOModuleWidget.h
   UI_SRCS
     ${LAO_RESOURCES_DIR}/UI/qSlicerLAOModuleWidget.ui
+  RESOURCES
+    ${LAO_RESOURCES_DIR}/qSlicerLAOModule.qrc
   TARGET_LIBRARIES
     vtkSlicerLAOModuleLogic
     vtkSlicerLAOModuleMRML

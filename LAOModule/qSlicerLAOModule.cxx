@@ -4,6 +4,9 @@
 // LAO Logic includes
 #include <vtkSlicerLAOLogic.h>
 
+// Qt includes
+#include <QIcon>
+
 //-----------------------------------------------------------------------------
 qSlicerLAOModule::qSlicerLAOModule(QObject* parent) : Superclass(parent) {}
 
@@ -29,7 +32,7 @@ QString qSlicerLAOModule::acknowledgementText() const {
 
 //-----------------------------------------------------------------------------
 QStringList qSlicerLAOModule::contributors() const {
-  return QStringList() << QString("LAO project contributors");
+  return QStringList() << QString("LAO developers");
 }
 
 //-----------------------------------------------------------------------------
@@ -43,6 +46,11 @@ QStringList qSlicerLAOModule::dependencies() const {
   // displayable manager, and clip planes are Markups plane nodes.
   return QStringList() << "VolumeRendering"
                        << "Markups";
+}
+
+//-----------------------------------------------------------------------------
+QIcon qSlicerLAOModule::icon() const {
+  return QIcon(":/Icons/LAO.png");
 }
 
 //-----------------------------------------------------------------------------

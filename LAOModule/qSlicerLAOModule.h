@@ -24,6 +24,7 @@ public:
   QStringList contributors() const override;
   QStringList categories() const override;
   QStringList dependencies() const override;
+  QIcon icon() const override; // Resources/Icons/LAO.png
 
 protected:
   void setup() override;

@@ -2,7 +2,6 @@
 #include "ui_qSlicerLAOModuleWidget.h"
 
 // LAO includes
-#include "Classification.h"
 #include "LAOPanel.h"
 #include "ParametersModel.h"
 #include "Presets.h"
@@ -16,21 +15,24 @@
 #include <vtkMRMLVolumePropertyNode.h>
 
 // VTK includes
-#include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
+#include <vtkDataArray.h>
 #include <vtkImageData.h>
-#include <vtkMatrix4x4.h>
-#include <vtkNew.h>
-#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
 #include <vtkVolumeProperty.h>
 #include <vtkWeakPointer.h>
+
+// CTK includes
+#include <ctkCollapsibleButton.h>
 
 // Qt includes
 #include <QSignalBlocker>
 #include <QTimer>
+#include <QVBoxLayout>
 
 // STD includes
 #include <algorithm>
+#include <cmath>
 #include <exception>
 
 //-----------------------------------------------------------------------------
@@ -38,13 +40,33 @@ class qSlicerLAOModuleWidgetPrivate : public Ui_qSlicerLAOModuleWidget {
 public:
   vtkWeakPointer<vtkMRMLLAOParametersNode> ParameterNode;
   vtkWeakPointer<vtkMRMLVolumePropertyNode> PropertyNode;
+  vtkWeakPointer<vtkMRMLScalarVolumeNode> HistogramVolume; // the volume the editors' axes show
   lao::widgets::ParametersModel* Model = nullptr;
   lao::widgets::LAOPanel* Panel = nullptr;
   QTimer* Timer = nullptr;
-  vtkSlicerLAOLogic* logic(qSlicerLAOModuleWidget* w) const {
-    return vtkSlicerLAOLogic::SafeDownCast(w->logic());
+  vtkSlicerLAOLogic* logic(const qSlicerLAOModuleWidget* w) const {
+    return vtkSlicerLAOLogic::SafeDownCast(const_cast<qSlicerLAOModuleWidget*>(w)->logic());
   }
 };
+
+namespace {
+// Slicer's module panels fold their sections in ctkCollapsibleButtons.
+QWidget* collapsibleSection(const QString& title, QWidget* body, bool expanded) {
+  auto* button = new ctkCollapsibleButton(title);
+  auto* layout = new QVBoxLayout(button);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->addWidget(body);
+  button->setCollapsed(!expanded);
+  return button;
+}
+
+lao::LODOptions lodOf(vtkMRMLLAOParametersNode* node) {
+  lao::LODOptions lod;
+  lod.mode = std::string(node->GetMultiresolution()) == "auto" ? lao::LODMode::Auto : lao::LODMode::Full;
+  lod.settings.budgetBytes = static_cast<std::size_t>(node->GetMultiresolutionBudgetMB() * 1048576.0);
+  return lod;
+}
+} // namespace
 
 //-----------------------------------------------------------------------------
 qSlicerLAOModuleWidget::qSlicerLAOModuleWidget(QWidget* parent)
@@ -52,6 +74,11 @@ qSlicerLAOModuleWidget::qSlicerLAOModuleWidget(QWidget* parent)
 
 //-----------------------------------------------------------------------------
 qSlicerLAOModuleWidget::~qSlicerLAOModuleWidget() = default;
+
+lao::widgets::LAOPanel* qSlicerLAOModuleWidget::panel() const {
+  Q_D(const qSlicerLAOModuleWidget);
+  return d->Panel;
+}
 
 //-----------------------------------------------------------------------------
 void qSlicerLAOModuleWidget::setup() {
@@ -61,7 +88,7 @@ void qSlicerLAOModuleWidget::setup() {
 
   // The TF editors and LAO controls of the standalone viewer, on the same model type.
   d->Model = new lao::widgets::ParametersModel(this);
-  d->Panel = new lao::widgets::LAOPanel(d->Model, d->PanelContainer);
+  d->Panel = new lao::widgets::LAOPanel(d->Model, d->PanelContainer, collapsibleSection);
   d->PanelLayout->addWidget(d->Panel);
   connect(d->Model, SIGNAL(parametersChanged()), this, SLOT(onPanelParametersChanged()));
   connect(d->Model, SIGNAL(volumePropertyChanged()), this, SLOT(onPanelVolumePropertyChanged()));
@@ -69,8 +96,13 @@ void qSlicerLAOModuleWidget::setup() {
   connect(d->Model, SIGNAL(engineChanged()), this, SLOT(onPanelEngineChanged()));
   connect(d->Model, &lao::widgets::ParametersModel::editRejected, d->StatusLabel, &QLabel::setText);
 
-  for (const std::string& name : lao::listPresetNames())
-    d->PresetComboBox->addItem(QString::fromStdString(name));
+  try {
+    for (const std::string& name : lao::listPresetNames())
+      d->PresetComboBox->addItem(QString::fromStdString(name));
+  } catch (const std::exception& e) {
+    d->StatusLabel->setText(QString::fromStdString(e.what()));
+  }
+  d->PresetComboBox->setCurrentText("ct-bone");
   connect(d->PresetComboBox, SIGNAL(textActivated(QString)), this, SLOT(applyPreset(QString)));
   connect(d->ShowInViewsCheckBox, SIGNAL(toggled(bool)), this, SLOT(setShowInThreeDViews(bool)));
 
@@ -81,9 +113,19 @@ void qSlicerLAOModuleWidget::setup() {
           SLOT(onVolumeNodeChanged(vtkMRMLNode*)));
 
   d->Timer = new QTimer(this);
-  d->Timer->setInterval(50); // each tick steps about 0.1 s: the UI stays responsive
+  d->Timer->setInterval(50); // each tick only swaps in what the worker published: the UI stays responsive
   connect(d->Timer, SIGNAL(timeout()), this, SLOT(step()));
   this->updateWidgetFromMRML();
+}
+
+//-----------------------------------------------------------------------------
+void qSlicerLAOModuleWidget::setMRMLScene(vtkMRMLScene* scene) {
+  this->Superclass::setMRMLScene(scene);
+  this->qvtkReconnect(scene, vtkMRMLScene::EndCloseEvent, this, SLOT(onSceneEndClose()));
+}
+
+void qSlicerLAOModuleWidget::onSceneEndClose() {
+  this->setParameterNode(nullptr); // drops the node observers
 }
 
 //-----------------------------------------------------------------------------
@@ -93,11 +135,21 @@ void qSlicerLAOModuleWidget::setParameterNode(vtkMRMLNode* node) {
   this->qvtkReconnect(d->ParameterNode.GetPointer(), parameterNode, vtkCommand::ModifiedEvent, this,
                       SLOT(updateWidgetFromMRML()));
   d->ParameterNode = parameterNode;
-  // A new parameter node (e.g. just added from the selector) takes the volume already chosen.
-  vtkMRMLNode* volume = d->VolumeNodeComboBox->currentNode();
-  if (parameterNode && !parameterNode->GetVolumeNodeID() && volume)
-    parameterNode->SetAndObserveVolumeNodeID(volume->GetID());
-  if (vtkSlicerLAOLogic* logic = d->logic(this)) logic->SetActiveParametersNode(parameterNode);
+  if (!parameterNode && d->PropertyNode) { // nothing to observe without a node
+    this->qvtkDisconnect(d->PropertyNode.GetPointer(), vtkCommand::ModifiedEvent, this,
+                         SLOT(updateWidgetFromMRML()));
+    d->PropertyNode = nullptr;
+  }
+  vtkSlicerLAOLogic* logic = d->logic(this);
+  // A new parameter node (e.g. just added from the selector) takes the volume already chosen, and a node
+  // without a main TF gets the volume's (SetInputVolume).
+  vtkMRMLScalarVolumeNode* volume = parameterNode ? parameterNode->GetVolumeNode() : nullptr;
+  if (!volume) volume = vtkMRMLScalarVolumeNode::SafeDownCast(d->VolumeNodeComboBox->currentNode());
+  if (parameterNode && volume && logic &&
+      (!parameterNode->GetVolumeNodeID() || !parameterNode->GetVolumePropertyNode()) &&
+      !logic->SetInputVolume(parameterNode, volume, d->PresetComboBox->currentText().toUtf8().constData()))
+    d->StatusLabel->setText(QString(logic->GetLastError()));
+  if (logic) logic->SetActiveParametersNode(parameterNode);
   this->updateWidgetFromMRML();
 }
 
@@ -106,8 +158,10 @@ void qSlicerLAOModuleWidget::updateWidgetFromMRML() {
   Q_D(qSlicerLAOModuleWidget);
   vtkMRMLLAOParametersNode* node = d->ParameterNode;
   d->ParametersWidget->setEnabled(node != nullptr);
-  if (!node) {
+  vtkSlicerLAOLogic* logic = d->logic(this);
+  if (!node || !logic) {
     d->Timer->stop();
+    d->ProgressBar->setValue(0);
     return;
   }
   // The main TF follows the referenced volume property node.
@@ -118,47 +172,66 @@ void qSlicerLAOModuleWidget::updateWidgetFromMRML() {
                         SLOT(updateWidgetFromMRML()));
     d->PropertyNode = property;
   }
-  const QSignalBlocker blockVolume(d->VolumeNodeComboBox);
-  if (vtkMRMLScalarVolumeNode* volume = node->GetVolumeNode()) d->VolumeNodeComboBox->setCurrentNode(volume);
+  vtkMRMLScalarVolumeNode* volume = node->GetVolumeNode();
+  {
+    const QSignalBlocker blockVolume(d->VolumeNodeComboBox);
+    d->VolumeNodeComboBox->setCurrentNode(volume);
+  }
+  if (volume != d->HistogramVolume.GetPointer() && volume && volume->GetImageData()) {
+    // The HU range and histogram behind the three TF editors, read in place (VTK caches the range).
+    vtkDataArray* scalars = volume->GetImageData()->GetPointData()->GetScalars();
+    if (scalars && scalars->GetNumberOfComponents() == 1) {
+      double range[2];
+      scalars->GetRange(range);
+      std::vector<double> counts(256, 0.0);
+      const double width = std::max(1.0, range[1] - range[0]);
+      for (vtkIdType i = 0, n = scalars->GetNumberOfTuples(); i < n; ++i)
+        counts[std::min<std::size_t>(
+            255, static_cast<std::size_t>((scalars->GetTuple1(i) - range[0]) / width * 256.0))] += 1.0;
+      d->Panel->setRange(range[0], range[1]);
+      d->Panel->setHistogram(counts, range[0], range[1]);
+    }
+    d->HistogramVolume = volume;
+  }
   try {
     d->Model->setParameters(node->GetParameters());
-    lao::LODOptions lod;
-    lod.mode = std::string(node->GetMultiresolution()) == "auto" ? lao::LODMode::Auto : lao::LODMode::Full;
-    lod.settings.budgetBytes = static_cast<std::size_t>(node->GetMultiresolutionBudgetMB() * 1048576.0);
-    d->Model->setLOD(lod);
+    d->Model->setLOD(lodOf(node));
     d->Model->setEngine(lao::parseEngine(node->GetEngine()));
-    if (property) d->Model->setVolumeProperty(lao::vtk::fromVTK(property->GetVolumeProperty()));
+    if (property && property->GetVolumeProperty())
+      d->Model->setVolumeProperty(lao::vtk::fromVTK(property->GetVolumeProperty()));
   } catch (const std::exception& e) {
     d->StatusLabel->setText(QString::fromStdString(e.what()));
   }
   d->Panel->refresh();
-  const QSignalBlocker blockShow(d->ShowInViewsCheckBox);
-  if (vtkSlicerLAOLogic* logic = d->logic(this))
+  {
+    const QSignalBlocker blockShow(d->ShowInViewsCheckBox);
     d->ShowInViewsCheckBox->setChecked(logic->GetShowInThreeDViews());
+  }
+  d->ProgressBar->setRange(0, std::max(1, logic->GetNumberOfDirections()));
   d->Timer->start(); // a change: step until the logic says the light is complete
 }
 
 //-----------------------------------------------------------------------------
 void qSlicerLAOModuleWidget::onVolumeNodeChanged(vtkMRMLNode* node) {
   Q_D(qSlicerLAOModuleWidget);
-  vtkMRMLScalarVolumeNode* volume = vtkMRMLScalarVolumeNode::SafeDownCast(node);
-  if (d->ParameterNode) d->ParameterNode->SetAndObserveVolumeNodeID(volume ? volume->GetID() : nullptr);
-  if (!volume || !volume->GetImageData()) return;
-  // The HU range and histogram behind the three TF editors.
-  try {
-    vtkNew<vtkMatrix4x4> ijkToRAS;
-    volume->GetIJKToRASMatrix(ijkToRAS);
-    const lao::Volume ct = lao::vtk::fromImageData(volume->GetImageData(), ijkToRAS);
-    const lao::HURange r = lao::scalarRange(ct);
-    std::vector<double> counts(256, 0.0);
-    const double width = std::max(1, r.hi - r.lo);
-    for (std::int16_t v : ct.voxels)
-      counts[std::min<std::size_t>(255, static_cast<std::size_t>((v - r.lo) / width * 256.0))] += 1.0;
-    d->Panel->setRange(r.lo, r.hi);
-    d->Panel->setHistogram(counts, r.lo, r.hi);
-  } catch (const std::exception& e) {
-    d->StatusLabel->setText(QString::fromStdString(e.what()));
+  auto* volume = vtkMRMLScalarVolumeNode::SafeDownCast(node);
+  vtkSlicerLAOLogic* logic = d->logic(this);
+  if (!logic) return;
+  if (!volume) {
+    if (d->ParameterNode) d->ParameterNode->SetAndObserveVolumeNodeID(nullptr);
+    return;
   }
+  if (!d->ParameterNode) { // picking a volume is all it takes: a parameters node is made for it
+    vtkMRMLLAOParametersNode* created = logic->CreateParametersNode(volume);
+    if (!created) {
+      d->StatusLabel->setText(QString(logic->GetLastError()));
+      return;
+    }
+    d->ParameterNodeComboBox->setCurrentNode(created); // -> setParameterNode -> SetInputVolume
+    return;
+  }
+  if (!logic->SetInputVolume(d->ParameterNode, volume, d->PresetComboBox->currentText().toUtf8().constData()))
+    d->StatusLabel->setText(QString(logic->GetLastError()));
 }
 
 //-----------------------------------------------------------------------------
@@ -183,10 +256,10 @@ void qSlicerLAOModuleWidget::onPanelVolumePropertyChanged() {
   }
   const lao::VolumeProperty& vp = d->Model->volumeProperty();
   vtkVolumeProperty* p = d->PropertyNode->GetVolumeProperty();
-  const int wasModifying = d->PropertyNode->StartModify();
+  MRMLNodeModifyBlocker blocker(d->PropertyNode); // one Modified for both functions
   lao::vtk::toVTK(vp.color, p->GetRGBTransferFunction(0));
   lao::vtk::toVTK(vp.scalarOpacity, p->GetScalarOpacity(0));
-  d->PropertyNode->EndModify(wasModifying);
+  d->PropertyNode->Modified();
 }
 
 //-----------------------------------------------------------------------------
@@ -194,11 +267,10 @@ void qSlicerLAOModuleWidget::onPanelLODChanged() {
   Q_D(qSlicerLAOModuleWidget);
   if (!d->ParameterNode) return;
   const lao::LODOptions& lod = d->Model->lod();
-  const int wasModifying = d->ParameterNode->StartModify();
+  MRMLNodeModifyBlocker blocker(d->ParameterNode);
   d->ParameterNode->SetMultiresolution(lod.mode == lao::LODMode::Auto ? "auto" : "full");
   if (lod.settings.budgetBytes > 0)
     d->ParameterNode->SetMultiresolutionBudgetMB(lod.settings.budgetBytes / 1048576.0);
-  d->ParameterNode->EndModify(wasModifying);
 }
 
 //-----------------------------------------------------------------------------
@@ -210,19 +282,10 @@ void qSlicerLAOModuleWidget::onPanelEngineChanged() {
 //-----------------------------------------------------------------------------
 void qSlicerLAOModuleWidget::applyPreset(const QString& name) {
   Q_D(qSlicerLAOModuleWidget);
-  if (!d->ParameterNode) return;
-  try {
-    const lao::Preset preset = lao::findPreset(name.toStdString());
-    const int wasModifying = d->ParameterNode->StartModify();
-    if (preset.hasLao) d->ParameterNode->SetParameters(preset.lao);
-    d->ParameterNode->EndModify(wasModifying);
-    if (preset.hasVolumeProperty && d->PropertyNode) {
-      d->Model->setVolumeProperty(preset.volumeProperty);
-      this->onPanelVolumePropertyChanged();
-    }
-  } catch (const std::exception& e) {
-    d->StatusLabel->setText(QString::fromStdString(e.what()));
-  }
+  vtkSlicerLAOLogic* logic = d->logic(this);
+  if (!d->ParameterNode || !logic) return;
+  if (!logic->ApplyPreset(d->ParameterNode, name.toUtf8().constData()))
+    d->StatusLabel->setText(QString(logic->GetLastError()));
 }
 
 //-----------------------------------------------------------------------------
@@ -230,6 +293,7 @@ void qSlicerLAOModuleWidget::setShowInThreeDViews(bool show) {
   Q_D(qSlicerLAOModuleWidget);
   vtkSlicerLAOLogic* logic = d->logic(this);
   if (logic && !logic->SetShowInThreeDViews(show)) d->StatusLabel->setText(QString(logic->GetLastError()));
+  if (show && logic) d->Timer->start();
 }
 
 //-----------------------------------------------------------------------------
@@ -240,7 +304,7 @@ void qSlicerLAOModuleWidget::step() {
     d->Timer->stop();
     return;
   }
-  const int r = logic->Step(0.1);
+  const int r = logic->Step(0.0); // never waits: the worker computes
   d->ProgressBar->setRange(0, std::max(1, logic->GetNumberOfDirections()));
   d->ProgressBar->setValue(logic->GetNumberOfDirectionsDone());
   if (r < 0)

@@ -20,7 +20,9 @@ if(LAO_SLICER_MODE)
     TARGET_LIBRARIES
       vtkSlicerLAOModuleMRML
       vtkSlicerVolumeRenderingModuleMRML
+      vtkSlicerVolumeRenderingModuleLogic
       LAOPipeline
+      LAOIO
       LAOVTK
       LAOVTKRendering
     )

@@ -3,10 +3,16 @@
 // LAO includes
 #include "Classification.h"
 #include "Error.h"
-#include "LAOVolumeRendering.h"
+#include "LAOPresentation.h"
 #include "Pipeline.h"
+#include "PipelineWorker.h"
+#include "Presets.h"
 #include "VTKAdapters.h"
 #include "vtkMRMLLAOParametersNode.h"
+
+// Slicer includes
+#include <vtkSlicerApplicationLogic.h>
+#include <vtkSlicerVolumeRenderingLogic.h>
 
 // MRML includes
 #include <vtkMRMLGPURayCastVolumeRenderingDisplayNode.h>
@@ -35,6 +41,7 @@
 // STD includes
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -51,10 +58,22 @@ lao::LODOptions lodOf(vtkMRMLLAOParametersNode* node) {
 //----------------------------------------------------------------------------
 vtkStandardNewMacro(vtkSlicerLAOLogic);
 
-vtkSlicerLAOLogic::vtkSlicerLAOLogic() : Pipeline(std::make_unique<lao::Pipeline>()) {}
+vtkSlicerLAOLogic::vtkSlicerLAOLogic()
+    : Pipeline(std::make_unique<lao::Pipeline>()),
+      Worker(std::make_unique<lao::PipelineWorker>(*Pipeline, 0.25)),
+      Settings(std::make_unique<lao::RenderSettings>()) {
+  this->Settings->shading = lao::Shading::LAOPhong; // as `lao render`
+  // The worker packs each light for the 3D views: RGB, the clipped voxels masked (Slicer's displayable
+  // manager draws no mapper clipping planes of ours).
+  lao::DisplayOptions display;
+  display.maskClipped = true;
+  this->Worker->setDisplay(display);
+  this->Worker->start();
+}
 
 vtkSlicerLAOLogic::~vtkSlicerLAOLogic() {
   this->SetActiveParametersNode(nullptr);
+  this->Worker.reset(); // stops and joins before the pipeline goes
 }
 
 void vtkSlicerLAOLogic::PrintSelf(ostream& os, vtkIndent indent) {
@@ -62,6 +81,7 @@ void vtkSlicerLAOLogic::PrintSelf(ostream& os, vtkIndent indent) {
   os << indent << "ParametersNode: " << (this->ParametersNode ? this->ParametersNode->GetID() : "(none)")
      << "\n";
   os << indent << "Directions: " << this->Done << " of " << this->Total << "\n";
+  os << indent << "Shading: " << lao::toString(this->Settings->shading) << "\n";
   os << indent << "LastError: " << this->LastError << "\n";
 }
 
@@ -91,6 +111,10 @@ void vtkSlicerLAOLogic::SetMRMLSceneInternal(vtkMRMLScene* newScene) {
 void vtkSlicerLAOLogic::OnMRMLSceneEndClose() {
   this->SetActiveParametersNode(nullptr); // drops every node observer
   this->LightVolumeNode = nullptr;
+  this->Presentation.reset(); // its nodes went with the scene
+  this->ShownDisplay = lao::DisplayVolume{};
+  this->ShownLight.reset();
+  this->ShownGeneration = 0;
 }
 
 void vtkSlicerLAOLogic::OnMRMLSceneNodeRemoved(vtkMRMLNode* node) {
@@ -118,6 +142,79 @@ vtkMRMLLAOParametersNode* vtkSlicerLAOLogic::CreateParametersNode(vtkMRMLScalarV
   }
   if (volume) node->SetAndObserveVolumeNodeID(volume->GetID());
   return node;
+}
+
+//----------------------------------------------------------------------------
+vtkMRMLVolumePropertyNode* vtkSlicerLAOLogic::SetInputVolume(vtkMRMLLAOParametersNode* node,
+                                                             vtkMRMLScalarVolumeNode* volume,
+                                                             const char* preset) {
+  vtkMRMLScene* scene = this->GetMRMLScene();
+  if (!scene || !node || !volume) {
+    this->Fail("SetInputVolume: needs a scene, a parameters node and a volume");
+    return nullptr;
+  }
+  MRMLNodeModifyBlocker blocker(node); // one Modified for the whole change
+  node->SetAndObserveVolumeNodeID(volume->GetID());
+  if (auto* existing = vtkMRMLVolumePropertyNode::SafeDownCast(node->GetVolumePropertyNode()))
+    return existing;
+  vtkMRMLVolumePropertyNode* property = nullptr;
+  bool made = false;
+  auto* volumeRendering = vtkSlicerVolumeRenderingLogic::SafeDownCast(
+      this->GetApplicationLogic() ? this->GetApplicationLogic()->GetModuleLogic("VolumeRendering") : nullptr);
+  if (volumeRendering) {
+    vtkMRMLVolumeRenderingDisplayNode* display = volumeRendering->GetFirstVolumeRenderingDisplayNode(volume);
+    made = !display;
+    if (!display) {
+      display = volumeRendering->CreateDefaultVolumeRenderingNodes(volume);
+      if (display) display->SetVisibility(false); // LAO draws the volume; the plain rendering stays off
+    }
+    property = display ? display->GetVolumePropertyNode() : nullptr;
+  } else {
+    const std::string name = std::string(volume->GetName() ? volume->GetName() : "volume") + " LAO TF";
+    property =
+        vtkMRMLVolumePropertyNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLVolumePropertyNode", name));
+    made = property != nullptr;
+  }
+  if (!property) {
+    this->Fail(lao::cat("SetInputVolume: no volume property node could be made for ", volume->GetID()));
+    return nullptr;
+  }
+  node->SetAndObserveVolumePropertyNodeID(property->GetID());
+  if (made && preset && *preset && !this->ApplyPreset(node, preset)) return nullptr;
+  return property;
+}
+
+bool vtkSlicerLAOLogic::ApplyPreset(vtkMRMLLAOParametersNode* node, const char* name) {
+  if (!node) return false;
+  try {
+    const lao::Preset preset = lao::findPreset(name ? name : "");
+    MRMLNodeModifyBlocker blocker(node);
+    if (preset.hasLao) {
+      lao::LAOParameters p = preset.lao;
+      const lao::LAOParameters current = node->GetParameters();
+      p.clipPlanes = current.clipPlanes; // the user's cut stays (planes of referenced nodes too)
+      p.clipMode = current.clipMode;
+      if (!node->SetParameters(p))
+        throw lao::Error(lao::cat("preset '", name, "': its LAO parameters were refused by the node"));
+    }
+    auto* property = vtkMRMLVolumePropertyNode::SafeDownCast(node->GetVolumePropertyNode());
+    if (preset.hasVolumeProperty && property && property->GetVolumeProperty()) {
+      vtkVolumeProperty* vp = property->GetVolumeProperty();
+      MRMLNodeModifyBlocker propertyBlocker(property);
+      lao::vtk::toVTK(preset.volumeProperty.color, vp->GetRGBTransferFunction(0));
+      lao::vtk::toVTK(preset.volumeProperty.scalarOpacity, vp->GetScalarOpacity(0));
+      vp->SetAmbient(preset.volumeProperty.ambient);
+      vp->SetDiffuse(preset.volumeProperty.diffuse);
+      vp->SetSpecular(preset.volumeProperty.specular);
+      vp->SetSpecularPower(preset.volumeProperty.specularPower);
+      vp->SetShade(preset.volumeProperty.shade);
+      property->Modified();
+    }
+  } catch (const std::exception& e) {
+    this->Fail(e.what());
+    return false;
+  }
+  return true;
 }
 
 //----------------------------------------------------------------------------
@@ -227,30 +324,61 @@ bool vtkSlicerLAOLogic::SyncPipeline() {
 //----------------------------------------------------------------------------
 int vtkSlicerLAOLogic::Step(double seconds) {
   this->LastError.clear();
-  if (this->InputsChanged && !this->SyncPipeline()) return -1;
-  try {
-    const lao::PipelineProgress p = this->Pipeline->step(seconds);
-    this->EngineReason = this->Pipeline->engineReason();
-    this->WriteLight();
-    return p.complete() ? 1 : 0;
-  } catch (const std::exception& e) {
-    this->Fail(e.what());
+  if (this->InputsChanged) {
+    const std::uint64_t before = this->Pipeline->generation();
+    if (!this->SyncPipeline()) return -1;
+    if (this->Pipeline->generation() != before) { // a real change: light of the old state is not shown
+      this->Done = 0;
+      if (this->Presentation) {
+        this->Presentation->setFlatLight(0.5f); // an open surface's A = 1/2: the TF colour (exposure 2)
+        if (this->ShaderPropertyNode) this->ShaderPropertyNode->Modified();
+      }
+    }
+    this->Worker->wake();
+  }
+  if (seconds > 0.0) this->Worker->wait(seconds);
+  this->ShowPublished();
+  const lao::PipelineWorkerStatus status = this->Worker->status();
+  if (!status.error.empty() && status.generation == this->Pipeline->generation()) {
+    if (status.generation != this->FailedGeneration) this->Fail(status.error); // reported once
+    this->LastError = status.error;
+    this->FailedGeneration = status.generation;
     return -1;
   }
+  this->EngineReason = status.engine;
+  if (status.total > 0 && status.generation == this->Pipeline->generation()) this->Total = status.total;
+  const bool complete =
+      this->ShownGeneration == this->Pipeline->generation() && this->Total > 0 && this->Done == this->Total;
+  return complete ? 1 : 0;
 }
 
 bool vtkSlicerLAOLogic::Compute() {
   for (;;) {
-    const int r = this->Step(1e30);
+    const int r = this->Step(1.0);
     if (r != 0) return r == 1;
   }
+}
+
+void vtkSlicerLAOLogic::ShowPublished() {
+  lao::PublishedLight p = this->Worker->take();
+  const lao::LightSnapshot& s = p.snapshot;
+  // Light of an older state, or not newer than the one shown, is dropped (Pipeline.h's guard).
+  if (!s.light || s.generation != this->Pipeline->generation()) return;
+  if (s.generation == this->ShownGeneration && s.done <= this->Done && this->ShownLight) return;
+  this->ShownGeneration = s.generation;
+  this->Done = s.done;
+  this->Total = s.total;
+  this->ShownDisplay = std::move(p.display);
+  this->WriteLight(s.light);
+  if (this->ShowInThreeDViews) this->UpdateRendering();
 }
 
 int vtkSlicerLAOLogic::GetNumberOfDirectionsDone() {
   return this->Done;
 }
 int vtkSlicerLAOLogic::GetNumberOfDirections() {
-  return this->Total;
+  if (this->Total > 0 || !this->ParametersNode) return this->Total;
+  return this->ParametersNode->GetNumberOfRays(); // before the first light: the ray set's size
 }
 long vtkSlicerLAOLogic::GetNumberOfLAORestarts() {
   return this->Pipeline->counters().laoRestarts;
@@ -288,43 +416,41 @@ vtkMRMLVectorVolumeNode* vtkSlicerLAOLogic::GetLightVolumeNode() {
 }
 
 //----------------------------------------------------------------------------
-void vtkSlicerLAOLogic::WriteLight() {
-  const lao::LightSnapshot s = this->Pipeline->light();
-  this->Done = s.light ? s.done : 0;
-  this->Total = s.total;
-  if (!s.light) return;
+void vtkSlicerLAOLogic::WriteLight(std::shared_ptr<const lao::LightVolume> light) {
   vtkMRMLScene* scene = this->GetMRMLScene();
   vtkMRMLScalarVolumeNode* volume = this->ObservedVolume;
-  if (!scene || !volume) return;
+  if (!scene || !volume || !light) return;
   vtkMRMLVectorVolumeNode* out = this->LightVolumeNode;
   if (!out || !scene->IsNodePresent(out)) {
     const std::string name = std::string(volume->GetName() ? volume->GetName() : "volume") + " LAO light";
     out = vtkMRMLVectorVolumeNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLVectorVolumeNode", name));
     this->LightVolumeNode = out;
   }
-  // The image holds the voxels only (origin 0, spacing 1, no direction); the geometry is the input's
-  // IJKToRAS and parent transform, as Slicer's volume nodes keep it.
-  vtkSmartPointer<vtkImageData> image = lao::vtk::toImageData(*s.light);
-  image->SetOrigin(0, 0, 0);
-  image->SetSpacing(1, 1, 1);
-  vtkNew<vtkMatrix3x3> identity;
-  image->SetDirectionMatrix(identity);
+  // The image reads the published light in place (no copy on this thread): ShownLight keeps it alive. It
+  // holds the voxels only (origin 0, spacing 1, no direction); the geometry is the input's IJKToRAS and
+  // parent transform, as Slicer's volume nodes keep it.
+  this->ShownLight = std::move(light);
+  const glm::ivec3 d = this->ShownLight->geometry.dims;
+  vtkNew<vtkFloatArray> scalars;
+  scalars->SetNumberOfComponents(3);
+  scalars->SetVoidArray(const_cast<float*>(&this->ShownLight->voxels[0].x),
+                        static_cast<vtkIdType>(3 * this->ShownLight->voxels.size()), 1);
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(d.x, d.y, d.z);
+  image->GetPointData()->SetScalars(scalars);
   vtkNew<vtkMatrix4x4> ijkToRAS;
   subdividedIJKToRAS(volume, this->SlicesSubdivided, ijkToRAS);
-  {
-    MRMLNodeModifyBlocker blocker(out);
-    out->SetIJKToRASMatrix(ijkToRAS);
-    out->SetAndObserveTransformNodeID(volume->GetTransformNodeID());
-    out->SetAndObserveImageData(image);
-  }
-  if (this->ShowInThreeDViews) this->UpdateRendering();
+  MRMLNodeModifyBlocker blocker(out);
+  out->SetIJKToRASMatrix(ijkToRAS);
+  out->SetAndObserveTransformNodeID(volume->GetTransformNodeID());
+  out->SetAndObserveImageData(image);
 }
 
 //----------------------------------------------------------------------------
 bool vtkSlicerLAOLogic::SetShowInThreeDViews(bool show) {
   this->ShowInThreeDViews = show;
   if (this->RenderDisplayNode) this->RenderDisplayNode->SetVisibility(show);
-  return !show || !this->Pipeline->light().light || this->UpdateRendering();
+  return !show || this->ShownDisplay.empty() || this->UpdateRendering();
 }
 bool vtkSlicerLAOLogic::GetShowInThreeDViews() {
   return this->ShowInThreeDViews;
@@ -336,93 +462,94 @@ vtkMRMLVolumeRenderingDisplayNode* vtkSlicerLAOLogic::GetRenderDisplayNode() {
   return this->RenderDisplayNode;
 }
 
+void vtkSlicerLAOLogic::SetShading(const char* shading) {
+  try {
+    lao::RenderSettings rs = *this->Settings;
+    rs.shading = lao::parseShading(shading ? shading : "");
+    this->SetRenderSettings(rs);
+  } catch (const std::exception& e) {
+    vtkErrorMacro("SetShading: " << e.what());
+  }
+}
+const char* vtkSlicerLAOLogic::GetShading() {
+  return lao::toString(this->Settings->shading);
+}
+void vtkSlicerLAOLogic::SetRenderSettings(const lao::RenderSettings& settings) {
+  settings.validate();
+  *this->Settings = settings;
+  if (this->Presentation) {
+    this->Presentation->setRenderSettings(settings);
+    if (this->ShaderPropertyNode) this->ShaderPropertyNode->Modified();
+  }
+}
+const lao::RenderSettings& vtkSlicerLAOLogic::GetRenderSettings() const {
+  return *this->Settings;
+}
+
 namespace {
-// A node of `className` named `name` in the scene, made when `node` is null or no longer in it.
+// A node of `className` named `name` in the scene, made when `node` is null or no longer in it; true when
+// made.
 template <typename T>
-T* ensureNode(vtkMRMLScene* scene, vtkWeakPointer<T>& node, const char* className, const std::string& name) {
-  if (!node || !scene->IsNodePresent(node)) node = T::SafeDownCast(scene->AddNewNodeByClass(className, name));
+bool ensureNode(vtkMRMLScene* scene, vtkWeakPointer<T>& node, const char* className,
+                const std::string& name) {
+  if (node && scene->IsNodePresent(node)) return false;
+  node = T::SafeDownCast(scene->AddNewNodeByClass(className, name));
   if (!node)
     throw lao::Error(
         lao::cat("the scene cannot make a ", className, " (is the Volume Rendering module's logic set up?)"));
-  return node;
+  return true;
 }
 } // namespace
 
+// The render volume and its volume rendering nodes, made once; the presentation fills the property and
+// shader property nodes' own VTK objects.
+bool vtkSlicerLAOLogic::EnsureRenderNodes() {
+  vtkMRMLScene* scene = this->GetMRMLScene();
+  const std::string base = this->ObservedVolume->GetName() ? this->ObservedVolume->GetName() : "volume";
+  bool made = ensureNode(scene, this->RenderVolumeNode, "vtkMRMLVectorVolumeNode", base + " LAO render");
+  made |=
+      ensureNode(scene, this->RenderPropertyNode, "vtkMRMLVolumePropertyNode", base + " LAO render property");
+  made |= ensureNode(scene, this->ShaderPropertyNode, "vtkMRMLShaderPropertyNode", base + " LAO shading");
+  made |= ensureNode(scene, this->RenderDisplayNode, "vtkMRMLGPURayCastVolumeRenderingDisplayNode",
+                     base + " LAO rendering");
+  if (made || !this->Presentation) {
+    this->Presentation = std::make_unique<lao::vtk::LAOPresentation>(
+        lao::vtk::Placement::IJK, this->RenderPropertyNode->GetVolumeProperty(),
+        this->ShaderPropertyNode->GetShaderProperty());
+    this->Presentation->setRenderSettings(*this->Settings);
+  }
+  return made;
+}
+
 bool vtkSlicerLAOLogic::UpdateRendering() {
   vtkMRMLScene* scene = this->GetMRMLScene();
-  const lao::LightSnapshot s = this->Pipeline->light();
-  const std::shared_ptr<const lao::Volume> ct = this->Pipeline->volume();
-  if (!scene || !s.light || !ct || !this->ObservedVolume || !this->ObservedVolumeProperty) return false;
+  if (!scene || this->ShownDisplay.empty() || !this->ObservedVolume) return false;
   try {
-    const std::string base = this->ObservedVolume->GetName() ? this->ObservedVolume->GetName() : "volume";
-    // The data: HU and the light (grey), 2 x int16 on the input's grid.
-    lao::vtk::LightTexture t = lao::vtk::packGreyLight(*ct, *s.light);
-    // The clip planes cut what is drawn in both clip modes (context mode differs in the light only): removed
-    // voxels get the lowest HU and no light, as Slicer's own clipping masks voxels.
-    lao::LAOParameters cut = this->Pipeline->parameters();
-    cut.clipMode = lao::ClipMode::Cropped;
-    const std::vector<glm::vec4> planes = lao::laoClipPlanesInIndexSpace(cut, ct->geometry);
-    if (!planes.empty()) {
-      const short air = static_cast<short>(lao::scalarRange(*ct).lo);
-      const glm::ivec3 d = ct->geometry.dims;
-      short* v = t.data->data();
-      for (int k = 0, i = 0; k < d.z; ++k)
-        for (int j = 0; j < d.y; ++j)
-          for (int x = 0; x < d.x; ++x, ++i)
-            if (lao::removedByClip(planes, glm::vec3(x, j, k))) v[2 * i] = air, v[2 * i + 1] = 0;
+    this->EnsureRenderNodes();
+    // All cheap: the image reads the worker's buffer, the property and shader get their functions and
+    // uniforms; VTK uploads the texture at the next frame.
+    lao::vtk::LAOPresentation& p = *this->Presentation;
+    {
+      MRMLNodeModifyBlocker blockProperty(this->RenderPropertyNode);
+      p.setTransferFunctions(this->Pipeline->volumeProperty(), this->Pipeline->parameters());
+      p.setDisplayVolume(this->ShownDisplay);
+      this->RenderPropertyNode->Modified();
     }
-    vtkNew<vtkShortArray> scalars;
-    scalars->SetNumberOfComponents(2);
-    scalars->SetNumberOfTuples(static_cast<vtkIdType>(ct->voxels.size()));
-    std::copy(t.data->begin(), t.data->end(), scalars->GetPointer(0));
-    vtkNew<vtkImageData> image;
-    image->SetDimensions(ct->geometry.dims.x, ct->geometry.dims.y, ct->geometry.dims.z);
-    image->GetPointData()->SetScalars(scalars);
-    vtkMRMLVectorVolumeNode* volume =
-        ensureNode(scene, this->RenderVolumeNode, "vtkMRMLVectorVolumeNode", base + " LAO render");
+    this->ShaderPropertyNode->Modified();
+    vtkMRMLVectorVolumeNode* volume = this->RenderVolumeNode;
     vtkNew<vtkMatrix4x4> ijkToRAS;
     subdividedIJKToRAS(this->ObservedVolume, this->SlicesSubdivided, ijkToRAS);
     {
       MRMLNodeModifyBlocker blocker(volume);
       volume->SetIJKToRASMatrix(ijkToRAS);
       volume->SetAndObserveTransformNodeID(this->ObservedVolume->GetTransformNodeID());
-      volume->SetAndObserveImageData(image);
+      if (volume->GetImageData() != p.image()) volume->SetAndObserveImageData(p.image());
+      volume->Modified();
     }
-    // Component 0: the main TF as Slicer holds it (shading off: LAO replaces it); component 1: c_E over its
-    // own data range (Slicer's mapper builds each table over its component's range), no opacity.
-    vtkMRMLVolumePropertyNode* property = ensureNode(
-        scene, this->RenderPropertyNode, "vtkMRMLVolumePropertyNode", base + " LAO render property");
-    vtkVolumeProperty* vp = property->GetVolumeProperty();
-    {
-      MRMLNodeModifyBlocker blocker(property);
-      vp->DeepCopy(this->ObservedVolumeProperty->GetVolumeProperty());
-      vp->ShadeOff();
-      vp->SetInterpolationTypeToLinear(); // the light is reconstructed trilinearly, as the HU
-      const lao::HURange r = lao::scalarRange(*ct);
-      const lao::LAOParameters& p = this->Pipeline->parameters();
-      vtkNew<vtkColorTransferFunction> emission;
-      const double l0 = t.lightRange[0], l1 = std::max<double>(t.lightRange[1], l0 + 1.0);
-      lao::vtk::emissionToVTK(p, r.lo, r.hi, l0, l1, emission);
-      vp->SetColor(1, emission);
-      vtkNew<vtkPiecewiseFunction> none;
-      none->AddPoint(l0, 0.0);
-      none->AddPoint(l1, 0.0);
-      vp->SetScalarOpacity(1, none);
-      vp->SetShade(1, 0);
-      property->Modified();
-    }
-    vtkMRMLShaderPropertyNode* shader =
-        ensureNode(scene, this->ShaderPropertyNode, "vtkMRMLShaderPropertyNode", base + " LAO shading");
-    lao::vtk::setUpLAOShading(shader->GetShaderProperty(), false);
-    lao::vtk::setLAOUniforms(shader->GetShaderProperty(), lao::RenderSettings{}, t,
-                             this->Pipeline->parameters().emission.enabled);
-    shader->Modified();
-    vtkMRMLVolumeRenderingDisplayNode* display =
-        ensureNode(scene, this->RenderDisplayNode, "vtkMRMLGPURayCastVolumeRenderingDisplayNode",
-                   base + " LAO rendering");
+    vtkMRMLVolumeRenderingDisplayNode* display = this->RenderDisplayNode;
     MRMLNodeModifyBlocker blocker(display);
-    display->SetAndObserveVolumePropertyNodeID(property->GetID());
-    display->SetAndObserveShaderPropertyNodeID(shader->GetID());
+    display->SetAndObserveVolumePropertyNodeID(this->RenderPropertyNode->GetID());
+    display->SetAndObserveShaderPropertyNodeID(this->ShaderPropertyNode->GetID());
     display->SetVisibility(this->ShowInThreeDViews);
     if (volume->GetDisplayNode() != display) volume->AddAndObserveDisplayNodeID(display->GetID());
   } catch (const std::exception& e) {

@@ -5,9 +5,11 @@
 //
 // What the scene tells the pipeline, each at its own invalidation level: the volume node's image and
 // IJKToRAS (data), the volume property node's TF (main TF), the parameters node (LAO parameters, clip
-// planes from the referenced plane nodes, multiresolution, engine). Node events only record the change;
-// Step() applies it and computes (progressive, Eq. 9): a module calls Step() from a timer, a script calls
-// Compute(). The pipeline runs on the thread that calls Step() (Slicer's main thread).
+// planes from the referenced plane nodes, multiresolution, engine). Node events only record the change.
+// LAO runs on a worker thread (lao::PipelineWorker), never on the thread that owns the scene: Step()
+// forwards the recorded changes to the pipeline, wakes the worker and swaps in the light it published
+// (progressive, Eq. 9) — a module calls Step(0) from a timer, a script calls Compute(). MRML nodes are only
+// touched by the thread that calls Step() (Slicer's main thread).
 
 #include "vtkSlicerLAOModuleLogicExport.h"
 
@@ -19,6 +21,7 @@
 
 // STD includes
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -30,7 +33,14 @@ class vtkMRMLVolumePropertyNode;
 class vtkMRMLVolumeRenderingDisplayNode;
 namespace lao {
 class Pipeline;
+class PipelineWorker;
+struct RenderSettings;
+namespace vtk {
+class LAOPresentation;
 }
+} // namespace lao
+
+#include "DisplayVolume.h" // lao::LightVolume, lao::DisplayVolume
 
 class VTK_SLICER_LAO_MODULE_LOGIC_EXPORT vtkSlicerLAOLogic : public vtkSlicerModuleLogic {
 public:
@@ -42,17 +52,32 @@ public:
   /// Returns null (and reports why) when there is no scene.
   vtkMRMLLAOParametersNode* CreateParametersNode(vtkMRMLScalarVolumeNode* volume);
 
+  /// What a Slicer user expects after picking \a volume for \a node: the node references it and, when it
+  /// has no volume property node (the main TF) yet, takes the volume's volume rendering property — the
+  /// Volume Rendering module's logic (the application logic's "VolumeRendering" module logic) creates the
+  /// default volume rendering nodes, hidden, if the volume has none, and their property gets the TF of
+  /// \a preset (a built-in or 3D Slicer preset name; its LAO parameters go to the node) — or, without that
+  /// logic, a new volume property node with the preset's TF. Returns the node's volume property node;
+  /// null when it cannot be made (GetLastError() says why).
+  vtkMRMLVolumePropertyNode* SetInputVolume(vtkMRMLLAOParametersNode* node, vtkMRMLScalarVolumeNode* volume,
+                                            const char* preset);
+  /// The preset's main TF into the node's volume property node (when it has one and the preset a TF) and
+  /// its LAO parameters into the node (clip planes and clip mode stay). False (GetLastError) when the preset
+  /// is unknown.
+  bool ApplyPreset(vtkMRMLLAOParametersNode* node, const char* preset);
+
   /// The parameters node LAO is computed for (observed with its volume and volume property nodes).
   void SetActiveParametersNode(vtkMRMLLAOParametersNode* node);
   vtkMRMLLAOParametersNode* GetActiveParametersNode();
 
-  /// Computes ray directions for about \a seconds (at least one while any remain) and writes the light so
-  /// far into the light volume node. Returns 1 when the light of the current state is complete, 0 while
-  /// directions remain, -1 on an error (GetLastError() says it in one line; nothing is written).
+  /// Forwards the scene's changes to the worker, waits up to \a seconds for it to publish light (0: not at
+  /// all) and writes what it published into the light volume node (and the 3D views' nodes). Returns 1
+  /// when the light of the current state is complete and shown, 0 while directions remain, -1 on an error
+  /// (GetLastError() says it in one line; nothing is written). Never computes on the calling thread.
   int Step(double seconds);
   /// Step() until complete (blocking). Returns false on an error.
   bool Compute();
-  /// k of K directions of the current light.
+  /// k of K directions of the light shown; K is the ray set's size before the first light.
   int GetNumberOfDirectionsDone();
   int GetNumberOfDirections();
   /// LAO passes started from zero directions so far (each parameter change that needs one adds one).
@@ -73,17 +98,26 @@ public:
   vtkMRMLVectorVolumeNode* GetLightVolumeNode();
 
   /// Shows LAO in the 3D views through 3D Slicer's own volume rendering (the Volume Rendering module's
-  /// nodes; its logic registers them): a render volume "<volume> LAO render" (HU and the light, two
-  /// independent components, on the input's grid), a GPU ray cast display node, a volume property node
-  /// (component 0: the main TF; component 1: the emission) and a shader property node with the LAO shading.
-  /// Updated at each Step(). Off hides the display node. False (GetLastError) when the nodes cannot be made.
+  /// nodes; its logic registers them): a render volume "<volume> LAO render" (HU and the light RGB, four
+  /// int16 components, on the light's grid; voxels the clip planes remove are masked), a GPU ray cast
+  /// display node, a volume property node and a shader property node with the LAO shading, all made by
+  /// lao::vtk::LAOPresentation. Rebuilt only when new light arrives. Off hides the display node. False
+  /// (GetLastError) when the nodes cannot be made.
   bool SetShowInThreeDViews(bool show);
   bool GetShowInThreeDViews();
   vtkMRMLVectorVolumeNode* GetRenderVolumeNode();
   vtkMRMLVolumeRenderingDisplayNode* GetRenderDisplayNode();
 
+  /// The look of the 3D views: "lao+phong" (the default: LAO with the normalised diffuse term, as
+  /// `lao render`), "lao", "phong" or "none".
+  void SetShading(const char* shading);
+  const char* GetShading();
+
 #ifndef __VTK_WRAP__
   lao::Pipeline& GetPipeline();
+  /// Render settings of the 3D views' LAO shading (shading, exposure, light read, jitter).
+  void SetRenderSettings(const lao::RenderSettings& settings);
+  const lao::RenderSettings& GetRenderSettings() const;
 #endif
 
 protected:
@@ -104,11 +138,20 @@ private:
   void ObserveInputs(); // the active node's volume and volume property (references may change)
   bool SyncPipeline();  // scene -> pipeline; false (LastError set) when an input is unusable
   bool SyncVolume();
-  void WriteLight();      // pipeline light -> light volume node
-  bool UpdateRendering(); // pipeline light -> render volume and its volume rendering nodes
+  void ShowPublished(); // the worker's light -> light volume node (and the 3D views' nodes)
+  void WriteLight(std::shared_ptr<const lao::LightVolume> light);
+  bool UpdateRendering(); // the presentation of the last light -> render volume and its nodes
+  bool EnsureRenderNodes();
   void Fail(const std::string& line);
 
   std::unique_ptr<lao::Pipeline> Pipeline;
+  std::unique_ptr<lao::PipelineWorker> Worker; // after the pipeline: joined before it goes
+  std::unique_ptr<lao::vtk::LAOPresentation> Presentation;
+  std::unique_ptr<lao::RenderSettings> Settings;
+  std::shared_ptr<const lao::LightVolume> ShownLight; // the light volume node's image reads it in place
+  std::uint64_t ShownGeneration = 0;
+  std::uint64_t FailedGeneration = 0; // the state whose worker error was reported
+  lao::DisplayVolume ShownDisplay;
   // Held (registered) by the node observer manager while observed; released by SetActiveParametersNode(0).
   vtkMRMLLAOParametersNode* ParametersNode = nullptr;
   vtkMRMLScalarVolumeNode* ObservedVolume = nullptr;

@@ -32,7 +32,7 @@ const char* const kEngineKey = "engine";
 constexpr double kBudgetMin = 1.0, kBudgetMax = 1 << 20; // MB, as the CLI's --budget
 
 glm::dvec3 rasToLPS(const double v[3]) {
-  return {-v[0], -v[1], v[2]};
+  return lao::vtk::lpsRAS(glm::dvec3(v[0], v[1], v[2]));
 }
 } // namespace
 
@@ -287,14 +287,12 @@ int vtkMRMLLAOParametersNode::GetNumberOfRays() {
 }
 void vtkMRMLLAOParametersNode::SetWeightDirectionRAS(double r, double a, double s) {
   this->EditParameters("SetWeightDirectionRAS", [&](lao::LAOParameters& p) {
-    p.weightDirection = {-r, -a, s};
+    p.weightDirection = lao::vtk::lpsRAS(glm::dvec3(r, a, s));
   });
 }
 void vtkMRMLLAOParametersNode::GetWeightDirectionRAS(double direction[3]) {
-  const glm::dvec3& d = this->Parameters.weightDirection;
-  direction[0] = -d.x;
-  direction[1] = -d.y;
-  direction[2] = d.z;
+  const glm::dvec3 d = lao::vtk::lpsRAS(this->Parameters.weightDirection);
+  for (int a = 0; a < 3; ++a) direction[a] = d[a];
 }
 void vtkMRMLLAOParametersNode::SetClipMode(const char* mode) {
   this->EditParameters("SetClipMode",
@@ -360,10 +358,13 @@ vtkMRMLNode* vtkMRMLLAOParametersNode::GetVolumePropertyNode() {
 }
 
 //----------------------------------------------------------------------------
+// Each: one Modified (the reference change and the clip planes it brings, which would fire one each).
 void vtkMRMLLAOParametersNode::AddAndObserveClipPlaneNodeID(const char* planeNodeID) {
+  MRMLNodeModifyBlocker blocker(this);
   this->AddAndObserveNodeReferenceID(ClipPlaneReferenceRole, planeNodeID);
 }
 void vtkMRMLLAOParametersNode::RemoveClipPlaneNodeID(const char* planeNodeID) {
+  MRMLNodeModifyBlocker blocker(this);
   for (int i = this->GetNumberOfClipPlaneNodes() - 1; i >= 0; --i) {
     const char* id = this->GetNthNodeReferenceID(ClipPlaneReferenceRole, i);
     if (id && planeNodeID && std::string(id) == planeNodeID)
@@ -371,6 +372,7 @@ void vtkMRMLLAOParametersNode::RemoveClipPlaneNodeID(const char* planeNodeID) {
   }
 }
 void vtkMRMLLAOParametersNode::RemoveAllClipPlaneNodeIDs() {
+  MRMLNodeModifyBlocker blocker(this);
   this->RemoveNodeReferenceIDs(ClipPlaneReferenceRole);
 }
 int vtkMRMLLAOParametersNode::GetNumberOfClipPlaneNodes() {

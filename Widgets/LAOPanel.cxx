@@ -15,7 +15,8 @@
 
 namespace lao::widgets {
 
-LAOPanel::LAOPanel(ParametersModel* model, QWidget* parent) : QWidget(parent), model_(model) {
+LAOPanel::LAOPanel(ParametersModel* model, QWidget* parent, SectionMaker sections)
+    : QWidget(parent), model_(model), sections_(std::move(sections)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   layout->setSpacing(6);
@@ -37,22 +38,34 @@ LAOPanel::LAOPanel(ParametersModel* model, QWidget* parent) : QWidget(parent), m
 
 LAOPanel::~LAOPanel() = default;
 
+QWidget* LAOPanel::section(const QString& title, QWidget* body, bool expanded) const {
+  if (sections_) return sections_(title, body, expanded);
+  auto* group = new QGroupBox(title);
+  auto* layout = new QVBoxLayout(group);
+  layout->setContentsMargins(6, 6, 6, 6);
+  layout->addWidget(body);
+  return group;
+}
+
+namespace {
+QVBoxLayout* bodyLayout(QWidget* body) {
+  auto* layout = new QVBoxLayout(body);
+  layout->setContentsMargins(0, 0, 0, 0);
+  return layout;
+}
+} // namespace
+
 QWidget* LAOPanel::buildTransferFunctions() {
   auto* box = new QWidget;
   auto* layout = new QVBoxLayout(box);
   layout->setContentsMargins(0, 0, 0, 0);
 
-  auto* mainGroup = new QGroupBox(tr("Transfer function (colour, opacity)"));
-  auto* mainLayout = new QVBoxLayout(mainGroup);
-  mainLayout->setContentsMargins(6, 6, 6, 6);
   main_ = new TransferFunctionEditor(TransferFunctionEditor::Mode::ColorOpacity);
   main_->setObjectName("mainEditor");
-  mainLayout->addWidget(main_);
-  layout->addWidget(mainGroup);
+  layout->addWidget(section(tr("Transfer function (colour, opacity)"), main_, true));
 
-  auto* emissionGroup = new QGroupBox(tr("Emission (colour, strength)"));
-  auto* emissionLayout = new QVBoxLayout(emissionGroup);
-  emissionLayout->setContentsMargins(6, 6, 6, 6);
+  auto* emissionBody = new QWidget;
+  QVBoxLayout* emissionLayout = bodyLayout(emissionBody);
   auto* emissionRow = new QHBoxLayout;
   emissionOn_ = new QCheckBox(tr("Enabled"));
   emissionOn_->setObjectName("emissionEnabled");
@@ -72,11 +85,10 @@ QWidget* LAOPanel::buildTransferFunctions() {
   emission_ = new TransferFunctionEditor(TransferFunctionEditor::Mode::ColorStrength);
   emission_->setObjectName("emissionEditor");
   emissionLayout->addWidget(emission_);
-  layout->addWidget(emissionGroup);
+  layout->addWidget(section(tr("Emission (colour, strength)"), emissionBody, false));
 
-  auto* absorptionGroup = new QGroupBox(tr("Absorption (opacity inside the LAO pass only)"));
-  auto* absorptionLayout = new QVBoxLayout(absorptionGroup);
-  absorptionLayout->setContentsMargins(6, 6, 6, 6);
+  auto* absorptionBody = new QWidget;
+  QVBoxLayout* absorptionLayout = bodyLayout(absorptionBody);
   auto* absorptionRow = new QHBoxLayout;
   absorptionOn_ = new QCheckBox(tr("Enabled"));
   absorptionOn_->setObjectName("absorptionEnabled");
@@ -91,7 +103,7 @@ QWidget* LAOPanel::buildTransferFunctions() {
   absorption_ = new TransferFunctionEditor(TransferFunctionEditor::Mode::Opacity);
   absorption_->setObjectName("absorptionEditor");
   absorptionLayout->addWidget(absorption_);
-  layout->addWidget(absorptionGroup);
+  layout->addWidget(section(tr("Absorption (opacity inside the LAO pass only)"), absorptionBody, false));
   return box;
 }
 

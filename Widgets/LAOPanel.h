@@ -10,9 +10,14 @@
 // Every user edit goes to the model's edit*() (validated, one signal per change); a refused edit puts the
 // control back to the model's value and shows the reason under the panel. After the owner changes the model
 // with its set*() calls, refresh() shows the new values (emitting nothing).
+//
+// Sections (main TF, emission, absorption, LAO, multiresolution, engine) are made by a SectionMaker: titled
+// group boxes by default (the viewer); the 3D Slicer module folds them in ctkCollapsibleButtons, as
+// Slicer's modules do.
 #include <QString>
 #include <QWidget>
 
+#include <functional>
 #include <vector>
 
 class QCheckBox;
@@ -30,7 +35,9 @@ class TransferFunctionEditor;
 class LAOPanel : public QWidget {
   Q_OBJECT
 public:
-  explicit LAOPanel(ParametersModel* model, QWidget* parent = nullptr);
+  // Returns the section widget holding `body` under `title`, open or folded at first.
+  using SectionMaker = std::function<QWidget*(const QString& title, QWidget* body, bool expanded)>;
+  explicit LAOPanel(ParametersModel* model, QWidget* parent = nullptr, SectionMaker sections = {});
   ~LAOPanel() override;
   ParametersModel* model() const { return model_; }
 
@@ -74,8 +81,10 @@ private:
   void refreshLAOControls();
   void refreshLODAndEngine();
   void showStatus(bool accepted);
+  QWidget* section(const QString& title, QWidget* body, bool expanded) const;
 
   ParametersModel* model_;
+  SectionMaker sections_;
   bool refreshing_ = false;
   TransferFunctionEditor* main_ = nullptr;
   TransferFunctionEditor* emission_ = nullptr;

@@ -8,7 +8,6 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
-#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QSpinBox>
@@ -75,16 +74,16 @@ QComboBox* combo(const char* name) {
   return box;
 }
 
-QFormLayout* form(QGroupBox* group) {
-  auto* f = new QFormLayout(group);
-  f->setContentsMargins(6, 6, 6, 6);
+QFormLayout* form(QWidget* body) {
+  auto* f = new QFormLayout(body);
+  f->setContentsMargins(0, 0, 0, 0);
   f->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
   return f;
 }
 } // namespace
 
 QWidget* LAOPanel::buildLAOControls() {
-  auto* group = new QGroupBox(tr("Local ambient occlusion"));
+  auto* group = new QWidget;
   QFormLayout* f = form(group);
   radius_ = doubleBox("radius", 0.1, 1000.0, 1, 1.0, tr(" mm"),
                       tr("LAO sphere radius R: how far occluding tissue is seen (Eq. 3)"));
@@ -127,7 +126,7 @@ QWidget* LAOPanel::buildLAOControls() {
   clipMode_->setToolTip(tr("cropped: removed tissue does not occlude, cut faces are lit from the open side; "
                            "context: cut faces keep the occlusion of the removed tissue"));
   f->addRow(tr("Clipping"), clipMode_);
-  return group;
+  return section(tr("Local ambient occlusion"), group, true);
 }
 
 QWidget* LAOPanel::buildLODAndEngine() {
@@ -135,7 +134,7 @@ QWidget* LAOPanel::buildLODAndEngine() {
   auto* layout = new QVBoxLayout(box);
   layout->setContentsMargins(0, 0, 0, 0);
 
-  auto* lodGroup = new QGroupBox(tr("Multiresolution"));
+  auto* lodGroup = new QWidget;
   QFormLayout* f = form(lodGroup);
   lodMode_ = combo("lodMode");
   lodMode_->addItem(tr("full resolution"));
@@ -152,9 +151,9 @@ QWidget* LAOPanel::buildLODAndEngine() {
   f->addRow(tr("Budget"), budget_);
   lodInfo_ = infoLabel("lodInfo");
   f->addRow(lodInfo_);
-  layout->addWidget(lodGroup);
+  layout->addWidget(section(tr("Multiresolution"), lodGroup, false));
 
-  auto* engineGroup = new QGroupBox(tr("Engine"));
+  auto* engineGroup = new QWidget;
   QFormLayout* g = form(engineGroup);
   engine_ = combo("engine");
   engine_->addItem(tr("auto"));
@@ -164,7 +163,7 @@ QWidget* LAOPanel::buildLODAndEngine() {
   g->addRow(tr("Compute on"), engine_);
   engineInfo_ = infoLabel("engineInfo");
   g->addRow(engineInfo_);
-  layout->addWidget(engineGroup);
+  layout->addWidget(section(tr("Engine"), engineGroup, false));
   return box;
 }
 

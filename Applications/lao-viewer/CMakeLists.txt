@@ -7,7 +7,7 @@ if(NOT Qt5_FOUND OR NOT VTK_FOUND OR NOT TARGET LAOVTKRendering OR NOT TARGET LA
 endif()
 set(CMAKE_AUTOMOC ON)
 # The window as a library too: the viewer tests drive its public slots.
-add_library(LAOViewer STATIC ViewerWindow.cxx LAOWorker.cxx)
+add_library(LAOViewer STATIC ViewerWindow.cxx)
 target_include_directories(LAOViewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(LAOViewer PUBLIC LAOWidgets LAOVTKRendering LAOPipeline LAOIO Qt5::Widgets VTK::GUISupportQt
   VTK::InteractionStyle VTK::InteractionWidgets)

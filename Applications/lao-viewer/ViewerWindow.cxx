@@ -5,6 +5,7 @@
 #include "Error.h"
 #include "LAOPanel.h"
 #include "ParametersModel.h"
+#include "VTKAdapters.h"
 #include "VolumeIO.h"
 
 #include <QAction>
@@ -45,13 +46,9 @@
 namespace lao::viewer {
 
 namespace {
-glm::dvec3 toRAS(const glm::dvec3& v) {
-  return {-v.x, -v.y, v.z};
-} // and back: the same flip
-
 RenderSettings viewSettings() {
-  RenderSettings rs; // exposure 2, emission on, half-voxel steps: as `lao render`
-  rs.shading = Shading::LAO;
+  RenderSettings rs; // exposure 2, emission on, half-voxel steps, LAO with the diffuse term: as `lao render`
+  rs.shading = Shading::LAOPhong;
   return rs;
 }
 } // namespace
@@ -60,17 +57,36 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
   preset_ = findPreset("ct-bone");
   buildUi();
   buildMenus();
-  worker_ = std::make_unique<LAOWorker>(pipeline_, 0.5);
-  connect(worker_.get(), &LAOWorker::lightReady, this, &ViewerWindow::onLight, Qt::QueuedConnection);
-  connect(worker_.get(), &LAOWorker::progress, this, &ViewerWindow::onProgress, Qt::QueuedConnection);
-  connect(worker_.get(), &LAOWorker::failed, this, &ViewerWindow::onFailed, Qt::QueuedConnection);
-  connect(
-      worker_.get(), &LAOWorker::info, this,
-      [this](const QString& engine, const QString& lod) {
-        panel_->setEngineInfo(engine);
-        panel_->setLODInfo(lod);
-      },
-      Qt::QueuedConnection);
+  // LAO on a worker thread (lao::PipelineWorker); its callbacks come back to this thread queued, and the
+  // light arrives packed for the view (DisplayVolume.h), so this thread only swaps buffers.
+  worker_ = std::make_unique<PipelineWorker>(pipeline_, 0.5);
+  worker_->setDisplay(DisplayOptions{});
+  PipelineWorker::Callbacks events;
+  events.published = [this] {
+    QMetaObject::invokeMethod(
+        this, [this] { onLight(); }, Qt::QueuedConnection);
+  };
+  events.progress = [this](int done, int total) {
+    QMetaObject::invokeMethod(
+        this, [this, done, total] { onProgress(done, total); }, Qt::QueuedConnection);
+  };
+  events.failed = [this](const std::string& line) {
+    const QString text = QString::fromStdString(line);
+    QMetaObject::invokeMethod(
+        this, [this, text] { onFailed(text); }, Qt::QueuedConnection);
+  };
+  events.stepped = [this, w = worker_.get()] { // not worker_: reset() nulls it before the thread joins
+    const PipelineWorkerStatus s = w->status();
+    const QString engine = QString::fromStdString(s.engine), lod = QString::fromStdString(s.lod);
+    QMetaObject::invokeMethod(
+        this,
+        [this, engine, lod] {
+          panel_->setEngineInfo(engine);
+          panel_->setLODInfo(lod);
+        },
+        Qt::QueuedConnection);
+  };
+  worker_->setCallbacks(std::move(events));
   LODOptions lod; // auto LOD: a TF change reaches the first LAO frame fastest (BENCHMARKS.md)
   lod.mode = LODMode::Auto;
   lod.settings.budgetBytes = 256u << 20;
@@ -208,7 +224,7 @@ void ViewerWindow::observeInteraction(vtkObject* o) {
 void ViewerWindow::setInteracting(bool on) {
   interacting_ = on;
   laoVolume_.setInteractive(on);
-  if (!on && held_.snapshot.light) showLight(std::exchange(held_, ReadyLight{}));
+  if (!on && held_.snapshot.light) showLight(std::exchange(held_, PublishedLight{}));
 }
 
 void ViewerWindow::buildMenus() {
@@ -309,7 +325,7 @@ bool ViewerWindow::openPath(const QString& path) {
     const bool first = !ct_;
     ct_ = ct;
     pipeline_.setVolume(ct_);
-    laoVolume_.setVolume(*ct_);
+    laoVolume_.setVolume(ct_);
     if (first) renderer_->AddVolume(laoVolume_.volume()); // not before: the mapper wants scalars
     for (auto& c : clip_) {
       double b[6];
@@ -373,7 +389,7 @@ void ViewerWindow::pushToPipeline() {
 }
 
 void ViewerWindow::onLight() {
-  ReadyLight r = worker_->takeLight();
+  PublishedLight r = worker_->take();
   if (!r.snapshot.light) return; // taken with an earlier signal
   // During a drag the light waits for the release: a refresh re-uploads the volume texture, a freeze the
   // drag would feel; the newest one is kept.
@@ -383,12 +399,12 @@ void ViewerWindow::onLight() {
     showLight(std::move(r));
 }
 
-void ViewerWindow::showLight(ReadyLight r) {
+void ViewerWindow::showLight(PublishedLight r) {
   const LightSnapshot& s = r.snapshot;
   // Light of an older state, or older than the one shown, is dropped.
   if (!s.light || s.generation != pipeline_.generation()) return;
   if (shown_.light && shown_.generation == s.generation && shown_.done >= s.done) return;
-  laoVolume_.setLight(r.texture);
+  laoVolume_.setLight(r.display);
   shown_ = s;
   ++lightUpdates_;
   render();
@@ -427,7 +443,7 @@ void ViewerWindow::resetCamera() {
   for (int c = 0; c < 8; ++c) {
     const glm::dvec3 ijk((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
     const glm::dvec3 lps = ct_->geometry.indexToPhysical(ijk);
-    const double ras[3] = {-lps.x, -lps.y, lps.z};
+    const glm::dvec3 ras = lao::vtk::lpsRAS(lps);
     for (int a = 0; a < 3; ++a) {
       bounds[2 * a] = std::min(bounds[2 * a], ras[a]);
       bounds[2 * a + 1] = std::max(bounds[2 * a + 1], ras[a]);
@@ -505,7 +521,7 @@ void ViewerWindow::setClipMode(ClipMode mode) {
 
 void ViewerWindow::moveClipPlane(int index, const glm::dvec3& origin, const glm::dvec3& normal, bool commit) {
   if (index < 0 || index >= kClipPlanes) return;
-  const glm::dvec3 o = toRAS(origin), n = toRAS(normal);
+  const glm::dvec3 o = lao::vtk::lpsRAS(origin), n = lao::vtk::lpsRAS(normal);
   auto* rep = clip_[index]->GetImplicitPlaneRepresentation();
   rep->SetOrigin(o.x, o.y, o.z);
   rep->SetNormal(n.x, n.y, n.z);
@@ -521,7 +537,8 @@ void ViewerWindow::updateClipPlanesFromWidgets(bool commit) {
     double o[3], n[3];
     clip_[i]->GetImplicitPlaneRepresentation()->GetOrigin(o);
     clip_[i]->GetImplicitPlaneRepresentation()->GetNormal(n);
-    planes.push_back({toRAS({o[0], o[1], o[2]}), toRAS({n[0], n[1], n[2]})}); // RAS -> LPS
+    planes.push_back(
+        {lao::vtk::lpsRAS({o[0], o[1], o[2]}), lao::vtk::lpsRAS({n[0], n[1], n[2]})}); // RAS -> LPS
   }
   laoVolume_.setClipPlanes(planes); // the cut follows the drag at once
   if (!commit) return;

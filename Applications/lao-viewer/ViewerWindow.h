@@ -4,8 +4,8 @@
 // Public slots are the application's actions, so tests drive it as a user would.
 #include "Camera.h"
 #include "LAOVolumeRendering.h"
-#include "LAOWorker.h"
 #include "Pipeline.h"
+#include "PipelineWorker.h"
 #include "Presets.h"
 
 #include <QMainWindow>
@@ -83,11 +83,11 @@ private:
   void connectPanel();
   void updateClipPlanesFromWidgets(bool commit);
   void render();
-  void showLight(ReadyLight r);
+  void showLight(PublishedLight r);
   void observeInteraction(vtkObject* o); // Start/EndInteractionEvent -> setInteracting
 
   Pipeline pipeline_;
-  std::unique_ptr<LAOWorker> worker_;
+  std::unique_ptr<PipelineWorker> worker_;
   std::shared_ptr<const Volume> ct_;
   Preset preset_;
   lao::vtk::LAOVolume laoVolume_;
@@ -103,7 +103,7 @@ private:
   QLabel* status_ = nullptr;
   std::function<void(const QString&)> errorHandler_;
   LightSnapshot shown_;
-  ReadyLight held_; // arrived during a drag
+  PublishedLight held_; // arrived during a drag
   bool interacting_ = false;
   int lightUpdates_ = 0;
 };

@@ -67,10 +67,11 @@ private:
   int last_ = -1;
 };
 
-// `lao render --renderer vtk` (VTKRender.cxx, or a refusal when the build has no VTK renderer).
+// `lao render --renderer vtk` (VTKRender.cxx, or a refusal when the build has no VTK renderer); vtkShade:
+// `--renderer vtk-shade`, VTK's own gradient shading without LAO.
 void requireVTKRenderer(); // throws lao::EnvironmentError without an X server
 RGBImage renderWithVTK(const Volume& ct, const Preset& preset, const LightVolume* light, const Camera& camera,
-                       const RenderSettings& rs);
+                       const RenderSettings& rs, bool vtkShade);
 
 inline double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -46,7 +46,7 @@ struct RenderArgs {
   std::string output, view = "anterior", projection = "orthographic", size, light, background;
   std::string fit = "tissue";
   double zoom = 1.0;
-  std::string shading; // empty: lao+phong on the own renderer, lao on VTK's (kDefaultShading)
+  std::string shading; // empty: lao+phong (kDefaultShading)
   std::string renderer = "own";
   RenderSettings rs;
   bool noEmission = false, noJitter = false;
@@ -63,10 +63,9 @@ struct CompareArgs {
   std::vector<std::string> images;
 };
 
-// The own renderer draws LAO with a diffuse term by default (Eq. 2 with k_d: surfaces read as shapes, the
-// LAO darkens what is occluded; docs/images/look-lao-phong-vtk.png); VTK's replacement shading draws LAO
-// alone.
-constexpr Shading kDefaultShading = Shading::LAOPhong, kDefaultVTKShading = Shading::LAO;
+// Both renderers draw LAO with a diffuse term by default (Eq. 2 with k_d: surfaces read as shapes, the
+// LAO darkens what is occluded; docs/images/look-lao-phong-vtk.png).
+constexpr Shading kDefaultShading = Shading::LAOPhong;
 
 // Slices of the light written at a time by lao compute: a block row of the packed volume (16 slices).
 constexpr int kSlabSlices = 16;
@@ -253,9 +252,11 @@ void runRender(const RenderArgs& a) {
   if (a.output.empty()) throw Error("render needs -o FILE for the PNG image");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
   RenderSettings rs = a.rs; // --step, --exposure
-  const bool vtkRenderer = a.renderer == "vtk";
-  rs.shading =
-      a.shading.empty() ? (vtkRenderer ? kDefaultVTKShading : kDefaultShading) : parseShading(a.shading);
+  // vtk-shade: VTK's own gradient shading of the CT without LAO (3D Slicer's default look, the peer).
+  const bool vtkShade = a.renderer == "vtk-shade", vtkRenderer = a.renderer == "vtk" || vtkShade;
+  rs.shading = vtkShade ? Shading::Phong : a.shading.empty() ? kDefaultShading : parseShading(a.shading);
+  if (vtkShade && !a.shading.empty() && rs.shading != parseShading(a.shading))
+    throw Error(cat("--shading '", a.shading, "': --renderer vtk-shade draws VTK's own phong shading only"));
   if (!a.size.empty()) {
     const glm::ivec2 size = parseSize(a.size);
     rs.width = size.x;
@@ -266,9 +267,6 @@ void runRender(const RenderArgs& a) {
   rs.quadraticLight = a.lightRead == "quadratic";
   rs.jitter = !a.noJitter;
   const ViewPreset view = parseViewPreset(a.view);
-  if (vtkRenderer && rs.shading == Shading::LAOPhong)
-    throw Error(cat("--shading '", a.shading,
-                    "': --renderer vtk draws lao, none or phong (VTK's own gradient shading)"));
   if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
   LightVolume light;
   // One copy of the CT for the whole run: the pipeline shares it (1.2 GB for 1024 x 1024 x 600).
@@ -278,7 +276,7 @@ void runRender(const RenderArgs& a) {
   s.memoryLimit = a.input.maxMemoryBytes();
   rs.threads = s.threads;
   rs.validate();
-  const bool needLight = rs.shading == Shading::LAO || rs.shading == Shading::LAOPhong;
+  const bool needLight = !vtkShade && (rs.shading == Shading::LAO || rs.shading == Shading::LAOPhong);
   // The view frames the tissue the TF shows (the scanned box when it shows nothing, or with --fit volume).
   glm::ivec3 lo(0), hi = ct->geometry.dims - 1;
   if (a.fit == "tissue") visibleIndexBox(*ct, s.preset.volumeProperty, &lo, &hi);
@@ -296,7 +294,7 @@ void runRender(const RenderArgs& a) {
                       light.geometry.dims.y, "x", light.geometry.dims.z,
                       "): compute it from the same input with the same --slice-subdivision"));
     if (vtkRenderer)
-      img = renderWithVTK(*ct, s.preset, needLight ? &light : nullptr, cam, rs);
+      img = renderWithVTK(*ct, s.preset, needLight ? &light : nullptr, cam, rs, vtkShade);
     else
       img = renderVolume(*ct, s.preset.volumeProperty, s.preset.lao, needLight ? &light : nullptr, cam, rs,
                          &stats);
@@ -307,7 +305,7 @@ void runRender(const RenderArgs& a) {
     if (needLight) computeLAO(p, s);
     if (vtkRenderer) {
       const LightSnapshot light = needLight ? p.light() : LightSnapshot{};
-      img = renderWithVTK(*ct, s.preset, light.light.get(), cam, rs);
+      img = renderWithVTK(*ct, s.preset, light.light.get(), cam, rs, vtkShade);
     } else {
       img = p.render(cam, rs, &stats);
     }
@@ -448,8 +446,8 @@ void addRender(CLI::App& app) {
       ->group("render");
   const auto shadings = names({Shading::None, Shading::LAO, Shading::Phong, Shading::LAOPhong});
   c->add_option("--shading", a->shading,
-                cat("shading: ", orList(shadings), " (default ", toString(kDefaultShading), "; ",
-                    toString(kDefaultVTKShading), " with --renderer vtk)"))
+                cat("shading: ", orList(shadings), " (default ", toString(kDefaultShading),
+                    "), the same on every renderer"))
       ->type_name("MODE")
       ->check(oneOf(shadings))
       ->group("render");
@@ -494,10 +492,9 @@ void addRender(CLI::App& app) {
        "--renderer", a->renderer,
        "own (default): the project's ray caster, on the engine --backend picks; vtk: VTK's GPU ray caster "
        "(the mapper of 3D Slicer's 3D view) with LAO shading, offscreen: needs an X server (exit 2 without "
-       "one) and draws --shading lao, none, or phong as VTK's own gradient shading of the CT (3D Slicer's "
-       "default look)")
-      ->type_name("own|vtk")
-      ->check(oneOf({"own", "vtk"}))
+       "one); vtk-shade: VTK's own gradient shading of the CT without LAO (3D Slicer's default look)")
+      ->type_name("own|vtk|vtk-shade")
+      ->check(oneOf({"own", "vtk", "vtk-shade"}))
       ->group("render");
   setRun(*c, [a] { runRender(*a); });
 }

@@ -15,8 +15,8 @@ void requireVTKRenderer() {
 }
 
 RGBImage renderWithVTK(const Volume& ct, const Preset& preset, const LightVolume* light, const Camera& camera,
-                       const RenderSettings& rs) {
-  if (rs.shading == Shading::Phong) { // VTK's own gradient shading of the CT: what 3D Slicer shows by default
+                       const RenderSettings& rs, bool vtkShade) {
+  if (vtkShade) { // VTK's own gradient shading of the CT: what 3D Slicer shows by default
     const Geometry& g = ct.geometry;
     vtkSmartPointer<vtkVolume> volume =
         lao::vtk::vtkShadedVolume(ct, preset.volumeProperty, preset.lao,

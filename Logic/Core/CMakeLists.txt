@@ -8,6 +8,7 @@ add_library(LAOCore STATIC
   BlockPyramid.cxx
   Camera.cxx
   Classification.cxx
+  DisplayVolume.cxx
   ImageMetrics.cxx
   LAOError.cxx
   LAOParameters.cxx

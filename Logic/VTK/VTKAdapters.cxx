@@ -25,8 +25,6 @@ namespace vtk {
 
 namespace {
 
-// LPS <-> RAS; its own inverse.
-const glm::dmat3 kFlip(glm::dvec3(-1.0, 0.0, 0.0), glm::dvec3(0.0, -1.0, 0.0), glm::dvec3(0.0, 0.0, 1.0));
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kSamplesPerInterval = 32;
 
@@ -59,8 +57,8 @@ Geometry geometryFromMatrix(const glm::ivec3& dims, vtkMatrix4x4* m, const char*
         throw Error(cat(what, ": axes ", "ijk"[a], " and ", "ijk"[b], " are not orthogonal (cosine ", cosine,
                         "): sheared matrices are not supported"));
     }
-  g.direction = kFlip * rasDirection;
-  g.origin = kFlip * glm::dvec3(m->GetElement(0, 3), m->GetElement(1, 3), m->GetElement(2, 3));
+  g.direction = lpsRAS(rasDirection);
+  g.origin = lpsRAS(glm::dvec3(m->GetElement(0, 3), m->GetElement(1, 3), m->GetElement(2, 3)));
   g.validate(what);
   return g;
 }
@@ -68,9 +66,9 @@ Geometry geometryFromMatrix(const glm::ivec3& dims, vtkMatrix4x4* m, const char*
 void setImageGeometry(vtkImageData* image, const Geometry& g) {
   image->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
   image->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
-  const glm::dvec3 o = kFlip * g.origin;
+  const glm::dvec3 o = lpsRAS(g.origin);
   image->SetOrigin(o.x, o.y, o.z);
-  const glm::dmat3 d = kFlip * g.direction;
+  const glm::dmat3 d = lpsRAS(g.direction);
   double rowMajor[9];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) rowMajor[3 * r + c] = d[c][r];
@@ -143,10 +141,10 @@ template <typename P> std::vector<double> nudgedX(const std::vector<P>& points) 
 } // namespace
 
 vtkSmartPointer<vtkMatrix4x4> ijkToRAS(const Geometry& g) {
-  const glm::dmat3 a = kFlip * g.direction *
-                       glm::dmat3(glm::dvec3(g.spacing.x, 0.0, 0.0), glm::dvec3(0.0, g.spacing.y, 0.0),
-                                  glm::dvec3(0.0, 0.0, g.spacing.z));
-  const glm::dvec3 t = kFlip * g.origin;
+  const glm::dmat3 a =
+      lpsRAS(g.direction) * glm::dmat3(glm::dvec3(g.spacing.x, 0.0, 0.0), glm::dvec3(0.0, g.spacing.y, 0.0),
+                                       glm::dvec3(0.0, 0.0, g.spacing.z));
+  const glm::dvec3 t = lpsRAS(g.origin);
   auto m = vtkSmartPointer<vtkMatrix4x4>::New(); // identity
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) m->SetElement(r, c, a[c][r]);

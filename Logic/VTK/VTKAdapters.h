@@ -22,6 +22,16 @@ namespace lao {
 // VTK has a global namespace vtk (vtkMeta.h): after `using namespace lao`, write lao::vtk:: in full.
 namespace vtk {
 
+// LPS <-> RAS for a point or direction: RAS = diag(-1,-1,1) LPS, its own inverse. Every conversion between
+// the engine's LPS and VTK's or 3D Slicer's RAS goes through it.
+inline glm::dvec3 lpsRAS(const glm::dvec3& v) {
+  return {-v.x, -v.y, v.z};
+}
+// The same for a matrix whose columns are directions (the axes of a Geometry).
+inline glm::dmat3 lpsRAS(const glm::dmat3& m) {
+  return {lpsRAS(m[0]), lpsRAS(m[1]), lpsRAS(m[2])};
+}
+
 // 4x4 homogeneous IJK -> RAS: columns = RAS axis * spacing, translation = RAS origin.
 vtkSmartPointer<vtkMatrix4x4> ijkToRAS(const Geometry& g);
 // The reverse. Throws lao::Error when the bottom row is not (0,0,0,1), an axis has zero length (spacing 0),

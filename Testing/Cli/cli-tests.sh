@@ -91,19 +91,23 @@ check bad-light-lod 1 "--light-lod 2: expected a value in" -- "$lao" compute "$t
   --light-lod 2
 check light-lod-needs-auto 1 "--light-lod needs --lod auto" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --light-lod 0.5
 check render-vtk-no-x 2 "needs an X server" -- env -u DISPLAY "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer vtk
-check bad-renderer 1 "--renderer 'ospray': expected own or vtk" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer ospray
+check bad-renderer 1 "--renderer 'ospray': expected own, vtk or vtk-shade" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer ospray
 if command -v xvfb-run >/dev/null; then # the same image through VTK's GPU ray caster (CI installs Xvfb)
-  check render-own-64 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/own.png" --size 64x64 --backend cpu \
-    --rays octahedron-vertices:0 --radius 6 --shading lao
-  check render-vtk 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
-    -o "$tmp/vtk.png" --size 64x64 --backend cpu --rays octahedron-vertices:0 --radius 6 --renderer vtk
-  check vtk-matches-own 0 "PSNR (3[0-9]|[4-9][0-9])" -- "$lao" compare "$tmp/own.png" "$tmp/vtk.png"
+  # Every shading mode through VTK's GPU ray caster against the own renderer, same camera (jitter off on
+  # both: they start their rays at different places, so their jitter patterns differ).
+  for mode in lao lao+phong phong none; do
+    check "render-own-$mode" 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/own-$mode.png" --size 64x64 \
+      --backend cpu --rays octahedron-vertices:0 --radius 6 --shading "$mode" --no-jitter
+    check "render-vtk-$mode" 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
+      -o "$tmp/vtk-$mode.png" --size 64x64 --backend cpu --rays octahedron-vertices:0 --radius 6 --renderer vtk \
+      --shading "$mode" --no-jitter
+    check "vtk-matches-own-$mode" 0 "PSNR (3[0-9]|[4-9][0-9])" -- "$lao" compare "$tmp/own-$mode.png" "$tmp/vtk-$mode.png"
+  done
   # VTK's own gradient shading (3D Slicer's default look) against the own Blinn-Phong: close, not equal
   # (VTK's light model and gradients differ).
-  check render-own-phong 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/own-ph.png" --size 64x64 --shading phong
-  check render-vtk-phong 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
-    -o "$tmp/vtk-ph.png" --size 64x64 --renderer vtk --shading phong
-  check vtk-phong-near-own 0 "PSNR (2[0-9]|[3-9][0-9])" -- "$lao" compare "$tmp/own-ph.png" "$tmp/vtk-ph.png"
+  check render-vtk-shade 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
+    -o "$tmp/vtk-shade.png" --size 64x64 --renderer vtk-shade
+  check vtk-shade-near-own 0 "PSNR (2[0-9]|[3-9][0-9])" -- "$lao" compare "$tmp/own-phong.png" "$tmp/vtk-shade.png"
 else
   echo "skip render-vtk: xvfb-run is not installed (scripts/bootstrap installs it)"
 fi
@@ -145,8 +149,8 @@ check1 bad-view 1 "^lao: error: --view 'top': expected anterior, posterior" -- "
 check1 given-twice 1 "^lao: error: option --radius given 2 times: expected once$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" \
   --radius 3 --radius 4
 check1 missing-value 1 "^lao: error: option --radius needs a value MM$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --radius
-check1 vtk-shading 1 "--shading 'lao\+phong': --renderer vtk draws lao, none or phong" -- "$lao" render "$tmp/ph.nrrd" \
-  -o "$tmp/x.png" --renderer vtk --shading lao+phong
+check1 vtk-shade-shading 1 "--shading 'lao': --renderer vtk-shade draws VTK's own phong shading only" -- "$lao" \
+  render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer vtk-shade --shading lao
 check1 phantom-bad-size 1 "--size '64x64': expected N or WxHxD, each in \\[16, 2048\\] voxels" -- "$lao" phantom -o "$tmp/x.nrrd" --size 64x64
 check phantom-slab 0 "wrote" -- "$lao" phantom -o "$tmp/slab.nrrd" --size 40x32x20
 check phantom-slab-dims 0 "dimensions: 40 x 32 x 20 voxels" -- "$lao" info "$tmp/slab.nrrd"

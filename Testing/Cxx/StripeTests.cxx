@@ -225,3 +225,24 @@ TEST(Stripes, RendersAndLAOPassesAreDeterministic) {
   rs.jitter = false;
   EXPECT_NE(renderVolume(ct, vp, p, &a.result(), cam, rs).rgb, first.rgb);
 }
+
+// The image metric the VTK and 3D Slicer views are held to (periodicComponent): a stripe of known amplitude
+// reads as that amplitude over the mean, along the stripe's direction only; a flat image reads 0.
+TEST(Stripes, PeriodicComponentMeasuresAKnownStripe) {
+  RGBImage img(64, 48);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const auto v = static_cast<std::uint8_t>(std::lround(100.0 + 20.0 * std::cos(2.0 * M_PI * 8 * x / 64)));
+      std::uint8_t* p = img.pixel(x, y);
+      p[0] = p[1] = p[2] = v;
+    }
+  EXPECT_NEAR(periodicComponent(img, 0, 0, 64, 48, false), 0.2, 0.01); // rows see 8 cycles of +-20 on 100
+  EXPECT_NEAR(periodicComponent(img, 0, 0, 64, 48, true), 0.0, 1e-9);  // columns are constant
+  EXPECT_NEAR(periodicComponent(img, 0, 0, 64, 48, false, 9), 0.0, 0.01) << "8 cycles are below minCycles 9";
+  RGBImage dark(16, 16); // below minMean: no line counts
+  EXPECT_EQ(periodicComponent(dark, 0, 0, 16, 16, false), 0.0);
+  EXPECT_NEAR(meanHue(img, 0, 0, 64, 48), 0.0, 1e-9); // grey
+  std::uint8_t* p = dark.pixel(0, 0);
+  p[0] = 200, p[1] = 100, p[2] = 0; // orange: 30 degrees
+  EXPECT_NEAR(meanHue(dark, 0, 0, 1, 1), 30.0, 1e-9);
+}

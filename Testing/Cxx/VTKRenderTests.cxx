@@ -41,7 +41,7 @@ Pair renderBoth(const Scene& s, const Camera& cam, const RenderSettings& rs) {
   p.setVolume(s.ct);
   p.setVolumeProperty(s.vp);
   p.setParameters(s.lao);
-  const bool light = rs.shading == Shading::LAO;
+  const bool light = rs.shading == Shading::LAO || rs.shading == Shading::LAOPhong;
   if (light) {
     EXPECT_TRUE(p.computeAll().complete());
   }
@@ -191,7 +191,16 @@ TEST(VTKRender, AbsorptionChangesLAOButNotOpacity) {
   EXPECT_LT(psnr(renderBoth(s, cam, settings(64)).vtk, renderBoth(fog, cam, settings(64)).vtk), 40.0);
 }
 
-TEST(VTKRender, RefusesShadingItDoesNotDraw) {
-  lao::vtk::LAOVolume v;
-  EXPECT_THROW(v.setShading(settings(8, Shading::Phong)), Error);
+// Every shading mode of the own renderer through VTK's ray caster (the gradient of phong and lao+phong by
+// central differences in the replacement), the same camera.
+TEST(VTKRender, MatchesOwnRendererInEveryShadingMode) {
+  REQUIRE_DISPLAY();
+  const Scene s = headPhantom();
+  const Camera cam = Camera::fromView(ViewPreset::Left, s.ct->geometry, Projection::Orthographic);
+  for (Shading mode : {Shading::LAO, Shading::LAOPhong, Shading::Phong, Shading::None}) {
+    const Pair p = renderBoth(s, cam, settings(256, mode));
+    const double db = psnr(p.own, p.vtk);
+    std::printf("head phantom, left, %s: PSNR %.2f dB\n", toString(mode), db);
+    EXPECT_GE(db, 30.0) << toString(mode);
+  }
 }

@@ -31,6 +31,13 @@
 using lao::test::SlicerTest;
 
 namespace {
+// The logic's worker adds directions in steps of about 0.25 s, the reference all at once after the first:
+// the light's float sums are grouped differently (Eq. 9 per step), so the last bits may differ (measured:
+// 1 ulp). A wrong input differs by far more.
+bool sameLight(float a, float b) {
+  return std::abs(a - b) <= 4e-7f * std::max(1.0f, std::abs(b));
+}
+
 // An oblique (rotated about two axes), anisotropic CT: a bone shell with a cavity, in air.
 lao::Volume obliqueCT() {
   lao::Geometry g;
@@ -127,7 +134,7 @@ TEST_F(SlicerTest, LightVolumeNodeEqualsThePipelineOnTheInputGrid) {
   const float* v = static_cast<const float*>(image->GetScalarPointer());
   for (std::size_t i = 0; i < ref->voxels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
-      differ += v[3 * i + c] != ref->voxels[i][c];
+      differ += !sameLight(v[3 * i + c], ref->voxels[i][c]);
       lit += ref->voxels[i][c] < 0.99f;
     }
   EXPECT_EQ(differ, 0u);
@@ -169,7 +176,7 @@ TEST_F(SlicerTest, ThickSlicesAreSubdividedWithinTheInputsExtent) {
   ASSERT_EQ(ref->voxels.size(), static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]);
   const float* v = static_cast<const float*>(out->GetImageData()->GetScalarPointer());
   std::size_t differ = 0;
-  for (std::size_t i = 0; i < ref->voxels.size(); ++i) differ += v[3 * i] != ref->voxels[i].x;
+  for (std::size_t i = 0; i < ref->voxels.size(); ++i) differ += !sameLight(v[3 * i], ref->voxels[i].x);
   EXPECT_EQ(differ, 0u);
   ASSERT_TRUE(s.logic->SetShowInThreeDViews(true)) << s.logic->GetLastError();
   s.logic->GetRenderVolumeNode()->GetImageData()->GetDimensions(dims);

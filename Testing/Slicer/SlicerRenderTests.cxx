@@ -94,7 +94,8 @@ struct SlicerView {
   vtkMRMLViewNode* viewNode = nullptr;
   int size;
 
-  SlicerView(const lao::Volume& ct, const lao::VolumeProperty& tf, const lao::LAOParameters& lao, int size)
+  SlicerView(const lao::Volume& ct, const lao::VolumeProperty& tf, const lao::LAOParameters& lao, int size,
+             int quality = vtkMRMLViewNode::Maximum, const char* multiresolution = "full")
       : view(size, size, {0, 0, 0}), size(size) {
     app->SetMRMLScene(scene);
     volumeRendering->SetMRMLScene(scene);
@@ -105,6 +106,7 @@ struct SlicerView {
     node->SetParameters(lao);
     node->SetAndObserveVolumePropertyNodeID(property->GetID());
     node->SetEngine("cpu");
+    node->SetMultiresolution(multiresolution);
     logic->SetActiveParametersNode(node);
     logic->SetShowInThreeDViews(true);
 
@@ -112,7 +114,7 @@ struct SlicerView {
     // Slicer's "Maximum" quality samples every tenth of the smallest spacing; the own renderer is set to the
     // same (render()). Its default, "Normal", locks the distance to the input spacing: about one sample a
     // voxel, which puts the first sample of a surface on its first opaque voxel and shows that voxel's light.
-    viewNode->SetVolumeRenderingQuality(vtkMRMLViewNode::Maximum);
+    viewNode->SetVolumeRenderingQuality(quality);
     interactor->SetRenderWindow(view.window());
     style->SetInteractor(interactor);
     vtkMRMLThreeDViewDisplayableManagerFactory* factory =
@@ -146,11 +148,7 @@ struct SlicerView {
   lao::RGBImage slicer(const lao::Camera& cam, lao::Shading shading = lao::Shading::LAO) {
     lao::RenderSettings rs = settings();
     rs.shading = shading;
-    auto* shader = logic->GetRenderDisplayNode()->GetShaderPropertyNode();
-    lao::vtk::setLAOUniforms(
-        shader->GetShaderProperty(), rs,
-        lao::vtk::packGreyLight(*logic->GetPipeline().volume(), *logic->GetPipeline().light().light), false);
-    shader->Modified();
+    logic->SetRenderSettings(rs);
     return view.render(cam);
   }
 };
@@ -169,7 +167,7 @@ TEST_F(SlicerTest, VolumeRenderingDisplayableManagerDrawsLAO) {
   lao::LAOParameters lao;
   SlicerView v(ct, slabTF(), lao, 192);
   ASSERT_TRUE(v.compute()) << v.logic->GetLastError() << " (or the displayable manager drew nothing)";
-  ASSERT_EQ(v.logic->GetRenderVolumeNode()->GetImageData()->GetNumberOfScalarComponents(), 2);
+  ASSERT_EQ(v.logic->GetRenderVolumeNode()->GetImageData()->GetNumberOfScalarComponents(), 4); // HU, RGB
 
   const lao::Camera cam =
       lao::Camera::fromView(lao::ViewPreset::Anterior, ct.geometry, lao::Projection::Orthographic);
@@ -213,4 +211,139 @@ TEST_F(SlicerTest, VolumeRenderingDisplayableManagerDrawsTheHeadCTWithLAO) {
     lao::writePng(slicer, std::string("slicer-dm-head-") + lao::toString(view) + ".png");
     lao::writePng(v.own(cam), std::string("own-head-") + lao::toString(view) + ".png");
   }
+}
+
+namespace {
+// A slab face-on to the anterior camera with an emitting rod lying on its face, along S: the face beside
+// the rod sees it through the air and is lit green by it (Eq. 8); the glow itself shows where the rod is.
+lao::Volume glowSlab() {
+  lao::Geometry g;
+  g.dims = {48, 48, 32};
+  g.spacing = {1.0, 1.0, 1.5};
+  lao::Volume v(g);
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i) {
+        const glm::dvec3 p = g.indexToPhysical(glm::dvec3(i, j, k));
+        const bool slab =
+            p.y >= 16.0 && p.y <= 44.0 && p.x >= 2.0 && p.x <= 45.0 && p.z >= 2.0 && p.z <= 44.0;
+        const bool rod = std::hypot(p.x - 23.5, p.y - 16.0) < 3.0 && p.z >= 2.0 && p.z <= 44.0;
+        v.at(i, j, k) = static_cast<std::int16_t>(rod ? 2000 : slab ? 1000 : 0);
+      }
+  return v;
+}
+
+// Half-opaque tissue: rays enter the rod far enough to meet its emitting core (an opacity of 1 would stop
+// them at its first voxel, whose trilinear HU is below the emission's).
+lao::VolumeProperty glowTF() {
+  lao::VolumeProperty vp;
+  vp.color.points = {{0, {0.9, 0.9, 0.9}}, {2000, {0.9, 0.9, 0.9}}};
+  vp.scalarOpacity.points = {{0, 0.0}, {200, 0.0}, {800, 0.5}, {2000, 0.5}};
+  return vp;
+}
+
+lao::LAOParameters glowLAO() {
+  lao::LAOParameters p;
+  p.emission.enabled = true;
+  // Green: grey tissue under grey light has no hue, so the hue beside the rod is the light's own tint.
+  p.emission.color.points = {{1400, {0.15, 1.0, 0.2}}, {2000, {0.15, 1.0, 0.2}}};
+  p.emission.strength.points = {{1400, 0.0}, {1600, 2.0}, {2000, 2.0}};
+  p.emission.gain = 5.0; // a strong glow: its light is what the test looks at
+  return p;
+}
+} // namespace
+
+// Coloured light in Slicer's 3D view: the render volume carries the light's RGB (four int16 components,
+// drawn dependent as Slicer's displayable manager does, LAOPresentation.h), so the tissue beside an emitter
+// is tinted as in the own renderer.
+TEST_F(SlicerTest, EmissionTintsTheNeighbourhoodAsInTheOwnRenderer) {
+  REQUIRE_DISPLAY();
+  const lao::Volume ct = glowSlab();
+  SlicerView v(ct, glowTF(), glowLAO(), 192);
+  ASSERT_TRUE(v.compute()) << v.logic->GetLastError();
+  const lao::Camera cam =
+      lao::Camera::fromView(lao::ViewPreset::Anterior, ct.geometry, lao::Projection::Orthographic);
+  const lao::RGBImage slicer = v.slicer(cam), own = v.own(cam);
+  lao::writePng(slicer, "slicer-dm-glow.png");
+  lao::writePng(own, "own-glow.png");
+  const double db = lao::psnr(own, slicer);
+  // A patch of plain tissue 4-6 mm beside the rod's axis (radius 3 mm): lit by it, not emitting.
+  const double ppm = v.size / (2.0 * cam.parallelScale);
+  const int c = v.size / 2, x0 = c + static_cast<int>(4.0 * ppm), x1 = c + static_cast<int>(6.0 * ppm);
+  const int y0 = c - static_cast<int>(6.0 * ppm), y1 = c + static_cast<int>(6.0 * ppm);
+  const double hueSlicer = lao::meanHue(slicer, x0, y0, x1, y1), hueOwn = lao::meanHue(own, x0, y0, x1, y1);
+  std::printf("glow slab: Slicer vs own PSNR %.2f dB; hue beside the rod: Slicer %.1f, own %.1f degrees\n",
+              db, hueSlicer, hueOwn);
+  EXPECT_GE(db, 30.0);
+  const double hueDifference = std::abs(std::remainder(hueSlicer - hueOwn, 360.0));
+  EXPECT_LE(hueDifference, 10.0);
+  EXPECT_NEAR(hueOwn, 120.0, 30.0) << "the own renderer's neighbour is green-lit";
+  // The tint is as strong: the neighbour's green excess over the far side of the face, against the own's.
+  const int far0 = c - static_cast<int>(18.0 * ppm), far1 = c - static_cast<int>(15.0 * ppm);
+  auto greenness = [&](const lao::RGBImage& im, int a, int b) {
+    double r = 0, g = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = a; x < b; ++x) r += im.pixel(x, y)[0], g += im.pixel(x, y)[1];
+    return g / std::max(1.0, r);
+  };
+  const double tintSlicer = greenness(slicer, x0, x1) / greenness(slicer, far0, far1) - 1.0,
+               tintOwn = greenness(own, x0, x1) / greenness(own, far0, far1) - 1.0;
+  std::printf("green excess beside the rod: Slicer %.3f, own %.3f\n", tintSlicer, tintOwn);
+  EXPECT_GT(tintOwn, 0.05);
+  EXPECT_NEAR(tintSlicer, tintOwn, 0.3 * tintOwn);
+}
+
+// At Slicer's default quality ("Normal": about one sample a voxel) the image shows no slice-period or
+// sample-plane stripes: the replacement jitters each pixel's samples and reads the light quadratically, as
+// `lao render` does by default. The stripe measure (periodicComponent, rows and columns over the tissue)
+// of Slicer's image stays within 2x of the own renderer's default image with the same camera.
+namespace {
+// Renders `folder` with ct-bone at Slicer's Normal quality and with `lao render`'s defaults from the front;
+// returns false (skip) when the data is absent.
+void expectCleanAtNormalQuality(const std::string& folder, const char* multiresolution, const char* name) {
+  const lao::Volume ct = lao::readVolume(folder).volume;
+  const lao::Preset bone = lao::findPreset("ct-bone");
+  SlicerView v(ct, bone.volumeProperty, bone.lao, 256, vtkMRMLViewNode::Normal, multiresolution);
+  ASSERT_TRUE(v.compute()) << v.logic->GetLastError();
+  const lao::Camera cam =
+      lao::Camera::fromView(lao::ViewPreset::Anterior, ct.geometry, lao::Projection::Orthographic);
+  lao::RenderSettings rs; // `lao render`'s defaults: lao+phong, half-voxel steps, jitter, quadratic light
+  rs.width = rs.height = v.size;
+  rs.shading = lao::Shading::LAOPhong;
+  const lao::RGBImage own = v.logic->GetPipeline().render(cam, rs);
+  v.logic->SetRenderSettings(rs);
+  const lao::RGBImage slicer = v.view.render(cam);
+  lao::writePng(slicer, std::string("slicer-dm-") + name + "-anterior-normal.png");
+  lao::writePng(own, std::string("own-") + name + "-anterior-default.png");
+  const int a = v.size / 5, b = v.size - v.size / 5;
+  const double sRows = lao::periodicComponent(slicer, a, a, b, b, false),
+               sCols = lao::periodicComponent(slicer, a, a, b, b, true),
+               oRows = lao::periodicComponent(own, a, a, b, b, false),
+               oCols = lao::periodicComponent(own, a, a, b, b, true);
+  std::printf(
+      "%s at Normal quality: stripes rows %.4f columns %.4f (own renderer %.4f, %.4f); PSNR %.2f dB\n", name,
+      sRows, sCols, oRows, oCols, lao::psnr(own, slicer));
+  EXPECT_LE(sRows, 2.0 * oRows);
+  EXPECT_LE(sCols, 2.0 * oCols);
+  EXPECT_GT(lao::meanLuminance(slicer, a, a, b, b), 20.0); // the CT is there, lit
+}
+} // namespace
+
+// At Slicer's default quality ("Normal": about one sample a voxel) the image shows no slice-period or
+// sample-plane stripes: the replacement jitters each pixel's samples and reads the light quadratically, as
+// `lao render` does by default. The stripe measure (periodicComponent, rows and columns over the middle of
+// the view) of Slicer's image stays within 2x of the own renderer's default image with the same camera.
+TEST_F(SlicerTest, NormalQualityImageIsAsCleanAsTheOwnRenderers) {
+  REQUIRE_DISPLAY();
+  const std::string folder = std::string(LAO_SHARED_DATA) + "/ct/slicer_ctheadaxial_64";
+  if (!std::filesystem::exists(folder)) GTEST_SKIP() << folder << " is absent (the shared CT data)";
+  expectCleanAtNormalQuality(folder, "full", "head");
+}
+
+// The same on the pancreas CT (3 mm slices, subdivided 3x by the logic), with auto LOD as the viewer uses.
+TEST_F(SlicerTest, NormalQualityPancreasImageIsAsCleanAsTheOwnRenderers) {
+  REQUIRE_DISPLAY();
+  const std::string folder = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001";
+  if (!std::filesystem::exists(folder)) GTEST_SKIP() << folder << " is absent (the shared CT data)";
+  expectCleanAtNormalQuality(folder, "auto", "pancreas");
 }
