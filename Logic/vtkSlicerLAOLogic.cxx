@@ -4,6 +4,7 @@
 #include "Classification.h"
 #include "Error.h"
 #include "LAOPresentation.h"
+#include "LargeBuffer.h"
 #include "Pipeline.h"
 #include "PipelineWorker.h"
 #include "Presets.h"
@@ -281,10 +282,24 @@ bool vtkSlicerLAOLogic::SyncVolume() {
   std::copy(&ijkToRAS->Element[0][0], &ijkToRAS->Element[0][0] + 16, geometry.begin());
   const vtkMTimeType mtime = volume->GetImageData()->GetMTime();
   if (mtime == this->VolumeMTime && geometry == this->VolumeIJKToRAS) return false;
-  lao::Volume input = lao::vtk::fromImageData(volume->GetImageData(), ijkToRAS);
-  this->SlicesSubdivided = lao::sliceSubdivision(input.geometry, this->SliceSubdivision);
-  auto ct = std::make_shared<lao::Volume>(lao::subdivideSlices(input, this->SlicesSubdivided));
-  this->Pipeline->setVolume(std::move(ct));
+  // The conversion, the slice subdivision and the pipeline's scan of the new volume run on the worker
+  // (about 1 s for the pancreas CT's 105 M subdivided voxels); this thread only takes a shallow copy of the
+  // image (the voxel array is shared, and kept alive, not copied) and the geometry. A module that changed
+  // the voxels in place meanwhile fires ImageDataModified, and the next Step() takes them again.
+  vtkSmartPointer<vtkImageData> image = vtkSmartPointer<vtkImageData>::New();
+  image->ShallowCopy(volume->GetImageData());
+  vtkSmartPointer<vtkMatrix4x4> matrix = vtkSmartPointer<vtkMatrix4x4>::New();
+  matrix->DeepCopy(ijkToRAS);
+  const lao::Geometry g = lao::vtk::geometryFromIJKToRAS(
+      glm::ivec3(image->GetDimensions()[0], image->GetDimensions()[1], image->GetDimensions()[2]), matrix);
+  const int n = lao::sliceSubdivision(g, this->SliceSubdivision);
+  this->SlicesSubdivided = n;
+  lao::Pipeline* pipeline = this->Pipeline.get();
+  this->Worker->enqueue([pipeline, image, matrix, n] {
+    auto input = std::make_shared<const lao::Volume>(lao::vtk::fromImageData(image, matrix));
+    pipeline->setVolume(n > 1 ? std::make_shared<const lao::Volume>(lao::subdivideSlices(*input, n)) : input);
+  });
+  ++this->JobsPosted;
   this->VolumeMTime = mtime;
   this->VolumeIJKToRAS = geometry;
   return true;
@@ -325,9 +340,10 @@ bool vtkSlicerLAOLogic::SyncPipeline() {
 int vtkSlicerLAOLogic::Step(double seconds) {
   this->LastError.clear();
   if (this->InputsChanged) {
-    const std::uint64_t before = this->Pipeline->generation();
+    const std::uint64_t before = this->Pipeline->generation(), jobs = this->JobsPosted;
     if (!this->SyncPipeline()) return -1;
-    if (this->Pipeline->generation() != before) { // a real change: light of the old state is not shown
+    if (this->Pipeline->generation() != before || this->JobsPosted != jobs) { // a real change: light of
+                                                                              // the old state is not shown
       this->Done = 0;
       if (this->Presentation) {
         this->Presentation->setFlatLight(0.5f); // an open surface's A = 1/2: the TF colour (exposure 2)
@@ -337,8 +353,13 @@ int vtkSlicerLAOLogic::Step(double seconds) {
     this->Worker->wake();
   }
   if (seconds > 0.0) this->Worker->wait(seconds);
-  this->ShowPublished();
   const lao::PipelineWorkerStatus status = this->Worker->status();
+  // Until the worker has taken the new volume (SyncVolume), what it publishes belongs to the old one.
+  const bool volumePending = status.jobsDone < this->JobsPosted;
+  if (volumePending)
+    this->Worker->take();
+  else
+    this->ShowPublished();
   if (!status.error.empty() && status.generation == this->Pipeline->generation()) {
     if (status.generation != this->FailedGeneration) this->Fail(status.error); // reported once
     this->LastError = status.error;
@@ -368,6 +389,7 @@ void vtkSlicerLAOLogic::ShowPublished() {
   this->ShownGeneration = s.generation;
   this->Done = s.done;
   this->Total = s.total;
+  lao::releaseInBackground(std::move(this->ShownDisplay.data)); // hundreds of MB: freed off this thread
   this->ShownDisplay = std::move(p.display);
   this->WriteLight(s.light);
   if (this->ShowInThreeDViews) this->UpdateRendering();
@@ -426,15 +448,13 @@ void vtkSlicerLAOLogic::WriteLight(std::shared_ptr<const lao::LightVolume> light
     out = vtkMRMLVectorVolumeNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLVectorVolumeNode", name));
     this->LightVolumeNode = out;
   }
-  // The image reads the published light in place (no copy on this thread): ShownLight keeps it alive. It
+  // The image reads the published light in place (no copy on this thread); the array keeps it alive. It
   // holds the voxels only (origin 0, spacing 1, no direction); the geometry is the input's IJKToRAS and
   // parent transform, as Slicer's volume nodes keep it.
+  lao::releaseInBackground(std::move(this->ShownLight));
   this->ShownLight = std::move(light);
   const glm::ivec3 d = this->ShownLight->geometry.dims;
-  vtkNew<vtkFloatArray> scalars;
-  scalars->SetNumberOfComponents(3);
-  scalars->SetVoidArray(const_cast<float*>(&this->ShownLight->voxels[0].x),
-                        static_cast<vtkIdType>(3 * this->ShownLight->voxels.size()), 1);
+  vtkSmartPointer<vtkFloatArray> scalars = lao::vtk::sharedArray(this->ShownLight); // kept while VTK holds it
   vtkNew<vtkImageData> image;
   image->SetDimensions(d.x, d.y, d.z);
   image->GetPointData()->SetScalars(scalars);

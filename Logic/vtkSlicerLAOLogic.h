@@ -148,9 +148,10 @@ private:
   std::unique_ptr<lao::PipelineWorker> Worker; // after the pipeline: joined before it goes
   std::unique_ptr<lao::vtk::LAOPresentation> Presentation;
   std::unique_ptr<lao::RenderSettings> Settings;
-  std::shared_ptr<const lao::LightVolume> ShownLight; // the light volume node's image reads it in place
+  std::shared_ptr<const lao::LightVolume> ShownLight; // what the light volume node's image reads in place
   std::uint64_t ShownGeneration = 0;
   std::uint64_t FailedGeneration = 0; // the state whose worker error was reported
+  std::uint64_t JobsPosted = 0;       // volumes handed to the worker (SyncVolume); its status counts them
   lao::DisplayVolume ShownDisplay;
   // Held (registered) by the node observer manager while observed; released by SetActiveParametersNode(0).
   vtkMRMLLAOParametersNode* ParametersNode = nullptr;

@@ -4,6 +4,7 @@
 #include "DicomSeriesReader.h"
 #include "Error.h"
 #include "LAOPanel.h"
+#include "LargeBuffer.h"
 #include "ParametersModel.h"
 #include "VTKAdapters.h"
 #include "VolumeIO.h"
@@ -381,6 +382,8 @@ void ViewerWindow::pushToPipeline() {
   // Light of the previous state is never shown: until the new light arrives, flat light (an open surface's
   // A = 1/2, so with exposure 2 the TF colour itself).
   laoVolume_.setLight(nullptr, static_cast<float>(0.5));
+  releaseInBackground(std::move(shown_.light)); // hundreds of MB on a large CT: freed off the UI thread
+  releaseInBackground(std::move(held_.snapshot.light));
   shown_ = {};
   held_ = {};
   progress_->setValue(0);
@@ -405,6 +408,7 @@ void ViewerWindow::showLight(PublishedLight r) {
   if (!s.light || s.generation != pipeline_.generation()) return;
   if (shown_.light && shown_.generation == s.generation && shown_.done >= s.done) return;
   laoVolume_.setLight(r.display);
+  releaseInBackground(std::move(shown_.light));
   shown_ = s;
   ++lightUpdates_;
   render();

@@ -3,6 +3,7 @@
 // virtual machines a 4 KiB page fault costs about 10 us (measured here: 0.24 s to first touch 72 MB), and a
 // TF change allocates hundreds of MB, so 2 MiB pages take a large share off every update's fixed cost.
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace lao {
@@ -17,5 +18,10 @@ template <typename T> void assignLarge(std::vector<T>& v, std::size_t n, const T
   adviseHugePages(v.data(), n * sizeof(T));
   v.assign(n, fill);
 }
+
+// Drops `p` on a background thread. Freeing hundreds of MB takes 0.1 s and more (page by page, measured:
+// 0.13-0.15 s for the pancreas CT's 840 MB display volume), which a UI thread must not wait for; a
+// reference that is not the last costs nothing either way. The thread drains what is queued at exit.
+void releaseInBackground(std::shared_ptr<const void> p);
 
 } // namespace lao

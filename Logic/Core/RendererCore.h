@@ -97,8 +97,9 @@ inline bool rayInterval(const Geometry& g, const RenderContext& ctx, const glm::
 }
 
 // The color of one sample at index position p with TF color c (Eq. 2): LAO incident light as the ambient
-// term, or Blinn-Phong with a two-sided headlight from central differences, or both; view = -ray direction.
-// The light at p as RenderSettings::quadraticLight says: one trilinear read, or the mean of eight at
+// term, or Blinn-Phong with a two-sided headlight (the gradient from eight corner reads), or both; view =
+// -ray direction. The light at p as RenderSettings::quadraticLight says: one trilinear read, or the mean of
+// eight at
 // +-1/2 voxel per axis (clamped to the grid: the border repeats).
 template <typename Source>
 glm::vec3 lightAt(const Source& src, const glm::ivec3& d, bool quadratic, const glm::vec3& p) {
@@ -118,12 +119,15 @@ glm::vec3 shadeSample(const Source& src, const glm::ivec3& d, const RenderContex
   glm::vec3 A(1.0f);
   if (ctx.useLAO) A = ctx.exposure * lightAt(src, d, s.quadraticLight, p);
   if (ctx.usePhong) {
-    // Central differences in index space -> physical gradient; two-sided headlight.
-    auto hu = [&](glm::vec3 q) { return src.hu(glm::clamp(q, glm::vec3(0.0f), glm::vec3(d - 1))); };
-    const glm::vec3 gi(hu(p + glm::vec3(1, 0, 0)) - hu(p - glm::vec3(1, 0, 0)),
-                       hu(p + glm::vec3(0, 1, 0)) - hu(p - glm::vec3(0, 1, 0)),
-                       hu(p + glm::vec3(0, 0, 1)) - hu(p - glm::vec3(0, 0, 1)));
-    const glm::vec3 grad = ctx.indexToPhysDir * (gi * 0.5f * ctx.invSpacing);
+    // The gradient from the HU at the eight corners p +- 1/2 voxel (those of the quadratic light read, so
+    // the VTK shading reads them once for both): per axis the mean difference over one voxel. Index space
+    // -> physical; two-sided headlight.
+    glm::vec3 gi(0.0f);
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec3 o((k & 1) ? 0.5f : -0.5f, (k & 2) ? 0.5f : -0.5f, (k & 4) ? 0.5f : -0.5f);
+      gi += 0.5f * o * src.hu(glm::clamp(p + o, glm::vec3(0.0f), glm::vec3(d - 1))); // +-1/4 of each
+    }
+    const glm::vec3 grad = ctx.indexToPhysDir * (gi * ctx.invSpacing);
     const float len = glm::length(grad);
     const float ndl = len > 1e-6f ? std::abs(glm::dot(grad / len, view)) : 1.0f;
     const float spec = len > 1e-6f ? ctx.ks * std::pow(ndl, ctx.sp) : 0.0f; // headlight: H = L = V

@@ -42,9 +42,18 @@ void PipelineWorker::wake() {
   wakeCv_.notify_all();
 }
 
+void PipelineWorker::enqueue(std::function<void()> job) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    jobs_.push_back(std::move(job));
+    status_.idle = false;
+  }
+  wakeCv_.notify_all();
+}
+
 bool PipelineWorker::idle() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return status_.idle && !wake_;
+  return status_.idle && !wake_ && jobs_.empty();
 }
 
 PublishedLight PipelineWorker::take() {
@@ -65,8 +74,9 @@ PipelineWorkerStatus PipelineWorker::status() const {
 
 bool PipelineWorker::wait(double seconds) {
   std::unique_lock<std::mutex> lock(mutex_);
-  return doneCv_.wait_for(lock, std::chrono::duration<double>(seconds),
-                          [&] { return mailbox_.snapshot.light || (status_.idle && !wake_) || stop_; });
+  return doneCv_.wait_for(lock, std::chrono::duration<double>(seconds), [&] {
+    return mailbox_.snapshot.light || (status_.idle && !wake_ && jobs_.empty()) || stop_;
+  });
 }
 
 void PipelineWorker::publish() {
@@ -96,9 +106,11 @@ void PipelineWorker::stepOnce(bool* complete) {
   std::string error;
   PipelineProgress p;
   try {
-    p = pipeline_.step(stepSeconds_);
+    p = pipeline_.step(std::max(stepSeconds_, 3.0 * publishSeconds_));
     *complete = p.complete() && !p.cancelled;
+    const auto t0 = std::chrono::steady_clock::now();
     publish();
+    publishSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } catch (const std::exception& e) { // lao::Error, EnvironmentError, or a bad_alloc of a large volume
     *complete = true;                 // nothing to do until the next change
     error = e.what();
@@ -120,6 +132,7 @@ void PipelineWorker::stepOnce(bool* complete) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     s.idle = false;
+    s.jobsDone = status_.jobsDone;
     status_ = s;
   }
   if (!error.empty()) {
@@ -130,19 +143,45 @@ void PipelineWorker::stepOnce(bool* complete) {
   if (callbacks_.stepped) callbacks_.stepped();
 }
 
+bool PipelineWorker::runJobs(std::vector<std::function<void()>>& jobs) {
+  for (std::function<void()>& job : jobs) {
+    std::string error;
+    try {
+      job();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++status_.jobsDone;
+    if (!error.empty()) {
+      status_.error = error;
+      status_.generation = pipeline_.generation();
+    }
+    if (!error.empty()) return false;
+  }
+  return true;
+}
+
 void PipelineWorker::run() {
   bool complete = true;
   for (;;) {
+    std::vector<std::function<void()>> jobs;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      if (complete && !wake_) {
+      if (complete && !wake_ && jobs_.empty()) {
         status_.idle = true;
         doneCv_.notify_all();
       }
-      wakeCv_.wait(lock, [&] { return stop_ || wake_ || !complete; });
+      wakeCv_.wait(lock, [&] { return stop_ || wake_ || !complete || !jobs_.empty(); });
       if (stop_) return;
+      jobs.swap(jobs_);
       wake_ = false;
       status_.idle = false;
+    }
+    if (!runJobs(jobs)) {
+      complete = true; // nothing to do until the next change
+      if (callbacks_.failed) callbacks_.failed(status().error);
+      continue;
     }
     stepOnce(&complete);
   }

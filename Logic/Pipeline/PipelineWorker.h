@@ -8,6 +8,8 @@
 // display options are set, the same light packed for VTK's ray caster (DisplayVolume.h), made here so the
 // UI thread only swaps buffers. The mailbox has one slot: a newer light replaces one not yet taken. The
 // worker sleeps while the light of the current state is complete or the pipeline failed, until wake().
+// Publishing costs time on large volumes (the light on the grid, its packing): a step lasts at least 3x the
+// last publish, so publishing takes at most a quarter of the worker's time.
 #include "DisplayVolume.h"
 #include "Pipeline.h"
 
@@ -18,6 +20,7 @@
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 namespace lao {
 
@@ -33,6 +36,7 @@ struct PipelineWorkerStatus {
   std::string engine;           // why this engine (Pipeline::engineReason), after a step
   std::string lod;              // what auto LOD chose, in words ("full resolution" without it)
   std::uint64_t generation = 0; // the pipeline state these refer to
+  std::uint64_t jobsDone = 0;   // enqueue()d jobs run so far
 };
 
 class PipelineWorker {
@@ -55,7 +59,11 @@ public:
   void start();
 
   // ---- any thread ----
-  void wake();       // after a change to the pipeline: compute again
+  void wake(); // after a change to the pipeline: compute again
+  // Runs `job` on the worker thread before its next step (then steps): work a change needs that is too long
+  // for a UI thread, e.g. preparing a volume and handing it to the pipeline. A job that throws is reported
+  // in the status as a failed step is. Jobs run in the order they were enqueued.
+  void enqueue(std::function<void()> job);
   bool idle() const; // asleep, with nothing pending
   // The newest published light, once; empty when none is waiting or it belongs to an older state.
   PublishedLight take();
@@ -66,6 +74,7 @@ public:
 
 private:
   void run();
+  bool runJobs(std::vector<std::function<void()>>& jobs); // false when one threw (the status says it)
   void stepOnce(bool* complete);
   void publish();
   Pipeline& pipeline_;
@@ -78,6 +87,8 @@ private:
   PublishedLight mailbox_;
   PipelineWorkerStatus status_;
   std::pair<std::uint64_t, int> published_{0, -1}; // generation and k of the last light published (worker)
+  std::vector<std::function<void()>> jobs_;
+  double publishSeconds_ = 0.0; // what the last publish took (worker): steps are at least 3x as long
   std::thread thread_;
 };
 

@@ -2,6 +2,7 @@
 
 #include "Classification.h"
 #include "Error.h"
+#include "LargeBuffer.h"
 #include "VTKAdapters.h"
 #include "VTKEmbeddedFiles.h"
 
@@ -77,11 +78,18 @@ EmissionTable emissionTable(const LAOParameters& p) {
   return t;
 }
 
-std::string laoShadingDeclarations(DisplayLight light) {
+bool ShadingVariant::operator==(const ShadingVariant& o) const {
+  return rgb == o.rgb && useLight == o.useLight && phong == o.phong && emission == o.emission &&
+         quadratic == o.quadratic && jitter == o.jitter && flat == o.flat;
+}
+
+std::string laoShadingDeclarations(const ShadingVariant& v) {
   // VTK's own tag first: its declarations stay, ours follow them.
-  return cat("//VTK::Shading::Dec\n#define LAO_RGB_LIGHT ", light == DisplayLight::RGB ? 1 : 0,
-             "\n#define LAO_EMISSION_TABLE ", kEmissionTableSize, "\n",
-             shaderText("vtk_lao_shading_dec.glsl"));
+  return cat("//VTK::Shading::Dec\n#define LAO_RGB_LIGHT ", int(v.rgb), "\n#define LAO_USE_LIGHT ",
+             int(v.useLight), "\n#define LAO_PHONG ", int(v.phong), "\n#define LAO_EMISSION ",
+             int(v.emission), "\n#define LAO_QUADRATIC ", int(v.quadratic), "\n#define LAO_JITTER ",
+             int(v.jitter), "\n#define LAO_FLAT_LIGHT ", int(v.flat), "\n#define LAO_EMISSION_TABLE ",
+             kEmissionTableSize, "\n", shaderText("vtk_lao_shading_dec.glsl"));
 }
 
 std::string laoShadingImplementation() {
@@ -113,6 +121,7 @@ void LAOPresentation::setDisplayVolume(const DisplayVolume& d) {
   if (d.empty()) throw Error("setDisplayVolume: no display volume");
   const bool ranges =
       d.lo != display_.lo || d.hi != display_.hi || d.components != display_.components || display_.empty();
+  releaseInBackground(std::move(display_.data)); // the previous buffer: freed off this thread
   display_ = d;
   flat_ = 0.0f;
   const Geometry& g = d.geometry;
@@ -122,21 +131,12 @@ void LAOPresentation::setDisplayVolume(const DisplayVolume& d) {
   else
     image_->SetSpacing(1.0, 1.0, 1.0);
   image_->SetOrigin(0.0, 0.0, 0.0);
-  vtkNew<vtkShortArray> scalars; // a new array: the mapper re-uploads, and an old one keeps its buffer
-  scalars->SetNumberOfComponents(d.components);
-  // save = 1: VTK never frees the buffer; display_ keeps it alive while the array reads it.
-  scalars->SetVoidArray(d.data->data(), static_cast<vtkIdType>(d.data->size()), 1);
+  // A new array: the mapper re-uploads. It reads d's buffer in place and keeps it alive while VTK holds
+  // it; the buffer it replaces is freed off this thread (sharedArray).
+  vtkSmartPointer<vtkShortArray> scalars = sharedArray(d.data, d.components);
   scalars->SetName("LAO");
   image_->GetPointData()->SetScalars(scalars);
   image_->Modified();
-  if (!shaderInstalled_ || installed_ != (d.components == 4 ? DisplayLight::RGB : DisplayLight::Grey)) {
-    installed_ = d.components == 4 ? DisplayLight::RGB : DisplayLight::Grey;
-    shader_->ClearAllFragmentShaderReplacements();
-    shader_->AddFragmentShaderReplacement("//VTK::Shading::Dec", true, laoShadingDeclarations(installed_),
-                                          false);
-    shader_->AddFragmentShaderReplacement("//VTK::Shading::Impl", true, laoShadingImplementation(), false);
-    shaderInstalled_ = true;
-  }
   if (ranges) updateProperty();
   updateUniforms();
 }
@@ -202,16 +202,30 @@ void LAOPresentation::updateProperty() {
   p->Modified();
 }
 
+void LAOPresentation::updateShader() {
+  ShadingVariant v;
+  v.rgb = display_.empty() || display_.components == 4;
+  v.useLight = rs_.shading == Shading::LAO || rs_.shading == Shading::LAOPhong;
+  // During a drag lao+phong draws LAO alone: its gradient costs 6 texture reads a sample (2.6x the frame
+  // on llvmpipe); the still frame after the release has it again. Phong alone keeps its gradient.
+  v.phong = rs_.shading == Shading::Phong || (rs_.shading == Shading::LAOPhong && !interactive_);
+  v.emission = rs_.emission && emissionTable(lao_).on;
+  v.quadratic = rs_.quadraticLight && !interactive_;
+  v.jitter = rs_.jitter && !interactive_;
+  v.flat = flat_ > 0.0f;
+  if (shaderInstalled_ && v == installed_) return;
+  shader_->ClearAllFragmentShaderReplacements();
+  shader_->AddFragmentShaderReplacement("//VTK::Shading::Dec", true, laoShadingDeclarations(v), false);
+  shader_->AddFragmentShaderReplacement("//VTK::Shading::Impl", true, laoShadingImplementation(), false);
+  installed_ = v;
+  shaderInstalled_ = true;
+}
+
 void LAOPresentation::updateUniforms() {
+  updateShader();
   vtkUniforms* u = shader_->GetFragmentCustomUniforms();
-  const bool light = rs_.shading == Shading::LAO || rs_.shading == Shading::LAOPhong;
-  const bool phong = rs_.shading == Shading::Phong || rs_.shading == Shading::LAOPhong;
-  u->SetUniformf("u_laoUseLight", light ? 1.0f : 0.0f);
-  u->SetUniformf("u_laoPhong", phong ? 1.0f : 0.0f);
   u->SetUniformf("u_laoFlatLight", flat_);
   u->SetUniformf("u_laoExposure", static_cast<float>(rs_.exposure));
-  u->SetUniformf("u_laoQuadratic", rs_.quadraticLight && !interactive_ ? 1.0f : 0.0f);
-  u->SetUniformf("u_laoJitter", rs_.jitter && !interactive_ ? 1.0f : 0.0f);
   const float ka = static_cast<float>(vp_.ambient), kd = static_cast<float>(vp_.diffuse);
   u->SetUniformf("u_laoKa", ka);
   u->SetUniformf("u_laoKd", kd);
@@ -230,7 +244,6 @@ void LAOPresentation::updateUniforms() {
   u->SetUniform2f("u_laoHURange", hu);
   u->SetUniformf("u_laoLightUnit", display_.empty() ? 1.0f : display_.unit);
   const EmissionTable e = emissionTable(lao_);
-  u->SetUniformf("u_laoEmission", e.on && rs_.emission ? 1.0f : 0.0f);
   u->SetUniformf("u_laoEmissionLo", static_cast<float>(e.lo));
   u->SetUniformf("u_laoEmissionHi", static_cast<float>(e.hi));
   float table[kEmissionTableSize][3];

@@ -5,8 +5,8 @@
 // and a shader property whose replacement of //VTK::Shading::Impl (Resources/Shaders/vtk_lao_shading_*.glsl)
 // shades each sample as the project's own renderer does (Logic/Core/RendererCore.h): the main TF's colour
 // and opacity, the LAO light as the ambient term (Eq. 2) with the shading modes of RenderSettings (lao,
-// phong, lao+phong, none: the gradient by central differences in the replacement), and the emission c_E
-// (Eq. 8, evaluated once, in emissionTable()).
+// phong, lao+phong, none: the gradient from the HU of the quadratic read's eight corners), and the emission
+// c_E (Eq. 8: emissionStrength, tabulated once in emissionTable()).
 //
 // Layouts (DisplayVolume.h): RGB (HU + light RGB, 4 components) is drawn dependent, as 3D Slicer's
 // displayable manager forces for 4 components: VTK then builds one colour table over component 0's range
@@ -50,8 +50,16 @@ struct EmissionTable {
 };
 EmissionTable emissionTable(const LAOParameters& p);
 
+// What the shading replacement is compiled for: its #defines (vtk_lao_shading_dec.glsl). VTK compiles
+// each variant once and keeps it (its shader cache), so switching back is free.
+struct ShadingVariant {
+  bool rgb = true, useLight = true, phong = true, emission = false, quadratic = true, jitter = true,
+       flat = false;
+  bool operator==(const ShadingVariant& o) const;
+  bool operator!=(const ShadingVariant& o) const { return !(*this == o); }
+};
 // The GLSL the presentation installs (the Dec and Impl replacements), with its #defines.
-std::string laoShadingDeclarations(DisplayLight light);
+std::string laoShadingDeclarations(const ShadingVariant& v);
 std::string laoShadingImplementation();
 
 class LAOPresentation {
@@ -63,7 +71,7 @@ public:
   LAOPresentation(const LAOPresentation&) = delete;
   LAOPresentation& operator=(const LAOPresentation&) = delete;
 
-  // The image reads d's buffer in place; d's data stays alive here until the next call.
+  // The image reads d's buffer in place (kept alive while VTK holds the array).
   void setDisplayVolume(const DisplayVolume& d);
   // Main TF (colour, opacity, the shading coefficients) and the LAO parameters (emission, Delta_0).
   void setTransferFunctions(const VolumeProperty& vp, const LAOParameters& p);
@@ -72,7 +80,8 @@ public:
   // Until the next setDisplayVolume: light `f` everywhere instead of the stored light (0: off). After a
   // change, so light of the previous state is never shown, at the cost of a uniform.
   void setFlatLight(float f);
-  // During a drag: one trilinear light read and no jitter; the still frame after it is as the settings say.
+  // During a drag: one trilinear light read, no jitter and lao+phong drawn as lao (the gradient's six
+  // texture reads a sample); the still frame after it is as the settings say.
   void setInteractive(bool on);
 
   vtkImageData* image() const;
@@ -85,6 +94,7 @@ public:
 private:
   void updateProperty();
   void updateUniforms();
+  void updateShader(); // installs the replacement of the current variant when it changed
   Placement placement_;
   DisplayVolume display_;
   VolumeProperty vp_;
@@ -92,7 +102,7 @@ private:
   RenderSettings rs_;
   bool interactive_ = false;
   float flat_ = 0.0f;
-  DisplayLight installed_ = DisplayLight::RGB;
+  ShadingVariant installed_;
   bool shaderInstalled_ = false;
   vtkSmartPointer<vtkImageData> image_;
   vtkSmartPointer<vtkVolumeProperty> property_;

@@ -1,13 +1,16 @@
 #include "VTKAdapters.h"
 
 #include "Error.h"
+#include "LargeBuffer.h"
 
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
+#include <vtkFloatArray.h>
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
+#include <vtkShortArray.h>
 #include <vtkType.h>
 #include <vtkVersion.h>
 #include <vtkVolumeProperty.h>
@@ -17,13 +20,44 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 namespace lao {
 namespace vtk {
 
 namespace {
+// The owners of the buffers VTK arrays read in place (sharedArray), by data pointer; one entry per array.
+std::mutex sharedMutex;
+std::unordered_multimap<const void*, std::shared_ptr<const void>> sharedOwners;
+
+// VTK's free function of those arrays (VTK_DATA_ARRAY_USER_DEFINED): drops the array's owner entry.
+void releaseShared(void* data) {
+  std::shared_ptr<const void> owner;
+  {
+    std::lock_guard<std::mutex> lock(sharedMutex);
+    auto it = sharedOwners.find(data);
+    if (it == sharedOwners.end()) return;
+    owner = std::move(it->second);
+    sharedOwners.erase(it);
+  }
+  releaseInBackground(std::move(owner));
+}
+
+template <typename Array, typename T>
+vtkSmartPointer<Array> wrap(T* data, std::size_t values, int components, std::shared_ptr<const void> owner) {
+  {
+    std::lock_guard<std::mutex> lock(sharedMutex);
+    sharedOwners.emplace(data, std::move(owner));
+  }
+  auto array = vtkSmartPointer<Array>::New();
+  array->SetNumberOfComponents(components);
+  array->SetArray(data, static_cast<vtkIdType>(values), 0, Array::VTK_DATA_ARRAY_USER_DEFINED);
+  array->SetArrayFreeFunction(releaseShared);
+  return array;
+}
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kSamplesPerInterval = 32;
@@ -337,6 +371,22 @@ VolumeProperty fromVTK(vtkVolumeProperty* p) {
   vp.specular = p->GetSpecular(0);
   vp.specularPower = p->GetSpecularPower(0);
   return vp;
+}
+
+vtkSmartPointer<vtkShortArray> sharedArray(std::shared_ptr<std::vector<short>> data, int components) {
+  if (!data || data->empty()) throw Error("sharedArray: no data");
+  short* p = data->data();
+  const std::size_t n = data->size();
+  return wrap<vtkShortArray>(p, n, components, std::move(data));
+}
+
+vtkSmartPointer<vtkFloatArray> sharedArray(std::shared_ptr<const LightVolume> light) {
+  if (!light || light->voxels.empty()) throw Error("sharedArray: no light");
+  // VTK arrays are writable: a script that writes through this one changes the published light it shows
+  // (the pipeline computes on its own buffers, never on a published light).
+  auto* p = const_cast<float*>(&light->voxels[0].x);
+  const std::size_t n = 3 * light->voxels.size();
+  return wrap<vtkFloatArray>(p, n, 3, std::move(light));
 }
 
 } // namespace vtk

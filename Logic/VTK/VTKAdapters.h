@@ -14,8 +14,13 @@
 
 #include <glm/glm.hpp>
 
+#include <memory>
+#include <vector>
+
 class vtkColorTransferFunction;
+class vtkFloatArray;
 class vtkPiecewiseFunction;
+class vtkShortArray;
 class vtkVolumeProperty;
 
 namespace lao {
@@ -48,6 +53,12 @@ vtkSmartPointer<vtkImageData> toImageData(const Volume& v);
 Volume fromImageData(vtkImageData* image, vtkMatrix4x4* ijkToRAS = nullptr);
 // The LAO incident light: 3-component float, the same RAS geometry as toImageData(Volume).
 vtkSmartPointer<vtkImageData> toImageData(const LightVolume& light);
+
+// VTK arrays that read a buffer in place, without a copy on the calling thread: the array keeps its owner
+// alive as long as VTK holds it (a script may keep a 3D Slicer node's array), and when VTK frees the array
+// the owner's last reference is dropped on a background thread (releaseInBackground, LargeBuffer.h).
+vtkSmartPointer<vtkShortArray> sharedArray(std::shared_ptr<std::vector<short>> data, int components);
+vtkSmartPointer<vtkFloatArray> sharedArray(std::shared_ptr<const LightVolume> light); // 3 components
 
 // Transfer functions. Nodes with midpoint 0.5 and sharpness 0 (3D Slicer's presets) map 1:1 to points.
 // An interval whose start node has another midpoint/sharpness is curved in VTK: it is sampled at 32 points

@@ -174,11 +174,14 @@ void main() {
       bool usePhong = shading == LAO_SHADING_PHONG || shading == LAO_SHADING_LAO_PHONG;
       if (useLAO) A = exposure * filteredLight(p);
       if (usePhong) {
-        vec3 hi = vec3(dims - 1);
-        vec3 gi = vec3(hu(clamp(p + vec3(1, 0, 0), vec3(0.0), hi)) - hu(clamp(p - vec3(1, 0, 0), vec3(0.0), hi)),
-                       hu(clamp(p + vec3(0, 1, 0), vec3(0.0), hi)) - hu(clamp(p - vec3(0, 1, 0), vec3(0.0), hi)),
-                       hu(clamp(p + vec3(0, 0, 1), vec3(0.0), hi)) - hu(clamp(p - vec3(0, 0, 1), vec3(0.0), hi)));
-        vec3 grad = indexToPhysDir * (gi * 0.5 * invSpacing);
+        // The gradient from the HU at the eight corners p +- 1/2 voxel, as the CPU renderer
+        // (RendererCore.h, shadeSample): per axis the mean difference over one voxel.
+        vec3 hi = vec3(dims - 1), gi = vec3(0.0);
+        for (int k = 0; k < 8; ++k) {
+          vec3 o = vec3((k & 1) != 0 ? 0.5 : -0.5, (k & 2) != 0 ? 0.5 : -0.5, (k & 4) != 0 ? 0.5 : -0.5);
+          gi += 0.5 * o * hu(clamp(p + o, vec3(0.0), hi));
+        }
+        vec3 grad = indexToPhysDir * (gi * invSpacing);
         float len = length(grad);
         float ndl = len > 1e-6 ? abs(dot(grad / len, view)) : 1.0;
         float spec = len > 1e-6 ? ks * pow(ndl, specularPower) : 0.0;

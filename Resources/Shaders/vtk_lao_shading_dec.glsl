@@ -1,8 +1,9 @@
 //VTK::Shading::Dec
 // LAO in VTK's GPU ray caster (Logic/VTK/LAOPresentation.h): helpers of vtk_lao_shading_impl.glsl, after
-// VTK's own declarations. C++ sets LAO_RGB_LIGHT (1: components 1..3 are the light RGB, 0: component 1 is
-// grey light) and LAO_EMISSION_TABLE (the size of u_laoEmissionTable); the u_lao* uniforms are VTK custom
-// uniforms, declared by VTK.
+// VTK's own declarations. C++ sets, each 0 or 1: LAO_RGB_LIGHT (components 1..3 are the light RGB, else
+// component 1 is grey light), LAO_USE_LIGHT and LAO_PHONG (the shading mode), LAO_EMISSION,
+// LAO_QUADRATIC, LAO_JITTER, LAO_FLAT_LIGHT (light u_laoFlatLight everywhere), and LAO_EMISSION_TABLE (the
+// size of u_laoEmissionTable); the u_lao* uniforms are VTK custom uniforms, declared by VTK.
 
 // VTK uploads the int16 components as SNORM16 textures (a texel reads value / 32767) in both VTK 9.1 and
 // 9.2+; in_volume_scale/bias are not used: VTK sets them to 1 and 0 for dependent components.

@@ -94,18 +94,21 @@ check render-vtk-no-x 2 "needs an X server" -- env -u DISPLAY "$lao" render "$tm
 check bad-renderer 1 "--renderer 'ospray': expected own, vtk or vtk-shade" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer ospray
 if command -v xvfb-run >/dev/null; then # the same image through VTK's GPU ray caster (CI installs Xvfb)
   # Every shading mode through VTK's GPU ray caster against the own renderer, same camera (jitter off on
-  # both: they start their rays at different places, so their jitter patterns differ).
+  # both: they start their rays at different places, so their jitter patterns differ). A 64^3 phantom: on
+  # the 32^3 one a voxel spans two pixels and the gradient of phong, taken from +-1/2 voxel around samples
+  # that lie at different places along the two renderers' rays, differs by up to 66 of 255 (30 dB).
+  check phantom-64 0 "wrote" -- "$lao" phantom -o "$tmp/ph64.nrrd" --size 64
   for mode in lao lao+phong phong none; do
-    check "render-own-$mode" 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/own-$mode.png" --size 64x64 \
+    check "render-own-$mode" 0 "wrote" -- "$lao" render "$tmp/ph64.nrrd" -o "$tmp/own-$mode.png" --size 64x64 \
       --backend cpu --rays octahedron-vertices:0 --radius 6 --shading "$mode" --no-jitter
-    check "render-vtk-$mode" 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
+    check "render-vtk-$mode" 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph64.nrrd" \
       -o "$tmp/vtk-$mode.png" --size 64x64 --backend cpu --rays octahedron-vertices:0 --radius 6 --renderer vtk \
       --shading "$mode" --no-jitter
-    check "vtk-matches-own-$mode" 0 "PSNR (3[0-9]|[4-9][0-9])" -- "$lao" compare "$tmp/own-$mode.png" "$tmp/vtk-$mode.png"
+    check "vtk-matches-own-$mode" 0 "PSNR ([4-9][0-9])" -- "$lao" compare "$tmp/own-$mode.png" "$tmp/vtk-$mode.png"
   done
   # VTK's own gradient shading (3D Slicer's default look) against the own Blinn-Phong: close, not equal
   # (VTK's light model and gradients differ).
-  check render-vtk-shade 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph.nrrd" \
+  check render-vtk-shade 0 "wrote" -- xvfb-run -a -s "-screen 0 640x480x24 -noreset" "$lao" render "$tmp/ph64.nrrd" \
     -o "$tmp/vtk-shade.png" --size 64x64 --renderer vtk-shade
   check vtk-shade-near-own 0 "PSNR (2[0-9]|[3-9][0-9])" -- "$lao" compare "$tmp/own-phong.png" "$tmp/vtk-shade.png"
 else

@@ -4,6 +4,7 @@
 // errors are one line in the status. CPU engine; these suites also run under ThreadSanitizer
 // (-DLAO_SANITIZE=thread, README).
 #include "Classification.h"
+#include "Error.h"
 #include "Phantom.h"
 #include "Pipeline.h"
 #include "PipelineWorker.h"
@@ -188,4 +189,27 @@ TEST(PipelineWorker, MasksClippedVoxelsWithThePlanesOfItsOwnState) {
       }
   EXPECT_GT(removed, 0);
   EXPECT_EQ(kept + removed, static_cast<long>(p.volume()->voxels.size()));
+}
+
+// A job hands the volume to the pipeline on the worker (as the Slicer logic does): it runs before the next
+// step, the status counts it, and one that throws is reported as a failed step is.
+TEST(PipelineWorker, EnqueuedJobsRunOnTheWorkerBeforeItsStep) {
+  Pipeline p;
+  PipelineWorker w(p, 0.05);
+  w.start();
+  std::thread::id ran;
+  w.enqueue([&] {
+    ran = std::this_thread::get_id();
+    configure(p);
+  });
+  const PublishedLight l = untilComplete(w, p);
+  EXPECT_NE(ran, std::this_thread::get_id());
+  EXPECT_TRUE(l.snapshot.light);
+  EXPECT_EQ(w.status().jobsDone, 1u);
+  w.enqueue([] { throw Error("the volume cannot be prepared"); });
+  for (int i = 0; i < 5000 && w.status().jobsDone < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_TRUE(w.wait(10.0));
+  EXPECT_EQ(w.status().jobsDone, 2u);
+  EXPECT_EQ(w.status().error, "the volume cannot be prepared");
 }

@@ -151,6 +151,18 @@ int main(int argc, char** argv) {
     const double all = since(t0);
     std::printf("%-48s %12.3f\n", "LAO VTK view (4-component volume, LAO shading)",
                 orbit(view.window(), view.renderer(), frames));
+    RenderSettings look = rs; // the default look of every front end: LAO with the diffuse term
+    look.shading = Shading::LAOPhong;
+    lao.setShading(look);
+    std::printf("%-48s %12.3f\n", "LAO VTK view, lao+phong (the default look)",
+                orbit(view.window(), view.renderer(), frames));
+    look.shading = Shading::LAO;
+    lao.setInteractive(true);
+    lao.setShading(look);
+    std::printf("%-48s %12.3f\n", "LAO VTK view, LAO shading, during a drag",
+                orbit(view.window(), view.renderer(), frames));
+    lao.setInteractive(false);
+    lao.setShading(rs);
     std::printf(
         "TF change -> first LAO-shaded VTK frame: %.2f s; -> all %d directions: %.2f s (%d steps of %.2f s;"
         " light to VTK %.2f s, frames %.2f s in all)\n",
