@@ -26,6 +26,7 @@ namespace lao::cli {
 // What the options ask of the pipeline (lao::Pipeline does the work).
 struct Setup {
   Preset preset;
+  Settings settings; // every row merged (preset.lao is settings.lao)
   unsigned threads = 0;
   LODOptions lod;
   Engine engine = Engine::Auto;

@@ -43,14 +43,10 @@ struct ComputeArgs {
 struct RenderArgs {
   InputOptions input;
   LAOOptions lao;
-  std::string output, view = "anterior", projection = "orthographic", size, light, background;
+  std::string output, view = "anterior", size, light, background;
   std::string fit = "tissue";
   double zoom = 1.0;
-  std::string shading; // empty: lao+phong (kDefaultShading)
   std::string renderer = "own";
-  RenderSettings rs;
-  bool noEmission = false, noJitter = false;
-  std::string lightRead = "quadratic";
 };
 struct PresetsArgs {
   std::string slicerPresets;
@@ -62,10 +58,6 @@ struct PhantomArgs {
 struct CompareArgs {
   std::vector<std::string> images;
 };
-
-// Both renderers draw LAO with a diffuse term by default (Eq. 2 with k_d: surfaces read as shapes, the
-// LAO darkens what is occluded; docs/images/look-lao-phong-vtk.png).
-constexpr Shading kDefaultShading = Shading::LAOPhong;
 
 // Slices of the light written at a time by lao compute: a block row of the packed volume (16 slices).
 constexpr int kSlabSlices = 16;
@@ -82,8 +74,8 @@ std::string lowerExtension(const std::string& path) {
 // lao compute writes a .nrrd slab by slab (a .mha from the light on the whole grid: 12 B a voxel and ITK's
 // copy).
 CommandCost costOf(const char* command, const LAOOptions& o, const std::string& output = {}) {
-  const bool packed = o.lod == "auto" || (o.lod.empty() && o.budget && o.budget->count() > 0);
-  const double atlases = 1.4 * o.budgetMB * 1048576.0;
+  const bool packed = o.packed();
+  const double atlases = 1.4 * o.budgetMB() * 1048576.0;
   if (std::string(command) == "info") return {"lao info", 4};
   if (std::string(command) == "compute" && !packed) return {"lao compute --lod full", 64};
   if (std::string(command) == "compute")
@@ -237,8 +229,8 @@ void runCompute(const ComputeArgs& a) {
 // --max-memory).
 LoadedVolume loadForRender(const RenderArgs& a, LightVolume* light) {
   InputOptions input = a.input;
-  const bool matchLight = !a.light.empty() && input.sliceSubdivision == "auto";
-  if (matchLight) input.sliceSubdivision = "1";
+  const bool matchLight = !a.light.empty() && input.sliceSubdivision() == 0;
+  if (matchLight) input.fields["sliceSubdivision"] = "1";
   LoadedVolume v = load(input, costOf("render", a.lao));
   if (!a.light.empty()) *light = readLightVolume(a.light);
   if (matchLight && v.volume.dims().z > 1) {
@@ -251,27 +243,26 @@ LoadedVolume loadForRender(const RenderArgs& a, LightVolume* light) {
 void runRender(const RenderArgs& a) {
   if (a.output.empty()) throw Error("render needs -o FILE for the PNG image");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
-  RenderSettings rs = a.rs; // --step, --exposure
+  RenderSettings rs;
   // vtk-shade: VTK's own gradient shading of the CT without LAO (3D Slicer's default look, the peer).
   const bool vtkShade = a.renderer == "vtk-shade", vtkRenderer = a.renderer == "vtk" || vtkShade;
-  rs.shading = vtkShade ? Shading::Phong : a.shading.empty() ? kDefaultShading : parseShading(a.shading);
-  if (vtkShade && !a.shading.empty() && rs.shading != parseShading(a.shading))
-    throw Error(cat("--shading '", a.shading, "': --renderer vtk-shade draws VTK's own phong shading only"));
+  if (const auto sh = a.lao.fields.find("shading");
+      vtkShade && sh != a.lao.fields.end() && parseShading(sh->second) != Shading::Phong)
+    throw Error(cat("--shading '", sh->second, "': --renderer vtk-shade draws VTK's own phong shading only"));
   if (!a.size.empty()) {
     const glm::ivec2 size = parseSize(a.size);
     rs.width = size.x;
     rs.height = size.y;
   }
   if (!a.background.empty()) rs.background = parseColor(a.background);
-  rs.emission = !a.noEmission;
-  rs.quadraticLight = a.lightRead == "quadratic";
-  rs.jitter = !a.noJitter;
   const ViewPreset view = parseViewPreset(a.view);
   if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
   LightVolume light;
   // One copy of the CT for the whole run: the pipeline shares it (1.2 GB for 1024 x 1024 x 600).
   auto ct = std::make_shared<const Volume>(std::move(loadForRender(a, &light).volume));
   Setup s = makeSetup(a.lao, ct->geometry);
+  rs = s.settings.render(rs); // shading, --step, --exposure, --light-read, jitter, emission
+  if (vtkShade) rs.shading = Shading::Phong;
   s.releaseData = !vtkRenderer; // VTK draws the CT itself; the own renderer reads the packed volume only
   s.memoryLimit = a.input.maxMemoryBytes();
   rs.threads = s.threads;
@@ -280,9 +271,8 @@ void runRender(const RenderArgs& a) {
   // The view frames the tissue the TF shows (the scanned box when it shows nothing, or with --fit volume).
   glm::ivec3 lo(0), hi = ct->geometry.dims - 1;
   if (a.fit == "tissue") visibleIndexBox(*ct, s.preset.volumeProperty, &lo, &hi);
-  const Camera cam = Camera::fitBox(
-      view, ct->geometry, a.projection == "perspective" ? Projection::Perspective : Projection::Orthographic,
-      lo, hi, static_cast<double>(rs.width) / rs.height, 0.02, a.zoom);
+  const Camera cam = Camera::fitBox(view, ct->geometry, s.settings.projection, lo, hi,
+                                    static_cast<double>(rs.width) / rs.height, 0.02, a.zoom);
   RenderStats stats;
   RGBImage img;
   const auto t0 = std::chrono::steady_clock::now();
@@ -432,10 +422,6 @@ void addRender(CLI::App& app) {
       ->type_name("NAME")
       ->check(oneOf(views))
       ->group("render");
-  c->add_option("--projection", a->projection, "orthographic (default) or perspective")
-      ->type_name("P")
-      ->check(oneOf({"orthographic", "perspective"}))
-      ->group("render");
   c->add_option("--fit", a->fit,
                 "what the view frames: tissue (default: the voxels the TF shows) or volume (the scanned box)")
       ->type_name("WHAT")
@@ -444,16 +430,9 @@ void addRender(CLI::App& app) {
   ranged(c->add_option("--zoom", a->zoom, "magnification after the fit, about its centre"), {0.1, 100.0},
          false, "1")
       ->group("render");
-  const auto shadings = names({Shading::None, Shading::LAO, Shading::Phong, Shading::LAOPhong});
-  c->add_option("--shading", a->shading,
-                cat("shading: ", orList(shadings), " (default ", toString(kDefaultShading),
-                    "), the same on every renderer"))
-      ->type_name("MODE")
-      ->check(oneOf(shadings))
-      ->group("render");
   c->add_option("--size", a->size,
-                cat("image size in pixels, W and H in ", kImageSide.text(), " (default ", a->rs.width, "x",
-                    a->rs.height, ")"))
+                cat("image size in pixels, W and H in ", kImageSide.text(), " (default ",
+                    RenderSettings().width, "x", RenderSettings().height, ")"))
       ->type_name("WxH")
       ->check(validatorOf(parseSize))
       ->group("render");
@@ -465,29 +444,7 @@ void addRender(CLI::App& app) {
       ->type_name("R,G,B")
       ->check(validatorOf(parseColor))
       ->group("render");
-  ranged(c->add_option("--step", a->rs.stepFactor,
-                       "sample distance as a fraction of the smallest voxel spacing"),
-         {0.01, 4.0}, false, formatDouble(RenderSettings().stepFactor))
-      ->type_name("F")
-      ->group("render");
-  ranged(c->add_option("--exposure", a->rs.exposure,
-                       "scale of the LAO incident light (2: open flat surfaces show their TF color)"),
-         {0.0, 100.0, true}, false, formatDouble(RenderSettings().exposure))
-      ->type_name("X")
-      ->group("render");
-  c->add_flag("--no-emission", a->noEmission, "do not add the emission TF in the rendering pass")
-      ->group("render");
-  c->add_option("--light-read", a->lightRead,
-                "how a sample reads the light grid: quadratic = the mean of 8 trilinear reads at +-1/2 voxel "
-                "(about 3x weaker rings and slice stripes), linear = one trilinear read (default quadratic)")
-      ->type_name("quadratic|linear")
-      ->check(oneOf({"quadratic", "linear"}))
-      ->group("render");
-  c->add_flag(
-       "--no-jitter", a->noJitter,
-       "sample every pixel's ray on the same planes (wood-grain rings on surfaces) instead of a hashed "
-       "fraction of a step apart")
-      ->group("render");
+  addFieldOptions(*c, FieldGroup::Render, a->lao.fields); // shading, step, exposure, light read...
   c->add_option(
        "--renderer", a->renderer,
        "own (default): the project's ray caster, on the engine --backend picks; vtk: VTK's GPU ray caster "

@@ -144,10 +144,9 @@ std::string metavar(const ParameterField& f) {
       s += cat(i ? "|" : "", std::get<EnumRef>(f.slot).names[i]);
     return s;
   }
-  if (f.kind() == FieldKind::Int) return "N";
-  std::string s = *f.unit ? f.unit : "X";
+  std::string s = f.kind() == FieldKind::Int ? "N" : *f.unit ? f.unit : "X";
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::toupper(c); });
-  return s;
+  return f.special.name ? cat(s, "|", f.special.name) : s;
 }
 
 // The syntax of a table field's option text (its range is the table's, checked after the merge).
@@ -158,18 +157,75 @@ CLI::Validator fieldSyntax(const ParameterField& f) {
       names.push_back(std::get<EnumRef>(f.slot).names[i]);
     return oneOf(names);
   }
-  return numberIn(Range{}, f.kind() == FieldKind::Int);
+  const CLI::Validator number = numberIn(Range{}, f.kind() == FieldKind::Int);
+  if (!f.special.name) return number;
+  const std::string name = f.special.name;
+  return CLI::Validator(
+      [number, name, f](std::string& s) -> std::string {
+        if (s == name) return "";
+        std::string t = s;
+        const std::string why = number(t);
+        return why.empty() ? why : cat(s, ": expected a value in ", rangeText(f));
+      },
+      "");
 }
 
 // A table field's value after the merge, under the option that set it: "--radius -2: expected a value in
 // [0.001, 10000] mm".
-void checkFieldOption(const ParameterField& f, const LAOParameters& l, const std::string& option,
+void checkFieldOption(const ParameterField& f, const Settings& l, const std::string& option,
                       const std::string& given) {
   if (const auto pr = rangeProblem(f, l))
     throw Error(cat(option, " ", given, ": expected ", f.kind() == FieldKind::Enum ? "" : "a value in ",
                     pr->expected, *f.unit ? cat(" ", f.unit) : ""));
 }
+
+const char* helpGroup(FieldGroup g) {
+  switch (g) {
+  case FieldGroup::LAO:
+    return "LAO";
+  case FieldGroup::Input:
+    return "input";
+  case FieldGroup::Render:
+    return "render";
+  default:
+    return "engine";
+  }
+}
 } // namespace
+
+// A Bool row's option is a flag ("--no-jitter" sets 0, "--jitter" 1); the others take the row's text.
+void addFieldOption(CLI::App& app, const ParameterField& f, FieldTexts& texts) {
+  const std::string key = f.key, option = f.cli;
+  const std::string defaultText = f.isLAO() ? ": the preset's" : cat(" ", formatField(f, Settings{}));
+  if (f.kind() == FieldKind::Bool) {
+    const bool negated = option.rfind("--no-", 0) == 0;
+    app.add_flag_callback(
+           option, [&texts, key, negated] { texts[key] = negated ? "0" : "1"; },
+           cat(negated ? "turn off " : "turn on ", f.key, ": ", f.help, " (default ",
+               formatField(f, Settings{}) == "1" ? "on" : "off", ")"))
+        ->group(helpGroup(f.group));
+    return;
+  }
+  app.add_option_function<std::string>(
+         option, [&texts, key](const std::string& v) { texts[key] = v; },
+         cat(f.help, f.kind() == FieldKind::Enum ? "" : "; " + rangeText(f), " (default", defaultText, ")"))
+      ->type_name(metavar(f))
+      ->check(fieldSyntax(f))
+      ->group(helpGroup(f.group));
+}
+
+void addFieldOptions(CLI::App& app, FieldGroup group, FieldTexts& texts) {
+  for (const ParameterField& f : parameterFields())
+    if (f.cli && f.group == group) addFieldOption(app, f, texts);
+}
+
+void applyFieldOptions(const FieldTexts& texts, Settings& s) {
+  for (const auto& [key, text] : texts) parseField(parameterField(key), s, text);
+  for (const auto& [key, text] : texts)
+    checkFieldOption(parameterField(key), s, parameterField(key).cli, text);
+}
+
+namespace {} // namespace
 
 std::string orList(const std::vector<std::string>& names) { // "a, b or c"
   std::string s;
@@ -336,14 +392,7 @@ void addInputOptions(CLI::App& app, InputOptions& o) {
   app.add_flag("--resample", o.resample,
                "resample tilted or irregularly spaced series onto a regular grid instead of refusing")
       ->group("input");
-  app.add_option(
-         "--slice-subdivision", o.sliceSubdivision,
-         "linear slices put between every two for the LAO light: auto = the slice spacing over the "
-         "in-plane spacing, rounded (1 below 1.5, at most 4), 1 = off (thick slices then show stripes "
-         "at the slice period; docs/METHOD.md) (default auto)")
-      ->type_name("auto|1|2|3|4")
-      ->check(oneOf({"auto", "1", "2", "3", "4"}))
-      ->group("input");
+  addFieldOptions(app, FieldGroup::Input, o.fields);
   ranged(app.add_option("--max-memory", o.maxMemoryMB,
                         "refuse, before reading, a volume whose run would need more memory than this (MB)"),
          kMegabytes, false, "4096")
@@ -365,7 +414,7 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
           cost.fixedBytes > 0 ? cat(" + ", std::lround(cost.fixedBytes / 1048576.0), " MiB of atlases") : "",
           ")");
   r.limitName = "--max-memory";
-  r.sliceSubdivision = o.sliceSubdivision == "auto" ? 0 : std::stoi(o.sliceSubdivision);
+  r.sliceSubdivision = o.sliceSubdivision();
   LoadedVolume v = readVolume(o.inputs[0], r);
   for (const std::string& w : v.warnings) std::cerr << "lao: warning: " << w << "\n";
   for (const std::string& n : v.notes) std::cerr << "lao: " << n << "\n";
@@ -385,7 +434,7 @@ void addLAOOptions(CLI::App& app, LAOOptions& o) {
       ->group("LAO");
   // The LAO parameters with an option, in the table's order; --rays sets two fields, --clip a list.
   for (const ParameterField& f : parameterFields()) {
-    if (!f.cli) continue;
+    if (!f.cli || !f.isLAO()) continue;
     const std::string option = f.cli;
     if (option == "--rays") {
       if (f.kind() != FieldKind::Enum) continue; // the LEVEL part (subdivision): described with the family
@@ -409,57 +458,11 @@ void addLAOOptions(CLI::App& app, LAOOptions& o) {
           ->check(validatorOf(parseClipSpec))
           ->group("LAO");
     } else {
-      const std::string key = f.key;
-      app.add_option_function<std::string>(
-             option, [&o, key](const std::string& v) { o.fields[key] = v; },
-             cat(f.help, "; ", rangeText(f), " (default: the preset's)"))
-          ->type_name(metavar(f))
-          ->check(fieldSyntax(f))
-          ->group("LAO");
+      addFieldOption(app, f, o.fields);
     }
   }
-
-  app.add_option(
-         "--lod", o.lod,
-         "multiresolution: full = the full-resolution reference path; auto = 16^3 blocks at levels the TF "
-         "chooses under --budget, packed into one atlas (interblock interpolation, adaptive steps, empty "
-         "blocks skipped); both engines run either (default full; auto with --budget)")
-      ->type_name("auto|full")
-      ->check(oneOf({"auto", "full"}))
-      ->group("engine");
-  o.budget =
-      ranged(app.add_option(
-                 "--budget", o.budgetMB,
-                 "memory in MB for the packed CT and light atlases with --lod auto; implies --lod auto"),
-             kMegabytes, false, "256")
-          ->type_name("MB")
-          ->group("engine");
-  app.add_option(
-         "--light-lod", o.lightLOD,
-         cat("CPU engine only, with --lod auto: trace the light on every second voxel and interpolate it in "
-             "16^3 blocks whose LAO opacity varies by at most CONTRAST (0.7: 1.3-3.9x fewer points, 41-46 dB "
-             "on "
-             "the pancreas CT); ",
-             kContrast.text(), " or off (default off)"))
-      ->type_name("CONTRAST|off")
-      ->check(CLI::Validator(
-          [](std::string& s) -> std::string {
-            if (s == "off") return "";
-            const auto v = asNumber(s);
-            return v && kContrast.contains(*v)
-                       ? ""
-                       : cat(s, ": expected a value in ", kContrast.text(), " or off");
-          },
-          ""))
-      ->group("engine");
-  app.add_option(
-         "--backend", o.backend,
-         "engine of the LAO pass and the ray casting: gl = OpenGL 4.3 compute shaders on a headless EGL "
-         "context (NVIDIA or Mesa llvmpipe); cpu = the multithreaded CPU engine; auto = gl unless the "
-         "capability check fails or the OpenGL is a software rasterizer, where cpu is faster (default auto)")
-      ->type_name("gl|cpu|auto")
-      ->check(oneOf({"gl", "cpu", "auto"}))
-      ->group("engine");
+  addFieldOptions(app, FieldGroup::LOD, o.fields);
+  addFieldOptions(app, FieldGroup::Engine, o.fields);
   ranged(
       app.add_option("--progressive", o.progressive,
                      "stop after the first N ray directions (Eq. 9: a usable partial result); works on every "
@@ -474,6 +477,16 @@ void addLAOOptions(CLI::App& app, LAOOptions& o) {
   app.add_flag("--verbose", o.verbose, "timing lines for each stage")->group("engine");
 }
 
+bool LAOOptions::packed() const {
+  const auto lod = fields.find("multiresolution");
+  return lod != fields.end() ? lod->second == "auto" : fields.count("multiresolutionBudgetMB") > 0;
+}
+
+double LAOOptions::budgetMB() const {
+  const auto b = fields.find("multiresolutionBudgetMB");
+  return b != fields.end() ? parseDouble(b->second, "--budget") : Settings().lodBudgetMB;
+}
+
 Setup makeSetup(const LAOOptions& o, const Geometry& g) {
   Setup s;
   PresetSearch search;
@@ -485,39 +498,42 @@ Setup makeSetup(const LAOOptions& o, const Geometry& g) {
     if (p.hasLao) s.preset.lao = p.lao;
   }
   // The options override the preset's fields; the table's ranges check them once all are set.
-  LAOParameters& l = s.preset.lao;
-  for (const auto& [key, text] : o.fields) parseField(parameterField(key), l, text);
+  Settings& st = s.settings;
+  if (s.preset.hasSettings) st = s.preset.settings;
+  st.lao = s.preset.lao;
+  const auto given = [&](const char* key) { return o.fields.count(key) > 0; };
+  // --budget alone means --lod auto (the CLI's shorthand); its combinations worded as options.
+  if (given("multiresolutionBudgetMB") && !given("multiresolution")) st.lodMode = LODMode::Auto;
+  for (const auto& [key, text] : o.fields) parseField(parameterField(key), st, text);
   if (!o.rays.empty()) {
     const RaysSpec r = parseRays(o.rays);
-    l.rayFamily = parseRayFamily(r.family);
-    l.subdivision = r.level;
+    st.lao.rayFamily = parseRayFamily(r.family);
+    st.lao.subdivision = r.level;
   }
-  const std::size_t presetPlanes = l.clipPlanes.size();
-  for (const std::string& c : o.clips) l.clipPlanes.push_back(clipPlane(c, g));
+  const std::size_t presetPlanes = st.lao.clipPlanes.size();
+  for (const std::string& c : o.clips) st.lao.clipPlanes.push_back(clipPlane(c, g));
   for (const auto& [key, text] : o.fields)
-    checkFieldOption(parameterField(key), l, parameterField(key).cli, text);
+    checkFieldOption(parameterField(key), st, parameterField(key).cli, text);
   if (!o.rays.empty())
-    checkFieldOption(parameterField("subdivision"), l, "--rays level", std::to_string(l.subdivision));
-  if (const auto pr = rangeProblem(parameterField("clipPlanes"), l);
+    checkFieldOption(parameterField("subdivision"), st, "--rays level", std::to_string(st.lao.subdivision));
+  if (const auto pr = rangeProblem(parameterField("clipPlanes"), st);
       pr && pr->element >= static_cast<int>(presetPlanes))
     throw Error(cat("--clip '", o.clips[pr->element - presetPlanes], "': expected ", pr->expected));
+  if (given("multiresolutionBudgetMB") && st.lodMode != LODMode::Auto)
+    throw Error("--budget needs --lod auto");
+  if (given("lightLOD") && st.lightLOD >= 0.0) {
+    if (st.lodMode != LODMode::Auto) throw Error("--light-lod needs --lod auto");
+    if (st.engine == Engine::GL)
+      throw Error("--light-lod runs on the CPU engine only: use --backend cpu or auto, or leave it off");
+  }
+  st.validate();
+  s.preset.lao = st.lao;
 
   if (o.threads) s.threads = static_cast<unsigned>(o.threads);
-  s.engine = parseEngine(o.backend);
+  s.engine = st.engine;
   s.progressive = o.progressive;
   s.verbose = o.verbose;
-  const bool budget = o.budget && o.budget->count() > 0;
-  const std::string lod = o.lod.empty() ? (budget ? "auto" : "full") : o.lod;
-  s.lod.mode = lod == "auto" ? LODMode::Auto : LODMode::Full;
-  if (budget && s.lod.mode != LODMode::Auto) throw Error("--budget needs --lod auto");
-  if (o.lightLOD != "off") {
-    if (s.lod.mode != LODMode::Auto) throw Error("--light-lod needs --lod auto");
-    if (s.engine == Engine::GL)
-      throw Error("--light-lod runs on the CPU engine only: use --backend cpu or auto, or leave it off");
-    s.lod.light.contrast = parseDouble(o.lightLOD, "--light-lod");
-  }
-  s.lod.settings.budgetBytes = static_cast<std::size_t>(o.budgetMB * 1024 * 1024);
-  l.validate();
+  s.lod = st.lod();
   return s;
 }
 

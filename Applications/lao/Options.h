@@ -59,14 +59,26 @@ std::string parseErrorLine(const CLI::ParseError& e);
 // Unknown options and surplus arguments (the commands allow extras so that this, not CLI11, words them).
 void rejectExtras(const CLI::App& command);
 
+// The field table's rows as options (ParameterTable.h): the text given, by key ("radius" -> "6"), parsed
+// into Settings once the preset is merged and checked against the row's range under the option's name.
+using FieldTexts = std::map<std::string, std::string>;
+void addFieldOption(CLI::App& app, const ParameterField& f, FieldTexts& texts);
+void addFieldOptions(CLI::App& app, FieldGroup group, FieldTexts& texts); // every row of group with an option
+void applyFieldOptions(const FieldTexts& texts, Settings& s); // throws lao::Error naming the option
+
 // <input> and how it is read (info, compute, render).
 struct InputOptions {
   std::vector<std::string> inputs;
   std::string series;
   bool resample = false;
   double maxMemoryMB = 4096;
-  std::string sliceSubdivision = "auto";
+  FieldTexts fields; // --slice-subdivision
   std::size_t maxMemoryBytes() const { return static_cast<std::size_t>(maxMemoryMB * 1048576.0); }
+  int sliceSubdivision() const {
+    Settings s;
+    applyFieldOptions(fields, s);
+    return s.sliceSubdivision;
+  }
 };
 void addInputOptions(CLI::App& app, InputOptions& o);
 // What a command's run costs per voxel of the input in all: the volume, the LAO pass, the light and the
@@ -85,17 +97,18 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost);
 // The preset, the LAO parameters given as options, the LOD and the engine (info, compute, render).
 struct LAOOptions {
   std::string preset = "ct-bone", params, slicerPresets;
-  std::map<std::string, std::string> fields; // table fields set by their own option, by key: "radius" -> "6"
-  std::string rays;                          // FAMILY[:LEVEL]
+  FieldTexts fields; // LAO, multiresolution and engine rows set by their own option
+  std::string rays;  // FAMILY[:LEVEL]
   std::vector<std::string> clips;
-  std::string lod, lightLOD = "off", backend = "auto";
-  double budgetMB = 256;
   int progressive = 0, threads = 0;
   bool verbose = false;
-  const CLI::Option* budget = nullptr; // whether --budget was given
+  // --lod auto, or --budget without --lod (the CLI's shorthand), and the budget given (or the default).
+  bool packed() const;
+  double budgetMB() const;
 };
 void addLAOOptions(CLI::App& app, LAOOptions& o);
-// The preset, --params and the options merged and checked (the field table's ranges, naming the option).
+// The preset (its "settings" section too), --params and the options merged and checked (the field table's
+// ranges, naming the option).
 Setup makeSetup(const LAOOptions& o, const Geometry& g);
 
 } // namespace lao::cli

@@ -13,6 +13,7 @@ add_library(LAOCore STATIC
   LAOError.cxx
   LAOParameters.cxx
   ParameterTable.cxx
+  Settings.cxx
   LAOReference.cxx
   LAOReferenceRows.cxx
   LAOSetup.cxx

@@ -7,18 +7,31 @@
 
 namespace lao {
 
-// Every member function is a loop over the field table (ParameterTable.cxx), the one place a field is
-// declared; the enums' names and parsers live there too.
+// Every member function is a loop over the LAO rows of the field table (ParameterTable.cxx), the one place
+// a field is declared; the enums' names and parsers live there too. The rows reach the parameters inside a
+// Settings (a copy: the TFs are small).
+namespace {
+Settings holding(const LAOParameters& p) {
+  Settings s;
+  s.lao = p;
+  return s;
+}
+} // namespace
 
 void LAOParameters::validate() const {
-  for (const ParameterField& f : parameterFields()) validateRange(f, *this);
-  for (const ParameterField& f : parameterFields()) validateRule(f, *this); // conditions across fields
+  const Settings s = holding(*this);
+  for (const ParameterField& f : parameterFields())
+    if (f.isLAO()) validateRange(f, s);
+  for (const ParameterField& f : parameterFields()) // conditions across fields
+    if (f.isLAO()) validateRule(f, s);
 }
 
 AttributeMap LAOParameters::toAttributes() const {
+  const Settings s = holding(*this);
   AttributeMap m;
   m["version"] = std::to_string(Version);
-  for (const ParameterField& f : parameterFields()) m[f.key] = formatField(f, *this);
+  for (const ParameterField& f : parameterFields())
+    if (f.isLAO()) m[f.key] = formatField(f, s);
   return m;
 }
 
@@ -28,17 +41,18 @@ LAOParameters LAOParameters::fromAttributes(const AttributeMap& m, const LAOPara
     if (version < 1 || version > Version)
       throw Error(cat("LAOParameters version ", version, ": this build reads versions 1 to ", Version));
   }
-  LAOParameters p = base;
+  Settings s = holding(base);
   for (const ParameterField& f : parameterFields())
-    if (const auto v = m.find(f.key); v != m.end()) parseField(f, p, v->second);
-  p.validate();
-  return p;
+    if (const auto v = m.find(f.key); v != m.end() && f.isLAO()) parseField(f, s, v->second);
+  s.lao.validate();
+  return s.lao;
 }
 
 bool LAOParameters::operator==(const LAOParameters& o) const {
+  const Settings a = holding(*this), b = holding(o);
   const auto& fields = parameterFields();
   return std::all_of(fields.begin(), fields.end(),
-                     [&](const ParameterField& f) { return fieldEquals(f, *this, o); });
+                     [&](const ParameterField& f) { return !f.isLAO() || fieldEquals(f, a, b); });
 }
 
 } // namespace lao

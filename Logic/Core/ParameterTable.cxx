@@ -13,88 +13,245 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* const kRayFamilies[] = {"tetrahedron-vertices", "octahedron-vertices", "icosahedron-vertices",
                                     "tetrahedron-faces",    "octahedron-faces",    "icosahedron-faces"};
 const char* const kClipModes[] = {"cropped", "context"};
+const char* const kLODModes[] = {"full", "auto"};
+const char* const kEngines[] = {"auto", "cpu", "gl"};
+const char* const kShadings[] = {"none", "lao", "phong", "lao+phong"}; // indexed by Shading's value
+const char* const kLightReads[] = {"quadratic", "linear"};
+const char* const kProjections[] = {"orthographic", "perspective"};
+static_assert(static_cast<int>(Shading::None) == 0 && static_cast<int>(Shading::LAOPhong) == 3,
+              "kShadings is indexed by Shading's value");
 
-// A reference to one member: LAO_FIELD(double, emission.gain).
-#define LAO_FIELD(T, member) +[](LAOParameters& p) -> T& { return p.member; }
+// A reference to one member: LAO_FIELD(double, emission.gain), SETTING(double, exposure).
+#define LAO_FIELD(T, member) +[](Settings& s) -> T& { return s.lao.member; }
+#define SETTING(T, member) +[](Settings& s) -> T& { return s.member; }
+// An enum member through its index.
+#define ENUM_FIELD(E, member, names)                                                                         \
+  EnumRef {                                                                                                  \
+    +[](const Settings& s) { return static_cast<int>(s.member); },                                           \
+        +[](Settings& s, int v) { s.member = static_cast<E>(v); }, names,                                    \
+        static_cast<int>(sizeof(names) / sizeof(names[0]))                                                   \
+  }
 
-const char* emissionNeedsPoints(const LAOParameters& p) {
-  return p.emission.enabled && (p.emission.color.points.empty() || p.emission.strength.points.empty())
+const char* emissionNeedsPoints(const Settings& s) {
+  const EmissionTF& e = s.lao.emission;
+  return e.enabled && (e.color.points.empty() || e.strength.points.empty())
              ? "0 (off) while emissionColor or emissionStrength has no points"
              : nullptr;
 }
-const char* absorptionNeedsPoints(const LAOParameters& p) {
-  return p.absorption.enabled && p.absorption.opacity.points.empty()
+const char* absorptionNeedsPoints(const Settings& s) {
+  return s.lao.absorption.enabled && s.lao.absorption.opacity.points.empty()
              ? "0 (off) while absorptionOpacity has no points"
              : nullptr;
 }
-const char* directionNeedsLength(const LAOParameters& p) {
-  return p.weightBias > 0.0 && glm::length(p.weightDirection) < 1e-9 ? "a non-zero vector when weightBias > 0"
-                                                                     : nullptr;
+const char* directionNeedsLength(const Settings& s) {
+  return s.lao.weightBias > 0.0 && glm::length(s.lao.weightDirection) < 1e-9
+             ? "a non-zero vector when weightBias > 0"
+             : nullptr;
+}
+// Pipeline::setLOD's and setEngine's combination rules.
+const char* lightLODNeedsAutoCPU(const Settings& s) {
+  if (s.lightLOD < 0.0) return nullptr;
+  if (s.lodMode != LODMode::Auto)
+    return "off unless multiresolution is auto (it interpolates in 16^3 blocks)";
+  if (s.engine == Engine::GL) return "off with engine gl (light LOD runs on the CPU engine only)";
+  return nullptr;
 }
 
+// field(key, JSON path, member, range, unit, help[, CLI option]) and the modifiers that set the other
+// columns.
 ParameterField field(const char* key, const char* json, FieldSlot slot, Range range, const char* unit,
                      const char* help, const char* cli = nullptr) {
-  return {key, json, slot, range, unit, help, cli};
+  ParameterField f{
+      key, json, slot, range, unit, help, cli, nullptr, 1.0, nullptr, FieldGroup::LAO, Invalidation::LAO,
+      {},  {}};
+  const FieldKind k = f.kind();
+  f.widget.kind = k == FieldKind::Enum                                  ? WidgetKind::Combo
+                  : k == FieldKind::Bool                                ? WidgetKind::Check
+                  : k == FieldKind::ScalarTF || k == FieldKind::ColorTF ? WidgetKind::Editor
+                  : k == FieldKind::Double || k == FieldKind::Int       ? WidgetKind::Spin
+                                                                        : WidgetKind::Composite;
+  return f;
 }
 ParameterField upTo(const char* other, double scale, ParameterField f) { // upper end: scale x other
   f.hiField = other;
   f.hiScale = scale;
   return f;
 }
-ParameterField withRule(const char* (*rule)(const LAOParameters&), ParameterField f) {
+ParameterField withRule(const char* (*rule)(const Settings&), ParameterField f) {
   f.rule = rule;
+  return f;
+}
+// The panel's label, and for spin boxes the arrow step and decimals.
+ParameterField shown(const char* label, double step, int decimals, ParameterField f) {
+  f.widget.label = label;
+  f.widget.step = step;
+  f.widget.decimals = decimals;
+  return f;
+}
+ParameterField composite(const char* label, ParameterField f) {
+  f.widget.kind = WidgetKind::Composite;
+  f.widget.label = label;
+  return f;
+}
+ParameterField in(FieldGroup g, Invalidation level, ParameterField f) {
+  f.group = g;
+  f.invalidates = level;
+  return f;
+}
+ParameterField special(const char* name, double value, ParameterField f) {
+  f.special = {name, value};
   return f;
 }
 
 std::vector<ParameterField> makeTable() {
-  const EnumRef rayFamily{+[](const LAOParameters& p) { return static_cast<int>(p.rayFamily); },
-                          +[](LAOParameters& p, int v) { p.rayFamily = static_cast<RayFamily>(v); },
-                          kRayFamilies, 6};
-  const EnumRef clipMode{+[](const LAOParameters& p) { return static_cast<int>(p.clipMode); },
-                         +[](LAOParameters& p, int v) { p.clipMode = static_cast<ClipMode>(v); }, kClipModes,
-                         2};
-  // field(attribute key, JSON path, member, range, unit, help[, CLI option])
+  using G = FieldGroup;
+  using I = Invalidation;
   return {
-      field("radius", "radius", LAO_FIELD(double, radius), {1e-3, 1e4}, "mm",
-            "LAO sphere radius R: how far occluding tissue is seen (Eq. 3)", "--radius"),
-      upTo("radius", 0.999,
-           field("offset", "offset", LAO_FIELD(double, offset), {0.0, kInf}, "mm",
-                 "ray start a: skips the sample's own neighbourhood, against self-occlusion (Eq. 3)",
-                 "--offset")),
-      field("stepFactor", "stepFactor", LAO_FIELD(double, stepFactor), {0.01, 4.0}, "",
-            "LAO base step as a fraction of the smallest voxel spacing (Sec. 4.2)"),
-      field("opacityUnitDistance", "opacityUnitDistance", LAO_FIELD(double, opacityUnitDistance), {0.0, 1e4},
-            "mm", "length the TF opacities refer to (Delta_0); 0 = the smallest voxel spacing"),
-      field("rayFamily", "rayFamily", rayFamily, {}, "",
-            "ray directions: vertices or face centres of a subdivided polyhedron", "--rays"),
-      field("subdivision", "subdivision", LAO_FIELD(int, subdivision), {0, 4}, "",
-            "subdivisions of the ray polyhedron (icosahedron-faces: 0 = 20 rays, 1 = 80)", "--rays"),
-      withRule(directionNeedsLength,
-               field("weightDirection", "weightDirection", LAO_FIELD(glm::dvec3, weightDirection),
-                     {0.0, kInf}, "", "direction the light comes from, LPS (+z superior; Eq. 7)")),
-      field(
-          "weightBias", "weightBias", LAO_FIELD(double, weightBias), {0.0, 0.999}, "",
-          "directional weights 1 + bias x cos(angle to weightDirection); 0 = uniform ambient light (Eq. 7)"),
-      withRule(emissionNeedsPoints,
-               field("emissionEnabled", "emission.enabled", LAO_FIELD(bool, emission.enabled), {}, "",
-                     "emission TF on: chosen tissue glows and lights its surroundings (Eq. 8)")),
+      // ---- LAO parameters (LAOParameters.h; each a LAO restart, the TFs also an LOD reselect when they
+      // change what is significant: Pipeline::setParameters) ----
+      shown("Radius", 1.0, 1,
+            field("radius", "radius", LAO_FIELD(double, radius), {1e-3, 1e4}, "mm",
+                  "LAO sphere radius R: how far occluding tissue is seen (Eq. 3)", "--radius")),
+      shown("Offset", 0.1, 2,
+            upTo("radius", 0.999,
+                 field("offset", "offset", LAO_FIELD(double, offset), {0.0, kInf}, "mm",
+                       "ray start a: skips the sample's own neighbourhood, against self-occlusion (Eq. 3)",
+                       "--offset"))),
+      shown("LAO step", 0.05, 2,
+            field("stepFactor", "stepFactor", LAO_FIELD(double, stepFactor), {0.01, 4.0}, "",
+                  "LAO base step as a fraction of the smallest voxel spacing (Sec. 4.2)")),
+      shown("Opacity unit", 0.1, 2,
+            field("opacityUnitDistance", "opacityUnitDistance", LAO_FIELD(double, opacityUnitDistance),
+                  {0.0, 1e4}, "mm",
+                  "length the TF opacities refer to (Delta_0); 0 = the smallest voxel spacing")),
+      composite("Rays",
+                field("rayFamily", "rayFamily", ENUM_FIELD(RayFamily, lao.rayFamily, kRayFamilies), {}, "",
+                      "ray directions: vertices or face centres of a subdivided polyhedron", "--rays")),
+      composite("Rays", field("subdivision", "subdivision", LAO_FIELD(int, subdivision), {0, 4}, "",
+                              "subdivisions of the ray polyhedron (icosahedron-faces: 0 = 20 rays, 1 = 80)",
+                              "--rays")),
+      composite("Directional",
+                withRule(directionNeedsLength,
+                         field("weightDirection", "weightDirection", LAO_FIELD(glm::dvec3, weightDirection),
+                               {0.0, kInf}, "", "direction the light comes from, LPS (+z superior; Eq. 7)"))),
+      shown("Directional", 0.05, 2,
+            field("weightBias", "weightBias", LAO_FIELD(double, weightBias), {0.0, 0.999}, "",
+                  "directional weights 1 + bias x cos(angle to weightDirection); 0 = uniform ambient light "
+                  "(Eq. 7)")),
+      shown("Enabled", 0, 0,
+            withRule(emissionNeedsPoints,
+                     field("emissionEnabled", "emission.enabled", LAO_FIELD(bool, emission.enabled), {}, "",
+                           "emission TF on: chosen tissue glows and lights its surroundings (Eq. 8)"))),
       field("emissionColor", "emission.color", LAO_FIELD(ColorFunction, emission.color), {0.0, 1.0}, "",
             "emission color over HU"),
       field("emissionStrength", "emission.strength", LAO_FIELD(ScalarFunction, emission.strength), {0.0, 1e3},
             "", "emission strength over HU, relative to the volumetric light 1/(R - a)"),
-      field("emissionGain", "emission.gain", LAO_FIELD(double, emission.gain), {0.0, 1e3}, "",
-            "gain on the emission strength"),
-      withRule(absorptionNeedsPoints,
-               field("absorptionEnabled", "absorption.enabled", LAO_FIELD(bool, absorption.enabled), {}, "",
-                     "absorption TF on: its opacities replace the main TF's inside the LAO pass (Eq. 6)")),
+      shown("Gain", 0.1, 2,
+            field("emissionGain", "emission.gain", LAO_FIELD(double, emission.gain), {0.0, 1e3}, "",
+                  "gain on the emission strength: c_E = gain x strength(HU) x colour(HU) (Eq. 8)")),
+      shown("Enabled", 0, 0,
+            withRule(
+                absorptionNeedsPoints,
+                field("absorptionEnabled", "absorption.enabled", LAO_FIELD(bool, absorption.enabled), {}, "",
+                      "absorption TF on: its opacities replace the main TF's inside the LAO pass (Eq. 6)"))),
       field("absorptionOpacity", "absorption.opacity", LAO_FIELD(ScalarFunction, absorption.opacity),
             {0.0, 1.0}, "", "opacity over HU inside the LAO pass, per opacityUnitDistance like the main TF"),
-      field("clipPlanes", "clipPlanes", LAO_FIELD(std::vector<ClipPlane>, clipPlanes), {1e-9, kInf}, "mm",
-            "clip planes, each keeping the half-space dot(p - origin, normal) >= 0 (LPS mm)", "--clip"),
-      field("clipMode", "clipMode", clipMode, {}, "",
-            "cropped: removed tissue casts no shadow; context: it still does (cut faces keep its occlusion)",
-            "--clip-mode"),
+      composite("Clip planes",
+                field("clipPlanes", "clipPlanes", LAO_FIELD(std::vector<ClipPlane>, clipPlanes), {1e-9, kInf},
+                      "mm", "clip planes, each keeping the half-space dot(p - origin, normal) >= 0 (LPS mm)",
+                      "--clip")),
+      shown("Clipping", 0, 0,
+            field("clipMode", "clipMode", ENUM_FIELD(ClipMode, lao.clipMode, kClipModes), {}, "",
+                  "cropped: removed tissue casts no shadow; context: it still does (cut faces keep its "
+                  "occlusion)",
+                  "--clip-mode")),
+
+      // ---- multiresolution and engine ----
+      in(G::LOD, I::LOD,
+         shown("Level of detail", 0, 0,
+               field("multiresolution", "lod.mode", ENUM_FIELD(LODMode, lodMode, kLODModes), {}, "",
+                     "full = the full-resolution reference path; auto = 16^3 blocks at levels the TF chooses "
+                     "under the budget, packed into one atlas (interblock interpolation, adaptive steps, "
+                     "empty blocks skipped)",
+                     "--lod"))),
+      in(G::LOD, I::LOD,
+         shown("Budget", 16, 0,
+               field("multiresolutionBudgetMB", "lod.budgetMB", SETTING(double, lodBudgetMB), {1, 1 << 20},
+                     "MB", "memory for the packed CT and light atlases with auto multiresolution",
+                     "--budget"))),
+      in(G::LOD, I::LOD,
+         special(
+             "off", -1.0,
+             withRule(lightLODNeedsAutoCPU,
+                      shown("Light LOD", 0.05, 2,
+                            field("lightLOD", "lod.light", SETTING(double, lightLOD), {0.0, 1.0}, "",
+                                  "CPU engine with auto multiresolution: trace the light on every second "
+                                  "voxel and interpolate it in 16^3 blocks whose LAO opacity varies by at "
+                                  "most this contrast (0.7: 1.3-3.9x fewer points; BENCHMARKS.md)",
+                                  "--light-lod"))))),
+      in(G::Engine, I::Engine,
+         shown(
+             "Compute on", 0, 0,
+             field(
+                 "engine", "engine", ENUM_FIELD(Engine, engine, kEngines), {}, "",
+                 "engine of the LAO pass and the ray casting: gl = OpenGL 4.3 compute shaders on a headless "
+                 "EGL context; cpu = the multithreaded CPU engine; auto = gl unless the capability check "
+                 "fails or the OpenGL is a software rasterizer, where cpu is faster",
+                 "--backend"))),
+      in(G::Input, I::Data,
+         special(
+             "auto", 0,
+             shown("Slice subdivision", 1, 0,
+                   field("sliceSubdivision", "sliceSubdivision", SETTING(int, sliceSubdivision), {1, 4}, "",
+                         "linear slices put between every two for the LAO light: auto = the slice spacing "
+                         "over the in-plane spacing, rounded (1 below 1.5, at most 4), 1 = off (thick "
+                         "slices then show stripes at the slice period; docs/METHOD.md)",
+                         "--slice-subdivision")))),
+
+      // ---- rendering (RenderSettings; the 3D Slicer view takes its sample distance from Slicer's quality)
+      // --
+      in(G::Render, I::Render,
+         shown("Shading", 0, 0,
+               field("shading", "render.shading", ENUM_FIELD(Shading, shading, kShadings), {}, "",
+                     "lao = LAO as the ambient term, phong = gradient shading, lao+phong = LAO with the "
+                     "normalised diffuse term; the same on every renderer",
+                     "--shading"))),
+      in(G::Render, I::Render,
+         shown("Sample step", 0.05, 2,
+               field("renderStepFactor", "render.stepFactor", SETTING(double, renderStep), {0.01, 4.0}, "",
+                     "render sample distance as a fraction of the smallest voxel spacing", "--step"))),
+      in(G::Render, I::Render,
+         shown("Exposure", 0.1, 2,
+               field("exposure", "render.exposure", SETTING(double, exposure), {0.0, 100.0, true}, "",
+                     "scale of the LAO incident light (2: open flat surfaces show their TF color)",
+                     "--exposure"))),
+      in(G::Render, I::Render,
+         shown("Emission in render", 0, 0,
+               field("renderEmission", "render.emission", SETTING(bool, renderEmission), {}, "",
+                     "add the emission TF in the rendering pass too (Eq. 8, the full effect)",
+                     "--no-emission"))),
+      in(G::Render, I::Render,
+         shown("Light read", 0, 0,
+               field("lightRead", "render.lightRead", ENUM_FIELD(LightRead, lightRead, kLightReads), {}, "",
+                     "how a sample reads the light grid: quadratic = the mean of 8 trilinear reads at +-1/2 "
+                     "voxel (about 3x weaker rings and slice stripes), linear = one trilinear read",
+                     "--light-read"))),
+      in(G::Render, I::Render,
+         shown("Jitter", 0, 0,
+               field("jitter", "render.jitter", SETTING(bool, jitter), {}, "",
+                     "start each pixel's samples a hashed fraction of a step along its ray (fine noise "
+                     "instead of wood-grain rings on surfaces)",
+                     "--no-jitter"))),
+      in(G::Render, I::Render,
+         shown("Projection", 0, 0,
+               field("projection", "render.projection", ENUM_FIELD(Projection, projection, kProjections), {},
+                     "", "the camera's projection", "--projection"))),
   };
+}
+
+std::vector<ParameterField>& table() {
+  static std::vector<ParameterField> fields = makeTable();
+  return fields;
 }
 
 std::string formatVec(const glm::dvec3& v) {
@@ -126,17 +283,58 @@ std::string Range::text() const {
 }
 
 const std::vector<ParameterField>& parameterFields() {
-  static const std::vector<ParameterField> fields = makeTable();
-  return fields;
+  return table();
+}
+
+const ParameterField* findParameterField(const std::string& key) {
+  for (const ParameterField& f : parameterFields())
+    if (key == f.key) return &f;
+  return nullptr;
 }
 
 const ParameterField& parameterField(const std::string& key) {
-  for (const ParameterField& f : parameterFields())
-    if (key == f.key) return f;
-  throw Error(cat("LAOParameters has no field '", key, "'"));
+  if (const ParameterField* f = findParameterField(key)) return *f;
+  throw Error(cat("Settings has no field '", key, "'"));
 }
 
-std::string enumName(const ParameterField& f, const LAOParameters& p) {
+void addParameterField(const ParameterField& f) {
+  if (findParameterField(f.key)) throw Error(cat("Settings already has a field '", f.key, "'"));
+  table().push_back(f);
+}
+
+const char* ownerName(const ParameterField& f) {
+  return f.isLAO() ? "LAOParameters" : "Settings";
+}
+
+const char* toString(Invalidation level) {
+  const char* const names[] = {"render", "LAO", "LOD", "engine", "data"};
+  return names[static_cast<int>(level)];
+}
+
+double numericValue(const ParameterField& f, const Settings& p) {
+  Settings& q = const_cast<Settings&>(p); // the accessors only take a reference
+  return std::visit(Overloaded{
+                        [&](FieldRef<double> r) { return r(q); },
+                        [&](FieldRef<int> r) { return static_cast<double>(r(q)); },
+                        [&](FieldRef<bool> r) { return r(q) ? 1.0 : 0.0; },
+                        [&](const EnumRef& e) { return static_cast<double>(e.get(p)); },
+                        [&](auto) -> double { throw Error(cat(f.key, " has no single number")); },
+                    },
+                    f.slot);
+}
+
+void setNumericValue(const ParameterField& f, Settings& p, double v) {
+  std::visit(Overloaded{
+                 [&](FieldRef<double> r) { r(p) = v; },
+                 [&](FieldRef<int> r) { r(p) = static_cast<int>(std::lround(v)); },
+                 [&](FieldRef<bool> r) { r(p) = v != 0.0; },
+                 [&](const EnumRef& e) { e.set(p, static_cast<int>(std::lround(v))); },
+                 [&](auto) { throw Error(cat(f.key, " has no single number")); },
+             },
+             f.slot);
+}
+
+std::string enumName(const ParameterField& f, const Settings& p) {
   const EnumRef& e = enumRef(f);
   const int i = e.get(p);
   return i >= 0 && i < e.count ? e.names[i] : cat("#", i);
@@ -156,13 +354,13 @@ std::string enumChoices(const ParameterField& f) {
   return s;
 }
 
-void setEnumName(const ParameterField& f, LAOParameters& p, const std::string& name) {
+void setEnumName(const ParameterField& f, Settings& p, const std::string& name) {
   const int i = enumIndex(f, name);
   if (i < 0) throw Error(cat(f.key, " '", name, "': expected ", enumChoices(f)));
   enumRef(f).set(p, i);
 }
 
-Range fieldRange(const ParameterField& f, const LAOParameters& p) {
+Range fieldRange(const ParameterField& f, const Settings& p) {
   Range r = f.range;
   if (f.hiField) {
     const double hi = f.hiScale * fieldValue<double>(parameterField(f.hiField), p);
@@ -177,19 +375,21 @@ std::string rangeText(const ParameterField& f) {
   std::string s = f.range.text();
   if (f.hiField)
     s = cat(f.range.loOpen ? "(" : "[", bound(f.range.lo), ", ", f.hiScale, " x ", f.hiField, "]");
-  return *f.unit ? cat(s, " ", f.unit) : s;
+  if (*f.unit) s += cat(" ", f.unit);
+  return f.special.name ? cat(s, " or ", f.special.name) : s;
 }
 
 std::string fieldLabel(const ParameterField& f, int element) {
   return cat(f.key, element >= 0 ? cat("[", element, "]") : "", *f.unit ? cat(" (", f.unit, ")") : "");
 }
 
-std::optional<FieldProblem> rangeProblem(const ParameterField& f, const LAOParameters& p) {
-  LAOParameters& q = const_cast<LAOParameters&>(p); // the accessors only take a reference
+std::optional<FieldProblem> rangeProblem(const ParameterField& f, const Settings& p) {
+  Settings& q = const_cast<Settings&>(p); // the accessors only take a reference
   const Range r = fieldRange(f, p);
   auto outside = [&](double v, std::string text, int element = -1) -> std::optional<FieldProblem> {
-    if (r.contains(v)) return std::nullopt;
-    return FieldProblem{element, std::move(text), r.text()};
+    if (r.contains(v) || f.isSpecial(v)) return std::nullopt;
+    return FieldProblem{element, std::move(text),
+                        f.special.name ? cat(r.text(), " or ", f.special.name) : r.text()};
   };
   return std::visit(
       Overloaded{
@@ -224,7 +424,7 @@ std::optional<FieldProblem> rangeProblem(const ParameterField& f, const LAOParam
       f.slot);
 }
 
-std::optional<FieldProblem> ruleProblem(const ParameterField& f, const LAOParameters& p) {
+std::optional<FieldProblem> ruleProblem(const ParameterField& f, const Settings& p) {
   const char* expected = f.rule ? f.rule(p) : nullptr;
   if (!expected) return std::nullopt;
   return FieldProblem{-1, formatField(f, p), expected};
@@ -232,12 +432,12 @@ std::optional<FieldProblem> ruleProblem(const ParameterField& f, const LAOParame
 
 namespace {
 [[noreturn]] void fail(const ParameterField& f, const FieldProblem& pr) {
-  throw Error(cat("LAOParameters ", fieldLabel(f, pr.element), " = ", pr.value, ", expected ", pr.expected));
+  throw Error(cat(ownerName(f), " ", fieldLabel(f, pr.element), " = ", pr.value, ", expected ", pr.expected));
 }
 } // namespace
 
-void validateRange(const ParameterField& f, const LAOParameters& p) {
-  const std::string what = cat("LAOParameters ", f.key);
+void validateRange(const ParameterField& f, const Settings& p) {
+  const std::string what = cat(ownerName(f), " ", f.key);
   switch (f.kind()) {
   case FieldKind::ScalarTF:
     fieldValue<ScalarFunction>(f, p).validate(what.c_str(), f.range.lo, f.range.hi);
@@ -257,12 +457,14 @@ void validateRange(const ParameterField& f, const LAOParameters& p) {
   }
 }
 
-void validateRule(const ParameterField& f, const LAOParameters& p) {
+void validateRule(const ParameterField& f, const Settings& p) {
   if (const auto pr = ruleProblem(f, p)) fail(f, *pr);
 }
 
-std::string formatField(const ParameterField& f, const LAOParameters& p) {
-  LAOParameters& q = const_cast<LAOParameters&>(p); // the accessors only take a reference
+std::string formatField(const ParameterField& f, const Settings& p) {
+  Settings& q = const_cast<Settings&>(p); // the accessors only take a reference
+  if ((f.kind() == FieldKind::Double || f.kind() == FieldKind::Int) && f.isSpecial(numericValue(f, p)))
+    return f.special.name;
   return std::visit(Overloaded{
                         [&](FieldRef<double> r) { return formatDouble(r(q)); },
                         [&](FieldRef<int> r) { return std::to_string(r(q)); },
@@ -282,8 +484,9 @@ std::string formatField(const ParameterField& f, const LAOParameters& p) {
                     f.slot);
 }
 
-void parseField(const ParameterField& f, LAOParameters& p, const std::string& text) {
-  const std::string what = cat("LAOParameters ", f.key);
+void parseField(const ParameterField& f, Settings& p, const std::string& text) {
+  const std::string what = cat(ownerName(f), " ", f.key);
+  if (f.special.name && text == f.special.name) return setNumericValue(f, p, f.special.value);
   std::visit(Overloaded{
                  [&](FieldRef<double> r) { r(p) = parseDouble(text, what.c_str()); },
                  [&](FieldRef<int> r) { r(p) = parseInt(text, what.c_str()); },
@@ -292,7 +495,7 @@ void parseField(const ParameterField& f, LAOParameters& p, const std::string& te
                    try {
                      setEnumName(f, p, text);
                    } catch (const Error& e) {
-                     throw Error(cat("LAOParameters ", e.what()));
+                     throw Error(cat(ownerName(f), " ", e.what()));
                    }
                  },
                  [&](FieldRef<glm::dvec3> r) { r(p) = parseVec(text, what); },
@@ -314,9 +517,9 @@ void parseField(const ParameterField& f, LAOParameters& p, const std::string& te
              f.slot);
 }
 
-bool fieldEquals(const ParameterField& f, const LAOParameters& a, const LAOParameters& b) {
-  LAOParameters& x = const_cast<LAOParameters&>(a); // the accessors only take a reference
-  LAOParameters& y = const_cast<LAOParameters&>(b);
+bool fieldEquals(const ParameterField& f, const Settings& a, const Settings& b) {
+  Settings& x = const_cast<Settings&>(a); // the accessors only take a reference
+  Settings& y = const_cast<Settings&>(b);
   return std::visit(Overloaded{
                         [&](const EnumRef& e) { return e.get(a) == e.get(b); },
                         [&](auto r) { return r(x) == r(y); },
@@ -324,25 +527,74 @@ bool fieldEquals(const ParameterField& f, const LAOParameters& a, const LAOParam
                     f.slot);
 }
 
-// The enums' names live in the table; these are the by-type conveniences LAOParameters.h declares.
+// ---- the LAO rows on a bare LAOParameters ----
+namespace {
+Settings holding(const LAOParameters& p) {
+  Settings s;
+  s.lao = p;
+  return s;
+}
+} // namespace
+std::string formatField(const ParameterField& f, const LAOParameters& p) {
+  return formatField(f, holding(p));
+}
+void parseField(const ParameterField& f, LAOParameters& p, const std::string& text) {
+  Settings s = holding(p);
+  parseField(f, s, text);
+  p = s.lao;
+}
+std::optional<FieldProblem> rangeProblem(const ParameterField& f, const LAOParameters& p) {
+  return rangeProblem(f, holding(p));
+}
+Range fieldRange(const ParameterField& f, const LAOParameters& p) {
+  return fieldRange(f, holding(p));
+}
+
+std::string fieldHelp(const ParameterField& f) {
+  Settings defaults;
+  std::string d = f.kind() == FieldKind::ScalarTF || f.kind() == FieldKind::ColorTF ||
+                          f.kind() == FieldKind::ClipPlanes || f.kind() == FieldKind::Vec3
+                      ? std::string()
+                      : formatField(f, defaults);
+  if (f.kind() == FieldKind::Bool) d = d == "1" ? "on" : "off";
+  return cat(f.help, "; ", rangeText(f), d.empty() ? "" : cat(" (default ", d, ")"));
+}
+
+// The enums' names live in the table; these are the by-type conveniences the headers declare.
+namespace {
+template <typename E> E parsed(const char* key, const std::string& name, E Settings::*member) {
+  Settings s;
+  setEnumName(parameterField(key), s, name);
+  return s.*member;
+}
+} // namespace
 const char* toString(RayFamily f) {
   return kRayFamilies[static_cast<int>(f)];
 }
-
 RayFamily parseRayFamily(const std::string& s) {
-  LAOParameters p;
+  Settings p;
   setEnumName(parameterField("rayFamily"), p, s);
-  return p.rayFamily;
+  return p.lao.rayFamily;
 }
-
 const char* toString(ClipMode m) {
   return kClipModes[static_cast<int>(m)];
 }
-
 ClipMode parseClipMode(const std::string& s) {
-  LAOParameters p;
+  Settings p;
   setEnumName(parameterField("clipMode"), p, s);
-  return p.clipMode;
+  return p.lao.clipMode;
+}
+const char* toString(Engine e) {
+  return kEngines[static_cast<int>(e)];
+}
+Engine parseEngine(const std::string& s) {
+  return parsed("engine", s, &Settings::engine);
+}
+const char* toString(Shading s) {
+  return kShadings[static_cast<int>(s)];
+}
+Shading parseShading(const std::string& s) {
+  return parsed("shading", s, &Settings::shading);
 }
 
 } // namespace lao

@@ -8,24 +8,6 @@
 
 namespace lao {
 
-namespace {
-const char* const kShading[] = {"none", "lao", "phong", "lao+phong"}; // indexed by Shading's value
-static_assert(static_cast<int>(Shading::None) == 0 && static_cast<int>(Shading::LAO) == 1 &&
-                  static_cast<int>(Shading::Phong) == 2 && static_cast<int>(Shading::LAOPhong) == 3,
-              "kShading and parseShading assume Shading's values 0 to 3");
-
-} // namespace
-
-Shading parseShading(const std::string& s) {
-  for (int i = 0; i < 4; ++i)
-    if (s == kShading[i]) return static_cast<Shading>(i);
-  throw Error(cat("shading '", s, "': expected none, lao, phong or lao+phong"));
-}
-
-const char* toString(Shading s) {
-  return kShading[static_cast<int>(s)];
-}
-
 void RenderSettings::validate() const {
   if (width < 1 || height < 1 || width > 16384 || height > 16384)
     throw Error(cat("image size ", width, "x", height, ": expected 1 to 16384 pixels per side"));

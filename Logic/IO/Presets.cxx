@@ -107,8 +107,9 @@ struct Reader {
   }
 };
 
-// The "lao" section is the field table (ParameterTable.h) laid out by each field's JSON path: "radius" at
-// the top, "emission.gain" inside "emission". One converter per kind of field, both directions.
+// The "lao" section holds the field table's LAO rows (ParameterTable.h), the "settings" section the others,
+// each laid out by the row's JSON path: "radius" at the top, "emission.gain" inside "emission". One converter
+// per kind of field, both directions.
 std::vector<std::string> splitPath(const std::string& path) {
   std::vector<std::string> parts;
   std::string::size_type start = 0, dot;
@@ -120,8 +121,20 @@ std::vector<std::string> splitPath(const std::string& path) {
   return parts;
 }
 
-json fieldToJson(const ParameterField& f, const LAOParameters& l) {
-  LAOParameters& q = const_cast<LAOParameters&>(l); // the table's accessors only take a reference
+Settings holding(const LAOParameters& p) {
+  Settings s;
+  s.lao = p;
+  return s;
+}
+
+const char* sectionName(bool lao) {
+  return lao ? "lao" : "settings";
+}
+
+json fieldToJson(const ParameterField& f, const Settings& l) {
+  Settings& q = const_cast<Settings&>(l); // the table's accessors only take a reference
+  if ((f.kind() == FieldKind::Double || f.kind() == FieldKind::Int) && f.isSpecial(numericValue(f, l)))
+    return json(f.special.name);
   return std::visit(Overloaded{
                         [&](FieldRef<double> r) { return json(r(q)); },
                         [&](FieldRef<int> r) { return json(r(q)); },
@@ -140,8 +153,10 @@ json fieldToJson(const ParameterField& f, const LAOParameters& l) {
                     f.slot);
 }
 
-void fieldFromJson(const Reader& rd, const ParameterField& f, const json& j, LAOParameters& l) {
-  const std::string w = cat("lao.", f.json);
+void fieldFromJson(const Reader& rd, const ParameterField& f, const json& j, Settings& l) {
+  const std::string w = cat(sectionName(f.isLAO()), ".", f.json);
+  if (f.special.name && j.is_string() && j.get<std::string>() == f.special.name)
+    return setNumericValue(f, l, f.special.value);
   std::visit(Overloaded{
                  [&](FieldRef<double> r) { r(l) = rd.number(j, w); },
                  [&](FieldRef<int> r) {
@@ -175,9 +190,10 @@ void fieldFromJson(const Reader& rd, const ParameterField& f, const json& j, LAO
              f.slot);
 }
 
-json laoToJson(const LAOParameters& l) {
+json sectionToJson(const Settings& l, bool lao) {
   json out = json::object();
   for (const ParameterField& f : parameterFields()) {
+    if (f.isLAO() != lao) continue;
     json* at = &out;
     for (const std::string& part : splitPath(f.json)) at = &(*at)[part];
     *at = fieldToJson(f, l);
@@ -185,10 +201,11 @@ json laoToJson(const LAOParameters& l) {
   return out;
 }
 
-// The keys the table gives each object of the section: "" = "lao" itself, "emission" = "lao.emission".
-std::map<std::string, std::vector<std::string>> laoObjectKeys() {
+// The keys the table gives each object of a section: "" = the section itself, "emission" = "lao.emission".
+std::map<std::string, std::vector<std::string>> objectKeys(bool lao) {
   std::map<std::string, std::vector<std::string>> keys;
   for (const ParameterField& f : parameterFields()) {
+    if (f.isLAO() != lao) continue;
     std::string object;
     for (const std::string& part : splitPath(f.json)) {
       std::vector<std::string>& k = keys[object];
@@ -210,11 +227,14 @@ const json* lookup(const json& j, const std::string& path) { // nullptr when abs
 }
 
 // Reads the fields present in `j` into `l` (the others keep their values); unknown keys are errors.
-void laoFromJson(const Reader& rd, const json& j, LAOParameters& l) {
-  for (const auto& [object, keys] : laoObjectKeys()) // parents first: "" sorts before "emission"
-    if (const json* o = lookup(j, object)) rd.onlyKeys(*o, keys, object.empty() ? "lao" : "lao." + object);
+void sectionFromJson(const Reader& rd, const json& j, Settings& l, bool lao) {
+  const std::string section = sectionName(lao);
+  for (const auto& [object, keys] : objectKeys(lao)) // parents first: "" sorts before "emission"
+    if (const json* o = lookup(j, object))
+      rd.onlyKeys(*o, keys, object.empty() ? section : section + "." + object);
   for (const ParameterField& f : parameterFields())
-    if (const json* v = lookup(j, f.json)) fieldFromJson(rd, f, *v, l);
+    if (f.isLAO() == lao)
+      if (const json* v = lookup(j, f.json)) fieldFromJson(rd, f, *v, l);
 }
 
 std::string lower(std::string s) {
@@ -243,7 +263,8 @@ std::string presetToJsonText(const Preset& p) {
               {"diffuse", v.diffuse},
               {"specular", v.specular},
               {"specularPower", v.specularPower}}},
-            {"lao", laoToJson(p.lao)}};
+            {"lao", sectionToJson(holding(p.lao), true)}};
+  if (p.hasSettings) j["settings"] = sectionToJson(p.settings, false);
   return j.dump(2) + "\n";
 }
 
@@ -257,7 +278,8 @@ Preset presetFromJsonText(const std::string& text, const std::string& source) {
     throw Error(cat(source, ": not valid JSON (", e.what(), ")"));
   }
   const Reader r{source};
-  r.onlyKeys(j, {"format", "version", "name", "description", "volumeProperty", "lao"}, "top level");
+  r.onlyKeys(j, {"format", "version", "name", "description", "volumeProperty", "lao", "settings"},
+             "top level");
   if (j.contains("format") && r.string(j["format"], "format") != kFormat)
     r.fail("format", cat("'", j["format"].get<std::string>(), "', expected '", kFormat, "'"));
   if (j.contains("version")) {
@@ -294,11 +316,21 @@ Preset presetFromJsonText(const std::string& text, const std::string& source) {
   }
   if (j.contains("lao")) {
     const json& l = j["lao"];
-    LAOParameters& q = p.lao;
+    Settings q = holding(p.lao);
     p.hasLao = true;
-    laoFromJson(r, l, q);
+    sectionFromJson(r, l, q, true);
+    p.lao = q.lao;
     try {
-      q.validate();
+      p.lao.validate();
+    } catch (const Error& e) {
+      throw Error(cat(source, ": ", e.what()));
+    }
+  }
+  if (j.contains("settings")) {
+    p.hasSettings = true;
+    sectionFromJson(r, j["settings"], p.settings, false);
+    try {
+      p.settings.validate();
     } catch (const Error& e) {
       throw Error(cat(source, ": ", e.what()));
     }

@@ -4,6 +4,7 @@
 //  - 3D Slicer's presets.xml (VolumeProperty entries) and single .vp files, so a Slicer preset name such as
 //    "CT-AAA" means what a Slicer user expects. Those carry no LAO settings: LAO defaults apply.
 #include "LAOParameters.h"
+#include "Settings.h"
 #include "VolumeProperty.h"
 
 #include <string>
@@ -19,6 +20,10 @@ struct Preset {
   LAOParameters lao;
   bool hasVolumeProperty = false; // the source defined a main TF (JSON files may hold only "lao")
   bool hasLao = false;            // the source defined LAO settings (Slicer's formats never do)
+  // The "settings" section: the rows beyond the LAO parameters (multiresolution, engine, rendering); its
+  // `lao` member is not used (the "lao" section is `lao` above).
+  Settings settings;
+  bool hasSettings = false;
 };
 
 // JSON form (versioned: "format": "lao-preset", "version": 1). Missing sections keep defaults, so a

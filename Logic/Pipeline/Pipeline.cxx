@@ -20,30 +20,6 @@
 
 namespace lao {
 
-const char* toString(Engine e) {
-  switch (e) {
-  case Engine::CPU:
-    return "cpu";
-  case Engine::GL:
-    return "gl";
-  default:
-    return "auto";
-  }
-}
-
-Engine parseEngine(const std::string& s) {
-  if (s == "auto") return Engine::Auto;
-  if (s == "cpu") return Engine::CPU;
-  if (s == "gl") return Engine::GL;
-  throw Error(cat("engine '", s, "': expected auto, cpu or gl"));
-}
-
-bool LODOptions::operator==(const LODOptions& o) const {
-  return mode == o.mode && settings.budgetBytes == o.settings.budgetBytes &&
-         settings.minLevel == o.settings.minLevel && settings.maxLevel == o.settings.maxLevel &&
-         settings.emptyLevel == o.settings.emptyLevel && light.contrast == o.light.contrast;
-}
-
 struct Pipeline::State {
   std::shared_ptr<const Volume> ct;
   HURange range;

@@ -26,6 +26,7 @@
 #include "LODSelection.h"
 #include "RGBImage.h"
 #include "Renderer.h"
+#include "Settings.h"
 #include "Volume.h"
 #include "VolumeProperty.h"
 
@@ -37,21 +38,6 @@
 #include <string>
 
 namespace lao {
-
-// cpu: the CPU engine; gl: OpenGL 4.3 compute (headless EGL); auto: gl unless the OpenGL is a software
-// rasterizer (the CPU engine is faster there) or the capability check fails.
-enum class Engine { Auto, CPU, GL };
-const char* toString(Engine e);
-Engine parseEngine(const std::string& s); // throws lao::Error naming the value and the choices
-
-enum class LODMode { Full, Auto };
-
-struct LODOptions {
-  LODMode mode = LODMode::Full;
-  LODSettings settings; // budget (auto only)
-  LightLOD light;       // CPU engine with auto LOD only
-  bool operator==(const LODOptions& o) const;
-};
 
 // What the pipeline did, counted since construction; each counter moves only at its invalidation level.
 struct PipelineCounters {

@@ -76,7 +76,7 @@ check render-gl 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/img-gl.png" -
   --rays octahedron-vertices:0 --radius 6 --clip superior:0.3
 check progressive 0 "LAO \\(CPU\\): 2 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-p.nrrd" --backend cpu \
   --progressive 2
-check bad-backend 1 "--backend 'vulkan': expected gl, cpu or auto" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --backend vulkan
+check bad-backend 1 "--backend 'vulkan': expected auto, cpu or gl" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --backend vulkan
 check gl-packed 0 "LAO \\(GL, packed\\): 6 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-glp.nrrd" \
   --backend gl --lod auto --rays octahedron-vertices:0 --radius 6
 check render-gl-packed 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/img-glp.png" --backend gl --budget 1 \
@@ -126,7 +126,7 @@ check missing-output-dir 1 "output folder .* does not exist" -- "$lao" render "$
 # Options on CLI11: ranges in the help, one error line naming the option, the value and what is expected.
 check help-table-range 0 "--radius MM .*\\[0\\.001, 10000\\]" -- "$lao" compute --help
 check help-offset-range 0 "\\[0, 0\\.999 x radius\\] mm" -- "$lao" render --help
-check help-light-lod 0 "--light-lod CONTRAST\\|off +CPU engine only" -- "$lao" compute --help
+check help-light-lod 0 "--light-lod X\\|off +CPU engine with auto multiresolution" -- "$lao" compute --help
 check help-progressive 0 "--progressive N +stop after the first N ray directions" -- "$lao" render --help
 check help-progressive-engines 0 "on every engine, --lod full or auto" -- "$lao" render --help
 check help-renderer 0 "needs an X server" -- "$lao" render --help
@@ -189,7 +189,7 @@ check render-subdivided-light 0 "wrote" -- "$lao" render "$tmp/thick.nrrd" --lao
   --size 16x16
 check1 render-light-other-grid 1 "is on another grid than the CT \(16x16x16\): compute it from the same input with the same --slice-subdivision" -- \
   "$lao" render "$tmp/thick.nrrd" --lao "$tmp/thick-light.nrrd" -o "$tmp/thick.png" --size 16x16 --slice-subdivision 1
-check1 bad-subdivision 1 "^lao: error: --slice-subdivision '5': expected auto, 1, 2, 3 or 4$" -- "$lao" info "$tmp/thick.nrrd" --slice-subdivision 5
+check1 bad-subdivision 1 "^lao: error: --slice-subdivision 5: expected a value in \\[1, 4\\] or auto$" -- "$lao" info "$tmp/thick.nrrd" --slice-subdivision 5
 nrrd four.nrrd 4 "4 4 4 2" "" && head -c 256 /dev/zero >>"$tmp/four.nrrd"
 check1 nrrd-4d 1 "^lao: error: '.*four\.nrrd' has 4 dimensions, expected 3$" -- "$lao" compute "$tmp/four.nrrd" -o "$tmp/x.nrrd"
 check nrrd-verbose 1 "_nrrdSizeCheck: axis 2 size is zero" -- "$lao" compute "$tmp/zero.nrrd" -o "$tmp/x.nrrd" --verbose

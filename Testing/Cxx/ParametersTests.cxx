@@ -170,54 +170,119 @@ TEST(VolumeProperty, SlicerAttributesRoundTrip) {
 namespace {
 // Each member of LAOParameters changed by hand, independently of the table: a member the table misses is
 // then invisible to operator== and the test naming it fails.
-const std::map<std::string, std::function<void(LAOParameters&)>>& memberChanges() {
-  static const std::map<std::string, std::function<void(LAOParameters&)>> changes = {
-      {"radius", [](LAOParameters& p) { p.radius = 7.0; }},
-      {"offset", [](LAOParameters& p) { p.offset = 0.25; }},
-      {"stepFactor", [](LAOParameters& p) { p.stepFactor = 0.75; }},
-      {"opacityUnitDistance", [](LAOParameters& p) { p.opacityUnitDistance = 1.5; }},
-      {"rayFamily", [](LAOParameters& p) { p.rayFamily = RayFamily::IcosahedronVertices; }},
-      {"subdivision", [](LAOParameters& p) { p.subdivision = 3; }},
+const std::map<std::string, std::function<void(Settings&)>>& memberChanges() {
+  static const std::map<std::string, std::function<void(Settings&)>> changes = {
+      {"radius",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.radius = 7.0;
+       }},
+      {"offset",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.offset = 0.25;
+       }},
+      {"stepFactor",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.stepFactor = 0.75;
+       }},
+      {"opacityUnitDistance",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.opacityUnitDistance = 1.5;
+       }},
+      {"rayFamily",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.rayFamily = RayFamily::IcosahedronVertices;
+       }},
+      {"subdivision",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.subdivision = 3;
+       }},
       {"weightDirection",
-       [](LAOParameters& p) {
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
          p.weightDirection = {1, 0, 0};
        }},
-      {"weightBias", [](LAOParameters& p) { p.weightBias = 0.5; }},
-      {"emissionEnabled", [](LAOParameters& p) { p.emission.enabled = !p.emission.enabled; }},
+      {"weightBias",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.weightBias = 0.5;
+       }},
+      {"emissionEnabled",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.emission.enabled = !p.emission.enabled;
+       }},
       {"emissionColor",
-       [](LAOParameters& p) {
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
          p.emission.color.points.push_back({900, {0.5, 0.5, 0.5}});
        }},
       {"emissionStrength",
-       [](LAOParameters& p) {
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
          p.emission.strength.points.push_back({900, 0.5});
        }},
-      {"emissionGain", [](LAOParameters& p) { p.emission.gain = 2.5; }},
-      {"absorptionEnabled", [](LAOParameters& p) { p.absorption.enabled = !p.absorption.enabled; }},
+      {"emissionGain",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.emission.gain = 2.5;
+       }},
+      {"absorptionEnabled",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.absorption.enabled = !p.absorption.enabled;
+       }},
       {"absorptionOpacity",
-       [](LAOParameters& p) {
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
          p.absorption.opacity.points.push_back({900, 0.5});
        }},
       {"clipPlanes",
-       [](LAOParameters& p) {
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
          p.clipPlanes.push_back({{0, 0, 0}, {1, 0, 0}});
        }},
-      {"clipMode", [](LAOParameters& p) { p.clipMode = ClipMode::Context; }},
+      {"clipMode",
+       [](Settings& s) {
+         LAOParameters& p = s.lao;
+         p.clipMode = ClipMode::Context;
+       }},
+      // the rows beyond the LAO parameters (Settings.h)
+      {"multiresolution", [](Settings& s) { s.lodMode = LODMode::Full; }},
+      {"multiresolutionBudgetMB", [](Settings& s) { s.lodBudgetMB = 64; }},
+      {"lightLOD", [](Settings& s) { s.lightLOD = 0.7; }},
+      {"engine", [](Settings& s) { s.engine = Engine::CPU; }},
+      {"sliceSubdivision", [](Settings& s) { s.sliceSubdivision = 2; }},
+      {"shading", [](Settings& s) { s.shading = Shading::Phong; }},
+      {"renderStepFactor", [](Settings& s) { s.renderStep = 0.25; }},
+      {"exposure", [](Settings& s) { s.exposure = 1.5; }},
+      {"renderEmission", [](Settings& s) { s.renderEmission = false; }},
+      {"lightRead", [](Settings& s) { s.lightRead = LightRead::Linear; }},
+      {"jitter", [](Settings& s) { s.jitter = false; }},
+      {"projection", [](Settings& s) { s.projection = Projection::Perspective; }},
   };
   return changes;
 }
 
-// Valid parameters whose TFs have points, so every field, the enabled flags too, can change alone.
-LAOParameters base() {
-  LAOParameters p;
+// Valid settings whose TFs have points and whose LOD is auto, so every field, the enabled flags and light
+// LOD too, can change alone.
+Settings base() {
+  Settings s;
+  LAOParameters& p = s.lao;
   p.emission.color.points = {{100, {1, 0.5, 0}}};
   p.emission.strength.points = {{100, 0}, {400, 1}};
   p.absorption.opacity.points = {{-200, 0}, {300, 0.2}};
-  return p;
+  s.lodMode = LODMode::Auto;
+  return s;
 }
 
 // A value inside f's range other than the current one, chosen from the table alone (kind and range).
-void setInRange(const ParameterField& f, LAOParameters& p) {
+void setInRange(const ParameterField& f, Settings& p) {
   const Range r = fieldRange(f, p);
   const double lo = std::isinf(r.lo) ? -10.0 : r.lo, hi = std::isinf(r.hi) ? lo + 10.0 : r.hi;
   auto inside = [&](double t) { return lo + t * (hi - lo); };
@@ -243,7 +308,12 @@ void setInRange(const ParameterField& f, LAOParameters& p) {
       f.slot);
 }
 
-bool onlyFieldDiffers(const LAOParameters& a, const LAOParameters& b, const std::string& key) {
+// Light LOD needs auto multiresolution (its rule): every row but that one can change at once.
+bool tiedToLightLOD(const ParameterField& f) {
+  return std::string(f.key) == "multiresolution";
+}
+
+bool onlyFieldDiffers(const Settings& a, const Settings& b, const std::string& key) {
   for (const ParameterField& f : parameterFields())
     if (fieldEquals(f, a, b) != (key != f.key)) return false;
   return true;
@@ -251,15 +321,40 @@ bool onlyFieldDiffers(const LAOParameters& a, const LAOParameters& b, const std:
 } // namespace
 
 TEST(ParameterTable, ListsEveryFieldOnceWithItsSavedName) {
-  // The saved names of LAOParameters version 1: renaming one breaks MRML scenes and preset files.
-  const std::vector<std::string> expected = {
-      "radius",           "offset",          "stepFactor",        "opacityUnitDistance", "rayFamily",
-      "subdivision",      "weightDirection", "weightBias",        "emissionEnabled",     "emissionColor",
-      "emissionStrength", "emissionGain",    "absorptionEnabled", "absorptionOpacity",   "clipPlanes",
-      "clipMode"};
+  // The saved names of version 1: renaming one breaks MRML scenes and preset files.
+  const std::vector<std::string> expected = {"radius",
+                                             "offset",
+                                             "stepFactor",
+                                             "opacityUnitDistance",
+                                             "rayFamily",
+                                             "subdivision",
+                                             "weightDirection",
+                                             "weightBias",
+                                             "emissionEnabled",
+                                             "emissionColor",
+                                             "emissionStrength",
+                                             "emissionGain",
+                                             "absorptionEnabled",
+                                             "absorptionOpacity",
+                                             "clipPlanes",
+                                             "clipMode",
+                                             "multiresolution",
+                                             "multiresolutionBudgetMB",
+                                             "lightLOD",
+                                             "engine",
+                                             "sliceSubdivision",
+                                             "shading",
+                                             "renderStepFactor",
+                                             "exposure",
+                                             "renderEmission",
+                                             "lightRead",
+                                             "jitter",
+                                             "projection"};
+  const std::size_t laoRows = 16;
   std::vector<std::string> keys;
   std::set<std::string> json;
   for (const ParameterField& f : parameterFields()) {
+    EXPECT_EQ(f.isLAO(), keys.size() < laoRows) << f.key;
     keys.push_back(f.key);
     EXPECT_TRUE(json.insert(f.json).second) << f.json << " is used twice";
     EXPECT_GT(std::string(f.help).size(), 10u) << f.key << " has no help";
@@ -267,8 +362,8 @@ TEST(ParameterTable, ListsEveryFieldOnceWithItsSavedName) {
   }
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(memberChanges().size(), expected.size());
-  const AttributeMap m = LAOParameters().toAttributes();
-  EXPECT_EQ(m.size(), expected.size() + 1); // + "version"
+  EXPECT_EQ(LAOParameters().toAttributes().size(), laoRows + 1); // + "version"
+  EXPECT_EQ(Settings().toAttributes().size(), expected.size() + 1);
   EXPECT_EQ(std::string(parameterField("emissionGain").json), "emission.gain");
   EXPECT_EQ(std::string(parameterField("radius").cli), "--radius");
   EXPECT_EQ(rangeText(parameterField("offset")), "[0, 0.999 x radius] mm");
@@ -278,45 +373,55 @@ TEST(ParameterTable, ListsEveryFieldOnceWithItsSavedName) {
 
 TEST(ParameterTable, EqualityDetectsAChangeInEachField) {
   for (const auto& [key, change] : memberChanges()) {
-    LAOParameters p = base();
+    Settings p = base();
     change(p);
     EXPECT_FALSE(p == base()) << "operator== misses " << key << ": is it in the field table?";
+    EXPECT_EQ(p.lao == base().lao, !parameterField(key).isLAO()) << key;
     EXPECT_TRUE(onlyFieldDiffers(p, base(), key)) << key << " is not the table entry that compares it";
   }
 }
 
 TEST(ParameterTable, EachFieldRoundTripsThroughAttributes) {
-  LAOParameters all = base();
+  Settings all = base();
   for (const ParameterField& f : parameterFields()) {
-    LAOParameters p = base();
+    Settings p = base();
     setInRange(f, p);
-    setInRange(f, all);
+    if (!tiedToLightLOD(f)) setInRange(f, all);
     EXPECT_TRUE(onlyFieldDiffers(p, base(), f.key)) << f.key;
     EXPECT_NO_THROW(p.validate()) << f.key << " = " << formatField(f, p);
-    const LAOParameters q = LAOParameters::fromAttributes(p.toAttributes());
+    const Settings q = Settings::fromAttributes(p.toAttributes(), Settings());
     EXPECT_TRUE(q == p) << f.key << " = " << formatField(f, p) << " reads back as " << formatField(f, q);
+    EXPECT_TRUE(LAOParameters::fromAttributes(p.lao.toAttributes()) == p.lao) << f.key;
   }
   EXPECT_NO_THROW(all.validate());
-  EXPECT_TRUE(LAOParameters::fromAttributes(all.toAttributes()) == all);
+  EXPECT_TRUE(Settings::fromAttributes(all.toAttributes(), Settings()) == all);
   for (const ParameterField& f : parameterFields())
-    EXPECT_FALSE(fieldEquals(f, all, base())) << f.key << " kept its value";
+    EXPECT_NE(fieldEquals(f, all, base()), !tiedToLightLOD(f)) << f.key << " kept its value";
 }
 
 TEST(ParameterTable, EachFieldRoundTripsThroughJson) {
 #ifdef LAO_TEST_JSON
-  LAOParameters all = base();
+  Settings all = base();
   for (const ParameterField& f : parameterFields()) {
+    Settings s = base();
+    setInRange(f, s);
+    if (!tiedToLightLOD(f)) setInRange(f, all);
     Preset p;
-    p.lao = base();
-    setInRange(f, p.lao);
-    setInRange(f, all);
+    p.lao = s.lao;
+    p.settings = s;
+    p.hasSettings = true;
     const Preset q = presetFromJsonText(presetToJsonText(p), "roundtrip.json");
-    EXPECT_TRUE(q.lao == p.lao) << f.key << " = " << formatField(f, p.lao) << " reads back as "
-                                << formatField(f, q.lao);
+    Settings back = q.settings;
+    back.lao = q.lao;
+    EXPECT_TRUE(back == s) << f.key << " = " << formatField(f, s) << " reads back as "
+                           << formatField(f, back);
   }
   Preset p;
-  p.lao = all;
-  EXPECT_TRUE(presetFromJsonText(presetToJsonText(p), "roundtrip.json").lao == all);
+  p.lao = all.lao;
+  p.settings = all;
+  p.hasSettings = true;
+  const Preset q = presetFromJsonText(presetToJsonText(p), "roundtrip.json");
+  EXPECT_TRUE(q.lao == all.lao && q.settings.lodBudgetMB == all.lodBudgetMB);
 #else
   GTEST_SKIP()
       << "Presets.h (LAOIO) is not on this suite's include path: link LAOIO to run the JSON round trip";
@@ -325,67 +430,68 @@ TEST(ParameterTable, EachFieldRoundTripsThroughJson) {
 
 TEST(ParameterTable, ValidateRefusesEachFieldJustOutsideItsRange) {
   for (const ParameterField& f : parameterFields()) {
-    std::vector<std::function<void(LAOParameters&)>> breaks;
+    std::vector<std::function<void(Settings&)>> breaks;
     const Range r = fieldRange(f, base());
     auto below = [&](double v) { return r.loOpen ? v : std::nextafter(v, -INFINITY); };
     auto above = [&](double v) { return r.hiOpen ? v : std::nextafter(v, INFINITY); };
     switch (f.kind()) {
     case FieldKind::Double:
-      if (!std::isinf(r.lo))
-        breaks.push_back([&](LAOParameters& p) { fieldValue<double>(f, p) = below(r.lo); });
-      if (!std::isinf(r.hi))
-        breaks.push_back([&](LAOParameters& p) { fieldValue<double>(f, p) = above(r.hi); });
-      breaks.push_back([&](LAOParameters& p) { fieldValue<double>(f, p) = NAN; });
+      if (!std::isinf(r.lo)) breaks.push_back([&](Settings& p) { fieldValue<double>(f, p) = below(r.lo); });
+      if (!std::isinf(r.hi)) breaks.push_back([&](Settings& p) { fieldValue<double>(f, p) = above(r.hi); });
+      breaks.push_back([&](Settings& p) { fieldValue<double>(f, p) = NAN; });
       break;
-    case FieldKind::Int:
-      breaks.push_back([&](LAOParameters& p) { fieldValue<int>(f, p) = static_cast<int>(r.lo) - 1; });
-      breaks.push_back([&](LAOParameters& p) { fieldValue<int>(f, p) = static_cast<int>(r.hi) + 1; });
+    case FieldKind::Int: // below the range: past the special value there (sliceSubdivision's 0 = auto)
+      breaks.push_back([&](Settings& p) {
+        fieldValue<int>(f, p) = static_cast<int>(r.lo) - (f.isSpecial(r.lo - 1) ? 2 : 1);
+      });
+      breaks.push_back([&](Settings& p) { fieldValue<int>(f, p) = static_cast<int>(r.hi) + 1; });
       break;
     case FieldKind::Enum:
       breaks.push_back(
-          [&](LAOParameters& p) { std::get<EnumRef>(f.slot).set(p, std::get<EnumRef>(f.slot).count); });
+          [&](Settings& p) { std::get<EnumRef>(f.slot).set(p, std::get<EnumRef>(f.slot).count); });
       break;
-    case FieldKind::Bool: // on, with the TFs it needs emptied: its rule
-      breaks.push_back([&](LAOParameters& p) {
-        p = LAOParameters();
-        fieldValue<bool>(f, p) = true;
-      });
+    case FieldKind::Bool: // on, with the TFs it needs emptied: its rule (the others take any value)
+      if (f.rule)
+        breaks.push_back([&](Settings& p) {
+          p = Settings();
+          fieldValue<bool>(f, p) = true;
+        });
       break;
     case FieldKind::Vec3: // the rule (a direction when weightBias > 0), then the range of its length
-      breaks.push_back([&](LAOParameters& p) {
+      breaks.push_back([&](Settings& p) {
         fieldValue<glm::dvec3>(f, p) = glm::dvec3(0.0);
-        p.weightBias = 0.5;
+        p.lao.weightBias = 0.5;
       });
-      breaks.push_back([&](LAOParameters& p) { fieldValue<glm::dvec3>(f, p) = glm::dvec3(NAN); });
+      breaks.push_back([&](Settings& p) { fieldValue<glm::dvec3>(f, p) = glm::dvec3(NAN); });
       break;
     case FieldKind::ScalarTF:
-      breaks.push_back([&](LAOParameters& p) {
+      breaks.push_back([&](Settings& p) {
         fieldValue<ScalarFunction>(f, p).points.push_back({0, below(r.lo)});
       });
-      breaks.push_back([&](LAOParameters& p) {
+      breaks.push_back([&](Settings& p) {
         fieldValue<ScalarFunction>(f, p).points.push_back({900, above(r.hi)});
       });
       break;
     case FieldKind::ColorTF:
-      breaks.push_back([&](LAOParameters& p) {
+      breaks.push_back([&](Settings& p) {
         fieldValue<ColorFunction>(f, p).points.push_back({900, {0, below(r.lo), 0}});
       });
-      breaks.push_back([&](LAOParameters& p) {
+      breaks.push_back([&](Settings& p) {
         fieldValue<ColorFunction>(f, p).points.push_back({900, {0, 0, above(r.hi)}});
       });
       break;
     case FieldKind::ClipPlanes:
-      breaks.push_back([&](LAOParameters& p) {
+      breaks.push_back([&](Settings& p) {
         fieldValue<std::vector<ClipPlane>>(f, p) = {{{0, 0, 0}, {0, 0, 1}}, {{0, 0, 0}, {0, below(r.lo), 0}}};
       });
       break;
     }
-    ASSERT_FALSE(breaks.empty()) << f.key;
+    ASSERT_TRUE(!breaks.empty() || (f.kind() == FieldKind::Bool && !f.rule)) << f.key;
     for (std::size_t i = 0; i < breaks.size(); ++i) {
-      LAOParameters p = base();
+      Settings p = base();
       breaks[i](p);
-      const std::string err = test::errorOf([&] { p.validate(); });
-      EXPECT_NE(err.find(cat("LAOParameters ", f.key)), std::string::npos)
+      const std::string err = test::errorOf([&] { f.isLAO() ? p.lao.validate() : p.validate(); });
+      EXPECT_NE(err.find(cat(ownerName(f), " ", f.key)), std::string::npos)
           << f.key << " case " << i << ": '" << err << "'";
       EXPECT_NE(err.find("expected"), std::string::npos) << f.key << " case " << i << ": '" << err << "'";
     }
