@@ -3,6 +3,7 @@
 
 // LAO includes
 #include "LAOPanel.h"
+#include "ParameterTable.h"
 #include "ParametersModel.h"
 #include "Presets.h"
 #include "VTKAdapters.h"
@@ -59,13 +60,6 @@ QWidget* collapsibleSection(const QString& title, QWidget* body, bool expanded) 
   button->setCollapsed(!expanded);
   return button;
 }
-
-lao::LODOptions lodOf(vtkMRMLLAOParametersNode* node) {
-  lao::LODOptions lod;
-  lod.mode = std::string(node->GetMultiresolution()) == "auto" ? lao::LODMode::Auto : lao::LODMode::Full;
-  lod.settings.budgetBytes = static_cast<std::size_t>(node->GetMultiresolutionBudgetMB() * 1048576.0);
-  return lod;
-}
 } // namespace
 
 //-----------------------------------------------------------------------------
@@ -88,12 +82,13 @@ void qSlicerLAOModuleWidget::setup() {
 
   // The TF editors and LAO controls of the standalone viewer, on the same model type.
   d->Model = new lao::widgets::ParametersModel(this);
-  d->Panel = new lao::widgets::LAOPanel(d->Model, d->PanelContainer, collapsibleSection);
+  d->Panel = new lao::widgets::LAOPanel(d->Model, d->PanelContainer, collapsibleSection, lao::kSlicer);
   d->PanelLayout->addWidget(d->Panel);
-  connect(d->Model, SIGNAL(parametersChanged()), this, SLOT(onPanelParametersChanged()));
+  // Every row the panel edits goes to the node in one SetSettings (one Modified, one restart).
+  for (const char* changed : {SIGNAL(parametersChanged()), SIGNAL(lodChanged()), SIGNAL(engineChanged()),
+                              SIGNAL(settingsChanged())})
+    connect(d->Model, changed, this, SLOT(onPanelSettingsChanged()), Qt::UniqueConnection);
   connect(d->Model, SIGNAL(volumePropertyChanged()), this, SLOT(onPanelVolumePropertyChanged()));
-  connect(d->Model, SIGNAL(lodChanged()), this, SLOT(onPanelLODChanged()));
-  connect(d->Model, SIGNAL(engineChanged()), this, SLOT(onPanelEngineChanged()));
   connect(d->Model, &lao::widgets::ParametersModel::editRejected, d->StatusLabel, &QLabel::setText);
 
   try {
@@ -194,9 +189,7 @@ void qSlicerLAOModuleWidget::updateWidgetFromMRML() {
     d->HistogramVolume = volume;
   }
   try {
-    d->Model->setParameters(node->GetParameters());
-    d->Model->setLOD(lodOf(node));
-    d->Model->setEngine(lao::parseEngine(node->GetEngine()));
+    d->Model->setSettings(node->GetSettings());
     if (property && property->GetVolumeProperty())
       d->Model->setVolumeProperty(lao::vtk::fromVTK(property->GetVolumeProperty()));
   } catch (const std::exception& e) {
@@ -235,15 +228,15 @@ void qSlicerLAOModuleWidget::onVolumeNodeChanged(vtkMRMLNode* node) {
 }
 
 //-----------------------------------------------------------------------------
-void qSlicerLAOModuleWidget::onPanelParametersChanged() {
+void qSlicerLAOModuleWidget::onPanelSettingsChanged() {
   Q_D(qSlicerLAOModuleWidget);
   if (!d->ParameterNode) return;
-  lao::LAOParameters p = d->Model->parameters();
+  lao::Settings s = d->Model->settings();
   // Planes referenced as nodes stay the node's (they follow the Markups planes).
   if (d->ParameterNode->GetNumberOfClipPlaneNodes() > 0)
-    p.clipPlanes = d->ParameterNode->GetParameters().clipPlanes;
+    s.lao.clipPlanes = d->ParameterNode->GetParameters().clipPlanes;
   // Rejected values are reported by the node; the panel then shows what it kept.
-  if (!d->ParameterNode->SetParameters(p)) this->updateWidgetFromMRML();
+  if (!d->ParameterNode->SetSettings(s)) this->updateWidgetFromMRML();
 }
 
 //-----------------------------------------------------------------------------
@@ -260,23 +253,6 @@ void qSlicerLAOModuleWidget::onPanelVolumePropertyChanged() {
   lao::vtk::toVTK(vp.color, p->GetRGBTransferFunction(0));
   lao::vtk::toVTK(vp.scalarOpacity, p->GetScalarOpacity(0));
   d->PropertyNode->Modified();
-}
-
-//-----------------------------------------------------------------------------
-void qSlicerLAOModuleWidget::onPanelLODChanged() {
-  Q_D(qSlicerLAOModuleWidget);
-  if (!d->ParameterNode) return;
-  const lao::LODOptions& lod = d->Model->lod();
-  MRMLNodeModifyBlocker blocker(d->ParameterNode);
-  d->ParameterNode->SetMultiresolution(lod.mode == lao::LODMode::Auto ? "auto" : "full");
-  if (lod.settings.budgetBytes > 0)
-    d->ParameterNode->SetMultiresolutionBudgetMB(lod.settings.budgetBytes / 1048576.0);
-}
-
-//-----------------------------------------------------------------------------
-void qSlicerLAOModuleWidget::onPanelEngineChanged() {
-  Q_D(qSlicerLAOModuleWidget);
-  if (d->ParameterNode) d->ParameterNode->SetEngine(lao::toString(d->Model->engine()));
 }
 
 //-----------------------------------------------------------------------------

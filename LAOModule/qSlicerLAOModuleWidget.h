@@ -41,10 +41,8 @@ public slots:
 
 protected slots:
   void onVolumeNodeChanged(vtkMRMLNode* node);
-  void onPanelParametersChanged();
+  void onPanelSettingsChanged();
   void onPanelVolumePropertyChanged();
-  void onPanelLODChanged();
-  void onPanelEngineChanged();
   void onSceneEndClose();
   void step(); // the timer: forwards changes, shows published light, progress and errors
 

@@ -46,16 +46,6 @@
 #include <cmath>
 #include <cstring>
 
-namespace {
-
-lao::LODOptions lodOf(vtkMRMLLAOParametersNode* node) {
-  lao::LODOptions lod;
-  lod.mode = std::string(node->GetMultiresolution()) == "auto" ? lao::LODMode::Auto : lao::LODMode::Full;
-  lod.settings.budgetBytes = static_cast<std::size_t>(node->GetMultiresolutionBudgetMB() * 1048576.0);
-  return lod;
-}
-} // namespace
-
 //----------------------------------------------------------------------------
 vtkStandardNewMacro(vtkSlicerLAOLogic);
 
@@ -281,7 +271,9 @@ bool vtkSlicerLAOLogic::SyncVolume() {
   std::array<double, 16> geometry;
   std::copy(&ijkToRAS->Element[0][0], &ijkToRAS->Element[0][0] + 16, geometry.begin());
   const vtkMTimeType mtime = volume->GetImageData()->GetMTime();
-  if (mtime == this->VolumeMTime && geometry == this->VolumeIJKToRAS) return false;
+  const int requested = this->ParametersNode->GetSettings().sliceSubdivision;
+  if (mtime == this->VolumeMTime && geometry == this->VolumeIJKToRAS && requested == this->SliceSubdivision)
+    return false;
   // The conversion, the slice subdivision and the pipeline's scan of the new volume run on the worker
   // (about 1 s for the pancreas CT's 105 M subdivided voxels); this thread only takes a shallow copy of the
   // image (the voxel array is shared, and kept alive, not copied) and the geometry. A module that changed
@@ -292,7 +284,8 @@ bool vtkSlicerLAOLogic::SyncVolume() {
   matrix->DeepCopy(ijkToRAS);
   const lao::Geometry g = lao::vtk::geometryFromIJKToRAS(
       glm::ivec3(image->GetDimensions()[0], image->GetDimensions()[1], image->GetDimensions()[2]), matrix);
-  const int n = lao::sliceSubdivision(g, this->SliceSubdivision);
+  const int n = lao::sliceSubdivision(g, requested);
+  this->SliceSubdivision = requested;
   this->SlicesSubdivided = n;
   lao::Pipeline* pipeline = this->Pipeline.get();
   this->Worker->enqueue([pipeline, image, matrix, n] {
@@ -326,8 +319,9 @@ bool vtkSlicerLAOLogic::SyncPipeline() {
     p.opacityUnitDistance =
         vp->GetScalarOpacityUnitDistance(0) * std::cbrt(spacing[0] * spacing[1] * spacing[2]);
     this->Pipeline->setParameters(p);
-    this->Pipeline->setLOD(lodOf(node));
-    this->Pipeline->setEngine(lao::parseEngine(node->GetEngine()));
+    this->Pipeline->setLOD(node->GetSettings().lod());
+    this->Pipeline->setEngine(node->GetSettings().engine);
+    this->ApplyRenderSettings(node->GetSettings().render(*this->Settings)); // the node's rendering rows
   } catch (const std::exception& e) {
     this->Fail(e.what());
     return false;
@@ -411,20 +405,6 @@ const char* vtkSlicerLAOLogic::GetLastError() {
 const char* vtkSlicerLAOLogic::GetEngineReason() {
   return this->EngineReason.c_str();
 }
-void vtkSlicerLAOLogic::SetSliceSubdivision(int n) {
-  if (n < 0 || n > 4) {
-    vtkErrorMacro("SetSliceSubdivision(" << n << "): expected 0 (auto) or 1 to 4");
-    return;
-  }
-  if (n == this->SliceSubdivision) return;
-  this->SliceSubdivision = n;
-  this->VolumeMTime = 0; // the next sync reloads the volume
-  this->InputsChanged = true;
-}
-int vtkSlicerLAOLogic::GetSliceSubdivision() {
-  return this->SliceSubdivision;
-}
-
 namespace {
 // The input's IJKToRAS for a grid with n times its slices (the k column divided by n).
 void subdividedIJKToRAS(vtkMRMLScalarVolumeNode* input, int n, vtkMatrix4x4* out) {
@@ -494,10 +474,23 @@ void vtkSlicerLAOLogic::SetShading(const char* shading) {
 const char* vtkSlicerLAOLogic::GetShading() {
   return lao::toString(this->Settings->shading);
 }
+// The rows the node declares (shading, exposure, light read, jitter, emission) go to the node, which the
+// next Step() applies; the rest (image size, threads) stays here.
 void vtkSlicerLAOLogic::SetRenderSettings(const lao::RenderSettings& settings) {
   settings.validate();
+  if (this->ParametersNode) {
+    lao::Settings s = this->ParametersNode->GetSettings();
+    s.setRender(settings);
+    this->ParametersNode->SetSettings(s);
+  }
+  this->ApplyRenderSettings(settings);
+}
+void vtkSlicerLAOLogic::ApplyRenderSettings(const lao::RenderSettings& settings) {
+  lao::Settings now, next; // the rows the presentation draws with
+  now.setRender(*this->Settings);
+  next.setRender(settings);
   *this->Settings = settings;
-  if (this->Presentation) {
+  if (this->Presentation && !(now == next)) {
     this->Presentation->setRenderSettings(settings);
     if (this->ShaderPropertyNode) this->ShaderPropertyNode->Modified();
   }

@@ -86,13 +86,6 @@ public:
   /// Why the engine was chosen, in words (after the first Step()).
   const char* GetEngineReason();
 
-  /// Linear slices put between every two of the input for the LAO light (lao::sliceSubdivision: 0 = auto,
-  /// the default: the slice spacing over the in-plane spacing, rounded, 1 below 1.5; 1 = off; up to 4).
-  /// Thick slices otherwise show stripes at the slice period. The light and render volumes then have
-  /// (slices - 1) n + 1 slices in the input's physical extent. A change reloads the volume.
-  void SetSliceSubdivision(int n);
-  int GetSliceSubdivision();
-
   /// The incident light (3 float components, RGB) on the input's grid (slices subdivided), created at the
   /// first Step() and named "<volume> LAO light"; null before.
   vtkMRMLVectorVolumeNode* GetLightVolumeNode();
@@ -109,13 +102,16 @@ public:
   vtkMRMLVolumeRenderingDisplayNode* GetRenderDisplayNode();
 
   /// The look of the 3D views: "lao+phong" (the default: LAO with the normalised diffuse term, as
-  /// `lao render`), "lao", "phong" or "none".
+  /// `lao render`), "lao", "phong" or "none": the active parameters node's "shading" row. The node's
+  /// "sliceSubdivision" row sets the linear slices put between every two of the input for the light (0 =
+  /// auto; a change reloads the volume; the light and render volumes then have (slices - 1) n + 1 slices).
   void SetShading(const char* shading);
   const char* GetShading();
 
 #ifndef __VTK_WRAP__
   lao::Pipeline& GetPipeline();
-  /// Render settings of the 3D views' LAO shading (shading, exposure, light read, jitter).
+  /// Render settings of the 3D views' LAO shading: shading, exposure, light read, jitter and emission are
+  /// written to the active parameters node (its rows), the rest kept here.
   void SetRenderSettings(const lao::RenderSettings& settings);
   const lao::RenderSettings& GetRenderSettings() const;
 #endif
@@ -142,6 +138,7 @@ private:
   void WriteLight(std::shared_ptr<const lao::LightVolume> light);
   bool UpdateRendering(); // the presentation of the last light -> render volume and its nodes
   bool EnsureRenderNodes();
+  void ApplyRenderSettings(const lao::RenderSettings& settings);
   void Fail(const std::string& line);
 
   std::unique_ptr<lao::Pipeline> Pipeline;
@@ -165,7 +162,7 @@ private:
   vtkWeakPointer<vtkMRMLShaderPropertyNode> ShaderPropertyNode;
   vtkMTimeType VolumeMTime = 0;            // image data of the volume the pipeline holds
   std::array<double, 16> VolumeIJKToRAS{}; // and its geometry
-  int SliceSubdivision = 0;                // requested (0: auto)
+  int SliceSubdivision = -1;               // the node's row the volume was converted with (0: auto)
   int SlicesSubdivided = 1;                // applied to the volume the pipeline holds
   bool InputsChanged = true;
   int Done = 0, Total = 0;

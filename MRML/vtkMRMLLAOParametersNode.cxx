@@ -2,7 +2,7 @@
 
 // LAO includes
 #include "Error.h"
-#include "Pipeline.h"
+#include "ParameterTable.h"
 #include "RayDirections.h"
 #include "VTKAdapters.h"
 
@@ -25,12 +25,6 @@
 #include <exception>
 
 namespace {
-// Attribute names of the two pipeline choices the node adds to LAOParameters' own attributes.
-const char* const kMultiresolutionKey = "multiresolution";
-const char* const kBudgetKey = "multiresolutionBudgetMB";
-const char* const kEngineKey = "engine";
-constexpr double kBudgetMin = 1.0, kBudgetMax = 1 << 20; // MB, as the CLI's --budget
-
 glm::dvec3 rasToLPS(const double v[3]) {
   return lao::vtk::lpsRAS(glm::dvec3(v[0], v[1], v[2]));
 }
@@ -81,58 +75,18 @@ void vtkMRMLLAOParametersNode::ReadXMLAttributes(const char** atts) {
   lao::AttributeMap attributes;
   for (const char** att = atts; att[0] != nullptr && att[1] != nullptr; att += 2) attributes[att[0]] = att[1];
   try {
-    const lao::LAOParameters read = lao::LAOParameters::fromAttributes(attributes, this->Parameters);
-    if (!this->ApplyPipelineAttributes(attributes)) return;
-    this->SetParameters(read);
-  } catch (const std::exception& e) {
-    vtkErrorMacro("ReadXMLAttributes: " << e.what() << " (the node keeps its previous LAO parameters)");
-  }
-}
-
-//----------------------------------------------------------------------------
-bool vtkMRMLLAOParametersNode::ApplyPipelineAttributes(const lao::AttributeMap& attributes) {
-  std::string multires = this->Multiresolution, engine = this->Engine;
-  double budget = this->MultiresolutionBudgetMB;
-  try {
-    if (auto it = attributes.find(kMultiresolutionKey); it != attributes.end()) multires = it->second;
-    if (multires != "full" && multires != "auto")
-      throw lao::Error(lao::cat(kMultiresolutionKey, " '", multires, "': expected full or auto"));
-    if (auto it = attributes.find(kBudgetKey); it != attributes.end()) {
-      std::size_t used = 0;
-      budget = std::stod(it->second, &used);
-      if (used != it->second.size()) throw std::invalid_argument(it->second);
-    }
-    if (!(budget >= kBudgetMin && budget <= kBudgetMax))
-      throw lao::Error(
-          lao::cat(kBudgetKey, " ", budget, ": expected [", kBudgetMin, ", ", kBudgetMax, "] MB"));
-    if (auto it = attributes.find(kEngineKey); it != attributes.end()) engine = it->second;
-    lao::parseEngine(engine); // throws naming the choices
-  } catch (const std::invalid_argument&) {
-    vtkErrorMacro("ReadXMLAttributes: " << kBudgetKey << " '" << attributes.at(kBudgetKey)
-                                        << "': expected a number of MB (the node keeps its previous values)");
-    return false;
+    this->SetSettings(lao::Settings::fromAttributes(attributes, this->Settings));
   } catch (const std::exception& e) {
     vtkErrorMacro("ReadXMLAttributes: " << e.what() << " (the node keeps its previous values)");
-    return false;
   }
-  if (multires == this->Multiresolution && engine == this->Engine && budget == this->MultiresolutionBudgetMB)
-    return true;
-  this->Multiresolution = multires;
-  this->Engine = engine;
-  this->MultiresolutionBudgetMB = budget;
-  this->Modified();
-  return true;
 }
 
 //----------------------------------------------------------------------------
 void vtkMRMLLAOParametersNode::WriteXML(ostream& of, int nIndent) {
   this->Superclass::WriteXML(of, nIndent);
   // Values are already decoded when ReadXMLAttributes receives them, so encoding here is symmetric.
-  for (const auto& [key, value] : this->Parameters.toAttributes())
+  for (const auto& [key, value] : this->Settings.toAttributes())
     of << " " << key << "=\"" << this->XMLAttributeEncodeString(value) << "\"";
-  of << " " << kMultiresolutionKey << "=\"" << this->Multiresolution << "\"";
-  of << " " << kBudgetKey << "=\"" << lao::formatDouble(this->MultiresolutionBudgetMB) << "\"";
-  of << " " << kEngineKey << "=\"" << this->Engine << "\"";
 }
 
 //----------------------------------------------------------------------------
@@ -140,45 +94,68 @@ void vtkMRMLLAOParametersNode::CopyContent(vtkMRMLNode* anode, bool deepCopy /*=
   MRMLNodeModifyBlocker blocker(this);
   this->Superclass::CopyContent(anode, deepCopy);
   vtkMRMLLAOParametersNode* node = vtkMRMLLAOParametersNode::SafeDownCast(anode);
-  if (!node) return;
-  this->SetParameters(node->Parameters);
-  if (this->Multiresolution != node->Multiresolution || this->Engine != node->Engine ||
-      this->MultiresolutionBudgetMB != node->MultiresolutionBudgetMB) {
-    this->Multiresolution = node->Multiresolution;
-    this->Engine = node->Engine;
-    this->MultiresolutionBudgetMB = node->MultiresolutionBudgetMB;
-    this->Modified();
-  }
+  if (node) this->SetSettings(node->Settings);
 }
 
 //----------------------------------------------------------------------------
 void vtkMRMLLAOParametersNode::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  for (const auto& [key, value] : this->Parameters.toAttributes())
-    os << indent << key << ": " << value << "\n";
-  os << indent << kMultiresolutionKey << ": " << this->Multiresolution << "\n";
-  os << indent << kBudgetKey << ": " << this->MultiresolutionBudgetMB << "\n";
-  os << indent << kEngineKey << ": " << this->Engine << "\n";
+  for (const auto& [key, value] : this->Settings.toAttributes()) os << indent << key << ": " << value << "\n";
 }
 
 //----------------------------------------------------------------------------
-bool vtkMRMLLAOParametersNode::SetParameters(const lao::LAOParameters& parameters) {
+bool vtkMRMLLAOParametersNode::SetSettings(const lao::Settings& settings) {
   try {
-    parameters.validate();
+    settings.validate();
   } catch (const std::exception& e) {
-    vtkErrorMacro("SetParameters: " << e.what() << " (the node keeps its previous LAO parameters)");
+    vtkErrorMacro("SetSettings: " << e.what() << " (the node keeps its previous values)");
     return false;
   }
-  if (parameters == this->Parameters) return true;
-  this->Parameters = parameters;
+  if (settings == this->Settings) return true;
+  this->Settings = settings;
   this->PushFunctionsToVTK();
   this->Modified();
   return true;
 }
 
 //----------------------------------------------------------------------------
+bool vtkMRMLLAOParametersNode::SetParameter(const std::string& name, const std::string& value) {
+  const lao::ParameterField* f = lao::findParameterField(name);
+  if (!f) {
+    vtkErrorMacro("SetParameter: no setting '" << name << "' (GetParameterNames() lists them)");
+    return false;
+  }
+  lao::Settings s = this->Settings;
+  try {
+    lao::parseField(*f, s, value);
+  } catch (const std::exception& e) {
+    vtkErrorMacro("SetParameter: " << e.what() << " (unchanged)");
+    return false;
+  }
+  return this->SetSettings(s);
+}
+
+std::string vtkMRMLLAOParametersNode::GetParameter(const std::string& name) {
+  const lao::ParameterField* f = lao::findParameterField(name);
+  return f ? lao::formatField(*f, this->Settings) : std::string();
+}
+
+std::vector<std::string> vtkMRMLLAOParametersNode::GetParameterNames() {
+  std::vector<std::string> names;
+  for (const lao::ParameterField& f : lao::parameterFields()) names.push_back(f.key);
+  return names;
+}
+
+//----------------------------------------------------------------------------
+bool vtkMRMLLAOParametersNode::SetParameters(const lao::LAOParameters& parameters) {
+  lao::Settings s = this->Settings;
+  s.lao = parameters;
+  return this->SetSettings(s);
+}
+
+//----------------------------------------------------------------------------
 template <typename Edit> void vtkMRMLLAOParametersNode::EditParameters(const char* what, Edit edit) {
-  lao::LAOParameters p = this->Parameters;
+  lao::LAOParameters p = this->Settings.lao;
   try {
     edit(p);
   } catch (const std::exception& e) {
@@ -192,15 +169,15 @@ template <typename Edit> void vtkMRMLLAOParametersNode::EditParameters(const cha
 void vtkMRMLLAOParametersNode::PushFunctionsToVTK() {
   // The VTK objects mirror the lao TFs; their ModifiedEvents while we fill them are not edits.
   this->PushingToVTK = true;
-  lao::vtk::toVTK(this->Parameters.emission.color, this->EmissionColor);
-  lao::vtk::toVTK(this->Parameters.emission.strength, this->EmissionStrength);
-  lao::vtk::toVTK(this->Parameters.absorption.opacity, this->AbsorptionOpacity);
+  lao::vtk::toVTK(this->Settings.lao.emission.color, this->EmissionColor);
+  lao::vtk::toVTK(this->Settings.lao.emission.strength, this->EmissionStrength);
+  lao::vtk::toVTK(this->Settings.lao.absorption.opacity, this->AbsorptionOpacity);
   this->PushingToVTK = false;
 }
 
 //----------------------------------------------------------------------------
 void vtkMRMLLAOParametersNode::PullFunctionFromVTK(vtkObject* function) {
-  lao::LAOParameters p = this->Parameters;
+  lao::LAOParameters p = this->Settings.lao;
   if (function == this->EmissionColor.GetPointer())
     p.emission.color = lao::vtk::fromVTK(this->EmissionColor.GetPointer());
   else if (function == this->EmissionStrength.GetPointer())
@@ -261,7 +238,7 @@ void vtkMRMLLAOParametersNode::OnNodeReferenceModified(vtkMRMLNodeReference* ref
     this->EditParameters("Set" #Name, [&](lao::LAOParameters& p) { p.field = v; });                          \
   }                                                                                                          \
   type vtkMRMLLAOParametersNode::Get##Name() {                                                               \
-    return this->Parameters.field;                                                                           \
+    return this->Settings.lao.field;                                                                         \
   }
 LAO_NODE_PARAMETER(Radius, double, radius)
 LAO_NODE_PARAMETER(Offset, double, offset)
@@ -279,11 +256,11 @@ void vtkMRMLLAOParametersNode::SetRayFamily(const char* family) {
   });
 }
 const char* vtkMRMLLAOParametersNode::GetRayFamily() {
-  return lao::toString(this->Parameters.rayFamily);
+  return lao::toString(this->Settings.lao.rayFamily);
 }
 int vtkMRMLLAOParametersNode::GetNumberOfRays() {
   return static_cast<int>(
-      lao::rayDirections(this->Parameters.rayFamily, this->Parameters.subdivision).size());
+      lao::rayDirections(this->Settings.lao.rayFamily, this->Settings.lao.subdivision).size());
 }
 void vtkMRMLLAOParametersNode::SetWeightDirectionRAS(double r, double a, double s) {
   this->EditParameters("SetWeightDirectionRAS", [&](lao::LAOParameters& p) {
@@ -291,7 +268,7 @@ void vtkMRMLLAOParametersNode::SetWeightDirectionRAS(double r, double a, double 
   });
 }
 void vtkMRMLLAOParametersNode::GetWeightDirectionRAS(double direction[3]) {
-  const glm::dvec3 d = lao::vtk::lpsRAS(this->Parameters.weightDirection);
+  const glm::dvec3 d = lao::vtk::lpsRAS(this->Settings.lao.weightDirection);
   for (int a = 0; a < 3; ++a) direction[a] = d[a];
 }
 void vtkMRMLLAOParametersNode::SetClipMode(const char* mode) {
@@ -299,10 +276,10 @@ void vtkMRMLLAOParametersNode::SetClipMode(const char* mode) {
                        [&](lao::LAOParameters& p) { p.clipMode = lao::parseClipMode(mode ? mode : ""); });
 }
 const char* vtkMRMLLAOParametersNode::GetClipMode() {
-  return lao::toString(this->Parameters.clipMode);
+  return lao::toString(this->Settings.lao.clipMode);
 }
 int vtkMRMLLAOParametersNode::GetNumberOfClipPlanes() {
-  return static_cast<int>(this->Parameters.clipPlanes.size());
+  return static_cast<int>(this->Settings.lao.clipPlanes.size());
 }
 vtkColorTransferFunction* vtkMRMLLAOParametersNode::GetEmissionColor() {
   return this->EmissionColor;
@@ -316,22 +293,23 @@ vtkPiecewiseFunction* vtkMRMLLAOParametersNode::GetAbsorptionOpacity() {
 
 //----------------------------------------------------------------------------
 void vtkMRMLLAOParametersNode::SetMultiresolution(const char* mode) {
-  this->ApplyPipelineAttributes({{kMultiresolutionKey, mode ? mode : ""}});
+  this->SetParameter("multiresolution", mode ? mode : "");
 }
 const char* vtkMRMLLAOParametersNode::GetMultiresolution() {
-  return this->Multiresolution.c_str();
+  this->Text = this->GetParameter("multiresolution");
+  return this->Text.c_str();
 }
 void vtkMRMLLAOParametersNode::SetMultiresolutionBudgetMB(double megabytes) {
-  this->ApplyPipelineAttributes({{kBudgetKey, lao::formatDouble(megabytes)}});
+  this->SetParameter("multiresolutionBudgetMB", lao::formatDouble(megabytes));
 }
 double vtkMRMLLAOParametersNode::GetMultiresolutionBudgetMB() {
-  return this->MultiresolutionBudgetMB;
+  return this->Settings.lodBudgetMB;
 }
 void vtkMRMLLAOParametersNode::SetEngine(const char* engine) {
-  this->ApplyPipelineAttributes({{kEngineKey, engine ? engine : ""}});
+  this->SetParameter("engine", engine ? engine : "");
 }
 const char* vtkMRMLLAOParametersNode::GetEngine() {
-  return this->Engine.c_str();
+  return lao::toString(this->Settings.engine);
 }
 
 //----------------------------------------------------------------------------

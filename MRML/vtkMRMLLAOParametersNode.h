@@ -1,13 +1,16 @@
 #ifndef __vtkMRMLLAOParametersNode_h
 #define __vtkMRMLLAOParametersNode_h
-// MRML node holding one lao::LAOParameters plus the two pipeline choices that are not LAO parameters
-// (multiresolution and engine). Read, write, copy and print go through LAOParameters::toAttributes() /
-// fromAttributes(), so they stay symmetric (docs/ARCHITECTURE.md, "Slicer layer").
+// MRML node holding one lao::Settings: the LAO parameters and every other setting of the field table
+// (multiresolution, engine, slice subdivision, rendering). Read, write, copy and print go through
+// Settings::toAttributes() / fromAttributes(), so they stay symmetric and a row added to the table
+// (ParameterTable.h) is saved with the scene with no change here (docs/ARCHITECTURE.md, "Slicer layer").
 //
-// Scripting (Python in 3D Slicer): one Set/Get per parameter; the emission colour, emission strength and
-// absorption opacity are VTK function objects the node owns and observes: editing one fires the node's
-// Modified once (StartModify/EndModify batches several edits). Coordinates seen from Slicer are RAS; the
-// parameters inside are LPS (RAS = (-L, -P, S)).
+// Scripting (Python in 3D Slicer): SetParameter(name, text) / GetParameter(name) for every row by its
+// attribute name (GetParameterNames() lists them, as vtkMRMLScriptedModuleNode's parameters), validated by
+// the table; typed Set/Get for the common ones; the emission colour, emission strength and absorption
+// opacity are VTK function objects the node owns and observes: editing one fires the node's Modified once
+// (StartModify/EndModify batches several edits). Coordinates seen from Slicer are RAS; the parameters
+// inside are LPS (RAS = (-L, -P, S)).
 //
 // Clip planes: Markups plane nodes referenced with the role "clipPlane" (several). While any is referenced
 // the node's clip planes are those planes (each keeps the half-space its normal points into) and follow
@@ -22,7 +25,11 @@
 #include <vtkSmartPointer.h>
 
 // LAO includes
-#include "LAOParameters.h"
+#include "Settings.h"
+
+// STD includes
+#include <string>
+#include <vector>
 
 class vtkColorTransferFunction;
 class vtkMRMLMarkupsPlaneNode;
@@ -84,6 +91,13 @@ public:
   bool GetAbsorptionEnabled();
   vtkPiecewiseFunction* GetAbsorptionOpacity();
 
+  /// Any setting by its attribute name ("radius", "multiresolutionBudgetMB", "shading"...), as text in the
+  /// scene file's form. SetParameter validates (one error naming the setting and its range; the node keeps
+  /// its value) and returns whether the value was taken. GetParameter of an unknown name is "".
+  bool SetParameter(const std::string& name, const std::string& value);
+  std::string GetParameter(const std::string& name);
+  std::vector<std::string> GetParameterNames();
+
   /// Multiresolution: "full" or "auto" (the LOD chosen under the budget, MB).
   void SetMultiresolution(const char* mode);
   const char* GetMultiresolution();
@@ -113,10 +127,14 @@ public:
 
 #ifndef __VTK_WRAP__ // lao:: types are not Python-wrappable
   const lao::LAOParameters& GetParameters() const {
-    return this->Parameters;
+    return this->Settings.lao;
   }
-  /// Validates first; returns false (and keeps the current parameters) when validation fails.
+  const lao::Settings& GetSettings() const {
+    return this->Settings;
+  }
+  /// Validate first; return false (and keep the current values) when validation fails.
   bool SetParameters(const lao::LAOParameters& parameters);
+  bool SetSettings(const lao::Settings& settings);
 #endif
 
   static const char* VolumeReferenceRole;
@@ -136,15 +154,12 @@ protected:
 private:
 #ifndef __VTK_WRAP__
   template <typename Edit> void EditParameters(const char* what, Edit edit);
-  bool ApplyPipelineAttributes(const lao::AttributeMap& attributes); // multiresolution, engine
   void PushFunctionsToVTK();                     // lao -> the observed VTK objects, without feedback
   void PullFunctionFromVTK(vtkObject* function); // an edited VTK object -> lao
   void UpdateClipPlanesFromNodes();
 #endif
-  lao::LAOParameters Parameters;
-  std::string Multiresolution = "full";
-  double MultiresolutionBudgetMB = 256.0;
-  std::string Engine = "auto";
+  lao::Settings Settings;
+  std::string Text; // what the const char* getters of enum rows return
   vtkSmartPointer<vtkColorTransferFunction> EmissionColor;
   vtkSmartPointer<vtkPiecewiseFunction> EmissionStrength;
   vtkSmartPointer<vtkPiecewiseFunction> AbsorptionOpacity;

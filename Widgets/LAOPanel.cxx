@@ -2,6 +2,7 @@
 // in LAOPanelSections.cxx.
 #include "LAOPanel.h"
 
+#include "ParameterTable.h"
 #include "ParametersModel.h"
 #include "TransferFunctionEditor.h"
 
@@ -15,14 +16,16 @@
 
 namespace lao::widgets {
 
-LAOPanel::LAOPanel(ParametersModel* model, QWidget* parent, SectionMaker sections)
-    : QWidget(parent), model_(model), sections_(std::move(sections)) {
+LAOPanel::LAOPanel(ParametersModel* model, QWidget* parent, SectionMaker sections, unsigned frontEnd)
+    : QWidget(parent), model_(model), sections_(std::move(sections)), frontEnd_(frontEnd) {
+  refreshing_ = true; // setting up the controls' ranges is no edit (refresh() ends it)
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   layout->setSpacing(6);
   layout->addWidget(buildTransferFunctions());
   layout->addWidget(buildLAOControls());
   layout->addWidget(buildLODAndEngine());
+  layout->addWidget(buildRendering());
   status_ = new QLabel;
   status_->setObjectName("status");
   status_->setWordWrap(true);
@@ -32,7 +35,6 @@ LAOPanel::LAOPanel(ParametersModel* model, QWidget* parent, SectionMaker section
   layout->addStretch(1);
   connectTransferFunctions();
   connectLAOControls();
-  connectLODAndEngine();
   refresh();
 }
 
@@ -67,16 +69,8 @@ QWidget* LAOPanel::buildTransferFunctions() {
   auto* emissionBody = new QWidget;
   QVBoxLayout* emissionLayout = bodyLayout(emissionBody);
   auto* emissionRow = new QHBoxLayout;
-  emissionOn_ = new QCheckBox(tr("Enabled"));
-  emissionOn_->setObjectName("emissionEnabled");
-  emissionOn_->setToolTip(tr("Chosen tissue glows and lights its surroundings (Eq. 8)"));
-  gain_ = new QDoubleSpinBox;
-  gain_->setObjectName("emissionGain");
-  gain_->setRange(0.0, 1000.0);
-  gain_->setDecimals(2);
-  gain_->setSingleStep(0.1);
-  gain_->setKeyboardTracking(false);
-  gain_->setToolTip(tr("Gain on the emission strength: c_E = gain x strength(HU) x colour(HU)"));
+  emissionOn_ = qobject_cast<QCheckBox*>(makeControl(parameterField("emissionEnabled")));
+  gain_ = qobject_cast<QDoubleSpinBox*>(makeControl(parameterField("emissionGain")));
   emissionRow->addWidget(emissionOn_);
   emissionRow->addStretch(1);
   emissionRow->addWidget(new QLabel(tr("Gain")));
@@ -90,9 +84,7 @@ QWidget* LAOPanel::buildTransferFunctions() {
   auto* absorptionBody = new QWidget;
   QVBoxLayout* absorptionLayout = bodyLayout(absorptionBody);
   auto* absorptionRow = new QHBoxLayout;
-  absorptionOn_ = new QCheckBox(tr("Enabled"));
-  absorptionOn_->setObjectName("absorptionEnabled");
-  absorptionOn_->setToolTip(tr("Its opacities replace the main TF's inside the LAO pass (Eq. 6)"));
+  absorptionOn_ = qobject_cast<QCheckBox*>(makeControl(parameterField("absorptionEnabled")));
   sameAsMain_ = new QPushButton(tr("Same as main"));
   sameAsMain_->setObjectName("absorptionSameAsMain");
   sameAsMain_->setToolTip(tr("Copy the main opacity here as a start"));
@@ -125,24 +117,6 @@ void LAOPanel::connectTransferFunctions() {
     p.absorption.opacity = absorption_->scalarFunction();
     showStatus(model_->editParameters(p));
   });
-  connect(emissionOn_, &QCheckBox::toggled, this, [this](bool on) {
-    if (refreshing_) return;
-    LAOParameters p = model_->parameters();
-    p.emission.enabled = on;
-    showStatus(model_->editParameters(p));
-  });
-  connect(gain_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double v) {
-    if (refreshing_) return;
-    LAOParameters p = model_->parameters();
-    p.emission.gain = v;
-    showStatus(model_->editParameters(p));
-  });
-  connect(absorptionOn_, &QCheckBox::toggled, this, [this](bool on) {
-    if (refreshing_) return;
-    LAOParameters p = model_->parameters();
-    p.absorption.enabled = on;
-    showStatus(model_->editParameters(p));
-  });
   connect(sameAsMain_, &QPushButton::clicked, this, [this] {
     LAOParameters p = model_->parameters();
     p.absorption.opacity = model_->volumeProperty().scalarOpacity;
@@ -166,7 +140,7 @@ void LAOPanel::refresh() {
   refreshing_ = true;
   refreshTransferFunctions();
   refreshLAOControls();
-  refreshLODAndEngine();
+  refreshControls();
   refreshing_ = false;
 }
 
@@ -181,9 +155,6 @@ void LAOPanel::refreshTransferFunctions() {
     emission_->setFunctions(p.emission.color, p.emission.strength);
   if (!(absorption_->scalarFunction() == p.absorption.opacity))
     absorption_->setScalarFunction(p.absorption.opacity);
-  emissionOn_->setChecked(p.emission.enabled);
-  gain_->setValue(p.emission.gain);
-  absorptionOn_->setChecked(p.absorption.enabled);
 }
 
 void LAOPanel::setRange(double lo, double hi) {

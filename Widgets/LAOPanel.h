@@ -5,8 +5,12 @@
 //    only by the LAO pass, enable, "Same as main" copying the main opacity as a start);
 //  - LAO: radius (mm), ray set (family, level, the ray count), offset (mm), directional weighting (bias and
 //    direction), clip mode;
-//  - multiresolution (full / auto, budget in MB, the reduction the owner reports via setLODInfo);
-//  - engine (auto / cpu / gl, the reason the owner reports via setEngineInfo).
+//  - multiresolution (full / auto, budget in MB, light LOD, the reduction the owner reports via setLODInfo);
+//  - engine (auto / cpu / gl, the reason the owner reports via setEngineInfo);
+//  - rendering (shading, exposure, light read, jitter...) and slice subdivision.
+// The controls of single settings are made from the field table (ParameterTable.h): the widget kind, range,
+// step, decimals, unit, tooltip and special value of each row, its key as objectName; a row added there
+// appears here with no change (fieldControl()).
 // Every user edit goes to the model's edit*() (validated, one signal per change); a refused edit puts the
 // control back to the model's value and shows the reason under the panel. After the owner changes the model
 // with its set*() calls, refresh() shows the new values (emitting nothing).
@@ -26,6 +30,11 @@ class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
 class QSpinBox;
+class QFormLayout;
+
+namespace lao {
+struct ParameterField;
+}
 
 namespace lao::widgets {
 
@@ -37,7 +46,9 @@ class LAOPanel : public QWidget {
 public:
   // Returns the section widget holding `body` under `title`, open or folded at first.
   using SectionMaker = std::function<QWidget*(const QString& title, QWidget* body, bool expanded)>;
-  explicit LAOPanel(ParametersModel* model, QWidget* parent = nullptr, SectionMaker sections = {});
+  // frontEnd: the lao::FrontEnd bit whose rows of the field table the panel shows (the viewer's by default).
+  explicit LAOPanel(ParametersModel* model, QWidget* parent = nullptr, SectionMaker sections = {},
+                    unsigned frontEnd = 2 /* lao::kViewer */);
   ~LAOPanel() override;
   ParametersModel* model() const { return model_; }
 
@@ -64,27 +75,33 @@ public:
   QDoubleSpinBox* weightBiasBox() const { return bias_; }        // (weightBias)
   QComboBox* weightDirectionBox() const { return direction_; }   // (weightDirection)
   QComboBox* clipModeBox() const { return clipMode_; }           // (clipMode)
-  QComboBox* lodModeBox() const { return lodMode_; }             // (lodMode)
-  QSpinBox* budgetBox() const { return budget_; }                // (lodBudget)
+  QComboBox* lodModeBox() const { return lodMode_; }             // (multiresolution)
+  QDoubleSpinBox* budgetBox() const { return budget_; }          // (multiresolutionBudgetMB)
   QLabel* lodInfoLabel() const { return lodInfo_; }              // (lodInfo)
   QComboBox* engineBox() const { return engine_; }               // (engine)
   QLabel* engineInfoLabel() const { return engineInfo_; }        // (engineInfo)
+  // The control of any row of the field table by its key (a QSpinBox, QDoubleSpinBox, QComboBox or
+  // QCheckBox; nullptr for the TFs and composites).
+  QWidget* fieldControl(const char* key) const;
 
 private:
   QWidget* buildTransferFunctions();
   QWidget* buildLAOControls();
   QWidget* buildLODAndEngine();
+  QWidget* buildRendering();
+  QWidget* makeControl(const ParameterField& f); // the row's widget, connected and registered
+  void addRows(QFormLayout* form, bool (*wanted)(const ParameterField&));
+  void refreshControls();
   void connectTransferFunctions();
   void connectLAOControls();
-  void connectLODAndEngine();
   void refreshTransferFunctions();
   void refreshLAOControls();
-  void refreshLODAndEngine();
   void showStatus(bool accepted);
   QWidget* section(const QString& title, QWidget* body, bool expanded) const;
 
   ParametersModel* model_;
   SectionMaker sections_;
+  unsigned frontEnd_;
   bool refreshing_ = false;
   TransferFunctionEditor* main_ = nullptr;
   TransferFunctionEditor* emission_ = nullptr;
@@ -102,11 +119,16 @@ private:
   QComboBox* direction_ = nullptr;
   QComboBox* clipMode_ = nullptr;
   QComboBox* lodMode_ = nullptr;
-  QSpinBox* budget_ = nullptr;
+  QDoubleSpinBox* budget_ = nullptr;
   QLabel* lodInfo_ = nullptr;
   QComboBox* engine_ = nullptr;
   QLabel* engineInfo_ = nullptr;
   QLabel* status_ = nullptr;
+  struct Control {
+    const ParameterField* field;
+    QWidget* widget;
+  };
+  std::vector<Control> controls_; // every table-made control, refreshed from the model
 };
 
 } // namespace lao::widgets

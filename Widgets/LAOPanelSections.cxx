@@ -1,9 +1,12 @@
-// LAOPanel: the LAO controls (radius, ray set, offset, directional weighting, clip mode), multiresolution
-// and engine.
+// LAOPanel: the LAO controls (radius, ray set, offset, directional weighting, clip mode), multiresolution,
+// engine and rendering, and the controls the field table makes.
 #include "LAOPanel.h"
 
+#include "ParameterTable.h"
 #include "ParametersModel.h"
 #include "RayDirections.h"
+
+#include <QCheckBox>
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -20,12 +23,6 @@
 namespace lao::widgets {
 
 namespace {
-constexpr RayFamily kFamilies[] = {RayFamily::TetrahedronVertices, RayFamily::OctahedronVertices,
-                                   RayFamily::IcosahedronVertices, RayFamily::TetrahedronFaces,
-                                   RayFamily::OctahedronFaces,     RayFamily::IcosahedronFaces};
-constexpr ClipMode kClipModes[] = {ClipMode::Cropped, ClipMode::Context};
-constexpr Engine kEngines[] = {Engine::Auto, Engine::CPU, Engine::GL};
-
 // Light directions in LPS (LAOParameters::weightDirection): +x left, +y posterior, +z superior.
 struct NamedDirection {
   const char* name;
@@ -42,19 +39,6 @@ int namedDirection(const glm::dvec3& v) {
   for (int i = 0; i < kDirectionCount; ++i)
     if (glm::length(v / len - kDirections[i].v) < 1e-9) return i;
   return -1;
-}
-
-QDoubleSpinBox* doubleBox(const char* name, double lo, double hi, int decimals, double step,
-                          const QString& suffix, const QString& tip) {
-  auto* box = new QDoubleSpinBox;
-  box->setObjectName(name);
-  box->setRange(lo, hi);
-  box->setDecimals(decimals);
-  box->setSingleStep(step);
-  box->setSuffix(suffix);
-  box->setKeyboardTracking(false); // one edit per Enter, focus loss or arrow step
-  box->setToolTip(tip);
-  return box;
 }
 
 QLabel* infoLabel(const char* name) {
@@ -82,50 +66,157 @@ QFormLayout* form(QWidget* body) {
 }
 } // namespace
 
+namespace {
+// The largest value a spin box shows for an unbounded end.
+constexpr double kSpinMax = 1e7;
+
+QString tip(const ParameterField& f) {
+  return QString::fromStdString(fieldHelp(f));
+}
+
+// A spin box's range: the row's (offset's upper end follows the radius), with the special value just below
+// it shown by its name ("auto", "off").
+void setSpinRange(QAbstractSpinBox* box, const ParameterField& f, const Settings& s) {
+  const Range r = fieldRange(f, s);
+  const double lo = std::max(r.lo, -kSpinMax), hi = std::min(r.hi, kSpinMax);
+  const double step = f.widget.step > 0 ? f.widget.step : 1.0;
+  const double min = f.special.name ? std::min(lo, f.special.value) : lo;
+  if (auto* i = qobject_cast<QSpinBox*>(box)) i->setRange(static_cast<int>(min), static_cast<int>(hi));
+  if (auto* d = qobject_cast<QDoubleSpinBox*>(box)) {
+    // A double row's special value sits one step below the range (light LOD's -1 shows as "off" at -step).
+    d->setRange(f.special.name ? lo - step : (r.loOpen ? lo + std::pow(10.0, -f.widget.decimals) : lo), hi);
+  }
+}
+
+// The value a control shows for the row (double rows: the special value at the box's minimum).
+double shownValue(const ParameterField& f, const Settings& s, const QDoubleSpinBox* d) {
+  const double v = numericValue(f, s);
+  return d && f.isSpecial(v) ? d->minimum() : v;
+}
+} // namespace
+
+QWidget* LAOPanel::makeControl(const ParameterField& f) {
+  QWidget* w = nullptr;
+  auto edit = [this, &f](double v) {
+    if (refreshing_) return;
+    Settings s = model_->settings();
+    if (f.kind() == FieldKind::Double && f.special.name && v < fieldRange(f, s).lo) v = f.special.value;
+    setNumericValue(f, s, v);
+    showStatus(model_->editSettings(s));
+  };
+  switch (f.widget.kind) {
+  case WidgetKind::Combo: {
+    QComboBox* box = combo(f.key);
+    const EnumRef& e = std::get<EnumRef>(f.slot);
+    for (int i = 0; i < e.count; ++i) box->addItem(QString::fromUtf8(e.names[i]));
+    connect(box, qOverload<int>(&QComboBox::activated), this, edit);
+    w = box;
+    break;
+  }
+  case WidgetKind::Check: {
+    auto* box = new QCheckBox(f.isLAO() ? tr("Enabled") : tr(f.widget.label));
+    box->setObjectName(f.key);
+    connect(box, &QCheckBox::toggled, this, [edit](bool on) { edit(on ? 1.0 : 0.0); });
+    w = box;
+    break;
+  }
+  default: {
+    QAbstractSpinBox* box = nullptr;
+    if (f.kind() == FieldKind::Int) {
+      auto* i = new QSpinBox;
+      i->setSingleStep(std::max(1, static_cast<int>(f.widget.step)));
+      connect(i, qOverload<int>(&QSpinBox::valueChanged), this, edit);
+      box = i;
+    } else {
+      auto* d = new QDoubleSpinBox;
+      d->setDecimals(f.widget.decimals);
+      d->setSingleStep(f.widget.step);
+      if (*f.unit) d->setSuffix(QString(" ") + f.unit);
+      connect(d, qOverload<double>(&QDoubleSpinBox::valueChanged), this, edit);
+      box = d;
+    }
+    if (f.special.name) box->setSpecialValueText(tr(f.special.name));
+    box->setObjectName(f.key);
+    box->setKeyboardTracking(false); // one edit per Enter, focus loss or arrow step
+    setSpinRange(box, f, model_->settings());
+    w = box;
+  }
+  }
+  w->setToolTip(tip(f));
+  controls_.push_back({&f, w});
+  return w;
+}
+
+QWidget* LAOPanel::fieldControl(const char* key) const {
+  for (const Control& c : controls_)
+    if (std::string(c.field->key) == key) return c.widget;
+  return nullptr;
+}
+
+// A form row per table row that `wanted` picks and that has no control yet, labelled by the row's hint.
+void LAOPanel::addRows(QFormLayout* f, bool (*wanted)(const ParameterField&)) {
+  for (const ParameterField& field : parameterFields())
+    if (wanted(field) && (field.frontEnds & frontEnd_) && !fieldControl(field.key)) {
+      QWidget* w = makeControl(field);
+      if (field.widget.kind == WidgetKind::Check)
+        f->addRow(w);
+      else
+        f->addRow(tr(field.widget.label), w);
+    }
+}
+
+void LAOPanel::refreshControls() {
+  const Settings& s = model_->settings();
+  for (const Control& c : controls_) {
+    const ParameterField& f = *c.field;
+    if (auto* box = qobject_cast<QComboBox*>(c.widget))
+      box->setCurrentIndex(static_cast<int>(numericValue(f, s)));
+    if (auto* box = qobject_cast<QCheckBox*>(c.widget)) box->setChecked(numericValue(f, s) != 0.0);
+    if (auto* box = qobject_cast<QAbstractSpinBox*>(c.widget)) setSpinRange(box, f, s);
+    if (auto* box = qobject_cast<QSpinBox*>(c.widget)) box->setValue(static_cast<int>(numericValue(f, s)));
+    if (auto* box = qobject_cast<QDoubleSpinBox*>(c.widget)) box->setValue(shownValue(f, s, box));
+  }
+  // Light LOD and the budget only apply to auto multiresolution.
+  const bool autoLOD = s.lodMode == LODMode::Auto;
+  budget_->setEnabled(autoLOD);
+  if (QWidget* light = fieldControl("lightLOD")) light->setEnabled(autoLOD);
+}
+
 QWidget* LAOPanel::buildLAOControls() {
   auto* group = new QWidget;
   QFormLayout* f = form(group);
-  radius_ = doubleBox("radius", 0.1, 1000.0, 1, 1.0, tr(" mm"),
-                      tr("LAO sphere radius R: how far occluding tissue is seen (Eq. 3)"));
-  f->addRow(tr("Radius"), radius_);
+  radius_ = qobject_cast<QDoubleSpinBox*>(makeControl(parameterField("radius")));
+  f->addRow(tr(parameterField("radius").widget.label), radius_);
 
   auto* rays = new QHBoxLayout;
-  family_ = combo("rayFamily");
-  for (RayFamily fam : kFamilies) family_->addItem(QString::fromUtf8(toString(fam)));
-  family_->setToolTip(tr("Ray directions: vertices or face centres of a subdivided polyhedron"));
-  level_ = new QSpinBox;
-  level_->setObjectName("subdivision");
-  level_->setRange(0, 4);
-  level_->setKeyboardTracking(false);
-  level_->setToolTip(tr("Subdivisions of the polyhedron (1 -> 4 triangles each)"));
+  family_ = qobject_cast<QComboBox*>(makeControl(parameterField("rayFamily")));
+  level_ = qobject_cast<QSpinBox*>(makeControl(parameterField("subdivision")));
   rayCount_ = new QLabel;
   rayCount_->setObjectName("rayCount");
   rayCount_->setMinimumWidth(56);
   rays->addWidget(family_, 1);
   rays->addWidget(level_);
   rays->addWidget(rayCount_);
-  f->addRow(tr("Rays"), rays);
+  f->addRow(tr(parameterField("rayFamily").widget.label), rays);
 
-  offset_ = doubleBox("offset", 0.0, 1000.0, 2, 0.1, tr(" mm"),
-                      tr("Ray start a: skips the sample's own neighbourhood (Eq. 3); below the radius"));
-  f->addRow(tr("Offset"), offset_);
+  offset_ = qobject_cast<QDoubleSpinBox*>(makeControl(parameterField("offset")));
+  f->addRow(tr(parameterField("offset").widget.label), offset_);
 
   auto* weighting = new QHBoxLayout;
-  bias_ = doubleBox("weightBias", 0.0, 0.95, 2, 0.05, QString(),
-                    tr("Directional weights 1 + bias x cos(angle to the direction); 0 = uniform (Eq. 7)"));
+  bias_ = qobject_cast<QDoubleSpinBox*>(makeControl(parameterField("weightBias")));
   direction_ = combo("weightDirection");
   for (const NamedDirection& dir : kDirections) direction_->addItem(tr("from %1").arg(tr(dir.name)));
-  direction_->setToolTip(tr("Where the light comes from (patient axes)"));
+  direction_->setToolTip(tip(parameterField("weightDirection")));
   weighting->addWidget(bias_);
   weighting->addWidget(direction_, 1);
-  f->addRow(tr("Directional"), weighting);
+  f->addRow(tr(parameterField("weightBias").widget.label), weighting);
 
-  clipMode_ = combo("clipMode");
-  clipMode_->addItem(tr("cropped"));
-  clipMode_->addItem(tr("context"));
-  clipMode_->setToolTip(tr("cropped: removed tissue does not occlude, cut faces are lit from the open side; "
-                           "context: cut faces keep the occlusion of the removed tissue"));
-  f->addRow(tr("Clipping"), clipMode_);
+  clipMode_ = qobject_cast<QComboBox*>(makeControl(parameterField("clipMode")));
+  f->addRow(tr(parameterField("clipMode").widget.label), clipMode_);
+  // The LAO rows without a place above (the LAO step, the opacity unit, any row added to the table).
+  addRows(f, [](const ParameterField& r) {
+    return r.isLAO() && (r.widget.kind == WidgetKind::Spin || r.widget.kind == WidgetKind::Combo);
+  });
   return section(tr("Local ambient occlusion"), group, true);
 }
 
@@ -136,102 +227,45 @@ QWidget* LAOPanel::buildLODAndEngine() {
 
   auto* lodGroup = new QWidget;
   QFormLayout* f = form(lodGroup);
-  lodMode_ = combo("lodMode");
-  lodMode_->addItem(tr("full resolution"));
-  lodMode_->addItem(tr("auto (16\u00b3 blocks)"));
-  lodMode_->setToolTip(tr("auto: each block gets a level from its TF content under the memory budget"));
-  f->addRow(tr("Level of detail"), lodMode_);
-  budget_ = new QSpinBox;
-  budget_->setObjectName("lodBudget");
-  budget_->setRange(0, 1 << 20);
-  budget_->setSuffix(tr(" MB"));
-  budget_->setSpecialValueText(tr("no limit"));
-  budget_->setKeyboardTracking(false);
-  budget_->setToolTip(tr("Memory for the packed CT and light atlases (auto only)"));
-  f->addRow(tr("Budget"), budget_);
+  addRows(f, [](const ParameterField& r) { return r.group == FieldGroup::LOD; });
+  lodMode_ = qobject_cast<QComboBox*>(fieldControl("multiresolution"));
+  budget_ = qobject_cast<QDoubleSpinBox*>(fieldControl("multiresolutionBudgetMB"));
   lodInfo_ = infoLabel("lodInfo");
   f->addRow(lodInfo_);
   layout->addWidget(section(tr("Multiresolution"), lodGroup, false));
 
   auto* engineGroup = new QWidget;
   QFormLayout* g = form(engineGroup);
-  engine_ = combo("engine");
-  engine_->addItem(tr("auto"));
-  engine_->addItem(tr("CPU"));
-  engine_->addItem(tr("OpenGL (GPU)"));
-  engine_->setToolTip(tr("auto: OpenGL unless it is a software rasterizer or light LOD is on"));
-  g->addRow(tr("Compute on"), engine_);
+  addRows(g, [](const ParameterField& r) { return r.group == FieldGroup::Engine; });
+  engine_ = qobject_cast<QComboBox*>(fieldControl("engine"));
   engineInfo_ = infoLabel("engineInfo");
   g->addRow(engineInfo_);
   layout->addWidget(section(tr("Engine"), engineGroup, false));
   return box;
 }
 
+QWidget* LAOPanel::buildRendering() {
+  auto* group = new QWidget;
+  QFormLayout* f = form(group);
+  addRows(f, [](const ParameterField& r) {
+    return r.group == FieldGroup::Render || r.group == FieldGroup::Input;
+  });
+  return section(tr("Rendering"), group, false);
+}
+
 void LAOPanel::connectLAOControls() {
-  auto editDouble = [this](QDoubleSpinBox* box, double LAOParameters::*field) {
-    connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this, field](double v) {
-      if (refreshing_) return;
-      LAOParameters p = model_->parameters();
-      p.*field = v;
-      showStatus(model_->editParameters(p));
-    });
-  };
-  editDouble(radius_, &LAOParameters::radius);
-  editDouble(offset_, &LAOParameters::offset);
-  editDouble(bias_, &LAOParameters::weightBias);
-  connect(family_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
-    LAOParameters p = model_->parameters();
-    p.rayFamily = kFamilies[i];
-    showStatus(model_->editParameters(p));
-  });
-  connect(level_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int v) {
-    if (refreshing_) return;
-    LAOParameters p = model_->parameters();
-    p.subdivision = v;
-    showStatus(model_->editParameters(p));
-  });
   connect(direction_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
     if (i >= kDirectionCount) return; // the "custom" entry shows a direction set elsewhere
     LAOParameters p = model_->parameters();
     p.weightDirection = kDirections[i].v;
     showStatus(model_->editParameters(p));
   });
-  connect(clipMode_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
-    LAOParameters p = model_->parameters();
-    p.clipMode = kClipModes[i];
-    showStatus(model_->editParameters(p));
-  });
-}
-
-void LAOPanel::connectLODAndEngine() {
-  connect(lodMode_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
-    LODOptions lod = model_->lod();
-    lod.mode = i == 1 ? LODMode::Auto : LODMode::Full;
-    // The CLI's default budget when auto LOD is switched on without one.
-    if (lod.mode == LODMode::Auto && lod.settings.budgetBytes == 0) lod.settings.budgetBytes = 256u << 20;
-    showStatus(model_->editLOD(lod));
-  });
-  connect(budget_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int mb) {
-    if (refreshing_) return;
-    LODOptions lod = model_->lod();
-    lod.settings.budgetBytes = static_cast<std::size_t>(mb) << 20;
-    showStatus(model_->editLOD(lod));
-  });
-  connect(engine_, qOverload<int>(&QComboBox::activated), this,
-          [this](int i) { showStatus(model_->editEngine(kEngines[i])); });
 }
 
 void LAOPanel::refreshLAOControls() {
   const LAOParameters& p = model_->parameters();
-  radius_->setValue(p.radius);
-  offset_->setMaximum(std::max(0.0, 0.999 * p.radius));
-  offset_->setValue(p.offset);
-  for (int i = 0; i < 6; ++i)
-    if (kFamilies[i] == p.rayFamily) family_->setCurrentIndex(i);
-  level_->setValue(p.subdivision);
   const auto count = rayDirections(p.rayFamily, p.subdivision).size();
   rayCount_->setText(count == 1 ? tr("1 ray") : tr("%1 rays").arg(count));
-  bias_->setValue(p.weightBias);
   const int named = namedDirection(p.weightDirection);
   while (direction_->count() > kDirectionCount) direction_->removeItem(kDirectionCount);
   if (named >= 0) {
@@ -242,16 +276,6 @@ void LAOPanel::refreshLAOControls() {
         tr("custom (%1, %2, %3)").arg(v.x, 0, 'g', 3).arg(v.y, 0, 'g', 3).arg(v.z, 0, 'g', 3));
     direction_->setCurrentIndex(kDirectionCount);
   }
-  clipMode_->setCurrentIndex(p.clipMode == ClipMode::Context ? 1 : 0);
-}
-
-void LAOPanel::refreshLODAndEngine() {
-  const LODOptions& lod = model_->lod();
-  lodMode_->setCurrentIndex(lod.mode == LODMode::Auto ? 1 : 0);
-  budget_->setValue(static_cast<int>(lod.settings.budgetBytes >> 20));
-  budget_->setEnabled(lod.mode == LODMode::Auto);
-  for (int i = 0; i < 3; ++i)
-    if (kEngines[i] == model_->engine()) engine_->setCurrentIndex(i);
 }
 
 void LAOPanel::setLODInfo(const QString& text) {

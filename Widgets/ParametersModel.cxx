@@ -1,6 +1,7 @@
 #include "ParametersModel.h"
 
 #include "Error.h"
+#include "ParameterTable.h"
 
 namespace lao::widgets {
 
@@ -15,26 +16,14 @@ QString ParametersModel::problem(const VolumeProperty& vp) {
   return {};
 }
 
-QString ParametersModel::problem(const LAOParameters& p) {
+// The table's ranges and rules (the light-LOD combination rules of Pipeline::setLOD and setEngine among
+// them), so that what the model emits the pipeline and the MRML node accept.
+QString ParametersModel::problem(const Settings& s) {
   try {
-    p.validate();
+    s.validate();
   } catch (const std::exception& e) {
     return QString::fromStdString(e.what());
   }
-  return {};
-}
-
-// The rules of Pipeline::setLOD / setEngine, so that what the model emits the pipeline accepts.
-QString ParametersModel::problem(const LODOptions& lod, Engine e) {
-  try {
-    lod.settings.validate();
-  } catch (const std::exception& ex) {
-    return QString::fromStdString(ex.what());
-  }
-  if (lod.light.on() && lod.mode != LODMode::Auto)
-    return tr("light LOD needs auto LOD: it interpolates light inside packed 16^3 blocks");
-  if (lod.light.on() && e == Engine::GL)
-    return tr("light LOD runs on the CPU engine only: use engine cpu or auto, or switch light LOD off");
   return {};
 }
 
@@ -43,21 +32,27 @@ void ParametersModel::setVolumeProperty(const VolumeProperty& vp) {
   vp_ = vp;
 }
 
+void ParametersModel::setSettings(const Settings& s) {
+  s.validate();
+  settings_ = s;
+}
+
 void ParametersModel::setParameters(const LAOParameters& p) {
-  p.validate();
-  lao_ = p;
+  Settings s = settings_;
+  s.lao = p;
+  setSettings(s);
 }
 
 void ParametersModel::setLOD(const LODOptions& lod) {
-  const QString why = problem(lod, engine_);
-  if (!why.isEmpty()) throw Error(why.toStdString());
-  lod_ = lod;
+  Settings s = settings_;
+  s.setLOD(lod);
+  setSettings(s);
 }
 
 void ParametersModel::setEngine(Engine e) {
-  const QString why = problem(lod_, e);
-  if (!why.isEmpty()) throw Error(why.toStdString());
-  engine_ = e;
+  Settings s = settings_;
+  s.engine = e;
+  setSettings(s);
 }
 
 bool ParametersModel::reject(const QString& message) {
@@ -76,34 +71,42 @@ bool ParametersModel::editVolumeProperty(const VolumeProperty& vp) {
   return true;
 }
 
-bool ParametersModel::editParameters(const LAOParameters& p) {
-  const QString why = problem(p);
+bool ParametersModel::editSettings(const Settings& s) {
+  const QString why = problem(s);
   if (!why.isEmpty()) return reject(why);
   lastError_.clear();
-  if (p == lao_) return true;
-  lao_ = p;
-  emit parametersChanged();
+  bool lao = false, lod = false, engine = false, other = false;
+  for (const ParameterField& f : parameterFields()) {
+    if (fieldEquals(f, s, settings_)) continue;
+    lao |= f.isLAO();
+    lod |= f.group == FieldGroup::LOD;
+    engine |= f.group == FieldGroup::Engine;
+    other |= f.group == FieldGroup::Input || f.group == FieldGroup::Render;
+  }
+  settings_ = s;
+  if (lao) emit parametersChanged();
+  if (lod) emit lodChanged();
+  if (engine) emit engineChanged();
+  if (other) emit settingsChanged();
   return true;
+}
+
+bool ParametersModel::editParameters(const LAOParameters& p) {
+  Settings s = settings_;
+  s.lao = p;
+  return editSettings(s);
 }
 
 bool ParametersModel::editLOD(const LODOptions& lod) {
-  const QString why = problem(lod, engine_);
-  if (!why.isEmpty()) return reject(why);
-  lastError_.clear();
-  if (lod == lod_) return true;
-  lod_ = lod;
-  emit lodChanged();
-  return true;
+  Settings s = settings_;
+  s.setLOD(lod);
+  return editSettings(s);
 }
 
 bool ParametersModel::editEngine(Engine e) {
-  const QString why = problem(lod_, e);
-  if (!why.isEmpty()) return reject(why);
-  lastError_.clear();
-  if (e == engine_) return true;
-  engine_ = e;
-  emit engineChanged();
-  return true;
+  Settings s = settings_;
+  s.engine = e;
+  return editSettings(s);
 }
 
 } // namespace lao::widgets

@@ -46,14 +46,6 @@
 
 namespace lao::viewer {
 
-namespace {
-RenderSettings viewSettings() {
-  RenderSettings rs; // exposure 2, emission on, half-voxel steps, LAO with the diffuse term: as `lao render`
-  rs.shading = Shading::LAOPhong;
-  return rs;
-}
-} // namespace
-
 ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
   preset_ = findPreset("ct-bone");
   buildUi();
@@ -123,6 +115,15 @@ void ViewerWindow::connectPanel() {
   connect(model_, &widgets::ParametersModel::engineChanged, this, [this] {
     pipeline_.setEngine(model_->engine());
     pushToPipeline();
+  });
+  // Rendering rows: the next frame only; slice subdivision: the volume is read again.
+  connect(model_, &widgets::ParametersModel::settingsChanged, this, [this] {
+    if (model_->settings().sliceSubdivision != subdivisionRead_ && !path_.isEmpty()) {
+      openPath(path_);
+      return;
+    }
+    laoVolume_.setShading(model_->settings().render());
+    render();
   });
   connect(model_, &widgets::ParametersModel::editRejected, this,
           [this](const QString& m) { status_->setText(m); });
@@ -297,7 +298,7 @@ bool ViewerWindow::openPath(const QString& path) {
     // Auto: thick slices get linear ones between them for the light, up to 2^26 voxels. The interactive
     // view packs and uploads the whole grid with every light update: on the pancreas CT (35 M voxels)
     // 3x made the first LAO frame 25 s instead of 4.7 s on a software OpenGL (BENCHMARKS.md).
-    options.sliceSubdivision = 0;
+    options.sliceSubdivision = model_->settings().sliceSubdivision;
     options.maxSubdividedVoxels = std::size_t(1) << 26;
     const std::string p = path.toStdString();
     if (QFileInfo(path).isDir()) {
@@ -325,6 +326,8 @@ bool ViewerWindow::openPath(const QString& path) {
     auto ct = std::make_shared<const Volume>(readVolume(p, options).volume);
     const bool first = !ct_;
     ct_ = ct;
+    path_ = path;
+    subdivisionRead_ = model_->settings().sliceSubdivision;
     pipeline_.setVolume(ct_);
     laoVolume_.setVolume(ct_);
     if (first) renderer_->AddVolume(laoVolume_.volume()); // not before: the mapper wants scalars
@@ -377,8 +380,7 @@ void ViewerWindow::pushToPipeline() {
   pipeline_.setParameters(preset_.lao);
   laoVolume_.setTransferFunctions(preset_.volumeProperty, preset_.lao);
   laoVolume_.setClipPlanes(preset_.lao.clipPlanes);
-  const RenderSettings rs = viewSettings();
-  laoVolume_.setShading(rs);
+  laoVolume_.setShading(model_->settings().render());
   // Light of the previous state is never shown: until the new light arrives, flat light (an open surface's
   // A = 1/2, so with exposure 2 the TF colour itself).
   laoVolume_.setLight(nullptr, static_cast<float>(0.5));

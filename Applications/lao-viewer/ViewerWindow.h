@@ -89,6 +89,8 @@ private:
   Pipeline pipeline_;
   std::unique_ptr<PipelineWorker> worker_;
   std::shared_ptr<const Volume> ct_;
+  QString path_;            // what ct_ was read from
+  int subdivisionRead_ = 0; // the slice subdivision it was read with
   Preset preset_;
   lao::vtk::LAOVolume laoVolume_;
   QVTKOpenGLNativeWidget* view_ = nullptr;

@@ -214,9 +214,9 @@ void addFieldOption(CLI::App& app, const ParameterField& f, FieldTexts& texts) {
       ->group(helpGroup(f.group));
 }
 
-void addFieldOptions(CLI::App& app, FieldGroup group, FieldTexts& texts) {
+void addFieldOptions(CLI::App& app, FieldGroup group, FieldTexts& texts, FrontEnd frontEnd) {
   for (const ParameterField& f : parameterFields())
-    if (f.cli && f.group == group) addFieldOption(app, f, texts);
+    if (f.cli && f.group == group && f.offeredBy(frontEnd)) addFieldOption(app, f, texts);
 }
 
 void applyFieldOptions(const FieldTexts& texts, Settings& s) {

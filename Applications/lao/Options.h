@@ -63,7 +63,8 @@ void rejectExtras(const CLI::App& command);
 // into Settings once the preset is merged and checked against the row's range under the option's name.
 using FieldTexts = std::map<std::string, std::string>;
 void addFieldOption(CLI::App& app, const ParameterField& f, FieldTexts& texts);
-void addFieldOptions(CLI::App& app, FieldGroup group, FieldTexts& texts); // every row of group with an option
+// Every row of `group` with an option that `frontEnd` offers.
+void addFieldOptions(CLI::App& app, FieldGroup group, FieldTexts& texts, FrontEnd frontEnd = kCLI);
 void applyFieldOptions(const FieldTexts& texts, Settings& s); // throws lao::Error naming the option
 
 // <input> and how it is read (info, compute, render).

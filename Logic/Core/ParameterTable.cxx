@@ -98,21 +98,25 @@ ParameterField in(FieldGroup g, Invalidation level, ParameterField f) {
   f.invalidates = level;
   return f;
 }
+ParameterField onlyIn(unsigned frontEnds, ParameterField f) {
+  f.frontEnds = frontEnds;
+  return f;
+}
 ParameterField special(const char* name, double value, ParameterField f) {
   f.special = {name, value};
   return f;
 }
 
-std::vector<ParameterField> makeTable() {
+std::deque<ParameterField> makeTable() {
   using G = FieldGroup;
   using I = Invalidation;
   return {
       // ---- LAO parameters (LAOParameters.h; each a LAO restart, the TFs also an LOD reselect when they
       // change what is significant: Pipeline::setParameters) ----
-      shown("Radius", 1.0, 1,
+      shown("Radius", 1.0, 3,
             field("radius", "radius", LAO_FIELD(double, radius), {1e-3, 1e4}, "mm",
                   "LAO sphere radius R: how far occluding tissue is seen (Eq. 3)", "--radius")),
-      shown("Offset", 0.1, 2,
+      shown("Offset", 0.1, 3,
             upTo("radius", 0.999,
                  field("offset", "offset", LAO_FIELD(double, offset), {0.0, kInf}, "mm",
                        "ray start a: skips the sample's own neighbourhood, against self-occlusion (Eq. 3)",
@@ -124,17 +128,17 @@ std::vector<ParameterField> makeTable() {
             field("opacityUnitDistance", "opacityUnitDistance", LAO_FIELD(double, opacityUnitDistance),
                   {0.0, 1e4}, "mm",
                   "length the TF opacities refer to (Delta_0); 0 = the smallest voxel spacing")),
-      composite("Rays",
-                field("rayFamily", "rayFamily", ENUM_FIELD(RayFamily, lao.rayFamily, kRayFamilies), {}, "",
-                      "ray directions: vertices or face centres of a subdivided polyhedron", "--rays")),
-      composite("Rays", field("subdivision", "subdivision", LAO_FIELD(int, subdivision), {0, 4}, "",
-                              "subdivisions of the ray polyhedron (icosahedron-faces: 0 = 20 rays, 1 = 80)",
-                              "--rays")),
+      shown("Rays", 0, 0,
+            field("rayFamily", "rayFamily", ENUM_FIELD(RayFamily, lao.rayFamily, kRayFamilies), {}, "",
+                  "ray directions: vertices or face centres of a subdivided polyhedron", "--rays")),
+      shown("Rays", 1, 0,
+            field("subdivision", "subdivision", LAO_FIELD(int, subdivision), {0, 4}, "",
+                  "subdivisions of the ray polyhedron (icosahedron-faces: 0 = 20 rays, 1 = 80)", "--rays")),
       composite("Directional",
                 withRule(directionNeedsLength,
                          field("weightDirection", "weightDirection", LAO_FIELD(glm::dvec3, weightDirection),
                                {0.0, kInf}, "", "direction the light comes from, LPS (+z superior; Eq. 7)"))),
-      shown("Directional", 0.05, 2,
+      shown("Directional", 0.05, 3,
             field("weightBias", "weightBias", LAO_FIELD(double, weightBias), {0.0, 0.999}, "",
                   "directional weights 1 + bias x cos(angle to weightDirection); 0 = uniform ambient light "
                   "(Eq. 7)")),
@@ -217,9 +221,11 @@ std::vector<ParameterField> makeTable() {
                      "normalised diffuse term; the same on every renderer",
                      "--shading"))),
       in(G::Render, I::Render,
-         shown("Sample step", 0.05, 2,
-               field("renderStepFactor", "render.stepFactor", SETTING(double, renderStep), {0.01, 4.0}, "",
-                     "render sample distance as a fraction of the smallest voxel spacing", "--step"))),
+         onlyIn(kCLI | kViewer,
+                shown("Sample step", 0.05, 2,
+                      field("renderStepFactor", "render.stepFactor", SETTING(double, renderStep), {0.01, 4.0},
+                            "", "render sample distance as a fraction of the smallest voxel spacing",
+                            "--step")))),
       in(G::Render, I::Render,
          shown("Exposure", 0.1, 2,
                field("exposure", "render.exposure", SETTING(double, exposure), {0.0, 100.0, true}, "",
@@ -243,14 +249,15 @@ std::vector<ParameterField> makeTable() {
                      "instead of wood-grain rings on surfaces)",
                      "--no-jitter"))),
       in(G::Render, I::Render,
-         shown("Projection", 0, 0,
-               field("projection", "render.projection", ENUM_FIELD(Projection, projection, kProjections), {},
-                     "", "the camera's projection", "--projection"))),
+         onlyIn(kCLI, shown("Projection", 0, 0,
+                            field("projection", "render.projection",
+                                  ENUM_FIELD(Projection, projection, kProjections), {}, "",
+                                  "the camera's projection", "--projection")))),
   };
 }
 
-std::vector<ParameterField>& table() {
-  static std::vector<ParameterField> fields = makeTable();
+std::deque<ParameterField>& table() {
+  static std::deque<ParameterField> fields = makeTable();
   return fields;
 }
 
@@ -282,7 +289,7 @@ std::string Range::text() const {
              hiOpen || std::isinf(hi) ? ")" : "]");
 }
 
-const std::vector<ParameterField>& parameterFields() {
+const std::deque<ParameterField>& parameterFields() {
   return table();
 }
 
@@ -300,6 +307,12 @@ const ParameterField& parameterField(const std::string& key) {
 void addParameterField(const ParameterField& f) {
   if (findParameterField(f.key)) throw Error(cat("Settings already has a field '", f.key, "'"));
   table().push_back(f);
+}
+
+void removeParameterField(const std::string& key) {
+  if (table().empty() || key != table().back().key)
+    throw Error(cat("Settings: '", key, "' is not the last row added"));
+  table().pop_back();
 }
 
 const char* ownerName(const ParameterField& f) {

@@ -9,6 +9,7 @@
 // parameterFields(): a row added here is saved, loaded, compared, checked, shown and documented everywhere.
 #include "Settings.h"
 
+#include <deque>
 #include <limits>
 #include <optional>
 #include <string>
@@ -61,6 +62,11 @@ struct WidgetHint {
   int decimals = 0;       // Spin: digits after the point
 };
 
+// The front ends that offer a row (a bit each). All by default; the projection is the CLI's (the viewer's and
+// Slicer's 3D views have their own camera), the render step the CLI's and the viewer's (Slicer's volume
+// rendering quality sets its sample distance).
+enum FrontEnd : unsigned { kCLI = 1, kViewer = 2, kSlicer = 4, kAllFrontEnds = 7 };
+
 // A value outside the range that a row also accepts, shown and parsed by its name (QSpinBox's special
 // value): sliceSubdivision 0 = "auto", lightLOD -1 = "off".
 struct SpecialValue {
@@ -87,20 +93,23 @@ struct ParameterField {
   Invalidation invalidates = Invalidation::LAO;
   WidgetHint widget;
   SpecialValue special;
+  unsigned frontEnds = kAllFrontEnds;
   // A Bool row's CLI option is a flag: "--no-jitter" sets false, "--jitter" true.
 
   FieldKind kind() const { return static_cast<FieldKind>(slot.index()); }
   bool isLAO() const { return group == FieldGroup::LAO; }
   bool isSpecial(double v) const { return special.name && v == special.value; }
+  bool offeredBy(FrontEnd fe) const { return (frontEnds & fe) != 0; }
 };
 
 // In declaration order (validation order: ranges first, then rules): the LAO rows, then the others.
-const std::vector<ParameterField>& parameterFields();
+const std::deque<ParameterField>& parameterFields();              // a deque: rows keep their address
 const ParameterField& parameterField(const std::string& key);     // throws lao::Error for an unknown key
 const ParameterField* findParameterField(const std::string& key); // nullptr for an unknown key
 // Adds a row at the end (tests: a setting added in one place reaches every front end). Not thread-safe:
 // before any front end reads the table.
 void addParameterField(const ParameterField& f);
+void removeParameterField(const std::string& key); // a row addParameterField() added (the last)
 
 // Typed access; T must match the field's kind (std::bad_variant_access otherwise).
 template <typename T> T& fieldValue(const ParameterField& f, Settings& s) {

@@ -38,6 +38,15 @@ RenderSettings Settings::render(RenderSettings base) const {
   return base;
 }
 
+void Settings::setRender(const RenderSettings& rs) {
+  shading = rs.shading;
+  renderStep = rs.stepFactor;
+  exposure = rs.exposure;
+  renderEmission = rs.emission;
+  lightRead = rs.quadraticLight ? LightRead::Quadratic : LightRead::Linear;
+  jitter = rs.jitter;
+}
+
 // Every member function is a loop over the field table (ParameterTable.cxx).
 void Settings::validate() const {
   for (const ParameterField& f : parameterFields()) validateRange(f, *this);

@@ -50,6 +50,7 @@ struct Settings {
   void setLOD(const LODOptions& lod); // budget 0 (no limit) is kept as the largest budget
   // base's size, background and threads with these settings' shading, step, exposure, emission, read, jitter.
   RenderSettings render(RenderSettings base = {}) const;
+  void setRender(const RenderSettings& rs); // the inverse: those six from rs
 
   // Loops over the field table, like LAOParameters' own.
   void validate() const; // every row's range, then the rules across rows

@@ -183,7 +183,7 @@ TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
 
   // Sections fold as in Slicer's modules: the TF and LAO open, the rest folded.
   const QList<ctkCollapsibleButton*> sections = widget->panel()->findChildren<ctkCollapsibleButton*>();
-  ASSERT_EQ(sections.size(), 6);
+  ASSERT_EQ(sections.size(), 7); // main TF, emission, absorption, LAO, multiresolution, engine, rendering
   int open = 0;
   for (ctkCollapsibleButton* s : sections) open += !s->collapsed();
   EXPECT_EQ(open, 2);

@@ -87,7 +87,7 @@ struct SlicerScene {
     node->SetAndObserveVolumePropertyNodeID(property->GetID());
     node->SetRadius(6.0);
     node->SetEngine("cpu");
-    logic->SetSliceSubdivision(1); // the input's own grid: the tests compare voxel for voxel
+    node->SetParameter("sliceSubdivision", "1"); // the input's own grid: the tests compare voxel for voxel
     logic->SetActiveParametersNode(node);
   }
   // What lao::Pipeline computes for the same CT, TF and parameters, without Slicer.
@@ -147,10 +147,10 @@ TEST_F(SlicerTest, LightVolumeNodeEqualsThePipelineOnTheInputGrid) {
 TEST_F(SlicerTest, ThickSlicesAreSubdividedWithinTheInputsExtent) {
   SlicerScene s;
   const long restarts = s.logic->GetNumberOfLAORestarts();
-  s.logic->SetSliceSubdivision(7);
+  s.node->SetParameter("sliceSubdivision", "7");
   expectVTKMessages(1); // 7: refused, one error
-  EXPECT_EQ(s.logic->GetSliceSubdivision(), 1);
-  s.logic->SetSliceSubdivision(0);
+  EXPECT_EQ(s.node->GetParameter("sliceSubdivision"), "1");
+  s.node->SetParameter("sliceSubdivision", "auto");
   ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
   EXPECT_GT(s.logic->GetNumberOfLAORestarts(), restarts);
   vtkMRMLVectorVolumeNode* out = s.logic->GetLightVolumeNode();

@@ -3,6 +3,7 @@
 #include "SlicerTest.h"
 #include "vtkMRMLLAOParametersNode.h"
 
+#include "ParameterTable.h"
 #include "VTKAdapters.h"
 
 #include <vtkMRMLCoreTestingMacros.h>
@@ -15,6 +16,7 @@
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
 
+#include <cmath>
 #include <sstream>
 
 using lao::test::SlicerTest;
@@ -42,14 +44,40 @@ void setAll(vtkMRMLLAOParametersNode* n) {
   n->SetMultiresolution("auto");
   n->SetMultiresolutionBudgetMB(64);
   n->SetEngine("cpu");
+  // The other rows of the field table, each at a value inside its range other than its default.
+  for (const lao::ParameterField& f : lao::parameterFields()) {
+    const std::string key = f.key;
+    if (f.isLAO() || key == "multiresolution" || key == "multiresolutionBudgetMB" || key == "engine")
+      continue;
+    lao::Settings s = n->GetSettings();
+    const double v = lao::numericValue(f, s);
+    if (f.kind() == lao::FieldKind::Enum)
+      lao::setNumericValue(f, s, (static_cast<int>(v) + 1) % std::get<lao::EnumRef>(f.slot).count);
+    else if (f.kind() == lao::FieldKind::Bool)
+      lao::setNumericValue(f, s, v == 0.0);
+    else
+      lao::setNumericValue(
+          f, s, f.kind() == lao::FieldKind::Int ? f.range.lo + 1 : 0.5 * (f.range.lo + f.range.hi));
+    EXPECT_TRUE(n->SetParameter(f.key, lao::formatField(f, s))) << f.key;
+  }
 }
 
 bool sameNode(vtkMRMLLAOParametersNode* a, vtkMRMLLAOParametersNode* b) {
-  return a->GetParameters() == b->GetParameters() &&
-         std::string(a->GetMultiresolution()) == b->GetMultiresolution() &&
-         a->GetMultiresolutionBudgetMB() == b->GetMultiresolutionBudgetMB() &&
-         std::string(a->GetEngine()) == b->GetEngine();
+  return a->GetSettings() == b->GetSettings();
 }
+
+// The text of the errors a node reports (its ErrorEvents: then they do not reach the output window).
+struct ErrorCatcher {
+  vtkNew<vtkCallbackCommand> command;
+  std::vector<std::string> errors;
+  explicit ErrorCatcher(vtkObject* o) {
+    command->SetClientData(this);
+    command->SetCallback([](vtkObject*, unsigned long, void* self, void* text) {
+      static_cast<ErrorCatcher*>(self)->errors.push_back(static_cast<const char*>(text));
+    });
+    o->AddObserver(vtkCommand::ErrorEvent, command);
+  }
+};
 
 struct ModifiedCounter {
   vtkNew<vtkCallbackCommand> command;
@@ -222,4 +250,64 @@ TEST_F(SlicerTest, ClipPlanesFollowTheReferencedPlaneNodes) {
 
   node->RemoveClipPlaneNodeID(plane->GetID());
   EXPECT_EQ(node->GetNumberOfClipPlaneNodes(), 0);
+}
+
+// Every row of the field table through the node's scripting API, the way Python in Slicer sets it: the ends
+// of its range are taken, a value just outside is refused with one error naming the setting and the range
+// (and changes nothing), and a new node reads the table's default.
+TEST_F(SlicerTest, EveryTableRowIsAParameterWithTheTablesRange) {
+  vtkNew<vtkMRMLLAOParametersNode> fresh;
+  for (const lao::ParameterField& f : lao::parameterFields())
+    EXPECT_EQ(fresh->GetParameter(f.key), lao::formatField(f, lao::Settings())) << f.key;
+  EXPECT_EQ(fresh->GetParameterNames().size(), lao::parameterFields().size());
+
+  for (const lao::ParameterField& f : lao::parameterFields()) {
+    vtkNew<vtkMRMLLAOParametersNode> node;
+    node->SetMultiresolution("auto"); // light LOD's rule
+    node->SetOffset(0);               // below any radius
+    ErrorCatcher caught(node);
+    const lao::Settings before = node->GetSettings();
+    auto refuse = [&](const std::string& text, const std::string& expected) {
+      const std::size_t n = caught.errors.size();
+      EXPECT_FALSE(node->SetParameter(f.key, text)) << f.key << " = " << text;
+      ASSERT_EQ(caught.errors.size(), n + 1) << f.key << " = " << text;
+      EXPECT_NE(caught.errors.back().find(f.key), std::string::npos) << caught.errors.back();
+      EXPECT_NE(caught.errors.back().find(expected), std::string::npos) << caught.errors.back();
+      EXPECT_TRUE(node->GetSettings() == before) << f.key;
+    };
+    auto take = [&](double v) {
+      lao::Settings s = before;
+      lao::setNumericValue(f, s, v);
+      const std::string text = lao::formatField(f, s);
+      EXPECT_TRUE(node->SetParameter(f.key, text)) << f.key << " = " << text;
+      EXPECT_EQ(node->GetParameter(f.key), text);
+      node->SetSettings(before);
+    };
+    if (f.kind() == lao::FieldKind::Double || f.kind() == lao::FieldKind::Int) {
+      const lao::Range r = lao::fieldRange(f, before);
+      const bool integer = f.kind() == lao::FieldKind::Int;
+      if (std::isfinite(r.lo) && !r.loOpen) take(r.lo);
+      if (std::isfinite(r.hi) && !r.hiOpen) take(r.hi);
+      if (f.special.name) take(f.special.value);
+      // Just outside, in a text that reads back as that number.
+      auto beyond = [&](double end, double sign) { return end + sign * std::max(1.0, std::abs(end)) * 1e-9; };
+      double below = r.loOpen ? r.lo : integer ? r.lo - 1 : beyond(r.lo, -1);
+      if (f.isSpecial(below)) below -= 1;
+      const double above = r.hiOpen ? r.hi : integer ? r.hi + 1 : beyond(r.hi, 1);
+      if (std::isfinite(r.lo)) refuse(lao::formatDouble(below), r.text());
+      if (std::isfinite(r.hi)) refuse(lao::formatDouble(above), r.text());
+    } else if (f.kind() == lao::FieldKind::Enum) {
+      for (int i = 0; i < std::get<lao::EnumRef>(f.slot).count; ++i)
+        if (!(std::string(f.key) == "engine" && i == static_cast<int>(lao::Engine::GL) &&
+              before.lightLOD >= 0))
+          take(i);
+      refuse("no-such-name", lao::enumChoices(f));
+    } else if (f.kind() == lao::FieldKind::Bool) {
+      if (!f.rule) take(0), take(1);
+      refuse("maybe", f.key);
+    }
+  }
+  EXPECT_EQ(fresh->GetParameter("no-such-setting"), "");
+  EXPECT_FALSE(fresh->SetParameter("no-such-setting", "1"));
+  expectVTKMessages(1);
 }

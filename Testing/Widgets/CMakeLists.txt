@@ -14,6 +14,7 @@ add_executable(LAOWidgetsTests
   WidgetsTestMain.cxx
   TransferFunctionEditorTests.cxx
   LAOPanelTests.cxx
+  PanelTableTests.cxx
 )
 target_compile_definitions(LAOWidgetsTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(LAOWidgetsTests PRIVATE LAOWidgets LAOIO Qt5::Test X11::X11 GTest::gtest)
