@@ -12,7 +12,7 @@ target_include_directories(LAOViewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(LAOViewer PUBLIC LAOWidgets LAOVTKRendering LAOPipeline LAOIO Qt5::Widgets VTK::GUISupportQt
   VTK::InteractionStyle VTK::InteractionWidgets)
 add_executable(lao-viewer main.cxx)
-target_link_libraries(lao-viewer PRIVATE LAOViewer)
+target_link_libraries(lao-viewer PRIVATE LAOViewer LAOCliOptions)
 vtk_module_autoinit(TARGETS LAOViewer lao-viewer MODULES VTK::GUISupportQt VTK::InteractionStyle
   VTK::InteractionWidgets VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 install(TARGETS lao-viewer RUNTIME DESTINATION bin)

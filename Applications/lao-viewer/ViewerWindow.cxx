@@ -375,6 +375,27 @@ void ViewerWindow::setParameters(const LAOParameters& p) {
   });
 }
 
+bool ViewerWindow::setSettings(const Settings& s) {
+  return guarded([&] {
+    Settings t = s;
+    t.lao.clipPlanes = preset_.lao.clipPlanes; // the planes belong to the 3D view's widgets
+    t.validate();
+    model_->setSettings(t);
+    preset_.lao = t.lao;
+    pipeline_.setSettings(t);
+    laoVolume_.setShading(t.render());
+    panel_->refresh();
+    if (ct_ && t.sliceSubdivision != subdivisionRead_)
+      openPath(path_);
+    else if (ct_)
+      pushToPipeline();
+  });
+}
+
+const Settings& ViewerWindow::settings() const {
+  return model_->settings();
+}
+
 void ViewerWindow::pushToPipeline() {
   pipeline_.setVolumeProperty(preset_.volumeProperty);
   pipeline_.setParameters(preset_.lao);

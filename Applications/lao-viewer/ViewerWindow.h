@@ -54,6 +54,10 @@ public slots:
   bool openPath(const QString& path); // DICOM folder (series chooser when several) or volume file
   bool setPresetName(const QString& nameOrPath);
   void setParameters(const lao::LAOParameters& p); // e.g. emission or clip planes from a script or panel
+  // Every row of the field table at once (the command line's settings): the LAO parameters (the view's clip
+  // planes stay), multiresolution, engine, slice subdivision (the volume is read again) and rendering.
+  bool setSettings(const lao::Settings& s);
+  const lao::Settings& settings() const;
   void setView(lao::ViewPreset view);
   void resetCamera();
   bool saveScreenshot(const QString& path);

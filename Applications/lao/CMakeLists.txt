@@ -1,6 +1,10 @@
 find_package(CLI11 REQUIRED) # Debian's libcli11-dev (header-only)
-add_executable(lao main.cxx Options.cxx Commands.cxx)
-target_link_libraries(lao PRIVATE LAOCore LAOIO LAOPipeline CLI11::CLI11)
+# The option declarations and checks, the field table's rows among them: lao's and lao-viewer's (one parser).
+add_library(LAOCliOptions STATIC Options.cxx)
+target_include_directories(LAOCliOptions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(LAOCliOptions PUBLIC LAOCore LAOIO LAOPipeline CLI11::CLI11)
+add_executable(lao main.cxx Commands.cxx)
+target_link_libraries(lao PRIVATE LAOCliOptions)
 if(TARGET LAOVTKRendering)
   target_sources(lao PRIVATE VTKRender.cxx)
   target_link_libraries(lao PRIVATE LAOVTKRendering)

@@ -288,8 +288,9 @@ glm::dvec3 parseColor(const std::string& s) {
 // ---- help and errors ---------------------------------------------------------------------------------
 
 std::string HelpFormatter::make_help(const CLI::App* app, std::string, CLI::AppFormatMode) const {
-  std::string out = cat("usage: lao ", app->get_name(), args_.empty() ? "" : " " + args_, " [options]\n\n",
-                        wrap(about_, 0), "\n");
+  const std::string program = app->get_parent() ? "lao " + app->get_name() : app->get_name(); // or lao-viewer
+  std::string out =
+      cat("usage: ", program, args_.empty() ? "" : " " + args_, " [options]\n\n", wrap(about_, 0), "\n");
   for (const std::string& group : app->get_groups()) { // in the order the options were declared
     const auto opts = app->get_options([&](const CLI::Option* o) { return o->get_group() == group; });
     if (opts.empty()) continue;
@@ -374,10 +375,10 @@ void rejectExtras(const CLI::App& command) {
   const std::vector<std::string> extra = command.remaining();
   if (extra.empty()) return;
   const std::string& a = extra.front();
+  const std::string program = command.get_parent() ? "lao " + command.get_name() : command.get_name();
   if (a.size() > 1 && a[0] == '-' && !asNumber(a))
-    throw Error(
-        cat("unknown option '", a.substr(0, a.find('=')), "' (see lao ", command.get_name(), " --help)"));
-  throw Error(cat("unexpected argument '", a, "' (see lao ", command.get_name(), " --help)"));
+    throw Error(cat("unknown option '", a.substr(0, a.find('=')), "' (see ", program, " --help)"));
+  throw Error(cat("unexpected argument '", a, "' (see ", program, " --help)"));
 }
 
 // ---- option groups -------------------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include "LAOReference.h"
 #include "PackedLAO.h"
 #include "PackedVolume.h"
+#include "ParameterTable.h"
 
 #include <epoxy/gl.h>
 
@@ -171,36 +172,85 @@ void Pipeline::setVolumeProperty(const VolumeProperty& vp) {
   markDirty(kDirtyLOD);
 }
 
-void Pipeline::setParameters(const LAOParameters& p) {
-  p.validate();
+// Every setting change goes through here: the field table says what each changed row invalidates
+// (ParameterField::invalidates); the LAO rows that are TFs also reselect the LOD when they change what is
+// significant (LODSelection's significance table). Rendering rows invalidate nothing here (the next
+// render() takes them); the data level (slice subdivision) is the front end's, which sets a new volume.
+void Pipeline::setSettings(const Settings& s) {
+  s.validate(); // ranges, then the rules across rows (light LOD needs auto LOD and the CPU engine)
+  const LODOptions lod = s.lod();
+  lod.settings.validate();
   std::lock_guard<std::mutex> lock(mutex_);
   State& w = *wanted_;
-  if (p == w.lao) return;
-  // The LOD depends on the LAO parameters only through the significance of absorption and emission.
-  bool lod = false;
-  if (w.lod.mode == LODMode::Auto && w.ct &&
-      (!(p.absorption == w.lao.absorption) || !(p.emission == w.lao.emission)))
-    lod = significanceTable(w.vp, p, w.range.lo, w.range.hi) !=
-          significanceTable(w.vp, w.lao, w.range.lo, w.range.hi);
-  w.lao = p;
-  markDirty(lod ? kDirtyLOD : kDirtyLAO);
+  Settings now = s;
+  now.lao = w.lao;
+  now.setLOD(w.lod);
+  now.engine = w.engine;
+  unsigned level = 0;
+  for (const ParameterField& f : parameterFields()) {
+    if (fieldEquals(f, s, now)) continue;
+    switch (f.invalidates) {
+    case Invalidation::LAO:
+      level |= kDirtyLAO;
+      break;
+    case Invalidation::LOD:
+      level |= kDirtyLOD;
+      break;
+    case Invalidation::Engine:
+      level |= kDirtyEngine;
+      break;
+    default:
+      break;
+    }
+  }
+  if ((level & kDirtyLAO) && w.lod.mode == LODMode::Auto && w.ct &&
+      (!(s.lao.absorption == w.lao.absorption) || !(s.lao.emission == w.lao.emission)) &&
+      significanceTable(w.vp, s.lao, w.range.lo, w.range.hi) !=
+          significanceTable(w.vp, w.lao, w.range.lo, w.range.hi))
+    level |= kDirtyLOD;
+  if (!level) return;
+  w.lao = s.lao;
+  w.lod = lod;
+  w.engine = s.engine;
+  markDirty(level);
+}
+
+Settings Pipeline::settings() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Settings s;
+  s.lao = wanted_->lao;
+  s.setLOD(wanted_->lod);
+  s.engine = wanted_->engine;
+  return s;
+}
+
+void Pipeline::setParameters(const LAOParameters& p) {
+  p.validate();
+  Settings s = settings();
+  s.lao = p;
+  setSettings(s);
 }
 
 void Pipeline::setLOD(const LODOptions& lod) {
   lod.settings.validate();
-  std::lock_guard<std::mutex> lock(mutex_);
-  checkCombination(wanted_->engine, lod);
-  if (lod == wanted_->lod) return;
-  wanted_->lod = lod;
-  markDirty(kDirtyLOD);
+  Settings s = settings();
+  checkCombination(s.engine, lod);
+  s.setLOD(lod);
+  setSettings(s);
 }
 
 void Pipeline::setEngine(Engine e) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  checkCombination(e, wanted_->lod);
-  if (e == wanted_->engine && !(dirty_ & kDirtyEngine)) return;
-  wanted_->engine = e;
-  markDirty(kDirtyEngine);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    checkCombination(e, wanted_->lod);
+    if (e == wanted_->engine) { // set again while its set-up is pending (a forced GL that failed): retried
+      if (dirty_ & kDirtyEngine) markDirty(kDirtyEngine);
+      return;
+    }
+  }
+  Settings s = settings();
+  s.engine = e;
+  setSettings(s);
 }
 
 void Pipeline::setThreads(unsigned threads) {

@@ -75,6 +75,10 @@ public:
   void setParameters(const LAOParameters& p);       // validated (throws lao::Error)
   void setLOD(const LODOptions& lod);               // validated; light LOD needs auto LOD
   void setEngine(Engine e);
+  // All of them at once, each changed row at the invalidation level the field table gives it (rendering
+  // rows: none; they are render()'s). The three above are this with one part changed. Validated (throws).
+  void setSettings(const Settings& s);
+  Settings settings() const;         // the LAO, LOD and engine rows as set (the others at their defaults)
   void setThreads(unsigned threads); // 0 = all cores
   // Full LOD, CPU engine: also trace the voxels no visible cell reads (by default they keep light 1, as
   // nothing drawn samples them). LAO restart. The GL full pass and the packed passes ignore it.

@@ -23,6 +23,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/IOTests.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/IOTests.cmake)
 endif()
 
+if(TARGET LAOCliOptions)
+  add_executable(LAOCliOptionsTests CliOptionsTests.cxx)
+  target_link_libraries(LAOCliOptionsTests PRIVATE LAOCliOptions GTest::gtest_main)
+  gtest_discover_tests(LAOCliOptionsTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
+
 add_executable(LAOPresetTests PresetTests.cxx)
 target_link_libraries(LAOPresetTests PRIVATE LAOIO GTest::gtest_main)
 gtest_discover_tests(LAOPresetTests TEST_PREFIX "Preset." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

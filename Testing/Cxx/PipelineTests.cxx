@@ -3,6 +3,7 @@
 #include "Error.h"
 #include "ImageMetrics.h"
 #include "LAOReference.h"
+#include "ParameterTable.h"
 #include "Phantom.h"
 #include "Pipeline.h"
 #include "TestVolumes.h"
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 
 using namespace lao;
@@ -367,5 +369,91 @@ TEST(Pipeline, LightSlicesAreTheSlicesOfTheLight) {
     }());
     std::vector<glm::vec3> slab(plane);
     EXPECT_FALSE(p.lightSlices(0, 1, slab.data())) << "no light for a changed state";
+  }
+}
+
+// The invalidation level of every row of the field table, changed alone through setSettings() on a
+// pipeline whose light is complete (auto LOD on a 32^3 phantom, CPU engine): render rows cost nothing, LAO
+// rows one LAO restart and no LOD selection, LOD rows a selection and a restart, the engine its set-up, a
+// selection and a restart; data rows (slice subdivision) are the front end's, which sets a new volume.
+TEST(Pipeline, EachRowRestartsExactlyItsInvalidationLevel) {
+  for (const ParameterField& f : parameterFields()) {
+    Pipeline p;
+    Settings s;
+    s.lao = smallLAO();
+    s.lao.emission.color.points = {{300, {1, 0.5, 0}}};
+    s.lao.emission.strength.points = {{200, 0}, {400, 1}};
+    s.lao.absorption.opacity.points = {{-200, 0}, {300, 0.2}};
+    s.lodMode = LODMode::Auto;
+    s.lodBudgetMB = 1;
+    s.engine = Engine::CPU;
+    p.setSettings(s);
+    p.setVolume(phantom());
+    p.setVolumeProperty(boneTF());
+    ASSERT_TRUE(p.computeAll().complete()) << f.key;
+    const PipelineCounters before = p.counters();
+    // A value inside the row's range other than the current one (TFs: a point moved; enums: the next).
+    Settings t = s;
+    switch (f.kind()) {
+    case FieldKind::Double:
+    case FieldKind::Int: {
+      const Range r = fieldRange(f, t);
+      const double v = numericValue(f, t);
+      const double lo = std::isfinite(r.lo) ? r.lo : v - 1, hi = std::isfinite(r.hi) ? r.hi : v + 1;
+      setNumericValue(f, t,
+                      f.kind() == FieldKind::Int ? (v + 1 <= hi ? v + 1 : v - 1)
+                                                 : (v == lo ? hi : lo) * 0.5 + v * 0.5);
+      if (f.isSpecial(numericValue(f, t)) || !fieldRange(f, t).contains(numericValue(f, t)))
+        setNumericValue(f, t, 0.5 * (lo + hi));
+      break;
+    }
+    case FieldKind::Bool:
+      setNumericValue(f, t, numericValue(f, t) == 0.0);
+      break;
+    case FieldKind::Enum:
+      setNumericValue(f, t, (static_cast<int>(numericValue(f, t)) + 1) % std::get<EnumRef>(f.slot).count);
+      if (std::string(f.key) == "engine" && t.engine == Engine::GL) t.engine = Engine::Auto; // no GL here
+      break;
+    case FieldKind::Vec3:
+      t.lao.weightDirection = {0.6, 0, 0.8};
+      t.lao.weightBias = 0.5;
+      break;
+    case FieldKind::ScalarTF:
+      fieldValue<ScalarFunction>(f, t).points.back().y *= 0.5;
+      break;
+    case FieldKind::ColorTF:
+      fieldValue<ColorFunction>(f, t).points.back().rgb = {0, 1, 0};
+      break;
+    case FieldKind::ClipPlanes:
+      t.lao.clipPlanes.push_back({p.volume()->geometry.indexToPhysical(glm::dvec3(16)), {0, 0, 1}});
+      break;
+    }
+    if (std::string(f.key) == "weightDirection") t = s, t.lao.weightDirection = {0.6, 0, 0.8};
+    ASSERT_FALSE(fieldEquals(f, s, t)) << f.key;
+    p.setSettings(t);
+    ASSERT_TRUE(p.computeAll().complete()) << f.key;
+    const PipelineCounters after = p.counters();
+    const long restarts = after.laoRestarts - before.laoRestarts,
+               lods = after.lodSelections - before.lodSelections;
+    switch (f.invalidates) {
+    case Invalidation::Render:
+    case Invalidation::Data:
+      EXPECT_EQ(restarts, 0) << f.key;
+      EXPECT_EQ(lods, 0) << f.key;
+      break;
+    case Invalidation::LAO: // the emission and absorption TFs may change what is significant: a reselect
+      EXPECT_EQ(restarts, 1) << f.key;
+      if (f.kind() != FieldKind::ScalarTF && f.kind() != FieldKind::ColorTF &&
+          std::string(f.key) != "emissionEnabled" && std::string(f.key) != "absorptionEnabled") {
+        EXPECT_EQ(lods, 0) << f.key;
+      }
+      break;
+    case Invalidation::LOD:
+    case Invalidation::Engine:
+      EXPECT_EQ(restarts, 1) << f.key;
+      EXPECT_EQ(lods, t.lodMode == LODMode::Auto ? 1 : 0) << f.key;
+      break;
+    }
+    EXPECT_EQ(after.volumes, before.volumes) << f.key;
   }
 }
