@@ -7,6 +7,7 @@
 #include "ParametersModel.h"
 #include "Presets.h"
 #include "VTKAdapters.h"
+#include "VolumeStats.h"
 #include <vtkMRMLLAOParametersNode.h>
 #include <vtkSlicerLAOLogic.h>
 
@@ -177,12 +178,11 @@ void qSlicerLAOModuleWidget::updateWidgetFromMRML() {
     vtkDataArray* scalars = volume->GetImageData()->GetPointData()->GetScalars();
     if (scalars && scalars->GetNumberOfComponents() == 1) {
       double range[2];
-      scalars->GetRange(range);
-      std::vector<double> counts(256, 0.0);
-      const double width = std::max(1.0, range[1] - range[0]);
-      for (vtkIdType i = 0, n = scalars->GetNumberOfTuples(); i < n; ++i)
-        counts[std::min<std::size_t>(
-            255, static_cast<std::size_t>((scalars->GetTuple1(i) - range[0]) / width * 256.0))] += 1.0;
+      scalars->GetRange(range); // VTK keeps it with the array
+      const std::vector<double> counts = lao::histogram(
+          static_cast<std::size_t>(scalars->GetNumberOfTuples()),
+          [scalars](std::size_t i) { return scalars->GetTuple1(static_cast<vtkIdType>(i)); }, range[0],
+          range[1]);
       d->Panel->setRange(range[0], range[1]);
       d->Panel->setHistogram(counts, range[0], range[1]);
     }

@@ -1,5 +1,7 @@
 #include "ViewerWindow.h"
 
+#include "VolumeStats.h"
+
 #include "Classification.h"
 #include "DicomSeriesReader.h"
 #include "Error.h"
@@ -336,13 +338,9 @@ bool ViewerWindow::openPath(const QString& path) {
       laoVolume_.volume()->GetBounds(b);
       c->GetImplicitPlaneRepresentation()->PlaceWidget(b);
     }
-    const HURange r = scalarRange(*ct_);
-    std::vector<double> counts(256, 0.0); // the HU histogram behind the TF editors
-    const double width = std::max(1, r.hi - r.lo);
-    for (std::int16_t v : ct_->voxels)
-      counts[std::min<std::size_t>(255, static_cast<std::size_t>((v - r.lo) / width * 256.0))] += 1.0;
+    const HURange r = scalarRange(*ct_); // kept with the volume: the pipeline reads the same (VolumeStats.h)
     panel_->setRange(r.lo, r.hi);
-    panel_->setHistogram(counts, r.lo, r.hi);
+    panel_->setHistogram(*volumeHistogram(*ct_), r.lo, r.hi); // the HU histogram behind the TF editors
     pushToPipeline();
     setView(ViewPreset::Anterior);
     status_->setText(

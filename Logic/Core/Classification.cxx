@@ -1,17 +1,45 @@
 #include "Classification.h"
 
 #include "BlockPyramid.h"
+#include "VolumeStats.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 
 namespace lao {
 
 HURange scalarRange(const Volume& v) {
+  return volumeStats(v).range;
+}
+
+namespace {
+std::atomic<long> scans{0};
+}
+
+const VolumeStats& volumeStats(const Volume& v) {
   if (v.voxels.empty()) throw Error("scalarRange: the volume has no voxels");
-  const auto mm = std::minmax_element(v.voxels.begin(), v.voxels.end());
-  return {*mm.first, *mm.second};
+  // The pointer stays valid while the volume lives and its voxels are not modified().
+  return *v.derived.stats([&v] {
+    ++scans;
+    auto s = std::make_shared<VolumeStats>();
+    const auto mm = std::minmax_element(v.voxels.begin(), v.voxels.end());
+    s->range = {*mm.first, *mm.second};
+    return std::shared_ptr<const VolumeStats>(std::move(s));
+  });
+}
+
+std::shared_ptr<const std::vector<double>> volumeHistogram(const Volume& v) {
+  const HURange r = scalarRange(v);
+  return v.derived.histogram([&] {
+    return std::make_shared<const std::vector<double>>(histogram(
+        v.voxels.size(), [&](std::size_t i) { return static_cast<double>(v.voxels[i]); }, r.lo, r.hi));
+  });
+}
+
+long volumeStatsScans() {
+  return scans;
 }
 
 HURange scalarRange(const BlockPyramid& py) {

@@ -9,9 +9,50 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace lao {
+
+struct VolumeStats; // VolumeStats.h: the HU range
+
+// Data derived from the voxels, kept with them (as VTK's GetScalarRange caches): made at the first read
+// (volumeStats()), dropped by Image::modified() and never copied (a copy computes its own). Thread-safe.
+class DerivedCache {
+public:
+  DerivedCache() = default;
+  DerivedCache(const DerivedCache&) {}
+  DerivedCache(DerivedCache&&) noexcept {}
+  DerivedCache& operator=(const DerivedCache&) {
+    reset();
+    return *this;
+  }
+  DerivedCache& operator=(DerivedCache&&) noexcept {
+    reset();
+    return *this;
+  }
+  void reset() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.reset();
+    histogram_.reset();
+  }
+  template <typename Make> std::shared_ptr<const VolumeStats> stats(Make make) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!stats_) stats_ = make();
+    return stats_;
+  }
+  template <typename Make> std::shared_ptr<const std::vector<double>> histogram(Make make) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!histogram_) histogram_ = make();
+    return histogram_;
+  }
+
+private:
+  mutable std::mutex mutex_;
+  mutable std::shared_ptr<const VolumeStats> stats_;
+  mutable std::shared_ptr<const std::vector<double>> histogram_;
+};
 
 struct Geometry {
   glm::ivec3 dims{0};        // voxels along i, j, k
@@ -40,6 +81,7 @@ struct Geometry {
 template <typename T> struct Image {
   Geometry geometry;
   std::vector<T> voxels; // i fastest, then j, then k
+  DerivedCache derived;  // HU range, histogram (VolumeStats.h); modified() after changing read voxels
 
   Image() = default;
   explicit Image(const Geometry& g, const T& fill = T{}) : geometry(g) {
@@ -52,6 +94,7 @@ template <typename T> struct Image {
   T& at(int i, int j, int k) { return voxels[index(i, j, k)]; }
   const T& at(int i, int j, int k) const { return voxels[index(i, j, k)]; }
   const glm::ivec3& dims() const { return geometry.dims; }
+  void modified() { derived.reset(); } // the voxels changed after their statistics were read
 };
 
 using Volume = Image<std::int16_t>;   // CT in Hounsfield units

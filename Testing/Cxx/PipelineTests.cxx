@@ -7,6 +7,7 @@
 #include "Phantom.h"
 #include "Pipeline.h"
 #include "TestVolumes.h"
+#include "VolumeStats.h"
 
 #include <gtest/gtest.h>
 
@@ -456,4 +457,32 @@ TEST(Pipeline, EachRowRestartsExactlyItsInvalidationLevel) {
     }
     EXPECT_EQ(after.volumes, before.volumes) << f.key;
   }
+}
+
+// The CT's HU range is scanned once per volume, kept with it (VolumeStats.h), not per frame or step: the
+// pipeline's set-up, the LAO pass and three rendered frames read the kept one; a copy scans its own.
+TEST(Pipeline, TheHURangeIsScannedOncePerVolume) {
+  Pipeline p;
+  configure(p);
+  const long before = volumeStatsScans();
+  ASSERT_TRUE(p.computeAll().complete());
+  RenderSettings rs;
+  rs.width = rs.height = 16;
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, p.volume()->geometry, Projection::Orthographic);
+  for (int i = 0; i < 3; ++i) p.render(cam, rs);
+  EXPECT_EQ(volumeStatsScans() - before, 0) << "setVolume scanned it; nothing after";
+  const Volume copy = *p.volume();
+  EXPECT_EQ(scalarRange(copy).lo, scalarRange(*p.volume()).lo);
+  EXPECT_EQ(volumeStatsScans() - before, 1) << "the copy scans its own";
+  Volume changed = copy;
+  const HURange r = scalarRange(changed);
+  changed.voxels[0] = static_cast<std::int16_t>(r.hi + 7);
+  changed.modified();
+  EXPECT_EQ(scalarRange(changed).hi, r.hi + 7) << "modified() drops the kept range";
+  const auto h = volumeHistogram(changed);
+  EXPECT_EQ(h->size(), static_cast<std::size_t>(VolumeStats::kBins));
+  double total = 0;
+  for (double c : *h) total += c;
+  EXPECT_EQ(total, static_cast<double>(changed.voxels.size()));
+  EXPECT_EQ(volumeHistogram(changed).get(), h.get()) << "kept, not recomputed";
 }
