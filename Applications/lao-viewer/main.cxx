@@ -103,6 +103,29 @@ void ensureRuntimeDir() {
   QFile::setPermissions(run, QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
   qputenv("XDG_RUNTIME_DIR", run.toLocal8Bit());
 }
+// Waits for LAO to finish (polling the window's state), then saves the screenshot(s) and, with --quit,
+// exits with 0 when saved.
+int saveWhenComplete(QApplication& qapp, lao::viewer::ViewerWindow& w, const ViewerArgs& a,
+                     const int& status) {
+  QElapsedTimer clock;
+  clock.start();
+  QTimer poll;
+  QObject::connect(&poll, &QTimer::timeout, [&] {
+    if (status != 0) return qapp.exit(status);
+    if (w.lightComplete()) {
+      bool saved = w.saveScreenshot(QString::fromStdString(a.screenshot));
+      if (saved && !a.windowShot.empty()) saved = w.grab().save(QString::fromStdString(a.windowShot), "PNG");
+      qapp.exit(saved ? 0 : 1);
+    } else if (clock.elapsed() > a.timeout * 1000) {
+      std::fprintf(stderr, "lao-viewer: error: LAO did not finish within %g s\n", a.timeout);
+      qapp.exit(1);
+    }
+  });
+  poll.start(100);
+  const int rc = qapp.exec();
+  if (rc == 0) std::fprintf(stderr, "wrote %s\n", a.screenshot.c_str());
+  return a.quit ? rc : (rc ? rc : qapp.exec());
+}
 } // namespace
 
 int main(int argc, char** argv) {
@@ -168,23 +191,5 @@ int main(int argc, char** argv) {
   if (ok) w.setView(lao::parseViewPreset(a.view));
   if (batch && !ok) return 1;
   if (a.screenshot.empty()) return a.quit ? status : qapp.exec();
-  // Wait for LAO to finish (polling the window's state), then save and quit.
-  QElapsedTimer clock;
-  clock.start();
-  QTimer poll;
-  QObject::connect(&poll, &QTimer::timeout, [&] {
-    if (status != 0) return qapp.exit(status);
-    if (w.lightComplete()) {
-      bool saved = w.saveScreenshot(QString::fromStdString(a.screenshot));
-      if (saved && !a.windowShot.empty()) saved = w.grab().save(QString::fromStdString(a.windowShot), "PNG");
-      qapp.exit(saved ? 0 : 1);
-    } else if (clock.elapsed() > a.timeout * 1000) {
-      std::fprintf(stderr, "lao-viewer: error: LAO did not finish within %g s\n", a.timeout);
-      qapp.exit(1);
-    }
-  });
-  poll.start(100);
-  const int rc = qapp.exec();
-  if (rc == 0) std::fprintf(stderr, "wrote %s\n", a.screenshot.c_str());
-  return a.quit ? rc : (rc ? rc : qapp.exec());
+  return saveWhenComplete(qapp, w, a, status);
 }

@@ -107,9 +107,10 @@ ParameterField special(const char* name, double value, ParameterField f) {
   return f;
 }
 
-std::deque<ParameterField> makeTable() {
-  using G = FieldGroup;
-  using I = Invalidation;
+using G = FieldGroup;
+using I = Invalidation;
+
+std::deque<ParameterField> laoRows() {
   return {
       // ---- LAO parameters (LAOParameters.h; each a LAO restart, the TFs also an LOD reselect when they
       // change what is significant: Pipeline::setParameters) ----
@@ -170,6 +171,11 @@ std::deque<ParameterField> makeTable() {
                   "occlusion)",
                   "--clip-mode")),
 
+  };
+}
+
+std::deque<ParameterField> settingRows() {
+  return {
       // ---- multiresolution and engine ----
       in(G::LOD, I::LOD,
          shown("Level of detail", 0, 0,
@@ -254,6 +260,12 @@ std::deque<ParameterField> makeTable() {
                                   ENUM_FIELD(Projection, projection, kProjections), {}, "",
                                   "the camera's projection", "--projection")))),
   };
+}
+
+std::deque<ParameterField> makeTable() {
+  std::deque<ParameterField> rows = laoRows();
+  for (ParameterField& f : settingRows()) rows.push_back(f);
+  return rows;
 }
 
 std::deque<ParameterField>& table() {

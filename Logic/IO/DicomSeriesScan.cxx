@@ -397,9 +397,10 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
   return result;
 }
 
-SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample) {
-  const auto& sl = series.slices;
-  const std::string what = cat("DICOM series ", series.info.uid, " in '", series.folder, "'");
+namespace {
+// Every slice a grey CT slice with position, orientation and spacing, all of one size, spacing and
+// orientation (throws naming the file and the tag).
+void checkSlices(const std::vector<SliceHeader>& sl, const std::string& what) {
   for (const SliceHeader& h : sl) {
     if (h.samples != 1) // colour (RGB, YBR) pixels: a photo or a screenshot, not CT values
       throw Error(cat(what, ": '", h.file, "' has ", h.samples, " samples per pixel (",
@@ -431,9 +432,83 @@ SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample) {
   if (lr < 0.5 || lc < 0.5 || glm::length(glm::cross(f.row, f.col)) < 0.1 * lr * lc)
     throw Error(cat(what, ": ImageOrientationPatient row ", vecString(f.row), " column ", vecString(f.col),
                     " in '", f.file, "' does not span a plane"));
+  for (std::size_t i = 0; i + 1 < sl.size(); ++i)
+    if (sl[i + 1].position - sl[i].position < 1e-3)
+      throw Error(cat(what, ": '", fileName(sl[i].file), "' and '", fileName(sl[i + 1].file),
+                      "' lie at the same position ", sl[i].position,
+                      " mm along the slice normal (duplicate slices?)"));
+}
 
+// Gantry tilt / shear: consecutive positions must differ only along the normal w. "" when they do.
+std::string tiltIssue(const std::vector<SliceHeader>& sl, const glm::dvec3& w) {
+  const SliceHeader& f = sl.front();
+  const double inPlaneTol = std::max(0.01, 0.01 * std::min(f.pixelSpacing[0], f.pixelSpacing[1]));
+  double worstOffset = 0.0;
+  std::size_t worst = 0;
+  for (std::size_t i = 1; i < sl.size(); ++i) {
+    const glm::dvec3 q = sl[i].ipp - f.ipp;
+    const double off = glm::length(q - glm::dot(q, w) * w);
+    if (off > worstOffset) worstOffset = off, worst = i;
+  }
+  if (worstOffset <= inPlaneTol) return {};
+  const double angle = std::atan2(worstOffset, sl[worst].position - f.position) * 180.0 / M_PI;
+  return cat("slice positions are not along the slice normal (gantry tilt or shear): '",
+             fileName(sl[worst].file), "' is displaced ", worstOffset, " mm within the slice plane from '",
+             fileName(f.file), "' (", angle, " degrees)");
+}
+
+// Missing slices and uneven gaps into `issues`; returns the median gap (1 for a single slice).
+double gapIssues(const std::vector<SliceHeader>& sl, std::vector<std::string>& issues) {
+  if (sl.size() < 2) return 1.0;
+  std::vector<double> gaps;
+  for (std::size_t i = 0; i + 1 < sl.size(); ++i) gaps.push_back(sl[i + 1].position - sl[i].position);
+  const double m = median(gaps);
+  const double tol = std::max(0.01, 0.01 * m);
+  std::vector<std::string> missing, uneven;
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    const double g = gaps[i];
+    if (std::abs(g - m) <= tol) continue;
+    const std::string where = cat(" between ", sl[i].position, " mm ('", fileName(sl[i].file), "') and ",
+                                  sl[i + 1].position, " mm ('", fileName(sl[i + 1].file), "')");
+    const double k = std::round(g / m);
+    if (k >= 2 && std::abs(g - k * m) <= tol * k)
+      missing.push_back(cat(k - 1, " slice(s) missing: gap of ", g, " mm", where));
+    else
+      uneven.push_back(cat("gap of ", g, " mm", where));
+  }
+  if (!missing.empty())
+    issues.push_back(cat("missing slices (slice spacing ", m, " mm): ", joinSome(missing)));
+  if (!uneven.empty())
+    issues.push_back(
+        cat("non-uniform slice spacing (median ", m, " mm, tolerance ", tol, " mm): ", joinSome(uneven)));
+  return m;
+}
+
+// The regular grid covering every slice's footprint on the axes of g.direction, spacing g.spacing.
+void coverSlices(const std::vector<SliceHeader>& sl, Geometry& g) {
+  const glm::dvec3 u = g.direction[0], v = g.direction[1], w = g.direction[2];
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const SliceHeader& h : sl)
+    for (int c = 0; c < 4; ++c) {
+      const glm::dvec3 p = h.ipp + double(c & 1 ? h.columns - 1 : 0) * h.pixelSpacing[1] * h.row +
+                           double(c & 2 ? h.rows - 1 : 0) * h.pixelSpacing[0] * h.col;
+      const glm::dvec3 q(glm::dot(p, u), glm::dot(p, v), glm::dot(p, w));
+      lo = glm::min(lo, q);
+      hi = glm::max(hi, q);
+    }
+  for (int a = 0; a < 3; ++a)
+    g.dims[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / g.spacing[a] + 1e-3)) + 1;
+  g.origin = lo.x * u + lo.y * v + lo.z * w;
+}
+} // namespace
+
+SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample) {
+  const auto& sl = series.slices;
+  const std::string what = cat("DICOM series ", series.info.uid, " in '", series.folder, "'");
+  checkSlices(sl, what);
+  const SliceHeader& f = sl.front();
   std::vector<std::string> issues;
-  const double rc = glm::dot(f.row, f.col);
+  const double lr = glm::length(f.row), lc = glm::length(f.col), rc = glm::dot(f.row, f.col);
   if (std::abs(lr - 1) > 1e-3 || std::abs(lc - 1) > 1e-3 || std::abs(rc) > 1e-3)
     issues.push_back(cat("ImageOrientationPatient row ", vecString(f.row), " column ", vecString(f.col),
                          " is not orthonormal (|row| = ", lr, ", |column| = ", lc, ", row.column = ", rc,
@@ -442,55 +517,13 @@ SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample) {
   const glm::dvec3 u = glm::normalize(f.row);
   const glm::dvec3 v = glm::normalize(f.col - glm::dot(f.col, u) * u);
   const glm::dvec3 w = glm::cross(u, v);
-
+  if (const std::string tilt = tiltIssue(sl, w); !tilt.empty()) issues.push_back(tilt);
+  const double medianGap = gapIssues(sl, issues);
   const std::size_t n = sl.size();
-  for (std::size_t i = 0; i + 1 < n; ++i)
-    if (sl[i + 1].position - sl[i].position < 1e-3)
-      throw Error(cat(what, ": '", fileName(sl[i].file), "' and '", fileName(sl[i + 1].file),
-                      "' lie at the same position ", sl[i].position,
-                      " mm along the slice normal (duplicate slices?)"));
-
-  // Gantry tilt / shear: consecutive positions must differ only along the normal.
-  const double inPlaneTol = std::max(0.01, 0.01 * std::min(f.pixelSpacing[0], f.pixelSpacing[1]));
-  double worstOffset = 0.0;
-  std::size_t worst = 0;
-  for (std::size_t i = 1; i < n; ++i) {
-    const glm::dvec3 q = sl[i].ipp - f.ipp;
-    const double off = glm::length(q - glm::dot(q, w) * w);
-    if (off > worstOffset) worstOffset = off, worst = i;
-  }
-  if (worstOffset > inPlaneTol) {
-    const double angle = std::atan2(worstOffset, sl[worst].position - f.position) * 180.0 / M_PI;
-    issues.push_back(cat("slice positions are not along the slice normal (gantry tilt or shear): '",
-                         fileName(sl[worst].file), "' is displaced ", worstOffset,
-                         " mm within the slice plane from '", fileName(f.file), "' (", angle, " degrees)"));
-  }
-
-  double spacingZ = 1.0;
-  if (n >= 2) {
-    std::vector<double> gaps;
-    for (std::size_t i = 0; i + 1 < n; ++i) gaps.push_back(sl[i + 1].position - sl[i].position);
-    const double m = median(gaps);
-    const double tol = std::max(0.01, 0.01 * m);
-    std::vector<std::string> missing, uneven;
-    for (std::size_t i = 0; i < gaps.size(); ++i) {
-      const double g = gaps[i];
-      if (std::abs(g - m) <= tol) continue;
-      const std::string where = cat(" between ", sl[i].position, " mm ('", fileName(sl[i].file), "') and ",
-                                    sl[i + 1].position, " mm ('", fileName(sl[i + 1].file), "')");
-      const double k = std::round(g / m);
-      if (k >= 2 && std::abs(g - k * m) <= tol * k)
-        missing.push_back(cat(k - 1, " slice(s) missing: gap of ", g, " mm", where));
-      else
-        uneven.push_back(cat("gap of ", g, " mm", where));
-    }
-    if (!missing.empty())
-      issues.push_back(cat("missing slices (slice spacing ", m, " mm): ", joinSome(missing)));
-    if (!uneven.empty())
-      issues.push_back(
-          cat("non-uniform slice spacing (median ", m, " mm, tolerance ", tol, " mm): ", joinSome(uneven)));
-    spacingZ = allowResample && !issues.empty() ? m : (sl.back().position - f.position) / double(n - 1);
-  }
+  const double spacingZ = n < 2 ? 1.0
+                          : allowResample && !issues.empty()
+                              ? medianGap
+                              : (sl.back().position - f.position) / double(n - 1);
 
   SeriesLayout layout;
   Geometry& g = layout.geometry;
@@ -506,20 +539,7 @@ SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample) {
     throw Error(cat(what, ": ", joinSome(issues),
                     ". Set ReadOptions::resample (CLI --resample) to resample it onto a "
                     "regular grid"));
-
-  // Regular grid covering every slice's footprint, axes u, v, w; planes spaced by the median gap.
-  glm::dvec3 lo(1e300), hi(-1e300);
-  for (const SliceHeader& h : sl)
-    for (int c = 0; c < 4; ++c) {
-      const glm::dvec3 p = h.ipp + double(c & 1 ? h.columns - 1 : 0) * h.pixelSpacing[1] * h.row +
-                           double(c & 2 ? h.rows - 1 : 0) * h.pixelSpacing[0] * h.col;
-      const glm::dvec3 q(glm::dot(p, u), glm::dot(p, v), glm::dot(p, w));
-      lo = glm::min(lo, q);
-      hi = glm::max(hi, q);
-    }
-  for (int a = 0; a < 3; ++a)
-    g.dims[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / g.spacing[a] + 1e-3)) + 1;
-  g.origin = lo.x * u + lo.y * v + lo.z * w;
+  coverSlices(sl, g); // planes spaced by the median gap
   g.validate(what.c_str());
   layout.resample = true;
   layout.resampleReason = joinSome(issues);

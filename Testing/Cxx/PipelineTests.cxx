@@ -373,6 +373,51 @@ TEST(Pipeline, LightSlicesAreTheSlicesOfTheLight) {
   }
 }
 
+namespace {
+// s with row f alone at a value inside its range other than the current one (TFs: a point moved; enums:
+// the next one).
+Settings changedAlone(const ParameterField& f, const Settings& s, const Geometry& g) {
+  Settings t = s;
+  switch (f.kind()) {
+  case FieldKind::Double:
+  case FieldKind::Int: {
+    const Range r = fieldRange(f, t);
+    const double v = numericValue(f, t);
+    const double lo = std::isfinite(r.lo) ? r.lo : v - 1, hi = std::isfinite(r.hi) ? r.hi : v + 1;
+    setNumericValue(f, t,
+                    f.kind() == FieldKind::Int ? (v + 1 <= hi ? v + 1 : v - 1)
+                                               : (v == lo ? hi : lo) * 0.5 + v * 0.5);
+    if (f.isSpecial(numericValue(f, t)) || !fieldRange(f, t).contains(numericValue(f, t)))
+      setNumericValue(f, t, 0.5 * (lo + hi));
+    break;
+  }
+  case FieldKind::Bool:
+    setNumericValue(f, t, numericValue(f, t) == 0.0);
+    break;
+  case FieldKind::Enum:
+    setNumericValue(f, t, (static_cast<int>(numericValue(f, t)) + 1) % std::get<EnumRef>(f.slot).count);
+    if (std::string(f.key) == "engine" && t.engine == Engine::GL) t.engine = Engine::Auto; // no GL here
+    break;
+  case FieldKind::Vec3:
+    t.lao.weightDirection = {0.6, 0, 0.8};
+    t.lao.weightBias = 0.5;
+    break;
+  case FieldKind::ScalarTF:
+    fieldValue<ScalarFunction>(f, t).points.back().y *= 0.5;
+    break;
+  case FieldKind::ColorTF:
+    fieldValue<ColorFunction>(f, t).points.back().rgb = {0, 1, 0};
+    break;
+  case FieldKind::ClipPlanes:
+    t.lao.clipPlanes.push_back({g.indexToPhysical(glm::dvec3(16)), {0, 0, 1}});
+    break;
+  }
+  if (std::string(f.key) == "weightDirection") t = s, t.lao.weightDirection = {0.6, 0, 0.8};
+  return t;
+}
+
+} // namespace
+
 // The invalidation level of every row of the field table, changed alone through setSettings() on a
 // pipeline whose light is complete (auto LOD on a 32^3 phantom, CPU engine): render rows cost nothing, LAO
 // rows one LAO restart and no LOD selection, LOD rows a selection and a restart, the engine its set-up, a
@@ -393,43 +438,7 @@ TEST(Pipeline, EachRowRestartsExactlyItsInvalidationLevel) {
     p.setVolumeProperty(boneTF());
     ASSERT_TRUE(p.computeAll().complete()) << f.key;
     const PipelineCounters before = p.counters();
-    // A value inside the row's range other than the current one (TFs: a point moved; enums: the next).
-    Settings t = s;
-    switch (f.kind()) {
-    case FieldKind::Double:
-    case FieldKind::Int: {
-      const Range r = fieldRange(f, t);
-      const double v = numericValue(f, t);
-      const double lo = std::isfinite(r.lo) ? r.lo : v - 1, hi = std::isfinite(r.hi) ? r.hi : v + 1;
-      setNumericValue(f, t,
-                      f.kind() == FieldKind::Int ? (v + 1 <= hi ? v + 1 : v - 1)
-                                                 : (v == lo ? hi : lo) * 0.5 + v * 0.5);
-      if (f.isSpecial(numericValue(f, t)) || !fieldRange(f, t).contains(numericValue(f, t)))
-        setNumericValue(f, t, 0.5 * (lo + hi));
-      break;
-    }
-    case FieldKind::Bool:
-      setNumericValue(f, t, numericValue(f, t) == 0.0);
-      break;
-    case FieldKind::Enum:
-      setNumericValue(f, t, (static_cast<int>(numericValue(f, t)) + 1) % std::get<EnumRef>(f.slot).count);
-      if (std::string(f.key) == "engine" && t.engine == Engine::GL) t.engine = Engine::Auto; // no GL here
-      break;
-    case FieldKind::Vec3:
-      t.lao.weightDirection = {0.6, 0, 0.8};
-      t.lao.weightBias = 0.5;
-      break;
-    case FieldKind::ScalarTF:
-      fieldValue<ScalarFunction>(f, t).points.back().y *= 0.5;
-      break;
-    case FieldKind::ColorTF:
-      fieldValue<ColorFunction>(f, t).points.back().rgb = {0, 1, 0};
-      break;
-    case FieldKind::ClipPlanes:
-      t.lao.clipPlanes.push_back({p.volume()->geometry.indexToPhysical(glm::dvec3(16)), {0, 0, 1}});
-      break;
-    }
-    if (std::string(f.key) == "weightDirection") t = s, t.lao.weightDirection = {0.6, 0, 0.8};
+    const Settings t = changedAlone(f, s, p.volume()->geometry);
     ASSERT_FALSE(fieldEquals(f, s, t)) << f.key;
     p.setSettings(t);
     ASSERT_TRUE(p.computeAll().complete()) << f.key;
