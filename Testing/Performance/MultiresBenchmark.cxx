@@ -37,157 +37,185 @@ std::vector<std::string> split(const std::string& s) {
   for (std::string x; std::getline(in, x, ',');) out.push_back(x);
   return out;
 }
-} // namespace
 
-int main(int argc, char** argv) {
+struct Options {
   std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001",
               presets = "ct-bone,ct-soft-tissue", budgets = "1,0.25,0.1", progressive = "ct-bone",
               lights = "off,0.7";
   int size = 512, reps = 3;
+};
+
+bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--input")
-      input = v;
+      o.input = v;
     else if (a == "--presets")
-      presets = v == "none" ? "" : v;
+      o.presets = v == "none" ? "" : v;
     else if (a == "--budgets")
-      budgets = v;
+      o.budgets = v;
     else if (a == "--progressive-presets")
-      progressive = v == "none" ? "" : v;
+      o.progressive = v == "none" ? "" : v;
     else if (a == "--size")
-      size = std::stoi(v);
+      o.size = std::stoi(v);
     else if (a == "--light-lod")
-      lights = v;
+      o.lights = v;
     else if (a == "--reps")
-      reps = std::max(1, std::stoi(v));
+      o.reps = std::max(1, std::stoi(v));
     else {
       std::fprintf(stderr, "lao-bench-multires: unknown option %s\n", a.c_str());
-      return 2;
+      return false;
     }
   }
+  return true;
+}
+
+// One budget and light-LOD setting of a preset: its selection, packing (shared by the light settings of one
+// budget) and fastest LAO time.
+struct Config {
+  std::string budget, light;
+  LODSelection sel;
+  std::shared_ptr<const PackedVolume> pv;
+  double lodTime = 0.0, lao = 1e30;
+  LightLOD lightLOD() const { return LightLOD{light == "off" ? -1.0 : std::stod(light)}; }
+};
+
+std::vector<Config> configsOf(const BlockPyramid& pyramid, const Preset& p, const Options& o) {
+  const std::size_t fullBytes = selectLOD(pyramid, p.volumeProperty, p.lao, {}).fullBytes;
+  std::vector<Config> configs;
+  for (const std::string& b : split(o.budgets)) {
+    LODSettings st;
+    st.budgetBytes = static_cast<std::size_t>(std::stod(b) * fullBytes);
+    const auto t0 = std::chrono::steady_clock::now();
+    const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
+    const auto pv = std::make_shared<const PackedVolume>(pyramid, sel.level);
+    const double lodTime = since(t0);
+    for (const std::string& l : split(o.lights)) configs.push_back({b, l, sel, pv, lodTime});
+  }
+  return configs;
+}
+
+// Mean |dA| over the voxels the reference computed (the others hold 1 in both by construction).
+double meanLightError(const LightVolume& light, const LightVolume& ref) {
+  double sum = 0.0;
+  long n = 0;
+  for (std::size_t i = 0; i < light.voxels.size(); ++i)
+    if (ref.voxels[i] != glm::vec3(1.0f)) {
+      sum += std::abs(light.voxels[i].x - ref.voxels[i].x);
+      ++n;
+    }
+  return n ? sum / n : 0.0;
+}
+
+// The table of a preset: each budget and light setting against the full-resolution reference.
+void presetRows(const Volume& ct, const BlockPyramid& pyramid, const std::string& name, const Options& o) {
+  const Preset p = findPreset(name);
+  RenderSettings rs;
+  rs.width = rs.height = o.size;
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Orthographic);
+  std::vector<Config> configs = configsOf(pyramid, p, o);
+  // Each path keeps its fastest of `reps` runs (the VM's speed drifts by tens of percent within a minute,
+  // and the first run of a process pays its first-touch page faults): the reference's runs back to back,
+  // then the packed configurations' runs interleaved. A slowdown after the reference counts against
+  // the packed path.
+  double laoFull = 1e30;
+  for (int r = 0; r < o.reps; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    LAOReference(ct, p.volumeProperty, p.lao).computeAll();
+    laoFull = std::min(laoFull, since(t0));
+  }
+  for (int r = 0; r < o.reps; ++r)
+    for (Config& c : configs) {
+      const auto t0 = std::chrono::steady_clock::now();
+      PackedLAO(*c.pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, c.lightLOD()).computeAll();
+      c.lao = std::min(c.lao, since(t0));
+    }
+  LAOReference ref(ct, p.volumeProperty, p.lao);
+  ref.computeAll();
+  auto t0 = std::chrono::steady_clock::now();
+  const RGBImage full = renderVolume(ct, p.volumeProperty, p.lao, &ref.result(), cam, rs);
+  const double renderFull = since(t0);
+  for (const Config& c : configs) {
+    PackedLAO lao(*c.pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, c.lightLOD());
+    lao.computeAll();
+    const PackedRenderer renderer(*c.pv, p.volumeProperty, p.lao, &lao); // caches: once per LAO update
+    t0 = std::chrono::steady_clock::now();
+    const RGBImage img = renderer.render(cam, rs);
+    const double renderPackedTime = since(t0);
+    std::printf("%-15s %6.0f%% %6s %8.2fx %8.3f %10.2e %8.2fs %8.2fs %7.2fx %8.2fs %8.2fs %7.2fx %9.4f "
+                "%9.2f %9zu\n",
+                name.c_str(), 100.0 * std::stod(c.budget), c.light.c_str(), c.sel.reduction, c.lodTime,
+                c.sel.error, laoFull, c.lao, laoFull / c.lao, renderFull, renderPackedTime,
+                renderFull / renderPackedTime, meanLightError(lao.toLightVolume(), ref.result()),
+                psnr(full, img), lao.texelCount());
+    std::fflush(stdout);
+  }
+}
+
+// The progressive update after a TF change: setup, first direction, first image, all directions.
+void progressiveRows(const Volume& ct, const BlockPyramid& pyramid, const std::string& name,
+                     const Options& o) {
+  Preset p = findPreset(name);
+  RenderSettings rs;
+  rs.width = rs.height = o.size;
+  rs.shading = Shading::LAO;
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Orthographic);
+  p.lao.rayFamily = RayFamily::IcosahedronVertices;
+  p.lao.subdivision = 1;
+  LODSettings st;
+  st.budgetBytes = std::size_t(256) << 20;
+  for (const double contrast : {-1.0, 0.7})
+    for (const char* change : {"first", "later"}) {
+      auto t0 = std::chrono::steady_clock::now();
+      const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
+      const PackedVolume pv(pyramid, sel.level);
+      PackedLAO lao(pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, LightLOD{contrast});
+      const double setup = since(t0);
+      lao.addDirections(1);
+      const double first = since(t0);
+      PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // then updateLight() per step
+      renderer.render(cam, rs);
+      const double image = since(t0);
+      while (lao.directionsDone() < lao.directionCount()) lao.addDirections(1);
+      std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %12.3fs %8.2fs %9zu\n", name.c_str(),
+                  contrast < 0 ? "packed fast, auto LOD" : "+ light LOD 0.7", change, setup, first, image,
+                  since(t0), lao.texelCount());
+      std::fflush(stdout);
+    }
+  for (const char* change : {"first", "later"}) {
+    auto t0 = std::chrono::steady_clock::now();
+    LAOReference ref(ct, p.volumeProperty, p.lao);
+    const double setup = since(t0);
+    ref.addDirections(1);
+    const double first = since(t0);
+    renderVolume(ct, p.volumeProperty, p.lao, &ref.result(), cam, rs);
+    const double image = since(t0);
+    while (ref.directionsDone() < ref.directionCount()) ref.addDirections(1);
+    std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %12.3fs %8.2fs %9s\n", name.c_str(), "reference, full res",
+                change, setup, first, image, since(t0), "-");
+    std::fflush(stdout);
+  }
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (!parse(argc, argv, o)) return 2;
   try {
-    const Volume ct = readVolume(input).volume;
+    const Volume ct = readVolume(o.input).volume;
     auto t0 = std::chrono::steady_clock::now();
     const BlockPyramid pyramid(ct);
-    std::printf("input %s: %dx%dx%d; block pyramid built in %.2f s (once per volume)\n", input.c_str(),
+    std::printf("input %s: %dx%dx%d; block pyramid built in %.2f s (once per volume)\n", o.input.c_str(),
                 ct.dims().x, ct.dims().y, ct.dims().z, since(t0));
     std::printf("%-15s %7s %6s %9s %8s %10s %9s %9s %8s %9s %9s %8s %9s %9s %9s\n", "preset", "budget",
                 "light", "reduction", "lod_s", "tf_error", "lao_full", "lao_pack", "lao_x", "rend_full",
                 "rend_pack", "rend_x", "mean|dA|", "PSNR_dB", "points");
-    for (const std::string& name : split(presets)) {
-      const Preset p = findPreset(name);
-      RenderSettings rs;
-      rs.width = rs.height = size;
-      const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Orthographic);
-      const std::size_t fullBytes = selectLOD(pyramid, p.volumeProperty, p.lao, {}).fullBytes;
-      struct Config {
-        std::string budget, light;
-        LODSelection sel;
-        std::shared_ptr<const PackedVolume> pv; // shared by the light settings of one budget
-        double lodTime = 0.0, lao = 1e30;
-      };
-      std::vector<Config> configs;
-      for (const std::string& b : split(budgets)) {
-        LODSettings st;
-        st.budgetBytes = static_cast<std::size_t>(std::stod(b) * fullBytes);
-        t0 = std::chrono::steady_clock::now();
-        const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
-        const auto pv = std::make_shared<const PackedVolume>(pyramid, sel.level);
-        const double lodTime = since(t0);
-        for (const std::string& l : split(lights)) configs.push_back({b, l, sel, pv, lodTime});
-      }
-      auto lightOf = [](const Config& c) { return LightLOD{c.light == "off" ? -1.0 : std::stod(c.light)}; };
-      // Each path keeps its fastest of `reps` runs (the VM's speed drifts by tens of percent within a minute,
-      // and the first run of a process pays its first-touch page faults): the reference's runs back to back,
-      // then the packed configurations' runs interleaved. A slowdown after the reference counts against
-      // the packed path.
-      double laoFull = 1e30;
-      for (int r = 0; r < reps; ++r) {
-        t0 = std::chrono::steady_clock::now();
-        LAOReference(ct, p.volumeProperty, p.lao).computeAll();
-        laoFull = std::min(laoFull, since(t0));
-      }
-      for (int r = 0; r < reps; ++r)
-        for (Config& c : configs) {
-          t0 = std::chrono::steady_clock::now();
-          PackedLAO(*c.pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, lightOf(c)).computeAll();
-          c.lao = std::min(c.lao, since(t0));
-        }
-      LAOReference ref(ct, p.volumeProperty, p.lao);
-      ref.computeAll();
-      t0 = std::chrono::steady_clock::now();
-      const RGBImage full = renderVolume(ct, p.volumeProperty, p.lao, &ref.result(), cam, rs);
-      const double renderFull = since(t0);
-      for (const Config& c : configs) {
-        PackedLAO lao(*c.pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, lightOf(c));
-        lao.computeAll();
-        const PackedRenderer renderer(*c.pv, p.volumeProperty, p.lao, &lao); // caches: once per LAO update
-        t0 = std::chrono::steady_clock::now();
-        const RGBImage img = renderer.render(cam, rs);
-        const double renderPackedTime = since(t0);
-        // |dA| over the voxels the reference computed (the others hold 1 in both by construction).
-        const LightVolume light = lao.toLightVolume();
-        double sum = 0.0;
-        long n = 0;
-        for (std::size_t i = 0; i < light.voxels.size(); ++i)
-          if (ref.result().voxels[i] != glm::vec3(1.0f)) {
-            sum += std::abs(light.voxels[i].x - ref.result().voxels[i].x);
-            ++n;
-          }
-        std::printf("%-15s %6.0f%% %6s %8.2fx %8.3f %10.2e %8.2fs %8.2fs %7.2fx %8.2fs %8.2fs %7.2fx %9.4f "
-                    "%9.2f %9zu\n",
-                    name.c_str(), 100.0 * std::stod(c.budget), c.light.c_str(), c.sel.reduction, c.lodTime,
-                    c.sel.error, laoFull, c.lao, laoFull / c.lao, renderFull, renderPackedTime,
-                    renderFull / renderPackedTime, n ? sum / n : 0.0, psnr(full, img), lao.texelCount());
-        std::fflush(stdout);
-      }
-    }
+    for (const std::string& name : split(o.presets)) presetRows(ct, pyramid, name, o);
     std::printf(
         "\nprogressive update after a TF change: auto LOD, 256 MiB budget, 42 directions, one per call\n");
     std::printf("%-15s %-24s %-6s %9s %11s %13s %9s %9s\n", "preset", "path", "change", "setup_s",
                 "first_dir_s", "first_image_s", "all_s", "points");
-    for (const std::string& name : split(progressive)) {
-      Preset p = findPreset(name);
-      RenderSettings rs;
-      rs.width = rs.height = size;
-      rs.shading = Shading::LAO;
-      const Camera cam = Camera::fromView(ViewPreset::Anterior, ct.geometry, Projection::Orthographic);
-      p.lao.rayFamily = RayFamily::IcosahedronVertices;
-      p.lao.subdivision = 1;
-      LODSettings st;
-      st.budgetBytes = std::size_t(256) << 20;
-      for (const double contrast : {-1.0, 0.7})
-        for (const char* change : {"first", "later"}) {
-          auto t0 = std::chrono::steady_clock::now();
-          const LODSelection sel = selectLOD(pyramid, p.volumeProperty, p.lao, st);
-          const PackedVolume pv(pyramid, sel.level);
-          PackedLAO lao(pv, p.volumeProperty, p.lao, PackedLAOMethod::Fast, LightLOD{contrast});
-          const double setup = since(t0);
-          lao.addDirections(1);
-          const double first = since(t0);
-          PackedRenderer renderer(pv, p.volumeProperty, p.lao, &lao); // then updateLight() per step
-          renderer.render(cam, rs);
-          const double image = since(t0);
-          while (lao.directionsDone() < lao.directionCount()) lao.addDirections(1);
-          std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %12.3fs %8.2fs %9zu\n", name.c_str(),
-                      contrast < 0 ? "packed fast, auto LOD" : "+ light LOD 0.7", change, setup, first, image,
-                      since(t0), lao.texelCount());
-          std::fflush(stdout);
-        }
-      for (const char* change : {"first", "later"}) {
-        auto t0 = std::chrono::steady_clock::now();
-        LAOReference ref(ct, p.volumeProperty, p.lao);
-        const double setup = since(t0);
-        ref.addDirections(1);
-        const double first = since(t0);
-        renderVolume(ct, p.volumeProperty, p.lao, &ref.result(), cam, rs);
-        const double image = since(t0);
-        while (ref.directionsDone() < ref.directionCount()) ref.addDirections(1);
-        std::printf("%-15s %-24s %-6s %8.3fs %10.3fs %12.3fs %8.2fs %9s\n", name.c_str(),
-                    "reference, full res", change, setup, first, image, since(t0), "-");
-        std::fflush(stdout);
-      }
-    }
+    for (const std::string& name : split(o.progressive)) progressiveRows(ct, pyramid, name, o);
   } catch (const Error& e) {
     std::fprintf(stderr, "lao-bench-multires: %s\n", e.what());
     return 1;
