@@ -10,16 +10,9 @@ namespace lao {
 // Every member function is a loop over the LAO rows of the field table (ParameterTable.cxx), the one place
 // a field is declared; the enums' names and parsers live there too. The rows reach the parameters inside a
 // Settings (a copy: the TFs are small).
-namespace {
-Settings holding(const LAOParameters& p) {
-  Settings s;
-  s.lao = p;
-  return s;
-}
-} // namespace
 
 void LAOParameters::validate() const {
-  const Settings s = holding(*this);
+  const Settings s(*this);
   for (const ParameterField& f : parameterFields())
     if (f.isLAO()) validateRange(f, s);
   for (const ParameterField& f : parameterFields()) // conditions across fields
@@ -27,7 +20,7 @@ void LAOParameters::validate() const {
 }
 
 AttributeMap LAOParameters::toAttributes() const {
-  const Settings s = holding(*this);
+  const Settings s(*this);
   AttributeMap m;
   m["version"] = std::to_string(Version);
   for (const ParameterField& f : parameterFields())
@@ -41,7 +34,7 @@ LAOParameters LAOParameters::fromAttributes(const AttributeMap& m, const LAOPara
     if (version < 1 || version > Version)
       throw Error(cat("LAOParameters version ", version, ": this build reads versions 1 to ", Version));
   }
-  Settings s = holding(base);
+  Settings s(base);
   for (const ParameterField& f : parameterFields())
     if (const auto v = m.find(f.key); v != m.end() && f.isLAO()) parseField(f, s, v->second);
   s.lao.validate();
@@ -49,7 +42,7 @@ LAOParameters LAOParameters::fromAttributes(const AttributeMap& m, const LAOPara
 }
 
 bool LAOParameters::operator==(const LAOParameters& o) const {
-  const Settings a = holding(*this), b = holding(o);
+  const Settings a(*this), b(o);
   const auto& fields = parameterFields();
   return std::all_of(fields.begin(), fields.end(),
                      [&](const ParameterField& f) { return !f.isLAO() || fieldEquals(f, a, b); });

@@ -553,26 +553,19 @@ bool fieldEquals(const ParameterField& f, const Settings& a, const Settings& b) 
 }
 
 // ---- the LAO rows on a bare LAOParameters ----
-namespace {
-Settings holding(const LAOParameters& p) {
-  Settings s;
-  s.lao = p;
-  return s;
-}
-} // namespace
 std::string formatField(const ParameterField& f, const LAOParameters& p) {
-  return formatField(f, holding(p));
+  return formatField(f, Settings(p));
 }
 void parseField(const ParameterField& f, LAOParameters& p, const std::string& text) {
-  Settings s = holding(p);
+  Settings s(p);
   parseField(f, s, text);
   p = s.lao;
 }
 std::optional<FieldProblem> rangeProblem(const ParameterField& f, const LAOParameters& p) {
-  return rangeProblem(f, holding(p));
+  return rangeProblem(f, Settings(p));
 }
 Range fieldRange(const ParameterField& f, const LAOParameters& p) {
-  return fieldRange(f, holding(p));
+  return fieldRange(f, Settings(p));
 }
 
 std::string fieldHelp(const ParameterField& f) {

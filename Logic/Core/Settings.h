@@ -32,6 +32,8 @@ struct LODOptions {
 enum class LightRead { Quadratic, Linear };
 
 struct Settings {
+  Settings() = default;
+  explicit Settings(const LAOParameters& p) : lao(p) {} // those parameters, every other row its default
   LAOParameters lao;
   LODMode lodMode = LODMode::Full;
   double lodBudgetMB = 256.0; // auto LOD: the packed CT and light atlases

@@ -121,12 +121,6 @@ std::vector<std::string> splitPath(const std::string& path) {
   return parts;
 }
 
-Settings holding(const LAOParameters& p) {
-  Settings s;
-  s.lao = p;
-  return s;
-}
-
 const char* sectionName(bool lao) {
   return lao ? "lao" : "settings";
 }
@@ -263,7 +257,7 @@ std::string presetToJsonText(const Preset& p) {
               {"diffuse", v.diffuse},
               {"specular", v.specular},
               {"specularPower", v.specularPower}}},
-            {"lao", sectionToJson(holding(p.lao), true)}};
+            {"lao", sectionToJson(Settings(p.lao), true)}};
   if (p.hasSettings) j["settings"] = sectionToJson(p.settings, false);
   return j.dump(2) + "\n";
 }
@@ -316,7 +310,7 @@ Preset presetFromJsonText(const std::string& text, const std::string& source) {
   }
   if (j.contains("lao")) {
     const json& l = j["lao"];
-    Settings q = holding(p.lao);
+    Settings q(p.lao);
     p.hasLao = true;
     sectionFromJson(r, l, q, true);
     p.lao = q.lao;

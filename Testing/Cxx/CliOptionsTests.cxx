@@ -5,6 +5,7 @@
 #include "Error.h"
 #include "Options.h"
 #include "ParameterTable.h"
+#include "TableTesting.h"
 
 #include <gtest/gtest.h>
 
@@ -66,7 +67,6 @@ TEST(CliOptions, EveryRowTakesItsRangeEndsAndRefusesJustOutside) {
       for (int i = 0; i < std::get<EnumRef>(f.slot).count; ++i) {
         Settings want = base;
         setNumericValue(f, want, i);
-        if (std::string(f.key) == "engine" && want.engine == Engine::GL) continue; // fine here, but
         EXPECT_TRUE(parsed({f.cli, formatField(f, want)}, base) == want) << f.cli << " " << i;
       }
       const std::string err = errorOf({f.cli, "no-such-name"}, base);
@@ -81,13 +81,10 @@ TEST(CliOptions, EveryRowTakesItsRangeEndsAndRefusesJustOutside) {
       setNumericValue(f, want, end);
       EXPECT_TRUE(parsed({f.cli, formatDouble(end)}, base) == want) << f.cli << " " << end;
     }
-    const bool integer = f.kind() == FieldKind::Int;
-    auto beyond = [&](double end, double sign) { return end + sign * std::max(1.0, std::abs(end)) * 1e-9; };
-    double below = r.loOpen ? r.lo : integer ? r.lo - 1 : beyond(r.lo, -1);
-    if (f.isSpecial(below)) below -= 1;
-    const double above = r.hiOpen ? r.hi : integer ? r.hi + 1 : beyond(r.hi, 1);
-    for (double v : {below, above}) {
-      if (!std::isfinite(v)) continue;
+    for (bool upper : {false, true}) {
+      const auto outside = test::justOutside(f, base, upper);
+      if (!outside) continue;
+      const double v = *outside;
       const std::string err = errorOf({f.cli, formatDouble(v)}, base);
       EXPECT_NE(err.find(cat(f.cli, " ")), std::string::npos) << f.key << ": " << err;
       EXPECT_NE(err.find(r.text()), std::string::npos) << f.key << ": " << err;

@@ -3,6 +3,7 @@
 #include "SlicerTest.h"
 #include "vtkMRMLLAOParametersNode.h"
 
+#include "../Cxx/TableTesting.h"
 #include "ParameterTable.h"
 #include "VTKAdapters.h"
 
@@ -49,15 +50,7 @@ void setAll(vtkMRMLLAOParametersNode* n) {
     const std::string key = f.key;
     if (f.isLAO() || key == "multiresolution" || key == "multiresolutionBudgetMB" || key == "engine")
       continue;
-    lao::Settings s = n->GetSettings();
-    const double v = lao::numericValue(f, s);
-    if (f.kind() == lao::FieldKind::Enum)
-      lao::setNumericValue(f, s, (static_cast<int>(v) + 1) % std::get<lao::EnumRef>(f.slot).count);
-    else if (f.kind() == lao::FieldKind::Bool)
-      lao::setNumericValue(f, s, v == 0.0);
-    else
-      lao::setNumericValue(
-          f, s, f.kind() == lao::FieldKind::Int ? f.range.lo + 1 : 0.5 * (f.range.lo + f.range.hi));
+    const lao::Settings s = lao::test::withOtherValue(f, n->GetSettings());
     EXPECT_TRUE(n->SetParameter(f.key, lao::formatField(f, s))) << f.key;
   }
 }
@@ -285,17 +278,11 @@ TEST_F(SlicerTest, EveryTableRowIsAParameterWithTheTablesRange) {
     };
     if (f.kind() == lao::FieldKind::Double || f.kind() == lao::FieldKind::Int) {
       const lao::Range r = lao::fieldRange(f, before);
-      const bool integer = f.kind() == lao::FieldKind::Int;
       if (std::isfinite(r.lo) && !r.loOpen) take(r.lo);
       if (std::isfinite(r.hi) && !r.hiOpen) take(r.hi);
       if (f.special.name) take(f.special.value);
-      // Just outside, in a text that reads back as that number.
-      auto beyond = [&](double end, double sign) { return end + sign * std::max(1.0, std::abs(end)) * 1e-9; };
-      double below = r.loOpen ? r.lo : integer ? r.lo - 1 : beyond(r.lo, -1);
-      if (f.isSpecial(below)) below -= 1;
-      const double above = r.hiOpen ? r.hi : integer ? r.hi + 1 : beyond(r.hi, 1);
-      if (std::isfinite(r.lo)) refuse(lao::formatDouble(below), r.text());
-      if (std::isfinite(r.hi)) refuse(lao::formatDouble(above), r.text());
+      for (bool upper : {false, true})
+        if (const auto v = lao::test::justOutside(f, before, upper)) refuse(lao::formatDouble(*v), r.text());
     } else if (f.kind() == lao::FieldKind::Enum) {
       for (int i = 0; i < std::get<lao::EnumRef>(f.slot).count; ++i)
         if (!(std::string(f.key) == "engine" && i == static_cast<int>(lao::Engine::GL) &&

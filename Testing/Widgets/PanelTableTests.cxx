@@ -4,6 +4,7 @@
 // the table appears in a new panel with no other change.
 #include "WidgetsTesting.h"
 
+#include "../Cxx/TableTesting.h"
 #include "LAOPanel.h"
 #include "ParameterTable.h"
 #include "ParametersModel.h"
@@ -96,7 +97,6 @@ TEST(ParametersModelTableTest, RangeEndsTakenJustOutsideRefused) {
     model.setSettings(movable());
     const lao::Settings base = model.settings();
     const lao::Range r = lao::fieldRange(f, base);
-    const bool integer = f.kind() == lao::FieldKind::Int;
     auto edit = [&](double v) {
       lao::Settings s = base;
       lao::setNumericValue(f, s, v);
@@ -110,11 +110,10 @@ TEST(ParametersModelTableTest, RangeEndsTakenJustOutsideRefused) {
     }
     model.setSettings(base);
     QSignalSpy rejected(&model, &ParametersModel::editRejected);
-    double below = r.loOpen ? r.lo : integer ? r.lo - 1 : std::nextafter(r.lo, -INFINITY);
-    if (f.isSpecial(below)) below -= 1;
-    const double above = r.hiOpen ? r.hi : integer ? r.hi + 1 : std::nextafter(r.hi, INFINITY);
-    for (double v : {below, above}) {
-      if (!std::isfinite(v)) continue;
+    for (bool upper : {false, true}) {
+      const auto outside = lao::test::justOutside(f, base, upper);
+      if (!outside) continue;
+      const double v = *outside;
       EXPECT_FALSE(edit(v)) << f.key << " " << v;
       EXPECT_NE(model.lastError().indexOf(f.key), -1) << model.lastError().toStdString();
       EXPECT_NE(model.lastError().indexOf(QString::fromStdString(r.text())), -1)
@@ -136,16 +135,7 @@ TEST(ParametersModelTableTest, EachRowEmitsItsPartsSignalOnce) {
     model.setSettings(movable());
     QSignalSpy lao(&model, &ParametersModel::parametersChanged), lod(&model, &ParametersModel::lodChanged),
         engine(&model, &ParametersModel::engineChanged), other(&model, &ParametersModel::settingsChanged);
-    lao::Settings s = model.settings();
-    const double v = lao::numericValue(f, s);
-    if (f.kind() == lao::FieldKind::Enum)
-      lao::setNumericValue(f, s, (static_cast<int>(v) + 1) % std::get<lao::EnumRef>(f.slot).count);
-    else if (f.kind() == lao::FieldKind::Bool)
-      lao::setNumericValue(f, s, v == 0.0);
-    else
-      lao::setNumericValue(f, s,
-                           f.kind() == lao::FieldKind::Int ? f.range.lo + 1
-                                                           : 0.5 * (f.range.lo + std::min(f.range.hi, 1.0)));
+    const lao::Settings s = lao::test::withOtherValue(f, model.settings());
     ASSERT_TRUE(model.editSettings(s)) << f.key << ": " << model.lastError().toStdString();
     EXPECT_EQ(lao.count(), f.isLAO() ? 1 : 0) << f.key;
     EXPECT_EQ(lod.count(), f.group == lao::FieldGroup::LOD ? 1 : 0) << f.key;
