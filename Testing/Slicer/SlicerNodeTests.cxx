@@ -298,3 +298,27 @@ TEST_F(SlicerTest, EveryTableRowIsAParameterWithTheTablesRange) {
   EXPECT_FALSE(fresh->SetParameter("no-such-setting", "1"));
   expectVTKMessages(1);
 }
+
+// A row added to the field table is an attribute of the node's XML and a parameter for Python, with no
+// change to the node.
+TEST_F(SlicerTest, ARowAddedToTheTableIsSavedWithTheScene) {
+  lao::ParameterField row = lao::parameterField("exposure"); // shares the exposure's member of Settings
+  row.key = "testOnlySetting";
+  row.json = "render.testOnly";
+  row.cli = "--test-only";
+  row.help = "a setting only this test declares";
+  row.slot = +[](lao::Settings& s) -> double& { return s.exposure; };
+  lao::addParameterField(row);
+  vtkNew<vtkMRMLLAOParametersNode> node;
+  EXPECT_TRUE(node->SetParameter("testOnlySetting", "3.5"));
+  std::stringstream xml;
+  node->WriteXML(xml, 0);
+  EXPECT_NE(xml.str().find(" testOnlySetting=\"3.5\""), std::string::npos) << xml.str();
+  vtkNew<vtkMRMLLAOParametersNode> read;
+  const char* atts[] = {"testOnlySetting", "4.25", nullptr};
+  read->ReadXMLAttributes(atts);
+  EXPECT_EQ(read->GetParameter("testOnlySetting"), "4.25");
+  EXPECT_FALSE(node->SetParameter("testOnlySetting", "0")); // (0, 100]: one error
+  expectVTKMessages(1);
+  lao::removeParameterField("testOnlySetting");
+}
