@@ -21,6 +21,66 @@
 
 using namespace lao;
 
+namespace {
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void row(const char* engine, int directions, double s, double samples, double first) {
+  std::printf("%-24s %-10d %9.2f %14.4g %12.4g %14.3f\n", engine, directions, s, samples, samples / s, first);
+  std::fflush(stdout);
+}
+
+void cpuRow(const Volume& ct, const Preset& p, bool skip) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LAOReference ref(ct, p.volumeProperty, p.lao);
+  LAOComputeOptions o;
+  o.skipEmpty = skip;
+  ref.addDirections(1, o);
+  const double first = since(t0);
+  ref.computeAll(o);
+  row(skip ? "CPU (skip invisible)" : "CPU (every voxel)", ref.directionCount(), since(t0), ref.raySamples(),
+      first);
+}
+
+void glRow(const Volume& ct, const Preset& p) {
+  const auto t0 = std::chrono::steady_clock::now();
+  gl::GLLAOPass pass(ct, p.volumeProperty, p.lao);
+  pass.addDirections(1);
+  glFinish(); // the first direction done, not queued
+  const double first = since(t0);
+  pass.computeAll();
+  glFinish();
+  row("GL (every voxel, <= M)", pass.directionCount(), since(t0),
+      pass.directionCount() * pass.raySamplesPerDirection(), first);
+}
+
+// LOD selection and packing included: what a TF change costs.
+void cpuPackedRow(const BlockPyramid& pyramid, const Preset& p, const LODSettings& st) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const PackedVolume pv(pyramid, selectLOD(pyramid, p.volumeProperty, p.lao, st).level);
+  PackedLAO lao(pv, p.volumeProperty, p.lao);
+  lao.addDirections(1);
+  const double first = since(t0);
+  lao.computeAll();
+  row("CPU packed (auto LOD)", lao.directionCount(), since(t0), lao.raySamples(), first);
+}
+
+void glPackedRow(const BlockPyramid& pyramid, const Preset& p, const LODSettings& st) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const PackedVolume pv(pyramid, selectLOD(pyramid, p.volumeProperty, p.lao, st).level);
+  gl::GLPackedLAOPass pass(pv, p.volumeProperty, p.lao);
+  pass.addDirections(1);
+  glFinish();
+  const double first = since(t0);
+  pass.computeAll();
+  glFinish();
+  std::printf("%-24s %-10d %9.2f %14s %12s %14.3f  (%zu atlas texels)\n", "GL packed (auto LOD)",
+              pass.directionCount(), since(t0), "-", "-", first, pv.atlas().size());
+  std::fflush(stdout);
+}
+} // namespace
+
 int main(int argc, char** argv) {
   std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001", preset = "ct-bone",
               engines = "cpu,cpu-every,gl,cpu-packed,gl-packed";
@@ -39,9 +99,6 @@ int main(int argc, char** argv) {
   }
   engines = "," + engines + ",";
   auto run = [&](const char* e) { return engines.find(std::string(",") + e + ",") != std::string::npos; };
-  auto since = [](std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
   try {
     const Volume ct = readVolume(input).volume;
     const BlockPyramid pyramid(ct);
@@ -53,67 +110,17 @@ int main(int argc, char** argv) {
                 info.renderer.c_str(), info.version.c_str());
     std::printf("%-24s %-10s %9s %14s %12s %14s\n", "engine", "directions", "time_s", "samples", "samples/s",
                 "first_dir_s");
+    LODSettings st;
+    st.budgetBytes = std::size_t(256) << 20;
     for (const auto& [family, level] :
          {std::pair{RayFamily::OctahedronVertices, 1}, {RayFamily::IcosahedronVertices, 1}}) {
       p.lao.rayFamily = family;
       p.lao.subdivision = level;
-      for (bool skip : {true, false}) {
-        if (!run(skip ? "cpu" : "cpu-every")) continue;
-        const auto t0 = std::chrono::steady_clock::now();
-        LAOReference ref(ct, p.volumeProperty, p.lao);
-        LAOComputeOptions o;
-        o.skipEmpty = skip;
-        ref.addDirections(1, o);
-        const double first = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ref.computeAll(o);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("%-24s %-10d %9.2f %14.4g %12.4g %14.3f\n",
-                    skip ? "CPU (skip invisible)" : "CPU (every voxel)", ref.directionCount(), s,
-                    ref.raySamples(), ref.raySamples() / s, first);
-        std::fflush(stdout);
-      }
-      if (run("gl")) {
-        const auto t0 = std::chrono::steady_clock::now();
-        gl::GLLAOPass pass(ct, p.volumeProperty, p.lao);
-        pass.addDirections(1);
-        glFinish(); // the first direction done, not queued
-        const double first = since(t0);
-        pass.computeAll();
-        glFinish();
-        const double s = since(t0);
-        const double samples = pass.directionCount() * pass.raySamplesPerDirection();
-        std::printf("%-24s %-10d %9.2f %14.4g %12.4g %14.3f\n", "GL (every voxel, <= M)",
-                    pass.directionCount(), s, samples, samples / s, first);
-        std::fflush(stdout);
-      }
-      LODSettings st;
-      st.budgetBytes = std::size_t(256) << 20;
-      if (run("cpu-packed")) { // LOD selection and packing included: what a TF change costs
-        const auto t0 = std::chrono::steady_clock::now();
-        const PackedVolume pv(pyramid, selectLOD(pyramid, p.volumeProperty, p.lao, st).level);
-        PackedLAO lao(pv, p.volumeProperty, p.lao);
-        lao.addDirections(1);
-        const double first = since(t0);
-        lao.computeAll();
-        const double s = since(t0);
-        std::printf("%-24s %-10d %9.2f %14.4g %12.4g %14.3f\n", "CPU packed (auto LOD)", lao.directionCount(),
-                    s, lao.raySamples(), lao.raySamples() / s, first);
-        std::fflush(stdout);
-      }
-      if (run("gl-packed")) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const PackedVolume pv(pyramid, selectLOD(pyramid, p.volumeProperty, p.lao, st).level);
-        gl::GLPackedLAOPass pass(pv, p.volumeProperty, p.lao);
-        pass.addDirections(1);
-        glFinish();
-        const double first = since(t0);
-        pass.computeAll();
-        glFinish();
-        const double s = since(t0);
-        std::printf("%-24s %-10d %9.2f %14s %12s %14.3f  (%zu atlas texels)\n", "GL packed (auto LOD)",
-                    pass.directionCount(), s, "-", "-", first, pv.atlas().size());
-        std::fflush(stdout);
-      }
+      if (run("cpu")) cpuRow(ct, p, true);
+      if (run("cpu-every")) cpuRow(ct, p, false);
+      if (run("gl")) glRow(ct, p);
+      if (run("cpu-packed")) cpuPackedRow(pyramid, p, st);
+      if (run("gl-packed")) glPackedRow(pyramid, p, st);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "lao-bench-gl: %s\n", e.what());
