@@ -23,6 +23,59 @@
 #include <string>
 #include <vector>
 
+namespace {
+// Rotating with complete light: frames per second of the still view.
+void rotate(vtkRenderWindow* window) {
+  vtkRenderer* renderer = window->GetRenderers()->GetFirstRenderer();
+  QElapsedTimer clock;
+  clock.start();
+  int frames = 0;
+  while (clock.elapsed() < 3000) {
+    renderer->GetActiveCamera()->Azimuth(3.0);
+    window->Render();
+    ++frames;
+  }
+  std::printf("rotating, light complete: %.2f frames/s\n", frames / (clock.elapsed() / 1e3));
+}
+
+// A drag while LAO computes: the camera turns on every event-loop pass; a 10 ms timer measures how late the
+// UI thread serves it.
+void dragWhileComputing(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* widget, double seconds) {
+  vtkRenderWindow* window = widget->renderWindow();
+  vtkRenderer* renderer = window->GetRenderers()->GetFirstRenderer();
+  std::vector<double> late;
+  QElapsedTimer tick;
+  tick.start();
+  QTimer timer;
+  QObject::connect(&timer, &QTimer::timeout, [&] {
+    late.push_back(std::max(0.0, tick.nsecsElapsed() / 1e6 - 10.0));
+    tick.restart();
+  });
+  timer.start(10);
+  QElapsedTimer clock;
+  clock.start();
+  int frames = 0;
+  // A left-button drag as the trackball style runs it: StartRotate sets the interactive update rate (the
+  // mapper lowers its sample and image resolution) and fires StartInteractionEvent, EndRotate the reverse.
+  auto* style = vtkInteractorStyle::SafeDownCast(widget->interactor()->GetInteractorStyle());
+  style->StartRotate();
+  while (clock.elapsed() < seconds * 1000) {
+    renderer->GetActiveCamera()->Azimuth(1.0);
+    window->Render();
+    ++frames;
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+  }
+  timer.stop();
+  style->EndRotate();
+  std::sort(late.begin(), late.end());
+  const double p99 = late.empty() ? 0.0 : late[static_cast<std::size_t>(0.99 * (late.size() - 1))];
+  std::printf("drag while LAO computes (%.0f s): %.2f frames/s, UI lateness max %.0f ms, p99 %.0f ms, "
+              "%d light updates shown in all\n",
+              seconds, frames / (clock.elapsed() / 1e3), late.empty() ? 0.0 : late.back(), p99,
+              w.lightUpdates());
+}
+} // namespace
+
 int main(int argc, char** argv) {
   std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001";
   int size = 512;
@@ -60,50 +113,9 @@ int main(int argc, char** argv) {
       "open (read + upload + first flat frame): %.2f s; first LAO-shaded frame %.2f s; complete %.2f s\n",
       opened, first, complete);
 
-  // Rotating with complete light: frames per second of the still view.
-  auto* window = w.findChild<QVTKOpenGLNativeWidget*>()->renderWindow();
-  vtkRenderer* renderer = window->GetRenderers()->GetFirstRenderer();
-  clock.restart();
-  int frames = 0;
-  while (clock.elapsed() < 3000) {
-    renderer->GetActiveCamera()->Azimuth(3.0);
-    window->Render();
-    ++frames;
-  }
-  std::printf("rotating, light complete: %.2f frames/s\n", frames / (clock.elapsed() / 1e3));
-
-  // A drag while LAO computes: a TF change restarts LAO, then the camera turns on every event-loop pass;
-  // a 10 ms timer measures how late the UI thread serves it.
-  w.setPresetName("ct-soft-tissue");
-  std::vector<double> late;
-  QElapsedTimer tick;
-  tick.start();
-  QTimer timer;
-  QObject::connect(&timer, &QTimer::timeout, [&] {
-    late.push_back(std::max(0.0, tick.nsecsElapsed() / 1e6 - 10.0));
-    tick.restart();
-  });
-  timer.start(10);
-  clock.restart();
-  frames = 0;
-  // A left-button drag as the trackball style runs it: StartRotate sets the interactive update rate (the
-  // mapper lowers its sample and image resolution) and fires StartInteractionEvent, EndRotate the reverse.
-  auto* style = vtkInteractorStyle::SafeDownCast(
-      w.findChild<QVTKOpenGLNativeWidget*>()->interactor()->GetInteractorStyle());
-  style->StartRotate();
-  while (clock.elapsed() < seconds * 1000) {
-    renderer->GetActiveCamera()->Azimuth(1.0);
-    window->Render();
-    ++frames;
-    QApplication::processEvents(QEventLoop::AllEvents, 5);
-  }
-  timer.stop();
-  style->EndRotate();
-  std::sort(late.begin(), late.end());
-  const double p99 = late.empty() ? 0.0 : late[static_cast<std::size_t>(0.99 * (late.size() - 1))];
-  std::printf("drag while LAO computes (%.0f s): %.2f frames/s, UI lateness max %.0f ms, p99 %.0f ms, "
-              "%d light updates shown in all\n",
-              seconds, frames / (clock.elapsed() / 1e3), late.empty() ? 0.0 : late.back(), p99,
-              w.lightUpdates());
+  auto* widget = w.findChild<QVTKOpenGLNativeWidget*>();
+  rotate(widget->renderWindow());
+  w.setPresetName("ct-soft-tissue"); // a TF change restarts LAO
+  dragWhileComputing(w, widget, seconds);
   return 0;
 }
