@@ -56,6 +56,95 @@ RayFamily familyOf(const std::string& s, int* level) {
   *level = colon == std::string::npos ? 1 : std::stoi(s.substr(colon + 1));
   return parseRayFamily(s.substr(0, colon));
 }
+// VTK's own modes on the int16 CT (one component), as 3D Slicer's default volume rendering.
+void vtkRows(const Volume& ct, const Preset& preset, double sampleDistance, const Camera& cam, int frames) {
+  const VolumeProperty& vp = preset.volumeProperty;
+  vtkSmartPointer<vtkVolume> volume = lao::vtk::vtkShadedVolume(ct, vp, preset.lao, sampleDistance, false);
+  vtkVolumeProperty* property = volume->GetProperty();
+  lao::vtk::OffscreenView view(512, 512, glm::dvec3(0.0));
+  view.renderer()->AddVolume(volume);
+  lao::vtk::applyCamera(cam, view.renderer()->GetActiveCamera());
+  view.renderer()->ResetCameraClippingRange();
+  for (int shade = 0; shade < 2; ++shade) {
+    property->SetShade(shade);
+    std::printf("%-48s %12.3f\n", shade ? "VTK GPU ray cast, gradient shading" : "VTK GPU ray cast, unshaded",
+                orbit(view.window(), view.renderer(), frames));
+    std::fflush(stdout);
+  }
+}
+
+// The LAO VTK view, driven by the pipeline as the viewer drives it, and the own renderer's frame.
+void laoRows(std::shared_ptr<const Volume> ct, const Preset& preset, const Camera& cam, int frames,
+             double stepSeconds) {
+  const VolumeProperty& vp = preset.volumeProperty;
+  // The LAO VTK view, driven by the pipeline as the viewer drives it. Start from another TF (soft tissue)
+  // with its light complete, then change the TF: the clock runs from the change.
+  Pipeline pipeline;
+  LODOptions lod;
+  lod.mode = LODMode::Auto;
+  lod.settings.budgetBytes = 256u << 20;
+  pipeline.setEngine(Engine::CPU);
+  pipeline.setLOD(lod);
+  pipeline.setVolume(ct);
+  pipeline.setVolumeProperty(findPreset("ct-soft-tissue").volumeProperty);
+  pipeline.setParameters(preset.lao);
+  pipeline.computeAll();
+  lao::vtk::LAOVolume lao;
+  lao.setVolume(*ct);
+  lao.setLight(pipeline.light().light.get());
+  RenderSettings rs;
+  rs.width = rs.height = 512;
+  lao.setTransferFunctions(vp, preset.lao);
+  lao.setShading(rs);
+  lao::vtk::OffscreenView view(512, 512, glm::dvec3(0.0));
+  view.add(lao);
+  lao::vtk::applyCamera(cam, view.renderer()->GetActiveCamera());
+  view.renderer()->ResetCameraClippingRange();
+  view.window()->Render();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  pipeline.setVolumeProperty(vp); // the TF change
+  lao.setTransferFunctions(vp, preset.lao);
+  double first = -1.0, lightSeconds = 0.0, frameSeconds = 0.0;
+  int steps = 0;
+  for (PipelineProgress p; !p.complete(); ++steps) {
+    p = pipeline.step(stepSeconds);
+    const auto tl = std::chrono::steady_clock::now();
+    lao.setLight(pipeline.light().light.get());
+    lightSeconds += since(tl);
+    const auto tf = std::chrono::steady_clock::now();
+    view.window()->Render();
+    frameSeconds += since(tf);
+    if (first < 0.0) first = since(t0);
+  }
+  const double all = since(t0);
+  std::printf("%-48s %12.3f\n", "LAO VTK view (4-component volume, LAO shading)",
+              orbit(view.window(), view.renderer(), frames));
+  RenderSettings look = rs; // the default look of every front end: LAO with the diffuse term
+  look.shading = Shading::LAOPhong;
+  lao.setShading(look);
+  std::printf("%-48s %12.3f\n", "LAO VTK view, lao+phong (the default look)",
+              orbit(view.window(), view.renderer(), frames));
+  look.shading = Shading::LAO;
+  lao.setInteractive(true);
+  lao.setShading(look);
+  std::printf("%-48s %12.3f\n", "LAO VTK view, LAO shading, during a drag",
+              orbit(view.window(), view.renderer(), frames));
+  lao.setInteractive(false);
+  lao.setShading(rs);
+  std::printf(
+      "TF change -> first LAO-shaded VTK frame: %.2f s; -> all %d directions: %.2f s (%d steps of %.2f s;"
+      " light to VTK %.2f s, frames %.2f s in all)\n",
+      first, pipeline.light().total, all, steps, stepSeconds, lightSeconds, frameSeconds);
+  if (pipeline.lodSelection())
+    std::printf("auto LOD: reduction %.1fx, %zu points lit\n", pipeline.lodSelection()->reduction,
+                pipeline.pointsTraced());
+
+  // The own CPU renderer on the same view and light (packed, as the pipeline holds it).
+  const auto tr = std::chrono::steady_clock::now();
+  pipeline.render(cam, rs);
+  std::printf("%-48s %12.3f\n", "own CPU renderer, packed, LAO (one frame)", since(tr));
+}
 } // namespace
 
 int main(int argc, char** argv) {
@@ -82,7 +171,6 @@ int main(int argc, char** argv) {
     const Geometry& g = ct->geometry;
     Preset preset = findPreset(presetName);
     preset.lao.rayFamily = familyOf(rays, &preset.lao.subdivision);
-    const VolumeProperty& vp = preset.volumeProperty;
     const double sampleDistance = 0.5 * std::min({g.spacing.x, g.spacing.y, g.spacing.z});
     const Camera cam = Camera::fromView(ViewPreset::Anterior, g, Projection::Orthographic);
     std::printf("input %s: %dx%dx%d, %s, %s, 512x512, sample distance %.3f mm, %d-frame orbit\n",
@@ -90,91 +178,8 @@ int main(int argc, char** argv) {
                 frames);
     std::printf("%-48s %12s\n", "renderer", "per_frame_s");
 
-    // VTK's own modes on the int16 CT (one component), as 3D Slicer's default volume rendering.
-    {
-      vtkSmartPointer<vtkVolume> volume =
-          lao::vtk::vtkShadedVolume(*ct, vp, preset.lao, sampleDistance, false);
-      vtkVolumeProperty* property = volume->GetProperty();
-      lao::vtk::OffscreenView view(512, 512, glm::dvec3(0.0));
-      view.renderer()->AddVolume(volume);
-      lao::vtk::applyCamera(cam, view.renderer()->GetActiveCamera());
-      view.renderer()->ResetCameraClippingRange();
-      for (int shade = 0; shade < 2; ++shade) {
-        property->SetShade(shade);
-        std::printf("%-48s %12.3f\n",
-                    shade ? "VTK GPU ray cast, gradient shading" : "VTK GPU ray cast, unshaded",
-                    orbit(view.window(), view.renderer(), frames));
-        std::fflush(stdout);
-      }
-    }
-
-    // The LAO VTK view, driven by the pipeline as the viewer drives it. Start from another TF (soft tissue)
-    // with its light complete, then change the TF: the clock runs from the change.
-    Pipeline pipeline;
-    LODOptions lod;
-    lod.mode = LODMode::Auto;
-    lod.settings.budgetBytes = 256u << 20;
-    pipeline.setEngine(Engine::CPU);
-    pipeline.setLOD(lod);
-    pipeline.setVolume(ct);
-    pipeline.setVolumeProperty(findPreset("ct-soft-tissue").volumeProperty);
-    pipeline.setParameters(preset.lao);
-    pipeline.computeAll();
-    lao::vtk::LAOVolume lao;
-    lao.setVolume(*ct);
-    lao.setLight(pipeline.light().light.get());
-    RenderSettings rs;
-    rs.width = rs.height = 512;
-    lao.setTransferFunctions(vp, preset.lao);
-    lao.setShading(rs);
-    lao::vtk::OffscreenView view(512, 512, glm::dvec3(0.0));
-    view.add(lao);
-    lao::vtk::applyCamera(cam, view.renderer()->GetActiveCamera());
-    view.renderer()->ResetCameraClippingRange();
-    view.window()->Render();
-
-    const auto t0 = std::chrono::steady_clock::now();
-    pipeline.setVolumeProperty(vp); // the TF change
-    lao.setTransferFunctions(vp, preset.lao);
-    double first = -1.0, lightSeconds = 0.0, frameSeconds = 0.0;
-    int steps = 0;
-    for (PipelineProgress p; !p.complete(); ++steps) {
-      p = pipeline.step(stepSeconds);
-      const auto tl = std::chrono::steady_clock::now();
-      lao.setLight(pipeline.light().light.get());
-      lightSeconds += since(tl);
-      const auto tf = std::chrono::steady_clock::now();
-      view.window()->Render();
-      frameSeconds += since(tf);
-      if (first < 0.0) first = since(t0);
-    }
-    const double all = since(t0);
-    std::printf("%-48s %12.3f\n", "LAO VTK view (4-component volume, LAO shading)",
-                orbit(view.window(), view.renderer(), frames));
-    RenderSettings look = rs; // the default look of every front end: LAO with the diffuse term
-    look.shading = Shading::LAOPhong;
-    lao.setShading(look);
-    std::printf("%-48s %12.3f\n", "LAO VTK view, lao+phong (the default look)",
-                orbit(view.window(), view.renderer(), frames));
-    look.shading = Shading::LAO;
-    lao.setInteractive(true);
-    lao.setShading(look);
-    std::printf("%-48s %12.3f\n", "LAO VTK view, LAO shading, during a drag",
-                orbit(view.window(), view.renderer(), frames));
-    lao.setInteractive(false);
-    lao.setShading(rs);
-    std::printf(
-        "TF change -> first LAO-shaded VTK frame: %.2f s; -> all %d directions: %.2f s (%d steps of %.2f s;"
-        " light to VTK %.2f s, frames %.2f s in all)\n",
-        first, pipeline.light().total, all, steps, stepSeconds, lightSeconds, frameSeconds);
-    if (pipeline.lodSelection())
-      std::printf("auto LOD: reduction %.1fx, %zu points lit\n", pipeline.lodSelection()->reduction,
-                  pipeline.pointsTraced());
-
-    // The own CPU renderer on the same view and light (packed, as the pipeline holds it).
-    const auto tr = std::chrono::steady_clock::now();
-    pipeline.render(cam, rs);
-    std::printf("%-48s %12.3f\n", "own CPU renderer, packed, LAO (one frame)", since(tr));
+    vtkRows(*ct, preset, sampleDistance, cam, frames);
+    laoRows(ct, preset, cam, frames, stepSeconds);
   } catch (const Error& e) {
     std::fprintf(stderr, "lao-bench-vtk: %s\n", e.what());
     return 1;
