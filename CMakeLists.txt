@@ -43,8 +43,8 @@ if(LAO_FUZZ)
   # Debian's ITK headers know GCC only: a shim, included first, reads their compiler-feature header as GCC
   # would; ITK's own later include of it is then a no-op.
   add_compile_options(-include ${CMAKE_CURRENT_SOURCE_DIR}/Testing/Fuzz/compat/ITKCompilerDetectionForClang.h)
-  add_subdirectory(Logic/Core)
-  add_subdirectory(Logic/IO)
+  add_subdirectory(Logic/LAOCore)
+  add_subdirectory(Logic/LAOIO)
   enable_testing()
   add_subdirectory(Testing/Fuzz)
   return()

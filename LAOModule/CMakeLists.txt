@@ -22,10 +22,6 @@ slicerMacroBuildLoadableModule(
     ${PROJECT_BINARY_DIR}/Logic
     ${PROJECT_SOURCE_DIR}/MRML
     ${PROJECT_BINARY_DIR}/MRML
-    ${PROJECT_SOURCE_DIR}/Logic/Core
-    ${PROJECT_SOURCE_DIR}/Logic/IO
-    ${PROJECT_SOURCE_DIR}/Logic/Pipeline
-    ${PROJECT_SOURCE_DIR}/Logic/VTK
     ${PROJECT_SOURCE_DIR}/Widgets
   SRCS
     qSlicerLAOModule.cxx

@@ -2,12 +2,12 @@
 #include "ui_qSlicerLAOModuleWidget.h"
 
 // LAO includes
-#include "LAOPanel.h"
-#include "ParameterTable.h"
-#include "ParametersModel.h"
-#include "Presets.h"
-#include "VTKAdapters.h"
-#include "VolumeStats.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOCore/VolumeStats.h"
+#include "LAOIO/Presets.h"
+#include "LAOVTK/VTKAdapters.h"
+#include "LAOWidgets/LAOPanel.h"
+#include "LAOWidgets/ParametersModel.h"
 #include <vtkMRMLLAOParametersNode.h>
 #include <vtkSlicerLAOLogic.h>
 

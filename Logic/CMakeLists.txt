@@ -1,8 +1,10 @@
-add_subdirectory(Core)
-add_subdirectory(IO)
-add_subdirectory(GL)
-add_subdirectory(Pipeline)
-add_subdirectory(VTK)
+# Each library exposes Logic/: its headers are included by a path that names it ("LAOCore/Volume.h"), so no
+# generic name reaches 3D Slicer's include path.
+add_subdirectory(LAOCore)
+add_subdirectory(LAOIO)
+add_subdirectory(LAOGL)
+add_subdirectory(LAOPipeline)
+add_subdirectory(LAOVTK)
 
 # Slicer-mode facade (vtkSlicerModuleLogic) over lao::Pipeline; standalone builds use the pipeline directly.
 if(LAO_SLICER_MODE)
@@ -13,7 +15,7 @@ if(LAO_SLICER_MODE)
     INCLUDE_DIRECTORIES
       ${PROJECT_SOURCE_DIR}/MRML
       ${PROJECT_BINARY_DIR}/MRML
-      ${CMAKE_CURRENT_SOURCE_DIR}/Core
+      ${CMAKE_CURRENT_SOURCE_DIR}
     SRCS
       vtkSlicerLAOLogic.cxx
       vtkSlicerLAOLogic.h

@@ -1,14 +1,14 @@
 #include "vtkSlicerLAOLogic.h"
 
 // LAO includes
-#include "Classification.h"
-#include "Error.h"
-#include "LAOPresentation.h"
-#include "LargeBuffer.h"
-#include "Pipeline.h"
-#include "PipelineWorker.h"
-#include "Presets.h"
-#include "VTKAdapters.h"
+#include "LAOCore/Classification.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/LargeBuffer.h"
+#include "LAOIO/Presets.h"
+#include "LAOPipeline/Pipeline.h"
+#include "LAOPipeline/PipelineWorker.h"
+#include "LAOVTK/LAOPresentation.h"
+#include "LAOVTK/VTKAdapters.h"
 #include "vtkMRMLLAOParametersNode.h"
 
 // Slicer includes

@@ -40,7 +40,7 @@ class LAOPresentation;
 }
 } // namespace lao
 
-#include "DisplayVolume.h" // lao::LightVolume, lao::DisplayVolume
+#include "LAOCore/DisplayVolume.h" // lao::LightVolume, lao::DisplayVolume
 
 class VTK_SLICER_LAO_MODULE_LOGIC_EXPORT vtkSlicerLAOLogic : public vtkSlicerModuleLogic {
 public:

@@ -10,7 +10,7 @@ SlicerMacroBuildModuleMRML(
   EXPORT_DIRECTIVE "VTK_SLICER_LAO_MODULE_MRML_EXPORT"
   # Headers the node's own header includes (Slicer's macros use directory-level include directories).
   INCLUDE_DIRECTORIES
-    ${PROJECT_SOURCE_DIR}/Logic/Core
+    ${PROJECT_SOURCE_DIR}/Logic
   SRCS
     vtkMRMLLAOParametersNode.cxx
     vtkMRMLLAOParametersNode.h

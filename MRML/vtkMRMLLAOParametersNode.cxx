@@ -1,10 +1,10 @@
 #include "vtkMRMLLAOParametersNode.h"
 
 // LAO includes
-#include "Error.h"
-#include "ParameterTable.h"
-#include "RayDirections.h"
-#include "VTKAdapters.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOCore/RayDirections.h"
+#include "LAOVTK/VTKAdapters.h"
 
 // MRML includes
 #include <vtkMRMLMarkupsNode.h>

@@ -25,7 +25,7 @@
 #include <vtkSmartPointer.h>
 
 // LAO includes
-#include "Settings.h"
+#include "LAOCore/Settings.h"
 
 // STD includes
 #include <string>

@@ -9,12 +9,13 @@ if(NOT Qt5Widgets_FOUND OR NOT VTK_FOUND OR NOT TARGET LAOVTK)
   return()
 endif()
 
+# Headers included as "LAOWidgets/LAOPanel.h" (the library's name: no generic name on Slicer's include path).
 add_library(LAOWidgets STATIC
-  LAOPanel.cxx
-  LAOPanelSections.cxx
-  ParametersModel.cxx
-  TransferFunctionEditor.cxx
-  TransferFunctionView.cxx
+  LAOWidgets/LAOPanel.cxx
+  LAOWidgets/LAOPanelSections.cxx
+  LAOWidgets/ParametersModel.cxx
+  LAOWidgets/TransferFunctionEditor.cxx
+  LAOWidgets/TransferFunctionView.cxx
 )
 target_include_directories(LAOWidgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # PUBLIC: TransferFunctionView.h derives from QVTKOpenGLNativeWidget.

@@ -1,4 +1,4 @@
-# lao-viewer: Qt5 main window with the LAO 3D view (Logic/VTK) and progressive LAO (Logic/Pipeline).
+# lao-viewer: Qt5 main window with the LAO 3D view (Logic/LAOVTK) and progressive LAO (Logic/LAOPipeline).
 find_package(Qt5 QUIET COMPONENTS Widgets)
 find_package(VTK QUIET COMPONENTS GUISupportQt InteractionStyle InteractionWidgets)
 if(NOT Qt5_FOUND OR NOT VTK_FOUND OR NOT TARGET LAOVTKRendering OR NOT TARGET LAOWidgets)

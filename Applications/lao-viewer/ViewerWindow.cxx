@@ -1,15 +1,15 @@
 #include "ViewerWindow.h"
 
-#include "VolumeStats.h"
+#include "LAOCore/VolumeStats.h"
 
-#include "Classification.h"
-#include "DicomSeriesReader.h"
-#include "Error.h"
-#include "LAOPanel.h"
-#include "LargeBuffer.h"
-#include "ParametersModel.h"
-#include "VTKAdapters.h"
-#include "VolumeIO.h"
+#include "LAOCore/Classification.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/LargeBuffer.h"
+#include "LAOIO/DicomSeriesReader.h"
+#include "LAOIO/VolumeIO.h"
+#include "LAOVTK/VTKAdapters.h"
+#include "LAOWidgets/LAOPanel.h"
+#include "LAOWidgets/ParametersModel.h"
 
 #include <QAction>
 #include <QComboBox>

@@ -1,12 +1,12 @@
 #pragma once
-// lao-viewer's main window: the LAO 3D view (VTK's GPU ray caster through Logic/VTK, in a
+// lao-viewer's main window: the LAO 3D view (VTK's GPU ray caster through Logic/LAOVTK, in a
 // QVTKOpenGLNativeWidget), presets, clip planes and progressive LAO on a worker thread (lao::Pipeline).
 // Public slots are the application's actions, so tests drive it as a user would.
-#include "Camera.h"
-#include "LAOVolumeRendering.h"
-#include "Pipeline.h"
-#include "PipelineWorker.h"
-#include "Presets.h"
+#include "LAOCore/Camera.h"
+#include "LAOIO/Presets.h"
+#include "LAOPipeline/Pipeline.h"
+#include "LAOPipeline/PipelineWorker.h"
+#include "LAOVTK/LAOVolumeRendering.h"
 
 #include <QMainWindow>
 

@@ -4,13 +4,13 @@
 // --backend, --shading, --exposure...), declared and checked by the same code as `lao`'s options. With
 // --screenshot it waits until LAO has finished, saves the 3D view as PNG and, with --quit, exits: 0 when
 // saved, 1 with the error line when loading or saving fails (the tests and the README's pictures).
-#include "Error.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOCore/Phantom.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
 #include "Options.h"
-#include "ParameterTable.h"
-#include "Phantom.h"
-#include "Presets.h"
 #include "ViewerWindow.h"
-#include "VolumeIO.h"
 
 #include <CLI/CLI.hpp>
 #include <QApplication>

@@ -1,12 +1,12 @@
 #pragma once
 // Pieces the `lao` subcommands share: the parsed LAO set-up and progress output.
-#include "LAOParameters.h"
-#include "LODSelection.h"
-#include "Pipeline.h"
-#include "Presets.h"
-#include "RGBImage.h"
-#include "Renderer.h"
-#include "Volume.h"
+#include "LAOCore/LAOParameters.h"
+#include "LAOCore/LODSelection.h"
+#include "LAOCore/RGBImage.h"
+#include "LAOCore/Renderer.h"
+#include "LAOCore/Volume.h"
+#include "LAOIO/Presets.h"
+#include "LAOPipeline/Pipeline.h"
 
 #include <unistd.h>
 

@@ -1,6 +1,6 @@
 // Built when VTK's OpenGL volume rendering is not available: --renderer vtk is refused with one line.
 #include "CliSupport.h"
-#include "Error.h"
+#include "LAOCore/Error.h"
 
 namespace lao::cli {
 

@@ -1,8 +1,8 @@
 #include "Options.h"
 
-#include "AttributeMap.h"
-#include "Error.h"
-#include "TransferFunction.h"
+#include "LAOCore/AttributeMap.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/TransferFunction.h"
 
 #include <algorithm>
 #include <cctype>

@@ -5,9 +5,9 @@
 // (ParameterTable.h): its help describes them and its ranges check them, once the preset and --params are
 // merged, naming the option.
 #include "CliSupport.h"
-#include "ParameterTable.h"
-#include "Phantom.h"
-#include "VolumeIO.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOCore/Phantom.h"
+#include "LAOIO/VolumeIO.h"
 
 #include <CLI/CLI.hpp>
 

@@ -1,7 +1,7 @@
-// `lao render --renderer vtk`: the LAO light drawn by VTK's GPU ray caster, offscreen (Logic/VTK).
+// `lao render --renderer vtk`: the LAO light drawn by VTK's GPU ray caster, offscreen (Logic/LAOVTK).
 #include "CliSupport.h"
-#include "Error.h"
-#include "LAOVolumeRendering.h"
+#include "LAOCore/Error.h"
+#include "LAOVTK/LAOVolumeRendering.h"
 
 #include <vtkRenderer.h>
 #include <vtkVolume.h>

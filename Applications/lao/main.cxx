@@ -1,7 +1,7 @@
 // `lao`: Local Ambient Occlusion for CT volume rendering, from the command line (CLI11 subcommands).
 #include "CliSupport.h"
 #include "Commands.h"
-#include "Error.h"
+#include "LAOCore/Error.h"
 #include "Options.h"
 
 #include <CLI/CLI.hpp>

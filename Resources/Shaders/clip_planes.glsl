@@ -1,5 +1,5 @@
 // Clip planes of a cropped-mode LAO pass in index space (included by lao_full.comp and lao_packed.comp):
-// the GPU's copy of lao::removedByClip, nearKept and projectToKept (Logic/Core/Classification.cxx), fed the
+// the GPU's copy of lao::removedByClip, nearKept and projectToKept (Logic/LAOCore/Classification.cxx), fed the
 // same planes (lao::laoClipPlanesInIndexSpace through LAOSetup::clipIndex); GLTests holds the two together.
 // Needs MultiresConstants.h included first.
 

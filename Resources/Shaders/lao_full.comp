@@ -1,6 +1,6 @@
 #version 430 core
 // LAO over the full-resolution volume, one ray direction per dispatch, accumulated with Eq. 9.
-// Mirrors LAOReference::trace() (Logic/Core/LAOReference.cxx): Eq. 6 with Eq. 8, sample extents split at
+// Mirrors LAOReference::trace() (Logic/LAOCore/LAOReference.cxx): Eq. 6 with Eq. 8, sample extents split at
 // the sample, trilinear HU with the upper corner clamped, table lerp, empty space outside the volume and
 // the kept half-spaces, early exit at T < 1e-6.
 #include "MultiresConstants.h"

@@ -1,7 +1,7 @@
 #version 430 core
 // LAO on the packed multiresolution layout, directions firstDir .. firstDir + dirCount - 1 per dispatch,
 // summed in float and stored once into the RGBA16F light atlas with Eq. 9.
-// Mirrors PackedLAO's exact method (Logic/Core/PackedLAO.cxx, PackedVolume::blend, adaptiveSamples):
+// Mirrors PackedLAO's exact method (Logic/LAOCore/PackedLAO.cxx, PackedVolume::blend, adaptiveSamples):
 // interblock interpolation at every sample, steps of 2^L base steps in a level-L block, blocks entered at
 // their first base-grid sample, extents split at the sample (Eq. 6), emission (Eq. 8).
 // mode LAO_PACKED_MODE_ATLAS: one invocation per atlas texel (reverse index); LAO_PACKED_MODE_BLOCKS: one

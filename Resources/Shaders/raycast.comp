@@ -1,6 +1,6 @@
 #version 430 core
 // Front-to-back ray casting into an RGBA32F image, one invocation per pixel. Mirrors renderWith()
-// (Logic/Core/RendererCore.h): same camera model, clip planes, jittered sample grid, opacity correction, LAO
+// (Logic/LAOCore/RendererCore.h): same camera model, clip planes, jittered sample grid, opacity correction, LAO
 // as the ambient term (Eq. 2), emission, Blinn-Phong headlight, early ray termination. With LAO_PACKED
 // (defined by the C++ side) it samples the packed multiresolution layout like PackedSource in exact mode:
 // interblock interpolation of CT and light, steps of 2^L base steps in a level-L block but never past the

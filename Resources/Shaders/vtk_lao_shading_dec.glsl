@@ -1,5 +1,5 @@
 //VTK::Shading::Dec
-// LAO in VTK's GPU ray caster (Logic/VTK/LAOPresentation.h): helpers of vtk_lao_shading_impl.glsl, after
+// LAO in VTK's GPU ray caster (Logic/LAOVTK/LAOPresentation.h): helpers of vtk_lao_shading_impl.glsl, after
 // VTK's own declarations. C++ sets, each 0 or 1: LAO_RGB_LIGHT (components 1..3 are the light RGB, else
 // component 1 is grey light), LAO_USE_LIGHT and LAO_PHONG (the shading mode), LAO_EMISSION,
 // LAO_QUADRATIC, LAO_JITTER, LAO_FLAT_LIGHT (light u_laoFlatLight everywhere), and LAO_EMISSION_TABLE (the
@@ -18,7 +18,7 @@ float laoTableCoordinate(float hu)
   return (hu - u_laoHURange.x) / (u_laoHURange.y - u_laoHURange.x);
 }
 
-// Stored light s means s * unit / 32767 (Logic/Core/DisplayVolume.h).
+// Stored light s means s * unit / 32767 (Logic/LAOCore/DisplayVolume.h).
 vec3 laoLightOf(vec4 t)
 {
 #if LAO_RGB_LIGHT
@@ -39,7 +39,7 @@ vec3 laoEmissionAt(float hu)
 }
 
 // The fraction of a step this pixel's samples are shifted by: the integer hash of the own renderers
-// (Logic/Core/Renderer.h, renderJitter; raycast.comp), so neighbouring pixels sample different planes.
+// (Logic/LAOCore/Renderer.h, renderJitter; raycast.comp), so neighbouring pixels sample different planes.
 float laoJitter()
 {
   uint h = uint(gl_FragCoord.x) * 0x9E3779B1u ^ uint(gl_FragCoord.y) * 0x85EBCA77u;

@@ -1,5 +1,5 @@
     // LAO per sample (in place of VTK's shading implementation tag; composite blend, premultiplied sums in
-    // g_fragColor as VTK's own code). The same sample as the own renderers (Logic/Core/RendererCore.h,
+    // g_fragColor as VTK's own code). The same sample as the own renderers (Logic/LAOCore/RendererCore.h,
     // shadeSample): colour and opacity from the main TF, the LAO incident light as the ambient term (Eq. 2)
     // times the exposure, optionally the normalised diffuse and the specular term of a headlight, plus the
     // emission c_E (Eq. 8). The shading mode and the options are #defines, not uniforms: a software OpenGL

@@ -63,7 +63,7 @@ foreach(suite LAOGLTests LAOPipelineGLTests)
     PASS_REGULAR_EXPRESSION "no OpenGL here: no headless OpenGL" FAIL_REGULAR_EXPRESSION "FAILED|Failure")
 endforeach()
 
-# --- LAOVTK adapters (Logic/VTK): built only when VTK is found. No X server needed (data objects only).
+# --- LAOVTK adapters (Logic/LAOVTK): built only when VTK is found. No X server needed (data objects only).
 if(TARGET LAOVTK)
   add_executable(LAOVTKAdapterTests VTKAdapterTests.cxx)
   target_compile_definitions(LAOVTKAdapterTests PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")

@@ -2,9 +2,9 @@
 // `lao-viewer`): each row with an option takes the ends of its range, refuses just outside them with one
 // line naming the option and the range, leaves the default when not given, and a row added to the table
 // is an option with its help.
-#include "Error.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/ParameterTable.h"
 #include "Options.h"
-#include "ParameterTable.h"
 #include "TableTesting.h"
 
 #include <gtest/gtest.h>

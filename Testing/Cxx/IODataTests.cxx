@@ -1,6 +1,6 @@
 // LAOIO on the real CT series in ../shared/data/ct (label "data"); skipped when that folder is absent.
-#include "DicomSeriesReader.h"
-#include "VolumeIO.h"
+#include "LAOIO/DicomSeriesReader.h"
+#include "LAOIO/VolumeIO.h"
 
 #include <gtest/gtest.h>
 #include <itkGDCMImageIO.h>

@@ -1,9 +1,9 @@
 // LAOIO unit tests: synthetic DICOM series written with ITK GDCMImageIO (volume, light and PNG files:
 // VolumeFileTests.cxx).
-#include "DicomSeriesReader.h"
-#include "IOInternal.h"
+#include "LAOIO/DicomSeriesReader.h"
+#include "LAOIO/IOInternal.h"
+#include "LAOIO/VolumeIO.h"
 #include "TestHelpers.h"
-#include "VolumeIO.h"
 
 #include <gdcmReader.h>
 #include <gdcmTrace.h>

@@ -1,6 +1,6 @@
 // lao info --lao-error (LAOError.h) on phantoms whose incident light has a closed form per direction.
-#include "LAOError.h"
-#include "RayDirections.h"
+#include "LAOCore/LAOError.h"
+#include "LAOCore/RayDirections.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Analytic cases for the CPU LAO reference (docs/METHOD.md, Eq. 3-9).
-#include "LAOReference.h"
-#include "LAOSetup.h"
-#include "RayDirections.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/LAOSetup.h"
+#include "LAOCore/RayDirections.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>

@@ -4,11 +4,11 @@
 // dB); at a 10% budget mean |dA| <= 0.02 over the voxels the reference computes and the render keeps PSNR >=
 // 33 dB; with the light LOD (contrast 0.7) fewer than 90% of the points are traced, mean |dA| <= 0.01 and the
 // render keeps PSNR >= 40 dB (measured 85%, 0.0057, 49.2 dB).
-#include "ImageMetrics.h"
-#include "LAOReference.h"
-#include "PackedLAO.h"
-#include "Presets.h"
-#include "VolumeIO.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/PackedLAO.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
 
 #include <gtest/gtest.h>
 

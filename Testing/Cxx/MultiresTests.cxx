@@ -1,9 +1,9 @@
 // Flat multiresolution blocking: pyramid, TF-driven LOD under a budget, packing and indices, interblock
 // interpolation (docs/METHOD.md, "Multiresolution").
-#include "BlockPyramid.h"
-#include "LODSelection.h"
-#include "PackedVolume.h"
-#include "Sampling.h"
+#include "LAOCore/BlockPyramid.h"
+#include "LAOCore/LODSelection.h"
+#include "LAOCore/PackedVolume.h"
+#include "LAOCore/Sampling.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // Adaptive sampling and LAO / rendering on the packed layout (docs/METHOD.md, "Adaptive sampling",
 // "Packed LAO").
-#include "AdaptiveSampling.h"
-#include "ImageMetrics.h"
-#include "LAOReference.h"
-#include "PackedLAO.h"
-#include "Sampling.h"
+#include "LAOCore/AdaptiveSampling.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/PackedLAO.h"
+#include "LAOCore/Sampling.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>

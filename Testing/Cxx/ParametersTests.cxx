@@ -1,9 +1,9 @@
 // Transfer-function strings (Slicer's vtkMRMLVolumePropertyNode format), LAOParameters attributes and the
 // field table every LAOParameters operation loops over (ParameterTable.h).
-#include "Error.h"
-#include "LAOParameters.h"
-#include "ParameterTable.h"
-#include "VolumeProperty.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/LAOParameters.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOCore/VolumeProperty.h"
 
 #include "TestHelpers.h"
 
@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-// The JSON form lives in LAOIO (Logic/IO/Presets.cxx); its round trip runs where this suite can see it.
-#if __has_include("Presets.h")
-#include "Presets.h"
+// The JSON form lives in LAOIO (Logic/LAOIO/Presets.cxx); its round trip runs where this suite can see it.
+#if __has_include("LAOIO/Presets.h")
+#include "LAOIO/Presets.h"
 #define LAO_TEST_JSON 1
 #endif
 

@@ -1,6 +1,6 @@
 // The synthetic head: the fast build (supersampling only near a surface) equals the plain 3x3x3 mean of
 // the tissue model at every voxel, and a slab keeps the cube's spacing and centre.
-#include "Phantom.h"
+#include "LAOCore/Phantom.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // lao::Pipeline on the GL engine (headless EGL: llvmpipe here, a GPU elsewhere): the same light as the CPU
 // engine, and auto's choice with its reason.
-#include "Error.h"
-#include "LAOReference.h"
-#include "Phantom.h"
-#include "Pipeline.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/Phantom.h"
+#include "LAOPipeline/Pipeline.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>

@@ -1,13 +1,13 @@
 // lao::Pipeline: invalidation levels (counted), progressive stepping, the stale-light guard and its
 // thread rules. CPU engine throughout (no GL needed); the GL engine has its own tests in GLTests.cxx.
-#include "Error.h"
-#include "ImageMetrics.h"
-#include "LAOReference.h"
-#include "ParameterTable.h"
-#include "Phantom.h"
-#include "Pipeline.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOCore/Phantom.h"
+#include "LAOCore/VolumeStats.h"
+#include "LAOPipeline/Pipeline.h"
 #include "TestVolumes.h"
-#include "VolumeStats.h"
 
 #include <gtest/gtest.h>
 

@@ -3,11 +3,11 @@
 // with the CT and clip planes of its own state; cancel and destruction while running return promptly;
 // errors are one line in the status. CPU engine; these suites also run under ThreadSanitizer
 // (-DLAO_SANITIZE=thread, README).
-#include "Classification.h"
-#include "Error.h"
-#include "Phantom.h"
-#include "Pipeline.h"
-#include "PipelineWorker.h"
+#include "LAOCore/Classification.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/Phantom.h"
+#include "LAOPipeline/Pipeline.h"
+#include "LAOPipeline/PipelineWorker.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>

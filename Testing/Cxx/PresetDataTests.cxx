@@ -1,6 +1,6 @@
 // 3D Slicer's own presets.xml (../shared/data/slicer): every VolumeProperty entry loads as Slicer defines it.
-#include "Presets.h"
-#include "TransferFunction.h"
+#include "LAOCore/TransferFunction.h"
+#include "LAOIO/Presets.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Presets and parameter files: LAO JSON (every field round-trips), Slicer .vp and presets.xml parsing.
-#include "Error.h"
-#include "Presets.h"
+#include "LAOCore/Error.h"
+#include "LAOIO/Presets.h"
 
 #include "TestHelpers.h"
 

@@ -1,5 +1,5 @@
-#include "Error.h"
-#include "RayDirections.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/RayDirections.h"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // Golden image: the head phantom with the ct-bone preset, clipped, LAO-shaded, against a stored baseline.
 // Metric: PSNR >= 40 dB (8-bit RGB). Regenerate after an intended change with LAO_UPDATE_BASELINES=1 and
 // look at the new image before committing it.
-#include "ImageMetrics.h"
-#include "LAOReference.h"
-#include "Phantom.h"
-#include "Presets.h"
-#include "Renderer.h"
-#include "VolumeIO.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/Phantom.h"
+#include "LAOCore/Renderer.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // CPU renderer: camera model, clipping, shading modes (measured contrasts, not looks).
-#include "ImageMetrics.h"
-#include "LAOReference.h"
-#include "Renderer.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/Renderer.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // Slice stripes: LAO on anisotropic CT must not show the slice period on surfaces (docs/METHOD.md,
 // "Light reconstruction").
-#include "Camera.h"
-#include "ImageMetrics.h"
-#include "LAOReference.h"
-#include "Renderer.h"
-#include "Sampling.h"
+#include "LAOCore/Camera.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/Renderer.h"
+#include "LAOCore/Sampling.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 #pragma once
 // Values the table-driven tests of every front end move a row of the field table to (ParameterTable.h):
 // another value inside its range, and the values just outside each end, chosen from the row alone.
-#include "ParameterTable.h"
+#include "LAOCore/ParameterTable.h"
 
 #include <algorithm>
 #include <cmath>

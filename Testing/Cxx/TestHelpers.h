@@ -1,6 +1,6 @@
 #pragma once
 // Small helpers shared by the test suites.
-#include "Error.h"
+#include "LAOCore/Error.h"
 
 #include <glm/glm.hpp>
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 #pragma once
 // Synthetic volumes with analytic content for the Core tests.
-#include "LAOParameters.h"
-#include "Volume.h"
-#include "VolumeProperty.h"
+#include "LAOCore/LAOParameters.h"
+#include "LAOCore/Volume.h"
+#include "LAOCore/VolumeProperty.h"
 
 #include <cmath>
 #include <functional>

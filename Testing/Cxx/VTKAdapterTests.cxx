@@ -1,8 +1,8 @@
 // LAOVTK adapters: volumes, Slicer's IJKToRAS and transfer functions against VTK's own evaluation.
 // Needs no X server: only data objects, no rendering.
-#include "Presets.h"
+#include "LAOIO/Presets.h"
+#include "LAOVTK/VTKAdapters.h"
 #include "TestHelpers.h"
-#include "VTKAdapters.h"
 
 #include <vtkColorTransferFunction.h>
 #include <vtkMatrix3x3.h>

@@ -1,14 +1,14 @@
-// LAO drawn by VTK's GPU ray caster (Logic/VTK/LAOVolumeRendering) against the project's own CPU renderer
+// LAO drawn by VTK's GPU ray caster (Logic/LAOVTK/LAOVolumeRendering) against the project's own CPU renderer
 // with the same camera, TF and light, and the LAO effects measured in the VTK image. Needs an X server
 // (ctest runs these under xvfb-run); without one each test skips saying so.
-#include "Error.h"
-#include "ImageMetrics.h"
-#include "LAOVolumeRendering.h"
-#include "Phantom.h"
-#include "Pipeline.h"
-#include "Presets.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/Phantom.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
+#include "LAOPipeline/Pipeline.h"
+#include "LAOVTK/LAOVolumeRendering.h"
 #include "TestVolumes.h"
-#include "VolumeIO.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // LAOIO unit tests of volume, light-volume and PNG files: round trips, atomic writes, the reader's memory
 // check and the light written slab by slab.
+#include "LAOIO/VolumeIO.h"
 #include "TestHelpers.h"
-#include "VolumeIO.h"
 
 #include <gtest/gtest.h>
 #include <itkImage.h>

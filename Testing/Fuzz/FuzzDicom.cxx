@@ -3,8 +3,8 @@
 // read as a series.
 #include "FuzzInput.h"
 
-#include "DicomSeriesReader.h"
-#include "Error.h"
+#include "LAOCore/Error.h"
+#include "LAOIO/DicomSeriesReader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path dir = lao::fuzz::scratch() / "dicom";

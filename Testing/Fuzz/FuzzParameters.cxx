@@ -3,11 +3,11 @@
 // either parses or throws lao::Error; anything else (a crash, another exception, a leak) is a finding.
 #include "FuzzInput.h"
 
-#include "Error.h"
-#include "LAOParameters.h"
-#include "Presets.h"
-#include "TransferFunction.h"
-#include "VolumeProperty.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/LAOParameters.h"
+#include "LAOCore/TransferFunction.h"
+#include "LAOCore/VolumeProperty.h"
+#include "LAOIO/Presets.h"
 
 #include <string>
 

@@ -1,8 +1,8 @@
 // Fuzz target: 3D Slicer's presets.xml and .vp files (readSlicerPresetsXml, readSlicerVp).
 #include "FuzzInput.h"
 
-#include "Error.h"
-#include "Presets.h"
+#include "LAOCore/Error.h"
+#include "LAOIO/Presets.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string xml = lao::fuzz::writeScratch("presets.xml", data, size);

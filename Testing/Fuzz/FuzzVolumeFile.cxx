@@ -2,8 +2,8 @@
 // with a 64 MB limit so a header may not ask for more.
 #include "FuzzInput.h"
 
-#include "Error.h"
-#include "VolumeIO.h"
+#include "LAOCore/Error.h"
+#include "LAOIO/VolumeIO.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = lao::fuzz::writeScratch("volume.nrrd", data, size);

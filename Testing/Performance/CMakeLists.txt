@@ -15,7 +15,7 @@ add_executable(lao-bench-gl GLBenchmark.cxx)
 target_compile_definitions(lao-bench-gl PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
 target_link_libraries(lao-bench-gl PRIVATE LAOCore LAOIO LAOGL)
 
-# LAO in VTK's GPU ray caster against VTK's own modes; built with the VTK renderer (Logic/VTK).
+# LAO in VTK's GPU ray caster against VTK's own modes; built with the VTK renderer (Logic/LAOVTK).
 if(TARGET LAOVTKRendering)
   add_executable(lao-bench-vtk VTKPeerBenchmark.cxx)
   target_compile_definitions(lao-bench-vtk PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")

@@ -5,13 +5,13 @@
 // auto LOD (the CLI's default 256 MiB budget): the CPU fast method and the GL packed pass (every atlas
 // texel, the exact method's blend at every sample).
 // Usage: lao-bench-gl [--input DIR|FILE] [--preset NAME] [--engines cpu,cpu-every,gl,cpu-packed,gl-packed]
-#include "GLContext.h"
-#include "GLLAOPass.h"
-#include "GLPackedLAOPass.h"
-#include "LAOReference.h"
-#include "PackedLAO.h"
-#include "Presets.h"
-#include "VolumeIO.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/PackedLAO.h"
+#include "LAOGL/GLContext.h"
+#include "LAOGL/GLLAOPass.h"
+#include "LAOGL/GLPackedLAOPass.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
 
 #include <epoxy/gl.h>
 

@@ -4,10 +4,10 @@
 //   lao-bench-cpu [--input DIR|FILE] [--presets A,B] [--radius MM] [--slices N] [--threads-max N]
 // --slices N uses the N central slices (a slab keeps the run short). Times include the per-volume setup
 // (padded copy, visibility mask, output allocation); samples/s counts samples inside the volume.
-#include "Classification.h"
-#include "LAOReference.h"
-#include "Presets.h"
-#include "VolumeIO.h"
+#include "LAOCore/Classification.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
 
 #include <chrono>
 #include <cstdio>

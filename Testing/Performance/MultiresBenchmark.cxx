@@ -12,12 +12,12 @@
 // Usage: lao-bench-multires [--input DIR|FILE] [--presets a,b] [--budgets 1,0.25,0.1] [--size N]
 //                           [--light-lod off,0.7] [--progressive-presets a,b]   (none: skip that part)
 //                           [--reps N]   (LAO timings: the fastest of N interleaved runs, default 3)
-#include "ImageMetrics.h"
-#include "LAOReference.h"
-#include "PackedLAO.h"
-#include "Presets.h"
-#include "Renderer.h"
-#include "VolumeIO.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/PackedLAO.h"
+#include "LAOCore/Renderer.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
 
 #include <chrono>
 #include <cstdio>

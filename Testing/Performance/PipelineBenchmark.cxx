@@ -2,9 +2,9 @@
 // after a parameter change from another thread (the UI), per engine path; and the time from a TF change to
 // the first direction.
 //   build/Testing/Performance/lao-bench-pipeline [--input DIR] [--repeats N] [--presets a,b]
-#include "Pipeline.h"
-#include "Presets.h"
-#include "VolumeIO.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
+#include "LAOPipeline/Pipeline.h"
 
 #include <algorithm>
 #include <chrono>

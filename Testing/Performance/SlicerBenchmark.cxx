@@ -11,10 +11,10 @@
 #include "vtkMRMLLAOParametersNode.h"
 #include "vtkSlicerLAOLogic.h"
 
-#include "LAOVolumeRendering.h"
-#include "Pipeline.h"
-#include "Presets.h"
-#include "VolumeIO.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
+#include "LAOPipeline/Pipeline.h"
+#include "LAOVTK/LAOVolumeRendering.h"
 
 #include <vtkMRMLApplicationLogic.h>
 #include <vtkMRMLDisplayableManagerGroup.h>

@@ -9,13 +9,13 @@
 // VTK needs an X server here:
 //   xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" build/Testing/Performance/lao-bench-vtk [--input DIR]
 //     [--frames N] [--preset P] [--rays FAMILY:LEVEL] [--step-seconds S]
-#include "Camera.h"
-#include "LAOVolumeRendering.h"
-#include "Pipeline.h"
-#include "Presets.h"
-#include "Renderer.h"
-#include "VTKAdapters.h"
-#include "VolumeIO.h"
+#include "LAOCore/Camera.h"
+#include "LAOCore/Renderer.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
+#include "LAOPipeline/Pipeline.h"
+#include "LAOVTK/LAOVolumeRendering.h"
+#include "LAOVTK/VTKAdapters.h"
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>

@@ -7,11 +7,11 @@
 #define QTEST_QPA_MOUSE_HANDLING // QTest mouse events through the window system: moves carry the buttons
 #include "ModuleTesting.h"
 
-#include "LAOPanel.h"
-#include "Phantom.h"
-#include "Presets.h"
-#include "TransferFunctionEditor.h"
-#include "TransferFunctionView.h"
+#include "LAOCore/Phantom.h"
+#include "LAOIO/Presets.h"
+#include "LAOWidgets/LAOPanel.h"
+#include "LAOWidgets/TransferFunctionEditor.h"
+#include "LAOWidgets/TransferFunctionView.h"
 #include "qSlicerLAOModuleWidget.h"
 #include "vtkMRMLLAOParametersNode.h"
 #include "vtkSlicerLAOLogic.h"

@@ -5,8 +5,8 @@
 #include "vtkMRMLLAOParametersNode.h"
 #include "vtkSlicerLAOLogic.h"
 
-#include "Pipeline.h"
-#include "VTKAdapters.h"
+#include "LAOPipeline/Pipeline.h"
+#include "LAOVTK/VTKAdapters.h"
 
 #include <vtkMRMLGPURayCastVolumeRenderingDisplayNode.h>
 #include <vtkMRMLMarkupsPlaneNode.h>

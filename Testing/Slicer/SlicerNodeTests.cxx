@@ -4,8 +4,8 @@
 #include "vtkMRMLLAOParametersNode.h"
 
 #include "../Cxx/TableTesting.h"
-#include "ParameterTable.h"
-#include "VTKAdapters.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOVTK/VTKAdapters.h"
 
 #include <vtkMRMLCoreTestingMacros.h>
 #include <vtkMRMLMarkupsPlaneNode.h>

@@ -6,13 +6,13 @@
 #include "vtkMRMLLAOParametersNode.h"
 #include "vtkSlicerLAOLogic.h"
 
-#include "Error.h"
-#include "ImageMetrics.h"
-#include "LAOVolumeRendering.h"
-#include "Pipeline.h"
-#include "Presets.h"
-#include "VTKAdapters.h"
-#include "VolumeIO.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
+#include "LAOPipeline/Pipeline.h"
+#include "LAOVTK/LAOVolumeRendering.h"
+#include "LAOVTK/VTKAdapters.h"
 
 #include <vtkMRMLApplicationLogic.h>
 #include <vtkMRMLDisplayableManagerGroup.h>

@@ -2,8 +2,8 @@
 // Fixture of the Slicer-mode tests: VTK output goes to vtkTestingOutputWindow, and a test that leaves more
 // or fewer warnings and errors than it announced (expectVTKMessages) fails, as Slicer's own tests do with
 // WITH_VTK_ERROR_OUTPUT_CHECK.
-#include "VTKAdapters.h"
-#include "VolumeProperty.h"
+#include "LAOCore/VolumeProperty.h"
+#include "LAOVTK/VTKAdapters.h"
 
 #include <vtkMRMLScalarVolumeNode.h>
 #include <vtkMRMLScene.h>

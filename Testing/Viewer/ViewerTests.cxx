@@ -1,12 +1,12 @@
 // lao-viewer driven through its public slots, under Xvfb (ctest runs it with xvfb-run; without an X display
 // every test skips saying so). Fails on any VTK or Qt warning, as 3D Slicer's tests do.
-#include "Error.h"
-#include "ImageMetrics.h"
-#include "LAOVolumeRendering.h"
-#include "Phantom.h"
+#include "LAOCore/Error.h"
+#include "LAOCore/ImageMetrics.h"
+#include "LAOCore/Phantom.h"
+#include "LAOIO/VolumeIO.h"
+#include "LAOVTK/LAOVolumeRendering.h"
 #include "TestVolumes.h"
 #include "ViewerWindow.h"
-#include "VolumeIO.h"
 
 #include <QApplication>
 #include <QDir>

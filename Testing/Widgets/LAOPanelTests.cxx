@@ -2,11 +2,11 @@
 // box, "Same as main", the ray count, LOD and engine, and a panel that builds and closes without warnings.
 #include "WidgetsTesting.h"
 
-#include "LAOPanel.h"
-#include "ParametersModel.h"
-#include "Presets.h"
-#include "TransferFunctionEditor.h"
-#include "TransferFunctionView.h"
+#include "LAOIO/Presets.h"
+#include "LAOWidgets/LAOPanel.h"
+#include "LAOWidgets/ParametersModel.h"
+#include "LAOWidgets/TransferFunctionEditor.h"
+#include "LAOWidgets/TransferFunctionView.h"
 
 #include <QCheckBox>
 #include <QComboBox>

@@ -5,9 +5,9 @@
 #include "WidgetsTesting.h"
 
 #include "../Cxx/TableTesting.h"
-#include "LAOPanel.h"
-#include "ParameterTable.h"
-#include "ParametersModel.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOWidgets/LAOPanel.h"
+#include "LAOWidgets/ParametersModel.h"
 
 #include <QCheckBox>
 #include <QComboBox>

@@ -3,9 +3,9 @@
 #define QTEST_QPA_MOUSE_HANDLING // QTest mouse events through the window system: moves carry the buttons
 #include "WidgetsTesting.h"
 
-#include "Presets.h"
-#include "TransferFunctionEditor.h"
-#include "TransferFunctionView.h"
+#include "LAOIO/Presets.h"
+#include "LAOWidgets/TransferFunctionEditor.h"
+#include "LAOWidgets/TransferFunctionView.h"
 
 #include <vtkColorTransferFunction.h>
 #include <vtkContextMouseEvent.h>

@@ -1,10 +1,10 @@
 // Shows LAOPanel with the ct-bone preset and a synthetic CT-like histogram and writes the panel to a PNG, so
 // the panel can be looked at without a desktop:
 //   xvfb-run -a -s "-screen 0 1280x1024x24" lao-panel-screenshot panel.png [preset [width]]
-#include "LAOPanel.h"
-#include "ParametersModel.h"
-#include "Presets.h"
-#include "TransferFunctionEditor.h"
+#include "LAOIO/Presets.h"
+#include "LAOWidgets/LAOPanel.h"
+#include "LAOWidgets/ParametersModel.h"
+#include "LAOWidgets/TransferFunctionEditor.h"
 
 #include <QVTKOpenGLNativeWidget.h>
 

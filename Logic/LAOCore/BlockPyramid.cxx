@@ -1,0 +1,136 @@
+#include "LAOCore/BlockPyramid.h"
+
+#include "LAOCore/Parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lao {
+
+using namespace multires;
+
+namespace {
+constexpr int cube(int n) {
+  return n * n * n;
+}
+constexpr int kFullSamples = cube(kBlockSize);
+// Offset of a level (1..4) in a block's stored samples.
+constexpr int levelOffset(int level) {
+  int n = 0;
+  for (int l = 1; l < level; ++l) n += cube(samplesPerEdge(l));
+  return n;
+}
+constexpr int kBlockSamples = levelOffset(kLevels); // levels 1..4
+constexpr int kJoint = kHistogramBins * kHistogramBins;
+} // namespace
+
+BlockPyramid::BlockPyramid(const Volume& ct) : geometry_(ct.geometry), ct_(&ct) {
+  const glm::ivec3 d = ct.dims();
+  if (d.x < 1 || d.y < 1 || d.z < 1 || ct.voxels.size() != ct.geometry.voxelCount())
+    throw Error(
+        cat("block pyramid: volume of ", d.x, "x", d.y, "x", d.z, " with ", ct.voxels.size(), " voxels"));
+  blocks_ = (d + kBlockSize - 1) / kBlockSize;
+  const int nb = blockCount();
+  data_.resize(static_cast<std::size_t>(nb) * kBlockSamples);
+  stats_.resize(nb);
+  joint_.assign(static_cast<std::size_t>(nb) * (kLevels - 1) * kJoint, 0);
+  parallelFor(nb, defaultThreadCount(), nullptr, [&](long b) {
+    const glm::ivec3 bc = blockCoord(static_cast<int>(b));
+    std::int16_t full[kFullSamples];
+    copyLevel(static_cast<int>(b), 0, full);
+    Stats& st = stats_[b];
+    st.min = 32767;
+    st.max = -32768;
+    for (int z = 0; z < kBlockSize; ++z)
+      for (int y = 0; y < kBlockSize; ++y)
+        for (int x = 0; x < kBlockSize; ++x) {
+          const glm::ivec3 v = bc * kBlockSize + glm::ivec3(x, y, z);
+          if (v.x >= d.x || v.y >= d.y || v.z >= d.z) continue;
+          const std::int16_t h = full[(z * kBlockSize + y) * kBlockSize + x];
+          st.min = std::min(st.min, h);
+          st.max = std::max(st.max, h);
+          ++st.voxels;
+        }
+    // Each level is the mean of 2x2x2 samples of the one above (box filter), kept in float until rounding.
+    std::vector<float> prev(full, full + kFullSamples), next;
+    for (int l = 1; l < kLevels; ++l) {
+      const int n = samplesPerEdge(l), m = 2 * n;
+      next.assign(static_cast<std::size_t>(n) * n * n, 0.0f);
+      std::int16_t* out = data_.data() + b * kBlockSamples + levelOffset(l);
+      for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+          for (int x = 0; x < n; ++x) {
+            float s = 0.0f;
+            for (int c = 0; c < 8; ++c)
+              s += prev[((2 * z + (c >> 2)) * m + 2 * y + ((c >> 1) & 1)) * m + 2 * x + (c & 1)];
+            next[(z * n + y) * n + x] = s / 8.0f;
+            out[(z * n + y) * n + x] = static_cast<std::int16_t>(std::lround(s / 8.0f));
+          }
+      prev.swap(next);
+    }
+    // Joint histograms of (voxel, its sample at level L) over the real voxels.
+    const double lo = st.min, span = std::max(1, st.max - st.min);
+    auto bin = [&](int h) {
+      return std::min(kHistogramBins - 1, static_cast<int>((h - lo) / span * kHistogramBins));
+    };
+    for (int l = 1; l < kLevels; ++l) {
+      const int n = samplesPerEdge(l), f = kBlockSize / n;
+      const std::int16_t* lev = level(static_cast<int>(b), l);
+      std::uint16_t* J = joint_.data() + (b * (kLevels - 1) + (l - 1)) * kJoint;
+      for (int z = 0; z < kBlockSize; ++z)
+        for (int y = 0; y < kBlockSize; ++y)
+          for (int x = 0; x < kBlockSize; ++x) {
+            const glm::ivec3 v = bc * kBlockSize + glm::ivec3(x, y, z);
+            if (v.x >= d.x || v.y >= d.y || v.z >= d.z) continue;
+            const int s = lev[((z / f) * n + y / f) * n + x / f];
+            ++J[bin(full[(z * kBlockSize + y) * kBlockSize + x]) * kHistogramBins + bin(s)];
+          }
+    }
+  });
+}
+
+glm::ivec3 BlockPyramid::blockCoord(int i) const {
+  return {i % blocks_.x, (i / blocks_.x) % blocks_.y, i / (blocks_.x * blocks_.y)};
+}
+
+void BlockPyramid::releaseData() {
+  std::vector<std::int16_t>().swap(data_);
+  std::vector<std::uint16_t>().swap(joint_);
+  ct_ = nullptr;
+}
+
+std::size_t BlockPyramid::bytes() const {
+  return data_.size() * sizeof(data_[0]) + joint_.size() * sizeof(joint_[0]) + stats_.size() * sizeof(Stats);
+}
+
+const std::int16_t* BlockPyramid::level(int block, int level) const {
+  if (level < 1 || level >= kLevels) throw Error(cat("block pyramid: level ", level, " is not stored"));
+  if (released()) throw Error("block pyramid: its data was released after packing");
+  return data_.data() + static_cast<std::size_t>(block) * kBlockSamples + levelOffset(level);
+}
+
+void BlockPyramid::copyLevel(int block, int level, std::int16_t* out) const {
+  if (level > 0) {
+    std::copy_n(this->level(block, level), cube(samplesPerEdge(level)), out);
+    return;
+  }
+  if (released()) throw Error("block pyramid: its data was released after packing");
+  const glm::ivec3 d = geometry_.dims, o = blockCoord(block) * kBlockSize;
+  for (int z = 0; z < kBlockSize; ++z)
+    for (int y = 0; y < kBlockSize; ++y) {
+      const std::int16_t* row = &ct_->at(0, std::min(o.y + y, d.y - 1), std::min(o.z + z, d.z - 1));
+      for (int x = 0; x < kBlockSize; ++x) *out++ = row[std::min(o.x + x, d.x - 1)];
+    }
+}
+
+const std::uint16_t* BlockPyramid::jointHistogram(int block, int level) const {
+  if (released()) throw Error("block pyramid: its data was released after packing");
+  return joint_.data() + (static_cast<std::size_t>(block) * (kLevels - 1) + (level - 1)) * kJoint;
+}
+
+double BlockPyramid::binValue(int block, int bin) const {
+  const double lo = stats_[block].min, span = std::max(1, stats_[block].max - stats_[block].min);
+  return std::min<double>(stats_[block].max, lo + (bin + 0.5) * span / kHistogramBins);
+}
+
+} // namespace lao

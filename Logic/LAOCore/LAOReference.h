@@ -1,0 +1,147 @@
+#pragma once
+// CPU reference of Local Ambient Occlusion on the full-resolution volume (docs/METHOD.md, Eq. 3-9).
+// It is the ground truth the multiresolution and GL paths are tested against, so it favours exactness:
+// double-precision setup, float accumulation, no approximations beyond the stated discretisation.
+#include "LAOCore/Classification.h"
+#include "LAOCore/LAOParameters.h"
+#include "LAOCore/LAOSetup.h"
+#include "LAOCore/Volume.h"
+#include "LAOCore/VolumeProperty.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace lao {
+
+struct LAOComputeOptions {
+  unsigned threads = 0;                      // 0 = all cores
+  bool skipEmpty = true;                     // skip voxels that no visible cell touches (see .cxx)
+  std::function<void(double)> progress;      // fraction done in [0, 1], called from the calling thread
+  const std::atomic<bool>* cancel = nullptr; // set to stop; the result then stays at the previous step
+};
+
+// Per voxel (i fastest): 1 where the renderer can read the voxel's light, i.e. some HU within the 3x3x3
+// neighbourhood's [min, max] has non-zero opacity under vp. Voxels outside it need no LAO.
+std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& vp);
+
+// A scalar field on a CT grid with one replicated voxel on every side: the layout the row kernel reads (the
+// far corner of a cell on the last plane and float rounding at the faces stay inside the buffer). Storage
+// starts zero and untouched, so a caller may fill only the part its rays read (the packed fast path).
+class PaddedField {
+public:
+  PaddedField() = default;
+  // Zero-filled; range must bound every value that will be stored (it sizes the LAO tables).
+  PaddedField(const Geometry& g, HURange range);
+  explicit PaddedField(const Volume& ct); // ct with replicated borders
+
+  const Geometry& geometry() const { return geometry_; }
+  HURange range() const { return range_; }
+  // Voxel (x, y, z), each in -1..dims: the padding layer is -1 and dims.
+  std::size_t index(int x, int y, int z) const {
+    const std::size_t px = static_cast<std::size_t>(geometry_.dims.x) + 2,
+                      py = static_cast<std::size_t>(geometry_.dims.y) + 2;
+    return (static_cast<std::size_t>(z + 1) * py + static_cast<std::size_t>(y + 1)) * px +
+           static_cast<std::size_t>(x + 1);
+  }
+  static constexpr std::size_t kSlack = 16; // elements after the padded volume: the row kernel's vector reads
+  std::int16_t* data() { return voxels_.get(); }
+  const std::int16_t* data() const { return voxels_.get(); }
+  // Sets the padding layer to the nearest voxel (replicated border).
+  void replicateBorder();
+
+private:
+  struct Free {
+    void operator()(std::int16_t* p) const { std::free(p); }
+  };
+  Geometry geometry_;
+  HURange range_;
+  std::unique_ptr<std::int16_t[], Free> voxels_;
+};
+
+class LAOReference {
+public:
+  // The volume must outlive this object. Throws lao::Error for invalid parameters or volumes < 2 voxels wide.
+  LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p);
+
+  int directionCount() const { return static_cast<int>(setup_.dirs.size()); }
+  int directionsDone() const { return done_; }
+  const LAOSetup& setup() const { return setup_; }
+  const std::vector<glm::dvec3>& directions() const { return setup_.dirs; }
+  const std::vector<double>& weights() const { return setup_.weights; }
+  int samplesPerRay() const { return setup_.samplesPerRay(); } // M + 1
+  double step() const { return setup_.step; }                  // Delta, mm
+
+  // Eq. 9: adds the next n directions (A^k = (1/k) w_k A_k + (1 - 1/k) A^{k-1}). Returns false when
+  // cancelled, leaving the result at the previous count.
+  bool addDirections(int n, const LAOComputeOptions& opt = {});
+  bool computeAll(const LAOComputeOptions& opt = {}) { return addDirections(directionCount() - done_, opt); }
+  const LightVolume& result() const;
+  double raySamples() const { return samplesTaken_; } // samples evaluated so far (statistics)
+
+  // A_k(x) of Eq. 6 (with Eq. 8's emission) for one voxel and direction, unweighted.
+  glm::vec3 directionalLight(const glm::ivec3& voxel, int direction) const;
+  // Eq. 7 at one voxel over all directions, independent of the progressive state.
+  glm::vec3 incidentLight(const glm::ivec3& voxel) const;
+
+private:
+  explicit LAOReference(LAOSetup setup);
+  // One ray direction in index space, sampled M + 1 times from t = a to t = R.
+  struct Ray {
+    glm::vec3 firstOffset; // index-space offset of the first sample (t = a) from the voxel
+    glm::vec3 step;        // index-space step Delta
+    float lInner;          // l_i = s_i / (R - a) of the interior samples (Sec. 4.2); the end samples get half
+  };
+  Ray rayFor(int direction) const;
+  glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
+  template <bool Emission> glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
+  int insideCount(const Ray& ray, const glm::vec3& q) const;
+  void insideCounts(const Ray& ray, const glm::vec3& q0, int stride, int count, int* out) const;
+
+public:
+  // Points start + (i * stride, 0, 0), i < count, in voxel index coordinates (stride: whole voxels), so the
+  // row pass shares their trilinear weights. offset: their place in the compact result.
+  struct Run {
+    glm::vec3 start;
+    int count;
+    int stride;
+    std::size_t offset;
+    std::size_t target = 0; // voxel mode: light-volume index of the first point
+  };
+  // LAO at the given points only, on `field` (e.g. the packed volume reconstructed on the CT grid where
+  // the rays read it; its grid and range must be the setup's): the multiresolution fast path. Points
+  // removed by the clip planes take the light of their projection onto the kept region (projectToKept),
+  // so the light is continuous across a cut face. Results in pointLight(), in run order.
+  LAOReference(PaddedField field, const LAOSetup& setup, std::vector<Run> points);
+  const std::vector<glm::vec3>& pointLight() const { return pointLight_; }
+
+public:
+  struct RowScratch; // the row kernel's per-thread buffers (LAOReferenceRows.cxx)
+
+private:
+  void buildActive(bool skipEmpty);
+  void traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
+                long* samples) const;
+  template <bool Emission, int Stride>
+  void traceRunImpl(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
+                    long* samples, RowScratch& s) const;
+
+  const Volume* ct_ = nullptr;           // reference mode: the input (for the visibility mask)
+  LAOSetup setup_;                       // grid, M, Delta, directions, tables (halfT, c_E) and clip planes
+  std::vector<float> emissionPlanar_[3]; // setup_.emission per channel (the row kernel)
+  PaddedField padded_;                   // the field every sample reads
+  std::vector<Run> runs_;                // the voxels the pass computes (visible and not clipped)
+  std::size_t activeCount_ = 0;
+  int activeFor_ = -1; // skipEmpty value runs_ were built for
+  VolumeProperty vp_;  // reference mode: for the visibility mask
+  int done_ = 0;
+  mutable LightVolume light_; // made by result() when first needed
+  bool pointMode_ = false;
+  std::vector<glm::vec3> pointLight_;
+  std::vector<glm::vec3> scratch_; // the directions of one addDirections call, per active point
+  double samplesTaken_ = 0.0;
+};
+
+} // namespace lao

@@ -1,0 +1,52 @@
+#pragma once
+// The LAO pass on the GPU over the packed multiresolution layout (docs/METHOD.md, Sec. 4.1-4.2): the atlas,
+// forward index, reverse index and block constants uploaded as PackedVolume lays them out (R16I, RGBA16UI,
+// RGBA16UI, R16I), up to LAO_MAX_DIRECTIONS_PER_DISPATCH directions per dispatch over the atlas texels (and
+// over the blocks that are not in the atlas), summed in float and stored by Eq. 9 into RGBA16F images of
+// the atlas and block-grid sizes (8 bytes per texel, as LODSelection budgets). Same set-up (LAOSetup: M,
+// Delta, tables, clip planes, as uniforms and buffers) and equations as PackedLAO's exact method; needs a
+// current OpenGL >= 4.3 core context. Progressive scheduling is the caller's (lao::Pipeline).
+#include "LAOCore/LAOParameters.h"
+#include "LAOCore/LAOSetup.h"
+#include "LAOCore/PackedVolume.h"
+#include "LAOCore/VolumeProperty.h"
+#include "LAOGL/GLObjects.h"
+#include "LAOGL/GLProgram.h"
+#include "LAOGL/GLVolumeTextures.h"
+
+#include <memory>
+#include <vector>
+
+namespace lao::gl {
+
+class GLPackedLAOPass {
+public:
+  // On textures shared with other passes (they must outlive this pass): uploads only the LAO tables.
+  GLPackedLAOPass(const GLPackedTextures& textures, const VolumeProperty& vp, const LAOParameters& p);
+  // Uploading its own copy of pv's textures.
+  GLPackedLAOPass(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p);
+
+  int directionCount() const { return static_cast<int>(setup_.dirs.size()); }
+  int directionsDone() const { return done_; }
+  // The next n directions (clamped to those left), LAO_MAX_DIRECTIONS_PER_DISPATCH per dispatch.
+  void addDirections(int n);
+  void computeAll() { addDirections(directionCount() - done_); }
+  const LAOSetup& setup() const { return setup_; }
+  // Light per atlas texel (atlas layout) and per block (meaningful for blocks not in the atlas).
+  void download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const;
+  GLuint atlasLightTexture() const { return atlasLight_.id(); }
+  GLuint blockLightTexture() const { return blockLight_.id(); }
+
+private:
+  GLPackedLAOPass(std::unique_ptr<GLPackedTextures> owned, const VolumeProperty& vp, const LAOParameters& p);
+  std::unique_ptr<GLPackedTextures> owned_;
+  const GLPackedTextures* tex_;
+  const PackedVolume& pv_;
+  LAOSetup setup_;
+  GLProgram program_;
+  Texture atlasLight_, blockLight_;
+  Buffer tau_, emission_, directions_;
+  int done_ = 0;
+};
+
+} // namespace lao::gl

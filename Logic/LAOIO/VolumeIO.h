@@ -1,0 +1,73 @@
+#pragma once
+// Volume files in and out of the engine (docs/ARCHITECTURE.md, "Data flow": Load). Every reader returns HU
+// as int16 with ITK/DICOM geometry in LPS patient coordinates (mm): physical = origin + direction *
+// (spacing .* index). 3D Slicer shows RAS = diag(-1,-1,1) * LPS; NRRD files written here say "space:
+// left-posterior-superior", so Slicer converts on load. Nothing here writes next to an input unless the
+// caller names that path.
+#include "LAOCore/AttributeMap.h"
+#include "LAOCore/RGBImage.h"
+#include "LAOCore/Volume.h"
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace lao {
+
+struct LoadedVolume {
+  Volume volume;
+  std::string source;                           // folder or file it came from
+  std::string seriesUid, description, modality; // DICOM only (empty for ITK files)
+  std::vector<std::string> warnings; // non-fatal findings (non-CT modality, resampling, ignored files)
+  std::vector<std::string> notes;    // what was done to it on purpose (slice subdivision)
+};
+
+struct ReadOptions {
+  std::string seriesUid; // empty: the CT series with most slices (any modality if there is no CT)
+  bool resample =
+      false; // resample tilted / non-uniform / gapped series onto a regular grid instead of refusing
+  std::size_t maxBytes = std::size_t(4)
+                         << 30; // refuse volumes whose voxels need more (checked on the header)
+  // What a voxel costs the caller in all (the int16 volume alone: 2) and what that covers, for the message:
+  // a command that will allocate light and passes sets its own figure, so it refuses before any of it.
+  double bytesPerVoxel = 2.0;
+  std::size_t fixedBytes = 0; // what the run takes beyond that whatever the volume (packed atlases)
+  std::string cost = "as int16";
+  std::string limitName = "ReadOptions::maxBytes";
+  // readVolume: subdivide the slices (sliceSubdivision() in Volume.h: 0 auto, 1 off, 2-4) after reading;
+  // the budget counts the subdivided voxels. Auto also stays within maxSubdividedVoxels (0: no cap).
+  int sliceSubdivision = 1;
+  std::size_t maxSubdividedVoxels = 0;
+};
+
+// Folder -> DICOM series (readDicomSeries). A .dcm file -> the series it belongs to, from its folder.
+// Any other file -> readVolumeFile. Then ReadOptions::sliceSubdivision (a warning says it happened).
+LoadedVolume readVolume(const std::string& pathOrFolder, const ReadOptions& options = {});
+// readVolume without the slice subdivision.
+LoadedVolume readOriginalVolume(const std::string& pathOrFolder, const ReadOptions& options = {});
+// Any ITK-readable 3D scalar image (.nrrd/.nhdr/.mha/.mhd/.nii/.nii.gz), spacing/origin/direction kept.
+// int16 files are read straight into the volume; other types through float, rounded to int16 (values
+// outside int16 are an error). 2D images are refused.
+LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options = {});
+
+// Writers are atomic: they write "<dir>/.<name>.tmp-<pid>.<ext>" and rename it onto path, removing the
+// temporary on failure, so path is either the old file or the complete new one. Detached-header formats
+// (.nhdr/.mhd) are refused because their data file could not be renamed with the header.
+void writeVolume(const Volume& volume, const std::string& path); // .nrrd, .mha, .nii, .nii.gz; int16
+// 3-component float vector image; .nrrd (Slicer loads it as a vector volume) or .mha.
+// `keys` become NRRD key/value pairs ("key:=value") in the header.
+void writeLightVolume(const LightVolume& light, const std::string& path, const AttributeMap& keys = {});
+// The same .nrrd file written slab by slab, so the light on the whole grid is never held: fill(z0, z1, out)
+// puts slices [z0, z1) of the grid g into out (x fastest), at most slabSlices at a time.
+using LightSlabFill = std::function<void(int z0, int z1, glm::vec3* out)>;
+void writeLightVolumeSlabs(const Geometry& g, int slabSlices, const LightSlabFill& fill,
+                           const std::string& path, const AttributeMap& keys = {});
+LightVolume readLightVolume(const std::string& path);
+void writePng(const RGBImage& image, const std::string& path); // through ITK PNGImageIO
+// Throws lao::Error (one line: the folder and why) unless a file can be created beside `path`: outputs are
+// checked before any work, so a long compute does not end in "cannot write".
+void checkWritable(const std::string& path);
+RGBImage readPng(const std::string& path); // grey / RGBA PNGs become RGB
+
+} // namespace lao

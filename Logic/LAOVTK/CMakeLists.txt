@@ -1,0 +1,42 @@
+# Thin VTK adapters (vtkImageData, TFs, IJKToRAS) over Core types. Optional: without VTK nothing is defined
+# and LAO_HAVE_VTK is OFF, so the rest of the build and its tests do not depend on VTK.
+find_package(VTK QUIET COMPONENTS CommonCore CommonDataModel CommonMath RenderingCore)
+if(NOT VTK_FOUND)
+  lao_part_missing("VTK not found, LAOVTK adapters not built")
+  set(LAO_HAVE_VTK OFF CACHE INTERNAL "LAOVTK adapters are built")
+  return()
+endif()
+set(LAO_HAVE_VTK ON CACHE INTERNAL "LAOVTK adapters are built")
+
+add_library(LAOVTK STATIC VTKAdapters.cxx)
+target_include_directories(LAOVTK PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# PUBLIC: VTKAdapters.h includes VTK headers.
+target_link_libraries(LAOVTK PUBLIC LAOCore VTK::CommonCore VTK::CommonDataModel VTK::CommonMath VTK::RenderingCore)
+# Static, but linked into Slicer's shared module libraries in Slicer mode.
+set_target_properties(LAOVTK PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# LAO inside VTK's GPU ray caster (the mapper 3D Slicer's 3D view uses) and an offscreen view for the CLI,
+# the tests and the benchmark. Debian's VTK renders through GLX: X11 is needed to tell "no X server".
+find_package(VTK QUIET COMPONENTS RenderingVolumeOpenGL2 RenderingOpenGL2 RenderingVolume IOImage)
+find_package(X11)
+if(VTK_FOUND AND X11_FOUND)
+  set(vtk_shaders ${LAO_RESOURCES_DIR}/Shaders/vtk_lao_shading_dec.glsl
+    ${LAO_RESOURCES_DIR}/Shaders/vtk_lao_shading_impl.glsl)
+  set(embedded ${CMAKE_CURRENT_BINARY_DIR}/VTKEmbeddedFiles.cxx)
+  string(REPLACE ";" "|" shader_list "${vtk_shaders}")
+  add_custom_command(OUTPUT ${embedded}
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} "-DFILES=${shader_list}" -DNAMESPACE=lao::vtk
+      -DHEADER=LAOVTK/VTKEmbeddedFiles.h -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+    DEPENDS ${vtk_shaders} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+    COMMENT "Embedding the VTK shading"
+    VERBATIM)
+  add_library(LAOVTKRendering STATIC LAOPresentation.cxx LAOVolumeRendering.cxx DisplayCheck.cxx ${embedded})
+  target_include_directories(LAOVTKRendering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_link_libraries(LAOVTKRendering PUBLIC LAOVTK VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2
+    VTK::RenderingVolume PRIVATE X11::X11)
+  set_target_properties(LAOVTKRendering PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Registers VTK's OpenGL implementations (vtkGPUVolumeRayCastMapper::New -> the OpenGL2 mapper).
+  vtk_module_autoinit(TARGETS LAOVTKRendering MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+else()
+  lao_part_missing("VTK's OpenGL volume rendering or X11 not found, the VTK renderer is not built")
+endif()
