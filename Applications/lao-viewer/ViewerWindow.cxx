@@ -298,8 +298,8 @@ bool ViewerWindow::openPath(const QString& path) {
   try {
     ReadOptions options;
     // Auto: thick slices get linear ones between them for the light, up to 2^26 voxels. The interactive
-    // view packs and uploads the whole grid with every light update: on the pancreas CT (35 M voxels)
-    // 3x made the first LAO frame 25 s instead of 4.7 s on a software OpenGL (BENCHMARKS.md).
+    // view packs and uploads the whole grid with every light update, so more slices delay the first LAO
+    // frame several times over on a software OpenGL (BENCHMARKS.md, the viewer's rows).
     options.sliceSubdivision = model_->settings().sliceSubdivision;
     options.maxSubdividedVoxels = std::size_t(1) << 26;
     const std::string p = path.toStdString();

@@ -64,9 +64,9 @@ struct LAOParameters {
   double offset = 0.5;              // a, mm: start of each ray, avoids self-occlusion (Eq. 3)
   double stepFactor = 0.5;          // base step Delta = stepFactor * min voxel spacing (Sec. 4.2)
   double opacityUnitDistance = 0.0; // Delta_0, mm, the length TF opacities refer to; 0 = min voxel spacing
-  // 20 rays, the icosahedron's face centres: under 2% RMS error against 642 directions on the pancreas CT
-  // for every built-in preset, where octahedron level 1 (18 rays: six along the voxel axes) gives 3.5-3.9%
-  // on bone (BENCHMARKS.md, "LAO error per preset").
+  // 20 rays, the icosahedron's face centres: the set closest to 642 directions for every built-in preset
+  // among those of about 20 rays; six along the voxel axes do worst on bone (BENCHMARKS.md, "LAO error per
+  // preset").
   RayFamily rayFamily = RayFamily::IcosahedronFaces;
   int subdivision = 0; // 1->4 subdivisions of the base polyhedron
   // Directional weights (Eq. 7): w_k proportional to 1 + weightBias * dot(k, weightDirection), normalised

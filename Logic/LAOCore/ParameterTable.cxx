@@ -197,7 +197,8 @@ std::deque<ParameterField> settingRows() {
                             field("lightLOD", "lod.light", SETTING(double, lightLOD), {0.0, 1.0}, "",
                                   "CPU engine with auto multiresolution: trace the light on every second "
                                   "voxel and interpolate it in 16^3 blocks whose LAO opacity varies by at "
-                                  "most this contrast (0.7: 1.3-3.9x fewer points; BENCHMARKS.md)",
+                                  "most this contrast (points traced and error: BENCHMARKS.md, "
+                                  "\"Multiresolution vs full resolution\")",
                                   "--light-lod"))))),
       in(G::Engine, I::Engine,
          shown(

@@ -302,6 +302,37 @@ std::string damagedRawDataSet(const std::string& file) {
   return hasPart10Magic(file) ? std::string() : damagedDataSet(file, 0);
 }
 
+namespace {
+// Grouped by SeriesInstanceUID only (the files GDCM cannot parse, or without one, belong to none): extra
+// tags (series number, thickness, ...) would split a series users name by UID; consistency within a
+// series is checked in planSeriesLayout.
+std::vector<std::vector<std::string>> groupBySeries(const std::vector<std::string>& files) {
+  std::map<std::string, std::vector<std::string>> byUid;
+  gdcm::Scanner uids;
+  uids.AddTag(kSeriesUid);
+  uids.Scan(files);
+  for (const std::string& f : files)
+    if (uids.IsKey(f.c_str()))
+      if (const char* v = uids.GetValue(f.c_str(), kSeriesUid); v && !detail::trim(v).empty())
+        byUid[detail::trim(v)].push_back(f);
+  std::vector<std::vector<std::string>> groups;
+  for (auto& [uid, g] : byUid) groups.push_back(std::move(g));
+  return groups;
+}
+
+// Sort along the normal of the first slice; without full geometry keep ITK's order (reading refuses).
+void sortAlongNormal(std::vector<SliceHeader>& slices) {
+  const bool sortable =
+      std::all_of(slices.begin(), slices.end(), [](const SliceHeader& h) { return h.hasIpp && h.hasIop; });
+  if (!sortable) return;
+  const glm::dvec3 n = glm::normalize(glm::cross(slices.front().row, slices.front().col));
+  for (SliceHeader& h : slices) h.position = glm::dot(h.ipp, n);
+  std::stable_sort(slices.begin(), slices.end(), [](const SliceHeader& a, const SliceHeader& b) {
+    return a.position != b.position ? a.position < b.position : a.file < b.file;
+  });
+}
+} // namespace
+
 std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
   const QuietLibraries gdcmQuiet; // GDCM prints its own multi-line errors (a duplicated slice position)
   std::error_code ec;
@@ -327,21 +358,7 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
     throw Error(cat("DICOM folder '", folder, "': '", fileName(bad),
                     "' is damaged (the DICOM library stops on it): move it out of the folder"));
 
-  // Grouped by SeriesInstanceUID only (the files GDCM cannot parse, or without one, belong to none): extra
-  // tags (series number, thickness, ...) would split a series users name by UID; consistency within a
-  // series is checked in planSeriesLayout.
-  std::map<std::string, std::vector<std::string>> byUid;
-  {
-    gdcm::Scanner uids;
-    uids.AddTag(kSeriesUid);
-    uids.Scan(accepted);
-    for (const std::string& f : accepted)
-      if (uids.IsKey(f.c_str()))
-        if (const char* v = uids.GetValue(f.c_str(), kSeriesUid); v && !detail::trim(v).empty())
-          byUid[detail::trim(v)].push_back(f);
-  }
-  std::vector<std::vector<std::string>> groups;
-  for (auto& [uid, files] : byUid) groups.push_back(std::move(files));
+  const std::vector<std::vector<std::string>> groups = groupBySeries(accepted);
   if (groups.empty())
     throw Error(cat("no DICOM files among the ", allFiles.size(), " files in folder '", folder, "'"));
 
@@ -370,16 +387,7 @@ std::vector<SeriesScan> scanDicomFolder(const std::string& folder) {
     s.info.description = value(scanner, first, kDescription);
     s.info.rows = s.slices.front().rows;
     s.info.columns = s.slices.front().columns;
-    // Sort along the normal of the first slice; without full geometry keep ITK's order (reading refuses).
-    const bool sortable = std::all_of(s.slices.begin(), s.slices.end(),
-                                      [](const SliceHeader& h) { return h.hasIpp && h.hasIop; });
-    if (sortable) {
-      const glm::dvec3 n = glm::normalize(glm::cross(s.slices.front().row, s.slices.front().col));
-      for (SliceHeader& h : s.slices) h.position = glm::dot(h.ipp, n);
-      std::stable_sort(s.slices.begin(), s.slices.end(), [](const SliceHeader& a, const SliceHeader& b) {
-        return a.position != b.position ? a.position < b.position : a.file < b.file;
-      });
-    }
+    sortAlongNormal(s.slices);
     for (const SliceHeader& h : s.slices) s.info.files.push_back(h.file);
     s.info.sliceCount = s.slices.size();
     result.push_back(std::move(s));

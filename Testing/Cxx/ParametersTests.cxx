@@ -172,86 +172,37 @@ namespace {
 // then invisible to operator== and the test naming it fails.
 const std::map<std::string, std::function<void(Settings&)>>& memberChanges() {
   static const std::map<std::string, std::function<void(Settings&)>> changes = {
-      {"radius",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.radius = 7.0;
-       }},
-      {"offset",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.offset = 0.25;
-       }},
-      {"stepFactor",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.stepFactor = 0.75;
-       }},
-      {"opacityUnitDistance",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.opacityUnitDistance = 1.5;
-       }},
-      {"rayFamily",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.rayFamily = RayFamily::IcosahedronVertices;
-       }},
-      {"subdivision",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.subdivision = 3;
-       }},
+      {"radius", [](Settings& s) { s.lao.radius = 7.0; }},
+      {"offset", [](Settings& s) { s.lao.offset = 0.25; }},
+      {"stepFactor", [](Settings& s) { s.lao.stepFactor = 0.75; }},
+      {"opacityUnitDistance", [](Settings& s) { s.lao.opacityUnitDistance = 1.5; }},
+      {"rayFamily", [](Settings& s) { s.lao.rayFamily = RayFamily::IcosahedronVertices; }},
+      {"subdivision", [](Settings& s) { s.lao.subdivision = 3; }},
       {"weightDirection",
        [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.weightDirection = {1, 0, 0};
+         s.lao.weightDirection = {1, 0, 0};
        }},
-      {"weightBias",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.weightBias = 0.5;
-       }},
-      {"emissionEnabled",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.emission.enabled = !p.emission.enabled;
-       }},
+      {"weightBias", [](Settings& s) { s.lao.weightBias = 0.5; }},
+      {"emissionEnabled", [](Settings& s) { s.lao.emission.enabled = !s.lao.emission.enabled; }},
       {"emissionColor",
        [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.emission.color.points.push_back({900, {0.5, 0.5, 0.5}});
+         s.lao.emission.color.points.push_back({900, {0.5, 0.5, 0.5}});
        }},
       {"emissionStrength",
        [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.emission.strength.points.push_back({900, 0.5});
+         s.lao.emission.strength.points.push_back({900, 0.5});
        }},
-      {"emissionGain",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.emission.gain = 2.5;
-       }},
-      {"absorptionEnabled",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.absorption.enabled = !p.absorption.enabled;
-       }},
+      {"emissionGain", [](Settings& s) { s.lao.emission.gain = 2.5; }},
+      {"absorptionEnabled", [](Settings& s) { s.lao.absorption.enabled = !s.lao.absorption.enabled; }},
       {"absorptionOpacity",
        [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.absorption.opacity.points.push_back({900, 0.5});
+         s.lao.absorption.opacity.points.push_back({900, 0.5});
        }},
       {"clipPlanes",
        [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.clipPlanes.push_back({{0, 0, 0}, {1, 0, 0}});
+         s.lao.clipPlanes.push_back({{0, 0, 0}, {1, 0, 0}});
        }},
-      {"clipMode",
-       [](Settings& s) {
-         LAOParameters& p = s.lao;
-         p.clipMode = ClipMode::Context;
-       }},
+      {"clipMode", [](Settings& s) { s.lao.clipMode = ClipMode::Context; }},
       // the rows beyond the LAO parameters (Settings.h)
       {"multiresolution", [](Settings& s) { s.lodMode = LODMode::Full; }},
       {"multiresolutionBudgetMB", [](Settings& s) { s.lodBudgetMB = 64; }},

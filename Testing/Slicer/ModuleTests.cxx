@@ -56,6 +56,8 @@
 #include <QProgressBar>
 #include <QTest>
 
+#include <algorithm>
+#include <functional>
 #include <memory>
 
 // As qSlicerVolumeRenderingModule does: registers the displayable manager's VTK object factory.
@@ -117,6 +119,56 @@ struct LoadedModule {
   }
 };
 
+// The module panel beside a 3D view as Slicer's layout makes it (view and camera nodes named for layout
+// "1"), with the Volume Rendering displayable manager registered.
+struct PanelBesideView {
+  QWidget window;
+  QHBoxLayout* layout = new QHBoxLayout(&window);
+  qMRMLThreeDWidget* threeD = new qMRMLThreeDWidget;
+  QWidget* panel;
+  PanelBesideView(vtkMRMLScene* scene, QWidget* panelWidget) : panel(panelWidget) {
+    vtkMRMLThreeDViewDisplayableManagerFactory* factory =
+        vtkMRMLThreeDViewDisplayableManagerFactory::GetInstance();
+    factory->SetMRMLApplicationLogic(qSlicerApplication::application()->applicationLogic());
+    if (!factory->IsDisplayableManagerRegistered("vtkMRMLVolumeRenderingDisplayableManager"))
+      factory->RegisterDisplayableManager("vtkMRMLVolumeRenderingDisplayableManager");
+    auto* viewNode = vtkMRMLViewNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLViewNode", "View1"));
+    viewNode->SetLayoutName("1");
+    auto* camera = vtkMRMLCameraNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLCameraNode", "Camera1"));
+    camera->SetLayoutName("1");
+    threeD->setMRMLScene(scene);
+    threeD->setMRMLViewNode(viewNode);
+    layout->addWidget(panel);
+    layout->addWidget(threeD, 1);
+    window.resize(1200, 860);
+    window.show();
+  }
+  // The panel and the 3D view's framebuffer side by side, as one PNG.
+  bool save(const char* file) const {
+    const QImage p = panel->grab().toImage();
+    const QImage v = threeD->threeDView()->VTKWidget()->grabFramebuffer();
+    QImage both(p.width() + v.width(), std::max(p.height(), v.height()), QImage::Format_RGB888);
+    both.fill(Qt::white);
+    QPainter painter(&both);
+    painter.drawImage(0, 0, p);
+    painter.drawImage(p.width(), 0, v);
+    painter.end();
+    return both.save(file);
+  }
+};
+
+// A mouse drag from `start` upwards by a fifth of the widget's height, in eight moves, as a user drags a
+// TF point.
+void dragUp(QWidget* view, const QPoint& start) {
+  const QPoint end = start + QPoint(0, -view->height() / 5);
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, start);
+  for (int i = 1; i <= 8; ++i) {
+    QTest::mouseMove(view, start + (end - start) * i / 8);
+    QTest::qWait(5);
+  }
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, end);
+}
+
 // Waits (the event loop running: the panel's timer steps the logic) until the light is complete.
 bool untilComplete(QProgressBar* bar, vtkSlicerLAOLogic* logic, int ms = 180000) {
   QElapsedTimer t;
@@ -152,41 +204,20 @@ TEST_F(ModuleTest, LoadsThroughSlicersLoadableModuleFactory) {
 }
 
 TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
-  qSlicerApplication* app = qSlicerApplication::application();
-  vtkMRMLScene* scene = app->mrmlScene();
+  vtkMRMLScene* scene = qSlicerApplication::application()->mrmlScene();
   LoadedModule& m = LoadedModule::instance();
   ASSERT_NE(m.module, nullptr);
   vtkSlicerLAOLogic* logic = m.logic();
   auto* widget = dynamic_cast<qSlicerLAOModuleWidget*>(m.module->widgetRepresentation());
   ASSERT_NE(widget, nullptr);
 
-  // A 3D view as Slicer's layout makes it, with the Volume Rendering displayable manager registered.
-  vtkMRMLThreeDViewDisplayableManagerFactory* factory =
-      vtkMRMLThreeDViewDisplayableManagerFactory::GetInstance();
-  factory->SetMRMLApplicationLogic(app->applicationLogic());
-  if (!factory->IsDisplayableManagerRegistered("vtkMRMLVolumeRenderingDisplayableManager"))
-    factory->RegisterDisplayableManager("vtkMRMLVolumeRenderingDisplayableManager");
-  auto* viewNode = vtkMRMLViewNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLViewNode", "View1"));
-  viewNode->SetLayoutName("1"); // and its camera, as Slicer's layout logic makes them
-  auto* camera = vtkMRMLCameraNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLCameraNode", "Camera1"));
-  camera->SetLayoutName("1");
-  QWidget window;
-  auto* layout = new QHBoxLayout(&window);
-  auto* threeD = new qMRMLThreeDWidget;
-  threeD->setMRMLScene(scene);
-  threeD->setMRMLViewNode(viewNode);
-  layout->addWidget(widget);
-  layout->addWidget(threeD, 1);
-  window.resize(1200, 860);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-
+  PanelBesideView window(scene, widget);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window.window));
+  qMRMLThreeDWidget* threeD = window.threeD;
   // Sections fold as in Slicer's modules: the TF and LAO open, the rest folded.
   const QList<ctkCollapsibleButton*> sections = widget->panel()->findChildren<ctkCollapsibleButton*>();
   ASSERT_EQ(sections.size(), 7); // main TF, emission, absorption, LAO, multiresolution, engine, rendering
-  int open = 0;
-  for (ctkCollapsibleButton* s : sections) open += !s->collapsed();
-  EXPECT_EQ(open, 2);
+  EXPECT_EQ(std::count_if(sections.begin(), sections.end(), [](auto* s) { return !s->collapsed(); }), 2);
   EXPECT_LT(widget->sizeHint().height(), 900) << "every section open: 1306 px before";
 
   // Pick a CT in the input selector: LAO then works with no other step.
@@ -250,16 +281,7 @@ TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
   auto* view = emission->view();
   vtkControlPointsItem* item = emission->scalarItem();
   ASSERT_GT(item->GetNumberOfPoints(), 1);
-  once("emission drag", node, [&] {
-    const QPoint start = view->widgetPosition(item, 1).toPoint();
-    const QPoint end = start + QPoint(0, -view->height() / 5);
-    QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, start);
-    for (int i = 1; i <= 8; ++i) {
-      QTest::mouseMove(view, start + (end - start) * i / 8);
-      QTest::qWait(5);
-    }
-    QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, end);
-  });
+  once("emission drag", node, [&] { dragUp(view, view->widgetPosition(item, 1).toPoint()); });
 
   // A Markups plane referenced by the node cuts the volume; moving it restarts LAO once.
   auto* plane = vtkMRMLMarkupsPlaneNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLMarkupsPlaneNode"));
@@ -279,22 +301,13 @@ TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
   QTest::qWait(100);
 
   // The panel beside the 3D view, as a Slicer user sees them (docs/images/slicer-module-panel.png).
-  const QImage panel = widget->grab().toImage();
-  const QImage view3D = threeD->threeDView()->VTKWidget()->grabFramebuffer();
-  QImage both(panel.width() + view3D.width(), std::max(panel.height(), view3D.height()),
-              QImage::Format_RGB888);
-  both.fill(Qt::white);
-  QPainter painter(&both);
-  painter.drawImage(0, 0, panel);
-  painter.drawImage(panel.width(), 0, view3D);
-  painter.end();
-  EXPECT_TRUE(both.save("slicer-module-panel.png"));
+  EXPECT_TRUE(window.save("slicer-module-panel.png"));
 
   // Closing the scene leaves no observers on the nodes the panel and the logic watched.
   vtkSmartPointer<vtkMRMLLAOParametersNode> heldNode = node;
   vtkSmartPointer<vtkMRMLVolumePropertyNode> heldProperty = property;
   vtkSmartPointer<vtkMRMLScalarVolumeNode> heldVolume = ct;
-  layout->removeWidget(widget);
+  window.layout->removeWidget(widget);
   widget->setParent(nullptr); // the module owns its widget
   scene->Clear(0);
   QTest::qWait(50);
