@@ -119,7 +119,7 @@ bool vtkMRMLLAOParametersNode::SetSettings(const lao::Settings& settings) {
 }
 
 //----------------------------------------------------------------------------
-bool vtkMRMLLAOParametersNode::SetParameter(const std::string& name, const std::string& value) {
+template <typename Apply> bool vtkMRMLLAOParametersNode::EditSetting(const std::string& name, Apply apply) {
   const lao::ParameterField* f = lao::findParameterField(name);
   if (!f) {
     vtkErrorMacro("SetParameter: no setting '" << name << "' (GetParameterNames() lists them)");
@@ -127,12 +127,31 @@ bool vtkMRMLLAOParametersNode::SetParameter(const std::string& name, const std::
   }
   lao::Settings s = this->Settings;
   try {
-    lao::parseField(*f, s, value);
+    apply(*f, s);
   } catch (const std::exception& e) {
     vtkErrorMacro("SetParameter: " << e.what() << " (unchanged)");
     return false;
   }
   return this->SetSettings(s);
+}
+
+bool vtkMRMLLAOParametersNode::SetParameter(const std::string& name, const std::string& value) {
+  return this->EditSetting(
+      name, [&](const lao::ParameterField& f, lao::Settings& s) { lao::parseField(f, s, value); });
+}
+
+bool vtkMRMLLAOParametersNode::SetParameter(const std::string& name, double value) {
+  return this->EditSetting(
+      name, [&](const lao::ParameterField& f, lao::Settings& s) { lao::setNumericValue(f, s, value); });
+}
+
+double vtkMRMLLAOParametersNode::GetNumericParameter(const std::string& name) {
+  const lao::ParameterField* f = lao::findParameterField(name);
+  try {
+    if (f) return lao::numericValue(*f, this->Settings);
+  } catch (const std::exception&) {
+  }
+  return std::nan("");
 }
 
 std::string vtkMRMLLAOParametersNode::GetParameter(const std::string& name) {
@@ -232,32 +251,6 @@ void vtkMRMLLAOParametersNode::OnNodeReferenceModified(vtkMRMLNodeReference* ref
 }
 
 //----------------------------------------------------------------------------
-// One Set/Get per parameter: each edits a copy and goes through SetParameters (validation, one Modified).
-#define LAO_NODE_PARAMETER(Name, type, field)                                                                \
-  void vtkMRMLLAOParametersNode::Set##Name(type v) {                                                         \
-    this->EditParameters("Set" #Name, [&](lao::LAOParameters& p) { p.field = v; });                          \
-  }                                                                                                          \
-  type vtkMRMLLAOParametersNode::Get##Name() {                                                               \
-    return this->Settings.lao.field;                                                                         \
-  }
-LAO_NODE_PARAMETER(Radius, double, radius)
-LAO_NODE_PARAMETER(Offset, double, offset)
-LAO_NODE_PARAMETER(StepFactor, double, stepFactor)
-LAO_NODE_PARAMETER(RaySubdivision, int, subdivision)
-LAO_NODE_PARAMETER(WeightBias, double, weightBias)
-LAO_NODE_PARAMETER(EmissionEnabled, bool, emission.enabled)
-LAO_NODE_PARAMETER(EmissionGain, double, emission.gain)
-LAO_NODE_PARAMETER(AbsorptionEnabled, bool, absorption.enabled)
-#undef LAO_NODE_PARAMETER
-
-void vtkMRMLLAOParametersNode::SetRayFamily(const char* family) {
-  this->EditParameters("SetRayFamily", [&](lao::LAOParameters& p) {
-    p.rayFamily = lao::parseRayFamily(family ? family : "");
-  });
-}
-const char* vtkMRMLLAOParametersNode::GetRayFamily() {
-  return lao::toString(this->Settings.lao.rayFamily);
-}
 int vtkMRMLLAOParametersNode::GetNumberOfRays() {
   return static_cast<int>(
       lao::rayDirections(this->Settings.lao.rayFamily, this->Settings.lao.subdivision).size());
@@ -271,13 +264,6 @@ void vtkMRMLLAOParametersNode::GetWeightDirectionRAS(double direction[3]) {
   const glm::dvec3 d = lao::vtk::lpsRAS(this->Settings.lao.weightDirection);
   for (int a = 0; a < 3; ++a) direction[a] = d[a];
 }
-void vtkMRMLLAOParametersNode::SetClipMode(const char* mode) {
-  this->EditParameters("SetClipMode",
-                       [&](lao::LAOParameters& p) { p.clipMode = lao::parseClipMode(mode ? mode : ""); });
-}
-const char* vtkMRMLLAOParametersNode::GetClipMode() {
-  return lao::toString(this->Settings.lao.clipMode);
-}
 int vtkMRMLLAOParametersNode::GetNumberOfClipPlanes() {
   return static_cast<int>(this->Settings.lao.clipPlanes.size());
 }
@@ -289,27 +275,6 @@ vtkPiecewiseFunction* vtkMRMLLAOParametersNode::GetEmissionStrength() {
 }
 vtkPiecewiseFunction* vtkMRMLLAOParametersNode::GetAbsorptionOpacity() {
   return this->AbsorptionOpacity;
-}
-
-//----------------------------------------------------------------------------
-void vtkMRMLLAOParametersNode::SetMultiresolution(const char* mode) {
-  this->SetParameter("multiresolution", mode ? mode : "");
-}
-const char* vtkMRMLLAOParametersNode::GetMultiresolution() {
-  this->Text = this->GetParameter("multiresolution");
-  return this->Text.c_str();
-}
-void vtkMRMLLAOParametersNode::SetMultiresolutionBudgetMB(double megabytes) {
-  this->SetParameter("multiresolutionBudgetMB", lao::formatDouble(megabytes));
-}
-double vtkMRMLLAOParametersNode::GetMultiresolutionBudgetMB() {
-  return this->Settings.lodBudgetMB;
-}
-void vtkMRMLLAOParametersNode::SetEngine(const char* engine) {
-  this->SetParameter("engine", engine ? engine : "");
-}
-const char* vtkMRMLLAOParametersNode::GetEngine() {
-  return lao::toString(this->Settings.engine);
 }
 
 //----------------------------------------------------------------------------

@@ -5,9 +5,11 @@
 // Settings::toAttributes() / fromAttributes(), so they stay symmetric and a row added to the table
 // (ParameterTable.h) is saved with the scene with no change here (docs/ARCHITECTURE.md, "Slicer layer").
 //
-// Scripting (Python in 3D Slicer): SetParameter(name, text) / GetParameter(name) for every row by its
-// attribute name (GetParameterNames() lists them, as vtkMRMLScriptedModuleNode's parameters), validated by
-// the table; typed Set/Get for the common ones; the emission colour, emission strength and absorption
+// Scripting (Python in 3D Slicer): every row of the table by its attribute name, as
+// vtkMRMLScriptedModuleNode's parameters: SetParameter(name, text or number), GetParameter(name) (text),
+// GetNumericParameter(name), GetParameterNames(); validated by the table, so no setting has a hand-written
+// accessor here. Only what is not one row has its own: the weight direction in RAS, the derived ray count,
+// the clip plane nodes and the transfer functions. The emission colour, emission strength and absorption
 // opacity are VTK function objects the node owns and observes: editing one fires the node's Modified once
 // (StartModify/EndModify batches several edits). Coordinates seen from Slicer are RAS; the parameters
 // inside are LPS (RAS = (-L, -P, S)).
@@ -52,60 +54,28 @@ public:
   vtkMRMLCopyContentMacro(vtkMRMLLAOParametersNode);
   void ProcessMRMLEvents(vtkObject* caller, unsigned long event, void* callData) override;
 
-  /// LAO radius R in mm (Eq. 3).
-  void SetRadius(double mm);
-  double GetRadius();
-  /// Ray offset a in mm (Eq. 3): below the radius.
-  void SetOffset(double mm);
-  double GetOffset();
+  /// Any setting by its attribute name ("radius", "multiresolutionBudgetMB", "shading"...): as text in the
+  /// scene file's form, or as a number (a bool row takes 0/1, an enum row its index). SetParameter
+  /// validates (one error naming the setting and its range; the node keeps its value) and returns whether
+  /// the value was taken. GetParameter of an unknown name is ""; GetNumericParameter of an unknown or
+  /// non-numeric one is NaN.
+  bool SetParameter(const std::string& name, const std::string& value);
+  bool SetParameter(const std::string& name, double value);
+  std::string GetParameter(const std::string& name);
+  double GetNumericParameter(const std::string& name);
+  std::vector<std::string> GetParameterNames();
   /// Base step as a fraction of the smallest voxel spacing.
-  void SetStepFactor(double factor);
-  double GetStepFactor();
-  /// Ray set: family ("octahedron-vertices", "icosahedron-faces", ...: lao::RayFamily) and subdivision level.
-  void SetRayFamily(const char* family);
-  const char* GetRayFamily();
-  void SetRaySubdivision(int level);
-  int GetRaySubdivision();
-  /// Directions of the current ray set.
+  /// Directions of the current ray set (rayFamily, raySubdivision).
   int GetNumberOfRays();
-  /// Directional weighting (Eq. 7): bias in [0, 1) and the direction light comes from (RAS).
-  void SetWeightBias(double bias);
-  double GetWeightBias();
+  /// The direction light comes from for the weighting (Eq. 7), in RAS (the row weightDirection is LPS).
   void SetWeightDirectionRAS(double r, double a, double s);
   void GetWeightDirectionRAS(double direction[3]);
-  /// "cropped" or "context".
-  void SetClipMode(const char* mode);
-  const char* GetClipMode();
   /// Number of clip planes in effect (from the referenced plane nodes, or saved).
   int GetNumberOfClipPlanes();
-
-  /// Emission (Eq. 8): on/off, gain, and the TF objects (over HU).
-  void SetEmissionEnabled(bool enabled);
-  bool GetEmissionEnabled();
-  void SetEmissionGain(double gain);
-  double GetEmissionGain();
+  /// The TF objects, over HU: emission (Eq. 8) colour and strength, absorption opacity (Eq. 6).
   vtkColorTransferFunction* GetEmissionColor();
   vtkPiecewiseFunction* GetEmissionStrength();
-  /// Absorption TF (Eq. 6): opacities used by the LAO pass only.
-  void SetAbsorptionEnabled(bool enabled);
-  bool GetAbsorptionEnabled();
   vtkPiecewiseFunction* GetAbsorptionOpacity();
-
-  /// Any setting by its attribute name ("radius", "multiresolutionBudgetMB", "shading"...), as text in the
-  /// scene file's form. SetParameter validates (one error naming the setting and its range; the node keeps
-  /// its value) and returns whether the value was taken. GetParameter of an unknown name is "".
-  bool SetParameter(const std::string& name, const std::string& value);
-  std::string GetParameter(const std::string& name);
-  std::vector<std::string> GetParameterNames();
-
-  /// Multiresolution: "full" or "auto" (the LOD chosen under the budget, MB).
-  void SetMultiresolution(const char* mode);
-  const char* GetMultiresolution();
-  void SetMultiresolutionBudgetMB(double megabytes);
-  double GetMultiresolutionBudgetMB();
-  /// Engine: "auto", "cpu" or "gl".
-  void SetEngine(const char* engine);
-  const char* GetEngine();
 
   /// Input volume (role "volume").
   void SetAndObserveVolumeNodeID(const char* volumeNodeID);
@@ -154,12 +124,12 @@ protected:
 private:
 #ifndef __VTK_WRAP__
   template <typename Edit> void EditParameters(const char* what, Edit edit);
+  template <typename Apply> bool EditSetting(const std::string& name, Apply apply);
   void PushFunctionsToVTK();                     // lao -> the observed VTK objects, without feedback
   void PullFunctionFromVTK(vtkObject* function); // an edited VTK object -> lao
   void UpdateClipPlanesFromNodes();
 #endif
   lao::Settings Settings;
-  std::string Text; // what the const char* getters of enum rows return
   vtkSmartPointer<vtkColorTransferFunction> EmissionColor;
   vtkSmartPointer<vtkPiecewiseFunction> EmissionStrength;
   vtkSmartPointer<vtkPiecewiseFunction> AbsorptionOpacity;

@@ -54,10 +54,7 @@ void declare(CLI::App& app, ViewerArgs& a) {
   app.allow_extras(); // rejectExtras() words them
   app.add_option("input", a.input, "a DICOM folder (or one of its files) or a volume file")
       ->group("arguments");
-  app.add_option("--preset", a.preset,
-                 "built-in, 3D Slicer preset name (CT-AAA...), .json or .vp (default ct-bone)")
-      ->type_name("NAME|FILE")
-      ->group("view");
+  addPresetOption(app, a.preset, "view");
   app.add_option("--view", a.view, "anterior (default), posterior, left, right, superior or inferior")
       ->type_name("V")
       ->check(oneOf({"anterior", "posterior", "left", "right", "superior", "inferior"}))

@@ -422,11 +422,16 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
   return v;
 }
 
-void addLAOOptions(CLI::App& app, LAOOptions& o) {
-  app.add_option("--preset", o.preset,
-                 "preset: built-in name, 3D Slicer preset name (CT-AAA...), .json or .vp (default ct-bone)")
+CLI::Option* addPresetOption(CLI::App& app, std::string& preset, const std::string& group) {
+  return app
+      .add_option("--preset", preset,
+                  "preset: built-in name, 3D Slicer preset name (CT-AAA...), .json or .vp (default ct-bone)")
       ->type_name("NAME|FILE")
-      ->group("LAO");
+      ->group(group);
+}
+
+void addLAOOptions(CLI::App& app, LAOOptions& o) {
+  addPresetOption(app, o.preset, "LAO");
   app.add_option("--params", o.params, "JSON parameter file; its sections override the preset's")
       ->type_name("FILE")
       ->group("LAO");

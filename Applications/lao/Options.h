@@ -107,6 +107,8 @@ struct LAOOptions {
   bool packed() const;
   double budgetMB() const;
 };
+// --preset (lao and lao-viewer), in the help group `group`.
+CLI::Option* addPresetOption(CLI::App& app, std::string& preset, const std::string& group);
 void addLAOOptions(CLI::App& app, LAOOptions& o);
 // The preset (its "settings" section too), --params and the options merged and checked (the field table's
 // ranges, naming the option).

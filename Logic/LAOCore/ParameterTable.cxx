@@ -354,7 +354,13 @@ void setNumericValue(const ParameterField& f, Settings& p, double v) {
                  [&](FieldRef<double> r) { r(p) = v; },
                  [&](FieldRef<int> r) { r(p) = static_cast<int>(std::lround(v)); },
                  [&](FieldRef<bool> r) { r(p) = v != 0.0; },
-                 [&](const EnumRef& e) { e.set(p, static_cast<int>(std::lround(v))); },
+                 [&](const EnumRef& e) {
+                   const long i = std::lround(v);
+                   if (!(i >= 0 && i < e.count))
+                     throw Error(
+                         cat(f.key, " = ", formatDouble(v), ": expected an index in [0, ", e.count - 1, "]"));
+                   e.set(p, static_cast<int>(i));
+                 },
                  [&](auto) { throw Error(cat(f.key, " has no single number")); },
              },
              f.slot);

@@ -272,7 +272,8 @@ bool onlyFieldDiffers(const Settings& a, const Settings& b, const std::string& k
 } // namespace
 
 TEST(ParameterTable, ListsEveryFieldOnceWithItsSavedName) {
-  // The saved names of version 1: renaming one breaks MRML scenes and preset files.
+  // The saved names of version 1, in order: renaming or removing one breaks MRML scenes and preset files. A
+  // row added to the table is a new name and needs no edit here (it may come anywhere after the LAO rows).
   const std::vector<std::string> expected = {"radius",
                                              "offset",
                                              "stepFactor",
@@ -311,10 +312,16 @@ TEST(ParameterTable, ListsEveryFieldOnceWithItsSavedName) {
     EXPECT_GT(std::string(f.help).size(), 10u) << f.key << " has no help";
     EXPECT_EQ(&parameterField(f.key), &f);
   }
-  EXPECT_EQ(keys, expected);
-  EXPECT_EQ(memberChanges().size(), expected.size());
+  std::vector<std::string> kept; // the saved names still there, in the table's order
+  std::copy_if(keys.begin(), keys.end(), std::back_inserter(kept), [&](const std::string& k) {
+    return std::find(expected.begin(), expected.end(), k) != expected.end();
+  });
+  EXPECT_EQ(kept, expected);
+  EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size()) << "a name used twice";
+  // The hand-written member edits (the independent reference of the equality test) cover the saved names.
+  for (const std::string& k : expected) EXPECT_EQ(memberChanges().count(k), 1u) << k;
   EXPECT_EQ(LAOParameters().toAttributes().size(), laoRows + 1); // + "version"
-  EXPECT_EQ(Settings().toAttributes().size(), expected.size() + 1);
+  EXPECT_EQ(Settings().toAttributes().size(), keys.size() + 1);
   EXPECT_EQ(std::string(parameterField("emissionGain").json), "emission.gain");
   EXPECT_EQ(std::string(parameterField("radius").cli), "--radius");
   EXPECT_EQ(rangeText(parameterField("offset")), "[0, 0.999 x radius] mm");

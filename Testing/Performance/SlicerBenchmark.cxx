@@ -117,8 +117,8 @@ void logicPasses(const lao::Volume& ct, const lao::Preset& p, const std::string&
   vtkMRMLLAOParametersNode* node = logic->CreateParametersNode(volume);
   node->SetParameters(p.lao);
   node->SetAndObserveVolumePropertyNodeID(property->GetID());
-  node->SetEngine("cpu");
-  node->SetMultiresolution(lod.c_str());
+  node->SetParameter("engine", "cpu");
+  node->SetParameter("multiresolution", lod);
   logic->SetActiveParametersNode(node);
   logic->SetShowInThreeDViews(true);
   const lao::Camera cam =

@@ -203,6 +203,85 @@ TEST_F(ModuleTest, LoadsThroughSlicersLoadableModuleFactory) {
   EXPECT_NE(widget->panel(), nullptr);
 }
 
+namespace {
+using EditOnce = std::function<void(const char*, vtkObject*, const std::function<void()>&)>;
+
+// Sections fold as in Slicer's modules: the TF and LAO open, the rest folded.
+void expectSectionsFold(qSlicerLAOModuleWidget* widget) {
+  const QList<ctkCollapsibleButton*> sections = widget->panel()->findChildren<ctkCollapsibleButton*>();
+  ASSERT_EQ(sections.size(), 7); // main TF, emission, absorption, LAO, multiresolution, engine, rendering
+  EXPECT_EQ(std::count_if(sections.begin(), sections.end(), [](auto* s) { return !s->collapsed(); }), 2);
+  EXPECT_LT(widget->sizeHint().height(), 900) << "every section open: 1306 px before";
+}
+
+// Picking a CT in the input selector: LAO then works with no other step, on the default volume rendering
+// nodes the Volume Rendering module makes.
+void expectPickingAVolumeLightsIt(LoadedModule& m, qSlicerLAOModuleWidget* widget,
+                                  vtkMRMLScalarVolumeNode* ct, QProgressBar* bar) {
+  vtkSlicerLAOLogic* logic = m.logic();
+  widget->findChild<qMRMLNodeComboBox*>("VolumeNodeComboBox")->setCurrentNode(ct);
+  vtkMRMLLAOParametersNode* node = logic->GetActiveParametersNode();
+  ASSERT_NE(node, nullptr) << "picking the volume made a parameters node";
+  EXPECT_EQ(node->GetVolumeNode(), ct);
+  auto* property = vtkMRMLVolumePropertyNode::SafeDownCast(node->GetVolumePropertyNode());
+  ASSERT_NE(property, nullptr) << logic->GetLastError();
+  vtkMRMLVolumeRenderingDisplayNode* plain = m.volumeRendering->GetFirstVolumeRenderingDisplayNode(ct);
+  ASSERT_NE(plain, nullptr) << "the default volume rendering nodes";
+  EXPECT_EQ(plain->GetVolumePropertyNode(), property);
+  EXPECT_FALSE(plain->GetVisibility());
+  EXPECT_EQ(widget->panel()->mainEditor()->scalarFunction(),
+            lao::findPreset("ct-bone").volumeProperty.scalarOpacity)
+      << "the editors show the main TF";
+  EXPECT_EQ(bar->maximum(), 20) << "k of K of the real ray set before anything ran";
+  ASSERT_TRUE(untilComplete(bar, logic)) << logic->GetLastError();
+  EXPECT_EQ(bar->value(), 20);
+  ASSERT_NE(logic->GetLightVolumeNode(), nullptr);
+}
+
+// Drag a point of the emission strength in its editor (open its section first, as a user does).
+void dragAnEmissionPoint(qSlicerLAOModuleWidget* widget, vtkMRMLLAOParametersNode* node,
+                         const EditOnce& once) {
+  for (ctkCollapsibleButton* s : widget->panel()->findChildren<ctkCollapsibleButton*>())
+    if (s->text().startsWith("Emission") && s->collapsed()) QTest::mouseClick(s, Qt::LeftButton);
+  QTest::qWait(200);
+  lao::widgets::TransferFunctionEditor* emission = widget->panel()->emissionEditor();
+  auto* view = emission->view();
+  vtkControlPointsItem* item = emission->scalarItem();
+  ASSERT_GT(item->GetNumberOfPoints(), 1);
+  once("emission drag", node, [&] { dragUp(view, view->widgetPosition(item, 1).toPoint()); });
+}
+
+// A Markups plane referenced by the node cuts the volume; adding and moving it restart LAO once each.
+void addAndMoveAPlane(vtkMRMLScene* scene, vtkMRMLScalarVolumeNode* ct, vtkMRMLLAOParametersNode* node,
+                      const EditOnce& once) {
+  auto* plane = vtkMRMLMarkupsPlaneNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLMarkupsPlaneNode"));
+  double b[6];
+  ct->GetRASBounds(b);
+  const double centre[3] = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+  plane->SetOriginWorld(centre);
+  plane->SetNormalWorld(1, 0, 0);
+  once("plane added", node, [&] { node->AddAndObserveClipPlaneNodeID(plane->GetID()); });
+  once("plane moved", node, [&] { plane->SetOriginWorld(centre[0] + 5.0, centre[1], centre[2]); });
+}
+
+// Closing the scene leaves no observers on the nodes the panel and the logic watched.
+void expectClosingTheSceneLeavesNoObservers(vtkMRMLScene* scene, PanelBesideView& window,
+                                            qSlicerLAOModuleWidget* widget, vtkSlicerLAOLogic* logic) {
+  vtkMRMLLAOParametersNode* node = logic->GetActiveParametersNode();
+  vtkSmartPointer<vtkMRMLLAOParametersNode> heldNode = node;
+  vtkSmartPointer<vtkMRMLNode> heldProperty = node->GetVolumePropertyNode();
+  vtkSmartPointer<vtkMRMLScalarVolumeNode> heldVolume = node->GetVolumeNode();
+  window.layout->removeWidget(widget);
+  widget->setParent(nullptr); // the module owns its widget
+  scene->Clear(0);
+  QTest::qWait(50);
+  EXPECT_EQ(logic->GetActiveParametersNode(), nullptr);
+  EXPECT_FALSE(heldNode->HasObserver(vtkCommand::ModifiedEvent));
+  EXPECT_FALSE(heldProperty->HasObserver(vtkCommand::ModifiedEvent));
+  EXPECT_FALSE(heldVolume->HasObserver(vtkCommand::ModifiedEvent));
+}
+} // namespace
+
 TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
   vtkMRMLScene* scene = qSlicerApplication::application()->mrmlScene();
   LoadedModule& m = LoadedModule::instance();
@@ -210,43 +289,20 @@ TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
   vtkSlicerLAOLogic* logic = m.logic();
   auto* widget = dynamic_cast<qSlicerLAOModuleWidget*>(m.module->widgetRepresentation());
   ASSERT_NE(widget, nullptr);
-
   PanelBesideView window(scene, widget);
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window.window));
   qMRMLThreeDWidget* threeD = window.threeD;
-  // Sections fold as in Slicer's modules: the TF and LAO open, the rest folded.
-  const QList<ctkCollapsibleButton*> sections = widget->panel()->findChildren<ctkCollapsibleButton*>();
-  ASSERT_EQ(sections.size(), 7); // main TF, emission, absorption, LAO, multiresolution, engine, rendering
-  EXPECT_EQ(std::count_if(sections.begin(), sections.end(), [](auto* s) { return !s->collapsed(); }), 2);
-  EXPECT_LT(widget->sizeHint().height(), 900) << "every section open: 1306 px before";
+  ASSERT_NO_FATAL_FAILURE(expectSectionsFold(widget));
 
-  // Pick a CT in the input selector: LAO then works with no other step.
   auto* ct = lao::test::addVolumeNode(scene, lao::makeHeadPhantom(64), "CT");
   ct->CreateDefaultDisplayNodes(); // as Slicer's volume loading does
-  auto* volumes = widget->findChild<qMRMLNodeComboBox*>("VolumeNodeComboBox");
   auto* bar = widget->findChild<QProgressBar*>("ProgressBar");
-  ASSERT_TRUE(volumes && bar);
-  volumes->setCurrentNode(ct);
+  ASSERT_TRUE(bar && widget->findChild<qMRMLNodeComboBox*>("VolumeNodeComboBox"));
+  ASSERT_NO_FATAL_FAILURE(expectPickingAVolumeLightsIt(m, widget, ct, bar));
   vtkMRMLLAOParametersNode* node = logic->GetActiveParametersNode();
-  ASSERT_NE(node, nullptr) << "picking the volume made a parameters node";
-  EXPECT_EQ(node->GetVolumeNode(), ct);
-  auto* property = vtkMRMLVolumePropertyNode::SafeDownCast(node->GetVolumePropertyNode());
-  ASSERT_NE(property, nullptr) << logic->GetLastError();
-  vtkMRMLVolumeRenderingDisplayNode* plain = m.volumeRendering->GetFirstVolumeRenderingDisplayNode(ct);
-  ASSERT_NE(plain, nullptr)
-      << "the default volume rendering nodes, as the Volume Rendering module makes them";
-  EXPECT_EQ(plain->GetVolumePropertyNode(), property);
-  EXPECT_FALSE(plain->GetVisibility());
-  const lao::Preset bone = lao::findPreset("ct-bone");
-  EXPECT_EQ(widget->panel()->mainEditor()->scalarFunction(), bone.volumeProperty.scalarOpacity)
-      << "the editors show the main TF";
-  EXPECT_EQ(bar->maximum(), 20) << "k of K of the real ray set before anything ran";
-  ASSERT_TRUE(untilComplete(bar, logic)) << logic->GetLastError();
-  EXPECT_EQ(bar->value(), 20);
-  ASSERT_NE(logic->GetLightVolumeNode(), nullptr);
 
   // Each edit below: the parameters node (or the TF node) modified once, LAO restarted once.
-  auto once = [&](const char* what, vtkObject* edited, const std::function<void()>& edit) {
+  const EditOnce once = [&](const char* what, vtkObject* edited, const std::function<void()>& edit) {
     ModifiedCounter modified(edited);
     const long restarts = logic->GetNumberOfLAORestarts();
     edit();
@@ -255,14 +311,13 @@ TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
     EXPECT_EQ(modified.count, 1) << what;
     EXPECT_EQ(logic->GetNumberOfLAORestarts(), restarts + 1) << what;
   };
-
   auto* presets = widget->findChild<QComboBox*>("PresetComboBox");
   ASSERT_NE(presets, nullptr);
   once("preset", node, [&] {
     presets->setCurrentText("ct-vessels");
     emit presets->textActivated("ct-vessels"); // what QComboBox emits when the user picks an entry
   });
-  EXPECT_TRUE(node->GetEmissionEnabled()) << "ct-vessels glows";
+  EXPECT_EQ(node->GetNumericParameter("emissionEnabled"), 1) << "ct-vessels glows";
 
   auto* show = widget->findChild<QCheckBox*>("ShowInViewsCheckBox");
   ASSERT_NE(show, nullptr);
@@ -273,46 +328,13 @@ TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
   EXPECT_GT(threeD->threeDView()->renderer()->GetVolumes()->GetNumberOfItems(), 0)
       << "Slicer's volume rendering displayable manager draws the LAO render volume";
 
-  // Drag a point of the emission strength in its editor (open its section first, as a user does).
-  for (ctkCollapsibleButton* s : sections)
-    if (s->text().startsWith("Emission") && s->collapsed()) QTest::mouseClick(s, Qt::LeftButton);
-  QTest::qWait(200);
-  lao::widgets::TransferFunctionEditor* emission = widget->panel()->emissionEditor();
-  auto* view = emission->view();
-  vtkControlPointsItem* item = emission->scalarItem();
-  ASSERT_GT(item->GetNumberOfPoints(), 1);
-  once("emission drag", node, [&] { dragUp(view, view->widgetPosition(item, 1).toPoint()); });
-
-  // A Markups plane referenced by the node cuts the volume; moving it restarts LAO once.
-  auto* plane = vtkMRMLMarkupsPlaneNode::SafeDownCast(scene->AddNewNodeByClass("vtkMRMLMarkupsPlaneNode"));
-  double bounds[6];
-  ct->GetRASBounds(bounds);
-  plane->SetOriginWorld(0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
-                        0.5 * (bounds[4] + bounds[5]));
-  plane->SetNormalWorld(1, 0, 0);
-  once("plane added", node, [&] { node->AddAndObserveClipPlaneNodeID(plane->GetID()); });
-  once("plane moved", node, [&] {
-    plane->SetOriginWorld(0.5 * (bounds[0] + bounds[1]) + 5.0, 0.5 * (bounds[2] + bounds[3]),
-                          0.5 * (bounds[4] + bounds[5]));
-  });
+  ASSERT_NO_FATAL_FAILURE(dragAnEmissionPoint(widget, node, once));
+  ASSERT_NO_FATAL_FAILURE(addAndMoveAPlane(scene, ct, node, once));
   threeD->threeDView()->rotateToViewAxis("A"); // look from anterior, the whole volume in view
   threeD->threeDView()->resetCamera(true, true, true);
   threeD->threeDView()->forceRender();
   QTest::qWait(100);
-
   // The panel beside the 3D view, as a Slicer user sees them (docs/images/slicer-module-panel.png).
   EXPECT_TRUE(window.save("slicer-module-panel.png"));
-
-  // Closing the scene leaves no observers on the nodes the panel and the logic watched.
-  vtkSmartPointer<vtkMRMLLAOParametersNode> heldNode = node;
-  vtkSmartPointer<vtkMRMLVolumePropertyNode> heldProperty = property;
-  vtkSmartPointer<vtkMRMLScalarVolumeNode> heldVolume = ct;
-  window.layout->removeWidget(widget);
-  widget->setParent(nullptr); // the module owns its widget
-  scene->Clear(0);
-  QTest::qWait(50);
-  EXPECT_EQ(logic->GetActiveParametersNode(), nullptr);
-  EXPECT_FALSE(heldNode->HasObserver(vtkCommand::ModifiedEvent));
-  EXPECT_FALSE(heldProperty->HasObserver(vtkCommand::ModifiedEvent));
-  EXPECT_FALSE(heldVolume->HasObserver(vtkCommand::ModifiedEvent));
+  expectClosingTheSceneLeavesNoObservers(scene, window, widget, logic);
 }

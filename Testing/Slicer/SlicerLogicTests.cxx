@@ -85,8 +85,8 @@ struct SlicerScene {
     property = lao::test::addVolumePropertyNode(scene, boneTF(), 0.8);
     node = logic->CreateParametersNode(volume);
     node->SetAndObserveVolumePropertyNodeID(property->GetID());
-    node->SetRadius(6.0);
-    node->SetEngine("cpu");
+    node->SetParameter("radius", 6.0);
+    node->SetParameter("engine", "cpu");
     node->SetParameter("sliceSubdivision", "1"); // the input's own grid: the tests compare voxel for voxel
     logic->SetActiveParametersNode(node);
   }
@@ -257,7 +257,7 @@ TEST_F(SlicerTest, SceneCloseLeavesNoObservers) {
 // Each node change costs what its invalidation level says (docs/ARCHITECTURE.md), counted by the pipeline.
 TEST_F(SlicerTest, NodeChangesRestartOnlyWhatTheyInvalidate) {
   SlicerScene s;
-  s.node->SetMultiresolution("auto");
+  s.node->SetParameter("multiresolution", "auto");
   ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
   auto counters = [&] { return s.logic->GetPipeline().counters(); };
   const lao::PipelineCounters c0 = counters();
@@ -267,7 +267,7 @@ TEST_F(SlicerTest, NodeChangesRestartOnlyWhatTheyInvalidate) {
   EXPECT_EQ(counters().volumes, c0.volumes);
   EXPECT_EQ(counters().laoRestarts, c0.laoRestarts);
 
-  s.node->SetRadius(7.0); // LAO parameter: LAO restart only
+  s.node->SetParameter("radius", 7.0); // LAO parameter: LAO restart only
   ASSERT_TRUE(s.logic->Compute());
   EXPECT_EQ(counters().laoRestarts, c0.laoRestarts + 1);
   EXPECT_EQ(counters().lodSelections, c0.lodSelections);

@@ -25,26 +25,26 @@ using lao::test::SlicerTest;
 namespace {
 // Every LAO parameter away from its default (so a dropped attribute fails the reload test).
 void setAll(vtkMRMLLAOParametersNode* n) {
-  n->SetRadius(12.5);
-  n->SetOffset(0.75);
-  n->SetStepFactor(0.3);
-  n->SetRayFamily("icosahedron-faces");
-  n->SetRaySubdivision(2);
-  n->SetWeightBias(0.4);
+  EXPECT_TRUE(n->SetParameter("radius", 12.5));
+  EXPECT_TRUE(n->SetParameter("offset", 0.75));
+  EXPECT_TRUE(n->SetParameter("stepFactor", 0.3));
+  EXPECT_TRUE(n->SetParameter("rayFamily", "icosahedron-faces"));
+  EXPECT_TRUE(n->SetParameter("subdivision", 2));
+  EXPECT_TRUE(n->SetParameter("weightBias", 0.4));
   n->SetWeightDirectionRAS(0.6, 0.0, 0.8);
-  n->SetClipMode("context");
+  EXPECT_TRUE(n->SetParameter("clipMode", "context"));
   // TFs first: switching emission or absorption on needs points (one clear error otherwise).
   n->GetEmissionColor()->AddRGBPoint(100, 1, 0.2, 0.1);
   n->GetEmissionColor()->AddRGBPoint(300.5, 0.9, 0.8, 0.1);
   n->GetEmissionStrength()->AddPoint(200, 1.5);
-  n->SetEmissionEnabled(true);
-  n->SetEmissionGain(3.0);
+  EXPECT_TRUE(n->SetParameter("emissionEnabled", 1));
+  EXPECT_TRUE(n->SetParameter("emissionGain", 3.0));
   n->GetAbsorptionOpacity()->AddPoint(-500, 0);
   n->GetAbsorptionOpacity()->AddPoint(400, 0.5);
-  n->SetAbsorptionEnabled(true);
-  n->SetMultiresolution("auto");
-  n->SetMultiresolutionBudgetMB(64);
-  n->SetEngine("cpu");
+  EXPECT_TRUE(n->SetParameter("absorptionEnabled", "true"));
+  EXPECT_TRUE(n->SetParameter("multiresolution", "auto"));
+  EXPECT_TRUE(n->SetParameter("multiresolutionBudgetMB", 64));
+  EXPECT_TRUE(n->SetParameter("engine", "cpu"));
   // The other rows of the field table, each at a value inside its range other than its default.
   for (const lao::ParameterField& f : lao::parameterFields()) {
     const std::string key = f.key;
@@ -147,8 +147,8 @@ TEST_F(SlicerTest, AttributesAbsentFromAFileKeepTheirValues) {
   lao::LAOParameters expected = before;
   expected.radius = 7;
   EXPECT_TRUE(node->GetParameters() == expected);
-  EXPECT_STREQ(node->GetEngine(), "cpu");
-  EXPECT_EQ(node->GetMultiresolutionBudgetMB(), 64);
+  EXPECT_EQ(node->GetParameter("engine"), "cpu");
+  EXPECT_EQ(node->GetNumericParameter("multiresolutionBudgetMB"), 64);
 }
 
 TEST_F(SlicerTest, MalformedAttributeIsReportedAndChangesNothing) {
@@ -196,21 +196,26 @@ TEST_F(SlicerTest, EditingATFObjectFiresOneModified) {
 TEST_F(SlicerTest, SettersValidateAndFireOnce) {
   vtkNew<vtkMRMLLAOParametersNode> node;
   ModifiedCounter modified(node);
-  node->SetRadius(14);
-  EXPECT_EQ(node->GetRadius(), 14);
+  EXPECT_TRUE(node->SetParameter("radius", 14));
+  EXPECT_EQ(node->GetNumericParameter("radius"), 14);
+  EXPECT_EQ(node->GetParameter("radius"), "14");
   EXPECT_EQ(modified.count, 1);
-  node->SetRadius(14); // unchanged: no event
+  EXPECT_TRUE(node->SetParameter("radius", "14")); // unchanged: no event
   EXPECT_EQ(modified.count, 1);
-  node->SetOffset(20); // offset must stay below the radius
-  node->SetRayFamily("cube");
-  node->SetEngine("quantum");
-  expectVTKMessages(3);
-  EXPECT_EQ(node->GetOffset(), 0.5);
-  EXPECT_STREQ(node->GetRayFamily(), "icosahedron-faces");
-  EXPECT_STREQ(node->GetEngine(), "auto");
+  EXPECT_FALSE(node->SetParameter("offset", 20)); // offset must stay below the radius
+  EXPECT_FALSE(node->SetParameter("rayFamily", "cube"));
+  EXPECT_FALSE(node->SetParameter("engine", "quantum"));
+  EXPECT_FALSE(node->SetParameter("engine", 7)); // an enum row's index out of range
+  EXPECT_FALSE(node->SetParameter("no-such-setting", 1));
+  expectVTKMessages(5);
+  EXPECT_EQ(node->GetNumericParameter("offset"), 0.5);
+  EXPECT_EQ(node->GetParameter("rayFamily"), "icosahedron-faces");
+  EXPECT_EQ(node->GetParameter("engine"), "auto");
+  EXPECT_TRUE(std::isnan(node->GetNumericParameter("emissionColor"))); // a TF is not one number
+  EXPECT_TRUE(std::isnan(node->GetNumericParameter("no-such-setting")));
   EXPECT_EQ(modified.count, 1);
   EXPECT_EQ(node->GetNumberOfRays(), 20);
-  node->SetRaySubdivision(2);
+  EXPECT_TRUE(node->SetParameter("subdivision", 2));
   EXPECT_EQ(node->GetNumberOfRays(), 320);
   double ras[3];
   node->SetWeightDirectionRAS(0, 0.6, 0.8);
@@ -256,8 +261,8 @@ TEST_F(SlicerTest, EveryTableRowIsAParameterWithTheTablesRange) {
 
   for (const lao::ParameterField& f : lao::parameterFields()) {
     vtkNew<vtkMRMLLAOParametersNode> node;
-    node->SetMultiresolution("auto"); // light LOD's rule
-    node->SetOffset(0);               // below any radius
+    node->SetParameter("multiresolution", "auto"); // light LOD's rule
+    node->SetParameter("offset", 0.0);             // below any radius
     ErrorCatcher caught(node);
     const lao::Settings before = node->GetSettings();
     auto refuse = [&](const std::string& text, const std::string& expected) {

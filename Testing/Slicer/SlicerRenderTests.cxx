@@ -105,8 +105,8 @@ struct SlicerView {
     vtkMRMLLAOParametersNode* node = logic->CreateParametersNode(volume);
     node->SetParameters(lao);
     node->SetAndObserveVolumePropertyNodeID(property->GetID());
-    node->SetEngine("cpu");
-    node->SetMultiresolution(multiresolution);
+    node->SetParameter("engine", "cpu");
+    node->SetParameter("multiresolution", multiresolution);
     logic->SetActiveParametersNode(node);
     logic->SetShowInThreeDViews(true);
 
