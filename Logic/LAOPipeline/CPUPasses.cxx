@@ -1,0 +1,121 @@
+// The CPU passes behind LAOPass: the full-resolution reference (LAOReference) and the packed fast pass
+// (PackedLAO), with their renderers (renderVolume, PackedRenderer).
+#include "LAOCore/PackedLAO.h"
+#include "LAOPipeline/PassImpl.h"
+
+namespace lao {
+namespace {
+
+class CPUFullPass final : public LAOPass {
+public:
+  explicit CPUFullPass(const PassInputs& in) : in_(in), lao_(*in.ct, in.vp, in.lao) {}
+  int directionCount() const override { return lao_.directionCount(); }
+  int directionsDone() const override { return lao_.directionsDone(); }
+  bool addDirections(int n, const LAOComputeOptions& o) override {
+    LAOComputeOptions opt = o;
+    opt.skipEmpty = !in_.traceAll;
+    const bool ok = lao_.addDirections(n, opt);
+    if (ok) ++version_;
+    return ok;
+  }
+  long lightVersion() const override { return version_; }
+  LightVolume lightOnGrid() override { return lao_.result(); }
+  double raySamples() const override { return lao_.raySamples(); }
+  std::size_t pointsTraced() const override { return in_.ct->geometry.voxelCount(); }
+  bool tracesAllVoxels() const override { return in_.traceAll; }
+  std::unique_ptr<FrameRenderer> makeRenderer() override;
+
+  const LightVolume& light() const { return lao_.result(); }
+  const PassInputs& inputs() const { return in_; }
+
+private:
+  PassInputs in_;
+  LAOReference lao_;
+  long version_ = 0;
+};
+
+class CPUFullRenderer final : public FrameRenderer {
+public:
+  explicit CPUFullRenderer(const CPUFullPass& pass) : pass_(pass) {}
+  RGBImage render(const Camera& camera, const RenderSettings& rs, bool needLight, std::size_t,
+                  RenderStats* stats) override {
+    const PassInputs& in = pass_.inputs();
+    return renderVolume(*in.ct, in.vp, in.lao, needLight ? &pass_.light() : nullptr, camera, rs, stats);
+  }
+
+private:
+  const CPUFullPass& pass_;
+};
+
+std::unique_ptr<FrameRenderer> CPUFullPass::makeRenderer() {
+  return std::make_unique<CPUFullRenderer>(*this);
+}
+
+class CPUPackedPass final : public LAOPass {
+public:
+  CPUPackedPass(const PassInputs& in, const PackedVolume& packed)
+      : in_(in), packed_(packed), lao_(packed, in.vp, in.lao, PackedLAOMethod::Fast, in.lod.light) {}
+  int directionCount() const override { return lao_.directionCount(); }
+  int directionsDone() const override { return lao_.directionsDone(); }
+  bool addDirections(int n, const LAOComputeOptions& o) override { return lao_.addDirections(n, o); }
+  LightVolume lightOnGrid() override { return lao_.toLightVolume(); }
+  bool lightSlices(int z0, int z1, glm::vec3* out) override {
+    packed_.reconstructFieldSlices(lao_.atlasLight(), lao_.blockLight(), z0, z1, out);
+    return true;
+  }
+  double raySamples() const override { return lao_.raySamples(); }
+  std::size_t pointsTraced() const override { return lao_.texelCount(); }
+  std::size_t lightBytes() const override { return lao_.lightBytes(); }
+  bool tracesAllVoxels() const override { return false; } // what the renderer can read
+  std::unique_ptr<FrameRenderer> makeRenderer() override;
+
+  const PackedLAO& lao() const { return lao_; }
+  const PassInputs& inputs() const { return in_; }
+  const PackedVolume& packed() const { return packed_; }
+
+private:
+  PassInputs in_;
+  const PackedVolume& packed_;
+  PackedLAO lao_;
+};
+
+// The first frame of a pass blends per sample: a one-frame run (lao render) never pays for the caches, which
+// cost more than they save on one frame of a large volume. The second makes them, within the room given.
+class CPUPackedRenderer final : public FrameRenderer {
+public:
+  explicit CPUPackedRenderer(const CPUPackedPass& pass) : pass_(pass) {}
+  RGBImage render(const Camera& camera, const RenderSettings& rs, bool, std::size_t cacheRoom,
+                  RenderStats* stats) override {
+    const PassInputs& in = pass_.inputs();
+    if (!renderer_ || frames_ == 1) {
+      renderer_.reset();
+      renderer_ = std::make_unique<PackedRenderer>(pass_.packed(), in.vp, in.lao, &pass_.lao(),
+                                                   frames_ == 0 ? 0 : cacheRoom);
+    } else if (lightVersion_ != pass_.lightVersion()) {
+      renderer_->updateLight(pass_.lao());
+    }
+    ++frames_;
+    lightVersion_ = pass_.lightVersion();
+    return renderer_->render(camera, rs, stats);
+  }
+  std::size_t cacheBytes() const override { return renderer_ ? renderer_->cacheBytes() : 0; }
+
+private:
+  const CPUPackedPass& pass_;
+  std::unique_ptr<PackedRenderer> renderer_;
+  long frames_ = 0, lightVersion_ = -1;
+};
+
+std::unique_ptr<FrameRenderer> CPUPackedPass::makeRenderer() {
+  return std::make_unique<CPUPackedRenderer>(*this);
+}
+} // namespace
+
+std::unique_ptr<LAOPass> makeCPUFullPass(const PassInputs& in) {
+  return std::make_unique<CPUFullPass>(in);
+}
+std::unique_ptr<LAOPass> makeCPUPackedPass(const PassInputs& in, const PackedVolume& packed) {
+  return std::make_unique<CPUPackedPass>(in, packed);
+}
+
+} // namespace lao
