@@ -15,9 +15,11 @@ add_library(LAOCore STATIC
   ParameterTable.cxx
   Settings.cxx
   LAOReference.cxx
+  LAOReferenceRelight.cxx
   LAOReferenceRows.cxx
   LAOSetup.cxx
   LargeBuffer.cxx
+  LightRegion.cxx
   LODSelection.cxx
   PackedLAO.cxx
   PackedLAOPlan.cxx

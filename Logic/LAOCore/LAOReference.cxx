@@ -1,5 +1,6 @@
 #include "LAOCore/LAOReference.h"
 
+#include "LAOCore/LightRegion.h"
 #include "LAOCore/Parallel.h"
 #include "LAOCore/Sampling.h"
 
@@ -74,6 +75,9 @@ LAOReference::LAOReference(const Volume& ct, const VolumeProperty& vp, const LAO
   vp_ = vp;
   padded_ = PaddedField(ct);
 }
+
+LAOReference::~LAOReference() = default;
+LAOReference::LAOReference(LAOReference&&) noexcept = default;
 
 // The light volume exists from the first result() or addDirections(): incidentLight() alone (lao info
 // --lao-error) needs none, and it is 12 bytes a voxel.
@@ -214,6 +218,8 @@ glm::vec3 LAOReference::incidentLight(const glm::ivec3& v) const {
 }
 
 bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
+  if (relightPending() > 0)
+    throw Error("LAO: addDirections while a region update is queued (relightStep first)");
   n = std::clamp(n, 0, directionCount() - done_);
   if (n == 0) return true;
   std::vector<Ray> rays;
@@ -266,6 +272,8 @@ bool LAOReference::addDirections(int n, const LAOComputeOptions& opt) {
     for (int i = 0; i < run.count; ++i) out[i] = keep * out[i] + add * in[i];
   });
   done_ = k1;
+  history_.emplace_back(k0, n);
+  ++lightVersion_;
   samplesTaken_ += static_cast<double>(samples.load());
   if (opt.progress) opt.progress(1.0);
   return true;

@@ -61,10 +61,14 @@ private:
   std::unique_ptr<std::int16_t[], Free> voxels_;
 };
 
+struct BlockBounds;
+
 class LAOReference {
 public:
   // The volume must outlive this object. Throws lao::Error for invalid parameters or volumes < 2 voxels wide.
   LAOReference(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p);
+  ~LAOReference();
+  LAOReference(LAOReference&&) noexcept;
 
   int directionCount() const { return static_cast<int>(setup_.dirs.size()); }
   int directionsDone() const { return done_; }
@@ -80,6 +84,22 @@ public:
   bool computeAll(const LAOComputeOptions& opt = {}) { return addDirections(directionCount() - done_, opt); }
   const LightVolume& result() const;
   double raySamples() const { return samplesTaken_; } // samples evaluated so far (statistics)
+
+  // ---- re-lighting a region (LightRegion.h; reference mode) ----
+  // Whether (vp, p) can replace this pass's state by a region update: the same rays and sampling, so only
+  // the tables and clip planes differ, and the same kernel (emission on or off); `why` says what differs.
+  bool canRelight(const VolumeProperty& vp, const LAOParameters& p, const char** why) const;
+  // Takes the new state. The voxels whose light can differ (merged with a region still queued) restart at
+  // zero directions (light 1) and are queued for relightStep(); returns the points queued (active voxels of
+  // the region). Before any direction it only takes the state.
+  std::size_t beginRelight(const VolumeProperty& vp, const LAOParameters& p);
+  // Replays up to `chunks` of the direction steps taken so far (the same steps, so the result is a full
+  // pass's bit for bit) on the queued points; false when cancelled (the steps replayed so far stay).
+  bool relightStep(int chunks, const LAOComputeOptions& opt = {});
+  int relightPending() const; // steps left to replay (0: nothing queued)
+  std::size_t relightPoints() const { return relightCount_; }
+  std::size_t relightRegionVoxels() const { return relightVoxels_; }
+  long lightVersion() const { return lightVersion_; } // moves with every change of the light
 
   // A_k(x) of Eq. 6 (with Eq. 8's emission) for one voxel and direction, unweighted.
   glm::vec3 directionalLight(const glm::ivec3& voxel, int direction) const;
@@ -98,7 +118,7 @@ private:
   glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
   template <bool Emission> glm::vec3 trace(const Ray& ray, const glm::vec3& start, long* samples) const;
   int insideCount(const Ray& ray, const glm::vec3& q) const;
-  void insideCounts(const Ray& ray, const glm::vec3& q0, int stride, int count, int* out) const;
+  void insideCounts(const Ray& ray, const glm::vec3& q0, int stride, int first, int end, int* out) const;
 
 public:
   // Points start + (i * stride, 0, 0), i < count, in voxel index coordinates (stride: whole voxels), so the
@@ -109,6 +129,7 @@ public:
     int stride;
     std::size_t offset;
     std::size_t target = 0; // voxel mode: light-volume index of the first point
+    int first = 0;          // the points are start + ((first + i) * stride, 0, 0): a part of a longer run
   };
   // LAO at the given points only, on `field` (e.g. the packed volume reconstructed on the CT grid where
   // the rays read it; its grid and range must be the setup's): the multiresolution fast path. Points
@@ -122,6 +143,8 @@ public:
 
 private:
   void buildActive(bool skipEmpty);
+  void takeState(LAOSetup setup, const VolumeProperty& vp);
+  void queueRegion(); // relightRuns_ from runs_ and relightRegion_, the region's light reset to 1
   void traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                 long* samples) const;
   template <bool Emission, int Stride>
@@ -142,6 +165,17 @@ private:
   std::vector<glm::vec3> pointLight_;
   std::vector<glm::vec3> scratch_; // the directions of one addDirections call, per active point
   double samplesTaken_ = 0.0;
+  // Region updates: the direction steps taken (k0, n), which a re-light replays; the visibility mask the
+  // runs were built from; the queued region, its runs and the next step to replay (-1: none queued).
+  std::vector<std::pair<int, int>> history_;
+  std::vector<std::uint8_t> visible_;
+  std::unique_ptr<BlockBounds> bounds_;
+  std::vector<std::uint8_t> relightRegion_;
+  std::vector<Run> relightRuns_;
+  std::vector<glm::vec3> relightScratch_;
+  std::size_t relightCount_ = 0, relightVoxels_ = 0;
+  int relightNext_ = -1;
+  long lightVersion_ = 0;
 };
 
 } // namespace lao

@@ -148,7 +148,9 @@ template <bool Emission, int Stride>
 LAO_ROW_KERNEL_CLONES void LAOReference::traceRunImpl(const Run& run, const Ray* rays, const float* weights,
                                                       int nRays, glm::vec3* out, long* samples,
                                                       RowScratch& s) const {
-  const int i0 = 0, i1 = run.count, st = Stride ? Stride : run.stride;
+  // Points [first, first + count) of the run that starts at run.start: a part of a row (a region update)
+  // computes each point exactly as the whole row does.
+  const int i0 = run.first, i1 = run.first + run.count, st = Stride ? Stride : run.stride;
   const glm::ivec3 d = setup_.geometry.dims;
   const std::size_t px = static_cast<std::size_t>(d.x) + 2, py = static_cast<std::size_t>(d.y) + 2;
   const std::int16_t* vox = padded_.data();
@@ -164,14 +166,16 @@ LAO_ROW_KERNEL_CLONES void LAOReference::traceRunImpl(const Run& run, const Ray*
   int* inside = s.inside.data();
   float *__restrict sA = s.sum[0].data(), *__restrict sR = s.sum[1].data(), *__restrict sG = s.sum[2].data(),
                     *__restrict sB = s.sum[3].data();
-  std::fill_n(sA, i1, 0.0f);
-  if constexpr (Emission) std::fill_n(sR, i1, 0.0f), std::fill_n(sG, i1, 0.0f), std::fill_n(sB, i1, 0.0f);
+  std::fill_n(sA + i0, run.count, 0.0f);
+  if constexpr (Emission)
+    std::fill_n(sR + i0, run.count, 0.0f), std::fill_n(sG + i0, run.count, 0.0f),
+        std::fill_n(sB + i0, run.count, 0.0f);
   long taken = 0;
   for (int r = 0; r < nRays; ++r) {
     const Ray& ray = rays[r];
     const float l = ray.lInner;
     const glm::vec3 q0 = run.start + ray.firstOffset;
-    insideCounts(ray, q0, st, i1, inside);
+    insideCounts(ray, q0, st, i0, i1, inside);
     int maxInside = 0;
     std::fill_n(inside + i1, kLanes, 0);
     for (int i = i0; i < i1 + kLanes; ++i) {
@@ -212,18 +216,19 @@ LAO_ROW_KERNEL_CLONES void LAOReference::traceRunImpl(const Run& run, const Ray*
     }
   }
   for (int i = i0; i < i1; ++i)
-    out[i] += Emission ? glm::vec3(sA[i]) + glm::vec3(sR[i], sG[i], sB[i]) : glm::vec3(sA[i]);
+    out[i - i0] += Emission ? glm::vec3(sA[i]) + glm::vec3(sR[i], sG[i], sB[i]) : glm::vec3(sA[i]);
   *samples += taken;
 }
 
-// insideCount() at the points q0 + (i * stride, 0, 0) of a row, i < count, with the same float expressions
-// (so the same counts): the y and z bounds are the row's, only x and the clip planes vary along it.
-void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride, int count, int* out) const {
+// insideCount() at the points q0 + (i * stride, 0, 0) of a row, first <= i < end, into out[i], with the same
+// float expressions (so the same counts): the y and z bounds are the row's, only x and the clip planes vary.
+void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride, int first, int end,
+                                int* out) const {
   const glm::ivec3 d = setup_.geometry.dims;
   float mYZ = static_cast<float>(setup_.steps);
   for (int a = 1; a < 3; ++a) {
     const float q = q0[a], v = ray.step[a];
-    if (q < 0.0f || q > static_cast<float>(d[a] - 1)) return void(std::fill_n(out, count, 0));
+    if (q < 0.0f || q > static_cast<float>(d[a] - 1)) return void(std::fill(out + first, out + end, 0));
     if (v > 0.0f)
       mYZ = std::min(mYZ, (static_cast<float>(d[a] - 1) - q) / v);
     else if (v < 0.0f)
@@ -232,7 +237,7 @@ void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride,
   const float vx = ray.step.x, last = static_cast<float>(d.x - 1);
   if (setup_.clipIndex.empty()) { // the loop below without planes, branch-free per sign of vx (vectorises)
     auto counts = [&](auto xLimit) {
-      for (int i = 0; i < count; ++i) {
+      for (int i = first; i < end; ++i) {
         const float x = q0.x + static_cast<float>(i * stride), l = xLimit(x), m = l < mYZ ? l : mYZ;
         const float mc = m > -1.0f ? m : -1.0f; // keeps the conversion in range in every lane
         out[i] = x < 0.0f || x > last || mc < 0.0f ? 0 : static_cast<int>(mc) + 1;
@@ -246,7 +251,7 @@ void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride,
       counts([&](float) { return mYZ; });
     return;
   }
-  for (int i = 0; i < count; ++i) {
+  for (int i = first; i < end; ++i) {
     const glm::vec3 q = q0 + glm::vec3(static_cast<float>(i * stride), 0.0f, 0.0f);
     float mMax = mYZ;
     bool outside = q.x < 0.0f || q.x > last;
@@ -268,7 +273,7 @@ void LAOReference::insideCounts(const Ray& ray, const glm::vec3& q0, int stride,
 void LAOReference::traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                             long* samples) const {
   thread_local RowScratch s;
-  s.resize(static_cast<std::size_t>(std::max(setup_.geometry.dims.x, run.count)) + kLanes);
+  s.resize(static_cast<std::size_t>(std::max(setup_.geometry.dims.x, run.first + run.count)) + kLanes);
   const bool emissive = setup_.emissive;
   if (emissive && run.stride == 1)
     traceRunImpl<true, 1>(run, rays, weights, nRays, out, samples, s);
@@ -341,8 +346,8 @@ std::vector<std::uint8_t> visibleVoxels(const Volume& ct, const VolumeProperty& 
 void LAOReference::buildActive(bool skipEmpty) {
   const glm::ivec3 d = setup_.geometry.dims;
   const std::vector<glm::vec4>& clip = setup_.clipIndex;
-  const std::vector<std::uint8_t> visible =
-      skipEmpty ? visibleVoxels(*ct_, vp_) : std::vector<std::uint8_t>();
+  if (skipEmpty && visible_.empty()) visible_ = visibleVoxels(*ct_, vp_); // kept for region updates
+  const std::vector<std::uint8_t>& visible = visible_;
   runs_.clear();
   activeCount_ = 0;
   for (int k = 0; k < d.z; ++k)
@@ -364,8 +369,8 @@ void LAOReference::buildActive(bool skipEmpty) {
         }
         const int i0 = i;
         while (i < d.x && active(i)) ++i;
-        if (i > i0) {
-          runs_.push_back({glm::vec3(i0, j, k), i - i0, 1, activeCount_, b + i0});
+        if (i > i0) { // from the row's start: a point's arithmetic does not depend on where its run begins
+          runs_.push_back({glm::vec3(0, j, k), i - i0, 1, activeCount_, b + i0, i0});
           activeCount_ += static_cast<std::size_t>(i - i0);
         }
       }

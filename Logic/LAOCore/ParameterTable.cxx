@@ -72,6 +72,11 @@ ParameterField field(const char* key, const char* json, FieldSlot slot, Range ra
                                                                         : WidgetKind::Composite;
   return f;
 }
+// A row whose change re-lights only the points it can reach (LightRegion.h): the TFs and the clip planes.
+ParameterField relights(ParameterField f) {
+  f.invalidates = Invalidation::Region;
+  return f;
+}
 ParameterField upTo(const char* other, double scale, ParameterField f) { // upper end: scale x other
   f.hiField = other;
   f.hiScale = scale;
@@ -143,33 +148,38 @@ std::deque<ParameterField> laoRows() {
             field("weightBias", "weightBias", LAO_FIELD(double, weightBias), {0.0, 0.999}, "",
                   "directional weights 1 + bias x cos(angle to weightDirection); 0 = uniform ambient light "
                   "(Eq. 7)")),
-      shown("Enabled", 0, 0,
-            withRule(emissionNeedsPoints,
-                     field("emissionEnabled", "emission.enabled", LAO_FIELD(bool, emission.enabled), {}, "",
-                           "emission TF on: chosen tissue glows and lights its surroundings (Eq. 8)"))),
-      field("emissionColor", "emission.color", LAO_FIELD(ColorFunction, emission.color), {0.0, 1.0}, "",
-            "emission color over HU"),
-      field("emissionStrength", "emission.strength", LAO_FIELD(ScalarFunction, emission.strength), {0.0, 1e3},
-            "", "emission strength over HU, relative to the volumetric light 1/(R - a)"),
-      shown("Gain", 0.1, 2,
-            field("emissionGain", "emission.gain", LAO_FIELD(double, emission.gain), {0.0, 1e3}, "",
-                  "gain on the emission strength: c_E = gain x strength(HU) x colour(HU) (Eq. 8)")),
-      shown("Enabled", 0, 0,
-            withRule(
-                absorptionNeedsPoints,
-                field("absorptionEnabled", "absorption.enabled", LAO_FIELD(bool, absorption.enabled), {}, "",
-                      "absorption TF on: its opacities replace the main TF's inside the LAO pass (Eq. 6)"))),
-      field("absorptionOpacity", "absorption.opacity", LAO_FIELD(ScalarFunction, absorption.opacity),
-            {0.0, 1.0}, "", "opacity over HU inside the LAO pass, per opacityUnitDistance like the main TF"),
-      composite("Clip planes",
-                field("clipPlanes", "clipPlanes", LAO_FIELD(std::vector<ClipPlane>, clipPlanes), {1e-9, kInf},
-                      "mm", "clip planes, each keeping the half-space dot(p - origin, normal) >= 0 (LPS mm)",
-                      "--clip")),
-      shown("Clipping", 0, 0,
-            field("clipMode", "clipMode", ENUM_FIELD(ClipMode, lao.clipMode, kClipModes), {}, "",
-                  "cropped: removed tissue casts no shadow; context: it still does (cut faces keep its "
-                  "occlusion)",
-                  "--clip-mode")),
+      relights(shown(
+          "Enabled", 0, 0,
+          withRule(emissionNeedsPoints,
+                   field("emissionEnabled", "emission.enabled", LAO_FIELD(bool, emission.enabled), {}, "",
+                         "emission TF on: chosen tissue glows and lights its surroundings (Eq. 8)")))),
+      relights(field("emissionColor", "emission.color", LAO_FIELD(ColorFunction, emission.color), {0.0, 1.0},
+                     "", "emission color over HU")),
+      relights(field("emissionStrength", "emission.strength", LAO_FIELD(ScalarFunction, emission.strength),
+                     {0.0, 1e3}, "",
+                     "emission strength over HU, relative to the volumetric light 1/(R - a)")),
+      relights(shown("Gain", 0.1, 2,
+                     field("emissionGain", "emission.gain", LAO_FIELD(double, emission.gain), {0.0, 1e3}, "",
+                           "gain on the emission strength: c_E = gain x strength(HU) x colour(HU) (Eq. 8)"))),
+      relights(shown(
+          "Enabled", 0, 0,
+          withRule(
+              absorptionNeedsPoints,
+              field("absorptionEnabled", "absorption.enabled", LAO_FIELD(bool, absorption.enabled), {}, "",
+                    "absorption TF on: its opacities replace the main TF's inside the LAO pass (Eq. 6)")))),
+      relights(field("absorptionOpacity", "absorption.opacity", LAO_FIELD(ScalarFunction, absorption.opacity),
+                     {0.0, 1.0}, "",
+                     "opacity over HU inside the LAO pass, per opacityUnitDistance like the main TF")),
+      relights(composite(
+          "Clip planes",
+          field("clipPlanes", "clipPlanes", LAO_FIELD(std::vector<ClipPlane>, clipPlanes), {1e-9, kInf}, "mm",
+                "clip planes, each keeping the half-space dot(p - origin, normal) >= 0 (LPS mm)", "--clip"))),
+      relights(
+          shown("Clipping", 0, 0,
+                field("clipMode", "clipMode", ENUM_FIELD(ClipMode, lao.clipMode, kClipModes), {}, "",
+                      "cropped: removed tissue casts no shadow; context: it still does (cut faces keep its "
+                      "occlusion)",
+                      "--clip-mode"))),
 
   };
 }
@@ -333,7 +343,7 @@ const char* ownerName(const ParameterField& f) {
 }
 
 const char* toString(Invalidation level) {
-  const char* const names[] = {"render", "LAO", "LOD", "engine", "data"};
+  const char* const names[] = {"render", "region", "LAO", "LOD", "engine", "data"};
   return names[static_cast<int>(level)];
 }
 

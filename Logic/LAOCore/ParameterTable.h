@@ -42,10 +42,11 @@ using FieldSlot =
                  FieldRef<ScalarFunction>, FieldRef<ColorFunction>, FieldRef<std::vector<ClipPlane>>>;
 enum class FieldKind { Double, Int, Bool, Enum, Vec3, ScalarTF, ColorTF, ClipPlanes }; // FieldSlot's order
 
-// What a change redoes, in increasing order (Pipeline.h): nothing but the next frame; the LAO pass from zero
+// What a change redoes, in increasing order (Pipeline.h): nothing but the next frame; the light of the points
+// the change can reach (a region update; a full LAO restart on a pass that cannot); the LAO pass from zero
 // directions; the LOD selection and packing, then LAO; the engine (its GL objects), then LOD and LAO; the
 // volume itself (the front end re-reads or re-converts the CT: slice subdivision), then everything.
-enum class Invalidation { Render, LAO, LOD, Engine, Data };
+enum class Invalidation { Render, Region, LAO, LOD, Engine, Data };
 const char* toString(Invalidation level);
 
 // The part of lao::Settings a row belongs to: its JSON section ("lao" or "settings") and the LAO-only loops

@@ -14,11 +14,20 @@ public:
   bool addDirections(int n, const LAOComputeOptions& o) override {
     LAOComputeOptions opt = o;
     opt.skipEmpty = !in_.traceAll;
-    const bool ok = lao_.addDirections(n, opt);
-    if (ok) ++version_;
-    return ok;
+    return lao_.addDirections(n, opt);
   }
-  long lightVersion() const override { return version_; }
+  long lightVersion() const override { return lao_.lightVersion(); }
+  bool canRelight(const VolumeProperty& vp, const LAOParameters& p, const char** why) const override {
+    return lao_.canRelight(vp, p, why);
+  }
+  std::size_t beginRelight(const VolumeProperty& vp, const LAOParameters& p) override {
+    in_.vp = vp; // the renderer reads them too
+    in_.lao = p;
+    return lao_.beginRelight(vp, p);
+  }
+  bool relightStep(int chunks, const LAOComputeOptions& o) override { return lao_.relightStep(chunks, o); }
+  int relightPending() const override { return lao_.relightPending(); }
+  std::size_t relightPoints() const override { return lao_.relightPoints(); }
   LightVolume lightOnGrid() override { return lao_.result(); }
   double raySamples() const override { return lao_.raySamples(); }
   std::size_t pointsTraced() const override { return in_.ct->geometry.voxelCount(); }
@@ -31,7 +40,6 @@ public:
 private:
   PassInputs in_;
   LAOReference lao_;
-  long version_ = 0;
 };
 
 class CPUFullRenderer final : public FrameRenderer {

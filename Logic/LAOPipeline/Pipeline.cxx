@@ -49,6 +49,7 @@ struct Pipeline::Work {
   std::unique_ptr<FrameRenderer> renderer;
   LightSnapshot snapshot;
   long snapshotVersion = -1;
+  std::string regionRestartReason;
 
   ~Work() {
     res.makeCurrent();
@@ -98,7 +99,7 @@ void Pipeline::setVolumeProperty(const VolumeProperty& vp) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (vp == wanted_->vp) return;
   wanted_->vp = vp;
-  markDirty(kDirtyLOD);
+  markDirty(wanted_->lod.mode == LODMode::Auto ? kDirtyLOD : kDirtyRegion); // the LOD selection reads it
 }
 
 // Every setting change goes through here: the field table says what each changed row invalidates
@@ -119,6 +120,9 @@ void Pipeline::setSettings(const Settings& s) {
   for (const ParameterField& f : parameterFields()) {
     if (fieldEquals(f, s, now)) continue;
     switch (f.invalidates) {
+    case Invalidation::Region:
+      level |= kDirtyRegion;
+      break;
     case Invalidation::LAO:
       level |= kDirtyLAO;
       break;
@@ -132,7 +136,7 @@ void Pipeline::setSettings(const Settings& s) {
       break;
     }
   }
-  if ((level & kDirtyLAO) && w.lod.mode == LODMode::Auto && w.ct &&
+  if ((level & (kDirtyLAO | kDirtyRegion)) && w.lod.mode == LODMode::Auto && w.ct &&
       (!(s.lao.absorption == w.lao.absorption) || !(s.lao.emission == w.lao.emission)) &&
       significanceTable(w.vp, s.lao, w.range.lo, w.range.hi) !=
           significanceTable(w.vp, w.lao, w.range.lo, w.range.hi))
@@ -273,6 +277,10 @@ void Pipeline::apply(unsigned* taken) {
     cancel_ = false;
   }
   Work& w = *work_;
+  if (d == kDirtyRegion && relight(s)) {
+    w.generation = gen;
+    return;
+  }
   const bool released = !s.ct && w.res.pyramid && w.res.pyramid->released() && !(d & kDirtyData);
   if (!s.ct && !released) throw Error("the pipeline has no volume: load one first");
   if (released && (d & (kDirtyLOD | kDirtyEngine)))
@@ -299,6 +307,25 @@ void Pipeline::apply(unsigned* taken) {
   uploadForEngine(w.inputs(), w.res);
   w.resetLAO(); // the pass is built when step(), render() or light() needs it (ensurePass)
   w.generation = gen;
+}
+
+bool Pipeline::relight(const State& s) {
+  Work& w = *work_;
+  const char* why = "";
+  if (!w.pass) return false; // nothing lit yet: the new pass starts from the new state anyway
+  w.res.makeCurrent();
+  if (!w.pass->canRelight(s.vp, s.lao, &why)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.regionRestarts;
+    w.regionRestartReason = why;
+    return false;
+  }
+  w.state = s;
+  const std::size_t points = w.pass->beginRelight(s.vp, s.lao);
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++counters_.regionUpdates;
+  counters_.regionPoints += static_cast<long>(points);
+  return true;
 }
 
 // The release-data flag, right after packing: the packed volume needs neither the CT nor the pyramid's data.
@@ -333,7 +360,12 @@ PipelineProgress Pipeline::step(double seconds, int maxDirections) {
   LAOComputeOptions o;
   o.threads = w.state.threads;
   o.cancel = &cancel_;
-  while (w.directionsDone() < target) {
+  // A queued region update first: its points replay the steps taken so far, one step at a time.
+  while (w.pass->relightPending() > 0 && !cancel_) {
+    if (!w.pass->relightStep(1, o)) break;
+    if (secondsSince(t0) >= seconds) break;
+  }
+  while (w.pass->relightPending() == 0 && w.directionsDone() < target) {
     const int before = w.directionsDone(), n = std::min(chunk, target - before);
     if (w.state.progress)
       o.progress = [&, before, n](double f) {
@@ -353,8 +385,12 @@ PipelineProgress Pipeline::step(double seconds, int maxDirections) {
     chunk = std::max(1, static_cast<int>((seconds - elapsed) / std::max(secondsSince(tk) / n, 1e-9)));
   }
   out.done = w.directionsDone();
+  out.relightLeft = w.pass->relightPending();
+  if (out.relightLeft > 0)
+    out.relighting =
+        static_cast<double>(w.pass->relightPoints()) / std::max<std::size_t>(1, w.pass->pointsTraced());
   std::lock_guard<std::mutex> lock(mutex_);
-  out.cancelled = out.cancelled || generation_ != w.generation;
+  out.cancelled = out.cancelled || generation_ != w.generation || (out.relightLeft > 0 && cancel_);
   return out;
 }
 
@@ -436,6 +472,10 @@ std::string Pipeline::renderer() const {
 }
 const LODSelection* Pipeline::lodSelection() const {
   return work_->res.selection.get();
+}
+
+const std::string& Pipeline::regionRestartReason() const {
+  return work_->regionRestartReason;
 }
 
 double Pipeline::raySamples() const {

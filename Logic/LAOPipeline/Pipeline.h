@@ -3,12 +3,17 @@
 // the CT, the main TF, the LAO parameters, the multiresolution settings and the engine, and knows what each
 // change invalidates (docs/ARCHITECTURE.md, "The pipeline"):
 //   camera                      -> render only (no LAO work; the pipeline is not even told)
-//   main TF                     -> LOD reselect (auto LOD) + LAO restart
-//   LAO parameter               -> LAO restart; LOD reselect only when the absorption or emission TF changes
-//                                  what is significant (LODSelection's significance table)
-//   clip planes / clip mode     -> LAO restart (LOD selection does not read them)
+//   main TF with auto LOD       -> LOD reselect + LAO restart
+//   other LAO parameter         -> LAO restart
+//   clip planes / clip mode     -> region update: only the points within reach of the change are re-lit
+//   emission and absorption TF  -> region update (LOD reselect when they change what is significant)
+//   main TF with full LOD       -> region update
 //   LOD settings, engine        -> LOD reselect + LAO restart
 //   data (a new volume)         -> everything
+// Re-lighting a region (docs/METHOD.md): a pass that can (the CPU full-resolution one) takes the new state,
+// and its points within reach of the change restart from zero directions and replay the pass's own direction
+// steps, first in each step(); the light elsewhere stays. It equals a full pass of the new state bit for bit.
+// A change while one is queued merges the regions. Other passes restart (counted, with the reason).
 // Progressive LAO (Eq. 9): step(seconds) runs as many ray directions as fit and reports k of K; whatever
 // step() has published is a usable partial result.
 //
@@ -41,18 +46,24 @@ namespace lao {
 
 // What the pipeline did, counted since construction; each counter moves only at its invalidation level.
 struct PipelineCounters {
-  long volumes = 0;       // data changes applied (pyramid and everything below rebuilt)
-  long lodSelections = 0; // LODs selected and packed
-  long laoRestarts = 0;   // LAO passes started from zero directions
-  long directions = 0;    // LAO ray directions computed (Eq. 9 steps)
-  long renders = 0;       // frames rendered by render()
+  long volumes = 0;        // data changes applied (pyramid and everything below rebuilt)
+  long lodSelections = 0;  // LODs selected and packed
+  long laoRestarts = 0;    // LAO passes started from zero directions
+  long directions = 0;     // LAO ray directions computed (Eq. 9 steps)
+  long renders = 0;        // frames rendered by render()
+  long regionUpdates = 0;  // TF or clip changes re-lit as a region (not counted in laoRestarts)
+  long regionPoints = 0;   // points those region updates queued for re-tracing
+  long regionRestarts = 0; // TF or clip changes the pass could not re-light as a region: full restarts
+                           // (also in laoRestarts; regionRestartReason() says why)
 };
 
 struct PipelineProgress {
   int done = 0;           // k: directions in the current light
   int total = 0;          // K: directions of the ray set
   bool cancelled = false; // the step stopped early: a change or cancel()
-  bool complete() const { return total > 0 && done >= total; }
+  int relightLeft = 0;    // direction steps a region update still replays on its points (0: none)
+  double relighting = 0;  // the fraction of the pass's points that region update re-lights
+  bool complete() const { return total > 0 && done >= total && relightLeft == 0; }
 };
 
 // The incident light (RGB, on the CT grid) of the state `generation` after `done` of `total` directions.
@@ -119,22 +130,24 @@ public:
   RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr);
   int directionCount();  // K of the current ray set (applies pending changes, builds the pass)
   Engine engine() const; // resolved: CPU or GL (after the first step)
-  const std::string& engineReason() const;  // why that engine, in words
-  std::string renderer() const;             // "CPU" or the GL renderer string
-  const LODSelection* lodSelection() const; // null with full LOD
-  double raySamples() const;                // samples of the current LAO pass so far (statistics)
-  bool tracesAllVoxels() const;             // the light holds a traced value at every voxel
-  std::size_t pointsTraced() const;         // voxels or atlas points the LAO pass lights
+  const std::string& engineReason() const;        // why that engine, in words
+  std::string renderer() const;                   // "CPU" or the GL renderer string
+  const LODSelection* lodSelection() const;       // null with full LOD
+  double raySamples() const;                      // samples of the current LAO pass so far (statistics)
+  bool tracesAllVoxels() const;                   // the light holds a traced value at every voxel
+  std::size_t pointsTraced() const;               // voxels or atlas points the LAO pass lights
+  const std::string& regionRestartReason() const; // why the last TF or clip change restarted the pass
   std::size_t bytesHeld() const; // the CT (while held), pyramid, atlas, packed light and renderer caches
 
 private:
   struct State;
   struct Work;
-  enum Dirty : unsigned { kDirtyLAO = 1, kDirtyLOD = 2, kDirtyData = 4, kDirtyEngine = 8 };
+  enum Dirty : unsigned { kDirtyLAO = 1, kDirtyLOD = 2, kDirtyData = 4, kDirtyEngine = 8, kDirtyRegion = 16 };
   void markDirty(unsigned level); // with mutex_ held
   void sync();                    // the worker's apply step (pending changes stay pending if it throws)
   void apply(unsigned* taken);
-  void ensurePass(); // the LAO pass of the applied state, at 0 directions when new
+  bool relight(const State& s); // a region update of the pass (true), or false: restart it
+  void ensurePass();            // the LAO pass of the applied state, at 0 directions when new
   void releaseData(State& s);
   std::size_t wantedMemoryLimit() const;
   mutable std::mutex mutex_;

@@ -14,7 +14,7 @@ add_executable(LAOCoreTests
 )
 target_link_libraries(LAOCoreTests PRIVATE LAOCore LAOIO GTest::gtest_main)
 
-add_executable(LAOPipelineTests PipelineTests.cxx PipelineWorkerTests.cxx)
+add_executable(LAOPipelineTests PipelineTests.cxx PipelineWorkerTests.cxx RelightTests.cxx)
 target_link_libraries(LAOPipelineTests PRIVATE LAOPipeline GTest::gtest_main)
 gtest_discover_tests(LAOPipelineTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(LAOCoreTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

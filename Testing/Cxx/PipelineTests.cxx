@@ -451,7 +451,13 @@ TEST(Pipeline, EachRowRestartsExactlyItsInvalidationLevel) {
       EXPECT_EQ(restarts, 0) << f.key;
       EXPECT_EQ(lods, 0) << f.key;
       break;
-    case Invalidation::LAO: // the emission and absorption TFs may change what is significant: a reselect
+    case Invalidation::Region: // the packed pass cannot re-light a region: a restart, counted apart, unless
+                               // the emission and absorption TFs change what is significant (a reselect)
+      EXPECT_EQ(restarts, 1) << f.key;
+      EXPECT_EQ(after.regionRestarts - before.regionRestarts + lods, 1) << f.key;
+      EXPECT_EQ(after.regionUpdates, before.regionUpdates) << f.key;
+      break;
+    case Invalidation::LAO:
       EXPECT_EQ(restarts, 1) << f.key;
       if (f.kind() != FieldKind::ScalarTF && f.kind() != FieldKind::ColorTF &&
           std::string(f.key) != "emissionEnabled" && std::string(f.key) != "absorptionEnabled") {

@@ -97,7 +97,7 @@ TEST(PipelineWorker, AChangeDuringAStepRestartsAndNeverPublishesOldLight) {
   w.start();
   w.wake();
   while (w.status().done == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  const long restarts = p.counters().laoRestarts;
+  const PipelineCounters before = p.counters();
   VolumeProperty vp = test::boneTF();
   vp.scalarOpacity.points[2].y = 0.3; // a TF edit
   p.setVolumeProperty(vp);
@@ -114,7 +114,9 @@ TEST(PipelineWorker, AChangeDuringAStepRestartsAndNeverPublishesOldLight) {
   }
   const PublishedLight done = untilComplete(w, p, std::move(last));
   EXPECT_EQ(done.snapshot.generation, changed);
-  EXPECT_EQ(p.counters().laoRestarts, restarts + 1);
+  // Full LOD on the CPU: the TF edit re-lights the region it reaches, once, instead of a restart.
+  EXPECT_EQ(p.counters().laoRestarts, before.laoRestarts);
+  EXPECT_EQ(p.counters().regionUpdates, before.regionUpdates + 1);
 }
 
 TEST(PipelineWorker, DestructionWhileRunningReturnsPromptly) {

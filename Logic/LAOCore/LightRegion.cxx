@@ -1,0 +1,165 @@
+#include "LAOCore/LightRegion.h"
+
+#include "LAOCore/LargeBuffer.h"
+#include "LAOCore/Parallel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lao {
+
+BlockBounds::BlockBounds(const Volume& ct) {
+  const glm::ivec3 d = ct.dims();
+  blocks = (d + kBlock - 1) / kBlock;
+  const std::size_t n = static_cast<std::size_t>(blocks.x) * blocks.y * blocks.z;
+  lo.assign(n, std::numeric_limits<std::int16_t>::max());
+  hi.assign(n, std::numeric_limits<std::int16_t>::min());
+  // A block covers voxels [16 b, 16 b + 16] per axis: the far neighbour too, for the cells of its last
+  // voxels.
+  parallelFor(static_cast<long>(n), defaultThreadCount(), nullptr, [&](long b) {
+    const glm::ivec3 v0 =
+        kBlock * glm::ivec3(static_cast<int>(b % blocks.x), static_cast<int>(b / blocks.x % blocks.y),
+                            static_cast<int>(b / (static_cast<long>(blocks.x) * blocks.y)));
+    const glm::ivec3 v1 = glm::min(v0 + kBlock + 1, d);
+    std::int16_t l = lo[b], h = hi[b];
+    for (int z = v0.z; z < v1.z; ++z)
+      for (int y = v0.y; y < v1.y; ++y) {
+        const std::int16_t* row = &ct.voxels[ct.index(0, y, z)];
+        for (int x = v0.x; x < v1.x; ++x) l = std::min(l, row[x]), h = std::max(h, row[x]);
+      }
+    lo[b] = l;
+    hi[b] = h;
+  });
+}
+
+double regionReach(const LAOSetup& s) {
+  const glm::dvec3 sp = s.geometry.spacing;
+  return s.radius + 1.5 * (sp.x + sp.y + sp.z) + 1e-3; // + float slack of the index-space planes
+}
+
+std::size_t regionCount(const RegionMask& region) {
+  return static_cast<std::size_t>(std::count(region.begin(), region.end(), std::uint8_t(1)));
+}
+
+std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, RegionMask& region) {
+  const std::vector<glm::vec4>&a = before.clipIndex, &b = after.clipIndex;
+  if (a == b) return 0;
+  const glm::ivec3 d = after.geometry.dims;
+  const double D = regionReach(after), inf = std::numeric_limits<double>::infinity();
+  const std::size_t n = std::max(a.size(), b.size());
+  auto dist = [&](const std::vector<glm::vec4>& planes, std::size_t q, int i, int j, int k) {
+    if (q >= planes.size()) return inf; // a plane only one set has: the other keeps everything
+    const glm::vec4& c = planes[q];
+    return static_cast<double>(c.x) * i + static_cast<double>(c.y) * j + static_cast<double>(c.z) * k + c.w;
+  };
+  std::atomic<std::size_t> added{0};
+  parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
+    const int j = static_cast<int>(row % d.y), k = static_cast<int>(row / d.y);
+    std::size_t local = 0;
+    for (int i = 0; i < d.x; ++i) {
+      // The ball of the reach meets the points classified differently unless, for every plane pair, it
+      // lies on the same side of both planes, or both sets remove all of it.
+      bool differs = false, goneBefore = false, goneAfter = false;
+      for (std::size_t q = 0; q < n; ++q) {
+        const double da = dist(a, q, i, j, k), db = dist(b, q, i, j, k);
+        goneBefore = goneBefore || da <= -D;
+        goneAfter = goneAfter || db <= -D;
+        differs = differs || !((da >= D && db >= D) || (da <= -D && db <= -D));
+      }
+      std::uint8_t& r = region[(static_cast<std::size_t>(k) * d.y + j) * d.x + i];
+      if (differs && !(goneBefore && goneAfter) && !r) r = 1, ++local;
+    }
+    added += local;
+  });
+  return added;
+}
+
+namespace {
+// Marks, along one axis, every voxel within r voxels of a marked one of `in`.
+void dilateAxis(const RegionMask& in, RegionMask& out, const glm::ivec3& d, int axis, int r) {
+  const std::size_t stride = axis == 0   ? 1
+                             : axis == 1 ? static_cast<std::size_t>(d.x)
+                                         : static_cast<std::size_t>(d.x) * d.y;
+  const int len = d[axis];
+  const long lines = static_cast<long>(static_cast<std::size_t>(d.x) * d.y * d.z / len);
+  parallelFor(lines, defaultThreadCount(), nullptr, [&](long line) {
+    std::size_t base; // the line's first voxel
+    if (axis == 0)
+      base = static_cast<std::size_t>(line) * d.x;
+    else if (axis == 1)
+      base = static_cast<std::size_t>(line / d.x) * d.x * d.y + static_cast<std::size_t>(line % d.x);
+    else
+      base = static_cast<std::size_t>(line);
+    int last = -r - 1;
+    for (int t = 0; t < len; ++t) { // the nearest mark at or before t
+      if (in[base + t * stride]) last = t;
+      out[base + t * stride] = t - last <= r;
+    }
+    int next = len + r + 1;
+    for (int t = len - 1; t >= 0; --t) { // and after
+      if (in[base + t * stride]) next = t;
+      if (next - t <= r) out[base + t * stride] = 1;
+    }
+  });
+}
+} // namespace
+
+std::size_t addTableRegion(const Volume& ct, const BlockBounds& bounds, const LAOSetup& before,
+                           const LAOSetup& after, RegionMask& region) {
+  const std::size_t entries = after.halfT.size();
+  std::vector<int> changed(entries + 1, 0); // prefix counts of changed entries
+  for (std::size_t e = 0; e < entries; ++e)
+    changed[e + 1] =
+        changed[e] + (before.halfT[e] != after.halfT[e] || before.emission[e] != after.emission[e]);
+  if (changed[entries] == 0) return 0;
+  const int base = after.range.lo;
+  auto meets = [&](int lo, int hi) { // a sample with HU in [lo, hi] reads a changed entry
+    const int e0 = std::max(0, lo - base - 1), e1 = std::min(static_cast<int>(entries) - 1, hi - base + 1);
+    return e0 <= e1 && changed[e1 + 1] - changed[e0] > 0;
+  };
+  const glm::ivec3 d = ct.dims();
+  RegionMask seeds, tmp;
+  assignLarge(seeds, region.size(), std::uint8_t(0));
+  const int B = BlockBounds::kBlock;
+  const long nBlocks = static_cast<long>(bounds.lo.size());
+  parallelFor(nBlocks, defaultThreadCount(), nullptr, [&](long b) {
+    if (!meets(bounds.lo[b], bounds.hi[b])) return;
+    const glm::ivec3 bi(static_cast<int>(b % bounds.blocks.x),
+                        static_cast<int>(b / bounds.blocks.x % bounds.blocks.y),
+                        static_cast<int>(b / (static_cast<long>(bounds.blocks.x) * bounds.blocks.y)));
+    const glm::ivec3 v0 = bi * B, v1 = glm::min(v0 + B, d);
+    for (int z = v0.z; z < v1.z; ++z)
+      for (int y = v0.y; y < v1.y; ++y)
+        for (int x = v0.x; x < v1.x; ++x) { // the cell from (x, y, z) to the next voxel on each axis
+          int lo = ct.voxels[ct.index(x, y, z)], hi = lo;
+          for (int c = 1; c < 8; ++c) {
+            const int v =
+                ct.voxels[ct.index(std::min(x + (c & 1), d.x - 1), std::min(y + (c >> 1 & 1), d.y - 1),
+                                   std::min(z + (c >> 2), d.z - 1))];
+            lo = std::min(lo, v), hi = std::max(hi, v);
+          }
+          if (meets(lo, hi)) seeds[ct.index(x, y, z)] = 1;
+        }
+  });
+  // The reach plus the cell's diagonal, as a box of whole voxels per axis.
+  const double reach = regionReach(after) + glm::length(after.geometry.spacing);
+  assignLarge(tmp, region.size(), std::uint8_t(0));
+  dilateAxis(seeds, tmp, d, 0, static_cast<int>(std::ceil(reach / after.geometry.spacing.x)));
+  dilateAxis(tmp, seeds, d, 1, static_cast<int>(std::ceil(reach / after.geometry.spacing.y)));
+  dilateAxis(seeds, tmp, d, 2, static_cast<int>(std::ceil(reach / after.geometry.spacing.z)));
+  std::size_t added = 0;
+  for (std::size_t i = 0; i < region.size(); ++i)
+    if (tmp[i] && !region[i]) region[i] = 1, ++added;
+  return added;
+}
+
+std::size_t addChangedVisibility(const std::vector<std::uint8_t>& before,
+                                 const std::vector<std::uint8_t>& after, RegionMask& region) {
+  std::size_t added = 0;
+  for (std::size_t i = 0; i < region.size(); ++i)
+    if (before[i] != after[i] && !region[i]) region[i] = 1, ++added;
+  return added;
+}
+
+} // namespace lao

@@ -1,0 +1,49 @@
+#pragma once
+// The changed region of a re-light (docs/METHOD.md, "Re-lighting a region"): the voxels whose LAO light can
+// differ between two set-ups of the same grid, rays and sampling that differ in their clip planes or their
+// tables (LAO opacity, emission). LAO is local (Eq. 3-7): a voxel's light reads only the samples of its rays,
+// within R of where they start (the voxel, or its projection onto the cut for a removed voxel beside it), so
+// a voxel is in the region when a point whose classification changed lies within that reach. Conservative
+// by construction; the tests check it against full passes.
+#include "LAOCore/LAOSetup.h"
+#include "LAOCore/Volume.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace lao {
+
+// Per voxel (i fastest), 1 in the region. Sized to the grid.
+using RegionMask = std::vector<std::uint8_t>;
+
+// HU min and max of the voxels of each 16^3 block and the next voxel on each axis (the cells a sample in
+// the block reads), made once per volume by the pass that re-lights it.
+struct BlockBounds {
+  static constexpr int kBlock = 16;
+  glm::ivec3 blocks{0};
+  std::vector<std::int16_t> lo, hi;
+  explicit BlockBounds(const Volume& ct);
+};
+
+// The reach of a ray set in mm: R plus the farthest a ray can start from its voxel (a removed voxel beside
+// the cut starts at its projection onto the kept region, within one voxel diagonal).
+double regionReach(const LAOSetup& s);
+
+// Voxels within the reach of the points the clip planes keep in one set-up and remove in the other (both in
+// cropped mode; context mode has none). Exact per voxel for the ball of the reach against each plane pair.
+std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, RegionMask& region);
+
+// Voxels within the reach of a cell (2x2x2 voxels) whose HU interval meets a table entry that changed
+// (halfT or emission, read by linear interpolation: entry e changes samples in (e - 1, e + 1)); blocks are
+// skipped by their bounds, cells tested per voxel, the reach applied as a box (conservative).
+std::size_t addTableRegion(const Volume& ct, const BlockBounds& bounds, const LAOSetup& before,
+                           const LAOSetup& after, RegionMask& region);
+
+// Voxels whose visibility (visibleVoxels: the main TF's non-zero opacity in their window) differs.
+std::size_t addChangedVisibility(const std::vector<std::uint8_t>& before,
+                                 const std::vector<std::uint8_t>& after, RegionMask& region);
+
+std::size_t regionCount(const RegionMask& region);
+
+} // namespace lao
