@@ -107,7 +107,7 @@ LAOReference::LAOReference(PaddedField field, const LAOSetup& setup, std::vector
     for (int i = 0; i < r.count;) {
       const glm::vec3 pt = r.start + glm::vec3(static_cast<float>(i * r.stride), 0.0f, 0.0f);
       if (removedByClip(clip, pt)) {
-        runs_.push_back({projectToKept(clip, pt), 1, r.stride, activeCount_});
+        runs_.push_back({projectToKept(clip, pt), 1, r.stride, activeCount_, activeCount_});
         ++activeCount_;
         ++i;
         continue;
@@ -116,7 +116,11 @@ LAOReference::LAOReference(PaddedField field, const LAOSetup& setup, std::vector
       while (e < r.count &&
              !removedByClip(clip, r.start + glm::vec3(static_cast<float>(e * r.stride), 0.0f, 0.0f)))
         ++e;
-      runs_.push_back({pt, e - i, r.stride, activeCount_});
+      // From the row's origin (the first point position of this stride and phase): a point's arithmetic
+      // does not depend on where its run begins, so another plan's runs over it give the same bits.
+      const float x0 = r.start.x - static_cast<float>(r.stride) * std::floor(r.start.x / r.stride);
+      const int first = static_cast<int>(std::lround((pt.x - x0) / r.stride));
+      runs_.push_back({glm::vec3(x0, pt.y, pt.z), e - i, r.stride, activeCount_, activeCount_, first});
       activeCount_ += static_cast<std::size_t>(e - i);
       i = e;
     }

@@ -100,6 +100,12 @@ public:
   std::size_t relightPoints() const { return relightCount_; }
   std::size_t relightRegionVoxels() const { return relightVoxels_; }
   long lightVersion() const { return lightVersion_; } // moves with every change of the light
+  // Point mode: the positions of the points (run order), and a pass of another plan over the same points
+  // taken over: their light, its direction steps, and the points flagged in `queued` re-lit (relightStep).
+  std::vector<glm::vec3> pointPositions() const;
+  std::size_t resume(std::vector<glm::vec3> light, std::vector<std::pair<int, int>> history,
+                     std::vector<std::uint8_t> queued);
+  const std::vector<std::pair<int, int>>& history() const { return history_; }
 
   // A_k(x) of Eq. 6 (with Eq. 8's emission) for one voxel and direction, unweighted.
   glm::vec3 directionalLight(const glm::ivec3& voxel, int direction) const;
@@ -128,7 +134,7 @@ public:
     int count;
     int stride;
     std::size_t offset;
-    std::size_t target = 0; // voxel mode: light-volume index of the first point
+    std::size_t target = 0; // light-volume index (voxel mode) or point index (point mode) of the first point
     int first = 0;          // the points are start + ((first + i) * stride, 0, 0): a part of a longer run
   };
   // LAO at the given points only, on `field` (e.g. the packed volume reconstructed on the CT grid where
@@ -144,7 +150,8 @@ public:
 private:
   void buildActive(bool skipEmpty);
   void takeState(LAOSetup setup, const VolumeProperty& vp);
-  void queueRegion(); // relightRuns_ from runs_ and relightRegion_, the region's light reset to 1
+  void queueRegion();  // relightRuns_ from runs_ and relightRegion_, the region's light reset to 1
+  glm::vec3* output(); // the light per voxel (reference mode) or per point: what a run's target indexes
   void traceRun(const Run& run, const Ray* rays, const float* weights, int nRays, glm::vec3* out,
                 long* samples) const;
   template <bool Emission, int Stride>

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <thread>
 
+#include "LAOCore/Error.h"
+
 namespace lao {
 
 bool LAOReference::canRelight(const VolumeProperty& vp, const LAOParameters& p, const char** why) const {
@@ -85,13 +87,40 @@ void LAOReference::queueRegion() {
     }
   }
   // The region starts over at zero directions: light 1, as a new pass shows it (never the old state's).
-  result();
   relightVoxels_ = 0;
+  glm::vec3* light = output();
   for (std::size_t v = 0; v < relightRegion_.size(); ++v)
-    if (in[v]) light_.voxels[v] = glm::vec3(1.0f), ++relightVoxels_;
+    if (in[v]) light[v] = glm::vec3(1.0f), ++relightVoxels_;
   assignLarge(relightScratch_, relightCount_, glm::vec3(0.0f));
   relightNext_ = 0;
   ++lightVersion_;
+}
+
+glm::vec3* LAOReference::output() {
+  if (pointMode_) return pointLight_.data();
+  result();
+  return light_.voxels.data();
+}
+
+std::vector<glm::vec3> LAOReference::pointPositions() const {
+  std::vector<glm::vec3> out(activeCount_);
+  for (const Run& r : runs_)
+    for (int i = 0; i < r.count; ++i)
+      out[r.offset + i] = r.start + glm::vec3(static_cast<float>((r.first + i) * r.stride), 0.0f, 0.0f);
+  return out;
+}
+
+std::size_t LAOReference::resume(std::vector<glm::vec3> light, std::vector<std::pair<int, int>> history,
+                                 std::vector<std::uint8_t> queued) {
+  if (!pointMode_ || light.size() != activeCount_ || queued.size() != activeCount_)
+    throw Error(cat("LAO resume: ", light.size(), " lights and ", queued.size(), " flags for ", activeCount_,
+                    " points of a point-mode pass"));
+  pointLight_ = std::move(light);
+  history_ = std::move(history);
+  done_ = history_.empty() ? 0 : history_.back().first + history_.back().second;
+  relightRegion_ = std::move(queued);
+  queueRegion();
+  return relightCount_;
 }
 
 int LAOReference::relightPending() const {
@@ -123,7 +152,7 @@ bool LAOReference::relightStep(int chunks, const LAOComputeOptions& opt) {
     const float keep = static_cast<float>(k0) / k1, add = 1.0f / k1;
     parallelFor(runs, threads, nullptr, [&](long r) {
       const Run& run = relightRuns_[r];
-      glm::vec3* out = &light_.voxels[run.target];
+      glm::vec3* out = output() + run.target;
       const glm::vec3* in = relightScratch_.data() + run.offset;
       for (int i = 0; i < run.count; ++i) out[i] = keep * out[i] + add * in[i];
     });

@@ -53,22 +53,34 @@ std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, RegionM
     const glm::vec4& c = planes[q];
     return static_cast<double>(c.x) * i + static_cast<double>(c.y) * j + static_cast<double>(c.z) * k + c.w;
   };
+  // The ball of the reach meets the points classified differently unless, for every plane pair, it lies on
+  // the same side of both planes, or both sets remove all of it. Tested with the margin m for a whole
+  // segment of a row first (d is linear along it, changing by |c.x| a voxel), then per voxel.
+  auto unchanged = [&](int i, int j, int k, double m) {
+    bool goneBefore = false, goneAfter = false, same = true;
+    for (std::size_t q = 0; q < n; ++q) {
+      const double ma = q < a.size() ? m * std::abs(a[q].x) : 0.0,
+                   mb = q < b.size() ? m * std::abs(b[q].x) : 0.0;
+      const double da = dist(a, q, i, j, k), db = dist(b, q, i, j, k);
+      goneBefore = goneBefore || da <= -D - ma;
+      goneAfter = goneAfter || db <= -D - mb;
+      same = same && ((da >= D + ma && db >= D + mb) || (da <= -D - ma && db <= -D - mb));
+    }
+    return same || (goneBefore && goneAfter);
+  };
+  constexpr int kSegment = 16;
   std::atomic<std::size_t> added{0};
   parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
     const int j = static_cast<int>(row % d.y), k = static_cast<int>(row / d.y);
+    std::uint8_t* r = &region[(static_cast<std::size_t>(k) * d.y + j) * d.x];
     std::size_t local = 0;
-    for (int i = 0; i < d.x; ++i) {
-      // The ball of the reach meets the points classified differently unless, for every plane pair, it
-      // lies on the same side of both planes, or both sets remove all of it.
-      bool differs = false, goneBefore = false, goneAfter = false;
-      for (std::size_t q = 0; q < n; ++q) {
-        const double da = dist(a, q, i, j, k), db = dist(b, q, i, j, k);
-        goneBefore = goneBefore || da <= -D;
-        goneAfter = goneAfter || db <= -D;
-        differs = differs || !((da >= D && db >= D) || (da <= -D && db <= -D));
-      }
-      std::uint8_t& r = region[(static_cast<std::size_t>(k) * d.y + j) * d.x + i];
-      if (differs && !(goneBefore && goneAfter) && !r) r = 1, ++local;
+    for (int i0 = 0; i0 < d.x; i0 += kSegment) {
+      const int i1 = std::min(d.x, i0 + kSegment);
+      if (unchanged(i0, j, k, 0.0) && unchanged(i1 - 1, j, k, 0.0) &&
+          unchanged((i0 + i1) / 2, j, k, 0.5 * (i1 - i0)))
+        continue;
+      for (int i = i0; i < i1; ++i)
+        if (!r[i] && !unchanged(i, j, k, 0.0)) r[i] = 1, ++local;
     }
     added += local;
   });

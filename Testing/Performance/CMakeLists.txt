@@ -28,3 +28,7 @@ if(TARGET LAOViewer)
   target_compile_definitions(lao-bench-viewer PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
   target_link_libraries(lao-bench-viewer PRIVATE LAOViewer)
 endif()
+
+add_executable(lao-bench-relight RelightBenchmark.cxx)
+target_compile_definitions(lao-bench-relight PRIVATE LAO_SHARED_DATA="${LAO_SHARED_DATA}")
+target_link_libraries(lao-bench-relight PRIVATE LAOPipeline LAOIO)
