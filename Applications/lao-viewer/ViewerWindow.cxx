@@ -5,6 +5,7 @@
 #include "LAOCore/Classification.h"
 #include "LAOCore/Error.h"
 #include "LAOCore/LargeBuffer.h"
+#include "LAOCore/ParameterTable.h"
 #include "LAOIO/DicomSeriesReader.h"
 #include "LAOIO/VolumeIO.h"
 #include "LAOVTK/VTKAdapters.h"
@@ -73,11 +74,14 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
   events.stepped = [this, w = worker_.get()] { // not worker_: reset() nulls it before the thread joins
     const PipelineWorkerStatus s = w->status();
     const QString engine = QString::fromStdString(s.engine), lod = QString::fromStdString(s.lod);
+    const double relighting = s.relighting;
+    const std::uint64_t generation = s.generation;
     QMetaObject::invokeMethod(
         this,
-        [this, engine, lod] {
+        [this, engine, lod, relighting, generation] {
           panel_->setEngineInfo(engine);
           panel_->setLODInfo(lod);
+          if (generation == pipeline_.generation()) onStepped(relighting); // not a step of an older state
         },
         Qt::QueuedConnection);
   };
@@ -394,22 +398,55 @@ const Settings& ViewerWindow::settings() const {
   return model_->settings();
 }
 
+// A clip plane, emission or absorption edit (and the main TF with full LOD) on a pass that re-lights regions.
+bool ViewerWindow::regionChangeOnly() const {
+  if (!pipeline_.relightsRegions()) return false;
+  if (!(pipeline_.volumeProperty() == preset_.volumeProperty) && pipeline_.lod().mode == LODMode::Auto)
+    return false;
+  Settings now, next;
+  now.lao = pipeline_.parameters();
+  next.lao = preset_.lao;
+  for (const ParameterField& f : parameterFields())
+    if (f.isLAO() && f.invalidates != Invalidation::Region && !fieldEquals(f, now, next)) return false;
+  return true;
+}
+
 void ViewerWindow::pushToPipeline() {
+  const bool region = shown_.light && regionChangeOnly();
   pipeline_.setVolumeProperty(preset_.volumeProperty);
   pipeline_.setParameters(preset_.lao);
   laoVolume_.setTransferFunctions(preset_.volumeProperty, preset_.lao);
   laoVolume_.setClipPlanes(preset_.lao.clipPlanes);
   laoVolume_.setShading(model_->settings().render());
-  // Light of the previous state is never shown: until the new light arrives, flat light (an open surface's
-  // A = 1/2, so with exposure 2 the TF colour itself).
-  laoVolume_.setLight(nullptr, static_cast<float>(0.5));
-  releaseInBackground(std::move(shown_.light)); // hundreds of MB on a large CT: freed off the UI thread
-  releaseInBackground(std::move(held_.snapshot.light));
-  shown_ = {};
-  held_ = {};
-  progress_->setValue(0);
+  if (region) {         // the shown light stays until the first light of the new state: its region at zero
+    relighting_ = true; // directions, the rest unchanged (Pipeline.h)
+    relightClock_.start();
+  } else {
+    // Light of the previous state is never shown: until the new light arrives, flat light (an open
+    // surface's A = 1/2, so with exposure 2 the TF colour itself).
+    laoVolume_.setLight(nullptr, static_cast<float>(0.5));
+    releaseInBackground(std::move(shown_.light)); // hundreds of MB on a large CT: freed off the UI thread
+    releaseInBackground(std::move(held_.snapshot.light));
+    shown_ = {};
+    held_ = {};
+    progress_->setValue(0);
+  }
   worker_->wake();
   render();
+}
+
+// The worker's step report: "re-lighting N% of the volume" while a region update runs; at its end, how long
+// it took (a drag re-lights while that fits kDragRelightSeconds), and a move that waited goes out.
+void ViewerWindow::onStepped(double relighting) {
+  if (relighting > 0.0) {
+    status_->setText(QString("re-lighting %1% of the volume").arg(std::max(1, qRound(100.0 * relighting))));
+    return;
+  }
+  if (!relighting_) return;
+  relighting_ = false;
+  lastRelightSeconds_ = relightClock_.elapsed() / 1000.0;
+  status_->setText(QString("re-lit in %1 s").arg(lastRelightSeconds_, 0, 'f', 2));
+  if (std::exchange(dragMovePending_, false)) pushToPipeline();
 }
 
 void ViewerWindow::onLight() {
@@ -417,7 +454,7 @@ void ViewerWindow::onLight() {
   if (!r.snapshot.light) return; // taken with an earlier signal
   // During a drag the light waits for the release: a refresh re-uploads the volume texture, a freeze the
   // drag would feel; the newest one is kept.
-  if (interacting_)
+  if (interacting_ && !planeDrag_) // a plane drag shows its re-lit light as it comes
     held_ = std::move(r);
   else
     showLight(std::move(r));
@@ -566,9 +603,15 @@ void ViewerWindow::updateClipPlanesFromWidgets(bool commit) {
         {lao::vtk::lpsRAS({o[0], o[1], o[2]}), lao::vtk::lpsRAS({n[0], n[1], n[2]})}); // RAS -> LPS
   }
   laoVolume_.setClipPlanes(planes); // the cut follows the drag at once
-  if (!commit) return;
+  planeDrag_ = !commit;
+  if (!commit && lastRelightSeconds_ > kDragRelightSeconds) return; // too slow to follow: at the release
   preset_.lao.clipPlanes = planes;
-  pushToPipeline(); // one LAO restart per committed move
+  if (!commit && relighting_) { // the running region update first; the newest move then goes out
+    dragMovePending_ = true;
+    return;
+  }
+  dragMovePending_ = false;
+  pushToPipeline(); // a region update (or a restart where the pass cannot) per move that goes out
 }
 
 } // namespace lao::viewer

@@ -8,6 +8,7 @@
 #include "LAOPipeline/PipelineWorker.h"
 #include "LAOVTK/LAOVolumeRendering.h"
 
+#include <QElapsedTimer>
 #include <QMainWindow>
 
 #include <vtkSmartPointer.h>
@@ -45,8 +46,10 @@ public:
   std::shared_ptr<const Volume> volume() const { return ct_; }
   const Preset& preset() const { return preset_; }
   Pipeline& pipeline() { return pipeline_; }
-  QImage grabView();                                                // the 3D view as rendered now
-  int lightUpdates() const { return lightUpdates_; }                // light snapshots shown so far
+  QImage grabView();                                 // the 3D view as rendered now
+  int lightUpdates() const { return lightUpdates_; } // light snapshots shown so far
+  static constexpr double kDragRelightSeconds =
+      1.0; // a drag step re-lit within this: re-light while dragging
   const LightSnapshot& heldLight() const { return held_.snapshot; } // arrived during a drag, not yet shown
   widgets::ParametersModel* model() const { return model_; }        // what the panel edits
 
@@ -75,6 +78,8 @@ public slots:
 private slots:
   void onLight(); // the worker's mailbox has light
   void onProgress(int done, int total);
+  void onStepped(double relighting); // a region update's share of the points (0: none running)
+  bool regionChangeOnly() const;     // preset_ differs from the pipeline's state in region rows only
   void onFailed(const QString& line);
 
 private:
@@ -112,6 +117,11 @@ private:
   PublishedLight held_; // arrived during a drag
   bool interacting_ = false;
   int lightUpdates_ = 0;
+  // Re-lighting during a clip plane drag (Pipeline.h, "Re-lighting a region"): on while a drag step's
+  // region update completes within kDragRelightSeconds; a move while one runs waits for it.
+  bool planeDrag_ = false, dragMovePending_ = false, relighting_ = false;
+  double lastRelightSeconds_ = 0.0;
+  QElapsedTimer relightClock_;
 };
 
 } // namespace lao::viewer

@@ -22,6 +22,7 @@ add_library(LAOCore STATIC
   LightRegion.cxx
   LODSelection.cxx
   PackedLAO.cxx
+  PackedLAORelight.cxx
   PackedLAOPlan.cxx
   PackedVolume.cxx
   Phantom.cxx

@@ -1,5 +1,6 @@
 #include "LAOCore/LightRegion.h"
 
+#include "LAOCore/BlockPyramid.h"
 #include "LAOCore/LargeBuffer.h"
 #include "LAOCore/Parallel.h"
 
@@ -43,10 +44,14 @@ std::size_t regionCount(const RegionMask& region) {
 }
 
 std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, RegionMask& region) {
+  return addClipRegion(before, after, 0.0, region);
+}
+
+std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, double extra, RegionMask& region) {
   const std::vector<glm::vec4>&a = before.clipIndex, &b = after.clipIndex;
   if (a == b) return 0;
   const glm::ivec3 d = after.geometry.dims;
-  const double D = regionReach(after), inf = std::numeric_limits<double>::infinity();
+  const double D = regionReach(after) + extra, inf = std::numeric_limits<double>::infinity();
   const std::size_t n = std::max(a.size(), b.size());
   auto dist = [&](const std::vector<glm::vec4>& planes, std::size_t q, int i, int j, int k) {
     if (q >= planes.size()) return inf; // a plane only one set has: the other keeps everything
@@ -117,21 +122,49 @@ void dilateAxis(const RegionMask& in, RegionMask& out, const glm::ivec3& d, int 
 }
 } // namespace
 
+namespace {
+// Which HU intervals read a table entry that changed (linear interpolation: entry e changes (e - 1, e + 1)).
+class ChangedEntries {
+public:
+  ChangedEntries(const LAOSetup& before, const LAOSetup& after)
+      : base_(after.range.lo), entries_(static_cast<int>(after.halfT.size())), prefix_(entries_ + 1, 0) {
+    for (int e = 0; e < entries_; ++e)
+      prefix_[e + 1] =
+          prefix_[e] + (before.halfT[e] != after.halfT[e] || before.emission[e] != after.emission[e]);
+  }
+  bool any() const { return prefix_[entries_] > 0; }
+  bool meets(int lo, int hi) const { // a sample with HU in [lo, hi] reads a changed entry
+    const int e0 = std::max(0, lo - base_ - 1), e1 = std::min(entries_ - 1, hi - base_ + 1);
+    return e0 <= e1 && prefix_[e1 + 1] - prefix_[e0] > 0;
+  }
+
+private:
+  int base_, entries_;
+  std::vector<int> prefix_;
+};
+
+// region |= the seeds dilated by `reach` mm, as a box of whole voxels per axis (conservative).
+std::size_t dilateInto(RegionMask& seeds, const Geometry& g, double reach, RegionMask& region) {
+  RegionMask tmp;
+  assignLarge(tmp, region.size(), std::uint8_t(0));
+  const glm::ivec3 d = g.dims;
+  dilateAxis(seeds, tmp, d, 0, static_cast<int>(std::ceil(reach / g.spacing.x)));
+  dilateAxis(tmp, seeds, d, 1, static_cast<int>(std::ceil(reach / g.spacing.y)));
+  dilateAxis(seeds, tmp, d, 2, static_cast<int>(std::ceil(reach / g.spacing.z)));
+  std::size_t added = 0;
+  for (std::size_t i = 0; i < region.size(); ++i)
+    if (tmp[i] && !region[i]) region[i] = 1, ++added;
+  return added;
+}
+} // namespace
+
 std::size_t addTableRegion(const Volume& ct, const BlockBounds& bounds, const LAOSetup& before,
                            const LAOSetup& after, RegionMask& region) {
-  const std::size_t entries = after.halfT.size();
-  std::vector<int> changed(entries + 1, 0); // prefix counts of changed entries
-  for (std::size_t e = 0; e < entries; ++e)
-    changed[e + 1] =
-        changed[e] + (before.halfT[e] != after.halfT[e] || before.emission[e] != after.emission[e]);
-  if (changed[entries] == 0) return 0;
-  const int base = after.range.lo;
-  auto meets = [&](int lo, int hi) { // a sample with HU in [lo, hi] reads a changed entry
-    const int e0 = std::max(0, lo - base - 1), e1 = std::min(static_cast<int>(entries) - 1, hi - base + 1);
-    return e0 <= e1 && changed[e1 + 1] - changed[e0] > 0;
-  };
+  const ChangedEntries changed(before, after);
+  if (!changed.any()) return 0;
+  auto meets = [&](int lo, int hi) { return changed.meets(lo, hi); };
   const glm::ivec3 d = ct.dims();
-  RegionMask seeds, tmp;
+  RegionMask seeds;
   assignLarge(seeds, region.size(), std::uint8_t(0));
   const int B = BlockBounds::kBlock;
   const long nBlocks = static_cast<long>(bounds.lo.size());
@@ -154,16 +187,35 @@ std::size_t addTableRegion(const Volume& ct, const BlockBounds& bounds, const LA
           if (meets(lo, hi)) seeds[ct.index(x, y, z)] = 1;
         }
   });
-  // The reach plus the cell's diagonal, as a box of whole voxels per axis.
-  const double reach = regionReach(after) + glm::length(after.geometry.spacing);
-  assignLarge(tmp, region.size(), std::uint8_t(0));
-  dilateAxis(seeds, tmp, d, 0, static_cast<int>(std::ceil(reach / after.geometry.spacing.x)));
-  dilateAxis(tmp, seeds, d, 1, static_cast<int>(std::ceil(reach / after.geometry.spacing.y)));
-  dilateAxis(seeds, tmp, d, 2, static_cast<int>(std::ceil(reach / after.geometry.spacing.z)));
-  std::size_t added = 0;
-  for (std::size_t i = 0; i < region.size(); ++i)
-    if (tmp[i] && !region[i]) region[i] = 1, ++added;
-  return added;
+  // The reach plus the cell's diagonal.
+  return dilateInto(seeds, after.geometry, regionReach(after) + glm::length(after.geometry.spacing), region);
+}
+
+std::size_t addBlockTableRegion(const BlockPyramid& py, const LAOSetup& before, const LAOSetup& after,
+                                double extra, RegionMask& region) {
+  const ChangedEntries changed(before, after);
+  if (!changed.any()) return 0;
+  const glm::ivec3 nb = py.blockCounts(), d = after.geometry.dims;
+  const int B = multires::kBlockSize;
+  RegionMask seeds;
+  assignLarge(seeds, region.size(), std::uint8_t(0));
+  parallelFor(py.blockCount(), defaultThreadCount(), nullptr, [&](long b) {
+    const glm::ivec3 c = py.blockCoord(static_cast<int>(b));
+    int lo = py.minimum(static_cast<int>(b)), hi = py.maximum(static_cast<int>(b));
+    for (int z = std::max(0, c.z - 1); z <= std::min(nb.z - 1, c.z + 1); ++z)
+      for (int y = std::max(0, c.y - 1); y <= std::min(nb.y - 1, c.y + 1); ++y)
+        for (int x = std::max(0, c.x - 1); x <= std::min(nb.x - 1, c.x + 1); ++x) {
+          const int n = py.blockIndex({x, y, z});
+          lo = std::min<int>(lo, py.minimum(n)), hi = std::max<int>(hi, py.maximum(n));
+        }
+    if (!changed.meets(lo, hi)) return;
+    const glm::ivec3 v0 = c * B, v1 = glm::min(v0 + B, d);
+    for (int z = v0.z; z < v1.z; ++z)
+      for (int y = v0.y; y < v1.y; ++y)
+        std::fill_n(&seeds[(static_cast<std::size_t>(z) * d.y + y) * d.x + v0.x], v1.x - v0.x,
+                    std::uint8_t(1));
+  });
+  return dilateInto(seeds, after.geometry, regionReach(after) + extra, region);
 }
 
 std::size_t addChangedVisibility(const std::vector<std::uint8_t>& before,

@@ -14,6 +14,8 @@
 
 namespace lao {
 
+class BlockPyramid;
+
 // Per voxel (i fastest), 1 in the region. Sized to the grid.
 using RegionMask = std::vector<std::uint8_t>;
 
@@ -39,6 +41,14 @@ std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, RegionM
 // skipped by their bounds, cells tested per voxel, the reach applied as a box (conservative).
 std::size_t addTableRegion(const Volume& ct, const BlockBounds& bounds, const LAOSetup& before,
                            const LAOSetup& after, RegionMask& region);
+
+// The same for the packed layout, where the voxels may be released: blocks (with their neighbours, which
+// the interblock interpolation blends) whose HU range meets a changed entry seed all their voxels. `extra`
+// widens the reach (mm): points off the voxel grid are looked up at a voxel up to a diagonal away.
+std::size_t addBlockTableRegion(const BlockPyramid& pyramid, const LAOSetup& before, const LAOSetup& after,
+                                double extra, RegionMask& region);
+// addClipRegion with the reach widened by `extra` mm.
+std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, double extra, RegionMask& region);
 
 // Voxels whose visibility (visibleVoxels: the main TF's non-zero opacity in their window) differs.
 std::size_t addChangedVisibility(const std::vector<std::uint8_t>& before,

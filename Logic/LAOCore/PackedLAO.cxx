@@ -17,7 +17,7 @@ PackedLAO::~PackedLAO() = default;
 
 PackedLAO::PackedLAO(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p,
                      PackedLAOMethod method, LightLOD lightLOD)
-    : pv_(pv), setup_(pv, vp, p), method_(method) {
+    : pv_(pv), setup_(pv, vp, p), method_(method), vp_(vp), lightLOD_(lightLOD) {
   const std::size_t atlasTexels = pv.atlas().size();
   assignLarge(atlasLight_, atlasTexels, glm::vec3(1.0f));
   blockLight_.assign(pv.pyramid().blockCount(), glm::vec3(1.0f));
@@ -98,19 +98,9 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
   if (method_ == PackedLAOMethod::Fast) { // the engine keeps Eq. 9; copy its points to their texels
     const double before = engine_->raySamples();
     if (!engine_->addDirections(n, opt)) return false;
-    const std::vector<glm::vec3>& light = engine_->pointLight();
-    const std::size_t atlasTexels = atlasLight_.size(), gridSlots = atlasTexels + blockLight_.size();
-    std::size_t i = 0;
-    for (const auto& [slot, count] : runSlots_) {
-      if (slot < atlasTexels)
-        std::copy_n(&light[i], count, &atlasLight_[slot]);
-      else if (slot < gridSlots)
-        blockLight_[slot - atlasTexels] = light[i];
-      else
-        std::copy_n(&light[i], count, &gridLight_[slot - gridSlots]);
-      i += static_cast<std::size_t>(count);
-    }
-    interpolateCoarseLight();
+    copyEngineLight();
+    history_.emplace_back(done_, n);
+    ++lightVersion_;
     done_ += n;
     samples_ += engine_->raySamples() - before;
     // Complete: nothing reads the engine again, and its field is the CT grid at 2 B a voxel.
@@ -143,9 +133,26 @@ bool PackedLAO::addDirections(int n, const LAOComputeOptions& opt) {
     out = (k0 == 0 ? glm::vec3(0.0f) : keep * out) + add * scratch[i]; // Eq. 9
   }
   done_ = k1;
+  ++lightVersion_;
   samples_ += static_cast<double>(samples.load());
   if (opt.progress) opt.progress(1.0);
   return true;
+}
+
+void PackedLAO::copyEngineLight() {
+  const std::vector<glm::vec3>& light = engine_->pointLight();
+  const std::size_t atlasTexels = atlasLight_.size(), gridSlots = atlasTexels + blockLight_.size();
+  std::size_t i = 0;
+  for (const auto& [slot, count] : runSlots_) {
+    if (slot < atlasTexels)
+      std::copy_n(&light[i], count, &atlasLight_[slot]);
+    else if (slot < gridSlots)
+      blockLight_[slot - atlasTexels] = light[i];
+    else
+      std::copy_n(&light[i], count, &gridLight_[slot - gridSlots]);
+    i += static_cast<std::size_t>(count);
+  }
+  interpolateCoarseLight();
 }
 
 // Light LOD: trilinear interpolation of the 9^3 grid (points 2 voxels apart) at the block's texels. Eq. 9 is
@@ -266,6 +273,11 @@ PackedRenderer::PackedRenderer(const PackedVolume& pv, const VolumeProperty& vp,
     pv.reconstructBlocks(read_, &hu_);
   }
   if (light) updateLight(*light);
+}
+
+void PackedRenderer::setParameters(const LAOParameters& params) {
+  params.validate();
+  params_ = params;
 }
 
 std::size_t PackedRenderer::cacheBytesWanted(bool light) const {

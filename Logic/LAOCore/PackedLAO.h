@@ -60,6 +60,18 @@ public:
   std::size_t lightBytes() const; // the light in the packed layout (not the engine's working set)
   int lightLODBlocks() const { return static_cast<int>(coarse_.size()); } // blocks with light on the 9^3 grid
 
+  // ---- re-lighting a region (LightRegion.h; the fast method without light LOD) ----
+  // As LAOReference's: the same rays and sampling, the same kernel, the same main TF (with auto LOD the main
+  // TF reselects the LOD); `why` says what differs.
+  bool canRelight(const VolumeProperty& vp, const LAOParameters& p, const char** why) const;
+  // Plans the new state, keeps the light of the points out of reach of the change and queues the others
+  // (merged with a region still queued), which show light 1 until replayed. Returns the points queued.
+  std::size_t beginRelight(const VolumeProperty& vp, const LAOParameters& p);
+  bool relightStep(int chunks, const LAOComputeOptions& opt = {});
+  int relightPending() const { return engine_ ? engine_->relightPending() : 0; }
+  std::size_t relightPoints() const { return relightPoints_; }
+  long lightVersion() const { return lightVersion_; }
+
   const LAOSetup& setup() const { return setup_; }
   // A_k (Eq. 6 with Eq. 8) at a voxel position for one direction, on the packed field with adaptive steps.
   glm::vec3 directionalLight(const glm::vec3& voxel, int direction, long* samples = nullptr) const;
@@ -82,8 +94,15 @@ private:
   std::vector<LightLODBlock> coarse_;                 // Fast with light LOD: blocks interpolated from grids
   std::vector<glm::vec3> gridLight_;                  // their 9^3 grid points
   void interpolateCoarseLight();
+  void copyEngineLight(); // the engine's points to their slots
   int done_ = 0;
   double samples_ = 0.0;
+  VolumeProperty vp_;
+  LightLOD lightLOD_;
+  std::vector<std::pair<int, int>> history_; // the direction steps taken (k0, n): a re-light replays them
+  std::vector<std::uint8_t> pendingRegion_;  // voxels of a region update not yet replayed to the end
+  std::size_t relightPoints_ = 0;
+  long lightVersion_ = 0;
 };
 
 // Renders the packed volume with its light: the CPU renderer's shading, with adaptive sampling (steps follow
@@ -103,6 +122,9 @@ public:
   // at every frame: they must stay alive and unchanged until the next updateLight().
   void updateLight(const std::vector<glm::vec3>& atlasLight, const std::vector<glm::vec3>& blockLight);
   RGBImage render(const Camera& camera, const RenderSettings& settings, RenderStats* stats = nullptr) const;
+  // After a region update: the clip planes and emission the frames use (the caches do not depend on them).
+  void setParameters(const LAOParameters& params);
+  const LAOParameters& parameters() const { return params_; }
   bool cachesCT() const { return huCached_; }
   bool cachesLight() const { return lightCached_; }
   std::size_t cacheBytes() const { return hu_.bytes() + lightCache_.bytes(); }

@@ -9,6 +9,7 @@ namespace {
 class CPUFullPass final : public LAOPass {
 public:
   explicit CPUFullPass(const PassInputs& in) : in_(in), lao_(*in.ct, in.vp, in.lao) {}
+  static constexpr bool relights_ = true;
   int directionCount() const override { return lao_.directionCount(); }
   int directionsDone() const override { return lao_.directionsDone(); }
   bool addDirections(int n, const LAOComputeOptions& o) override {
@@ -17,6 +18,7 @@ public:
     return lao_.addDirections(n, opt);
   }
   long lightVersion() const override { return lao_.lightVersion(); }
+  bool relightsRegions() const override { return relights_; }
   bool canRelight(const VolumeProperty& vp, const LAOParameters& p, const char** why) const override {
     return lao_.canRelight(vp, p, why);
   }
@@ -62,10 +64,24 @@ std::unique_ptr<FrameRenderer> CPUFullPass::makeRenderer() {
 class CPUPackedPass final : public LAOPass {
 public:
   CPUPackedPass(const PassInputs& in, const PackedVolume& packed)
-      : in_(in), packed_(packed), lao_(packed, in.vp, in.lao, PackedLAOMethod::Fast, in.lod.light) {}
+      : in_(in), packed_(packed), lao_(packed, in.vp, in.lao, PackedLAOMethod::Fast, in.lod.light),
+        relights_(!in.lod.light.on()) {}
   int directionCount() const override { return lao_.directionCount(); }
   int directionsDone() const override { return lao_.directionsDone(); }
   bool addDirections(int n, const LAOComputeOptions& o) override { return lao_.addDirections(n, o); }
+  long lightVersion() const override { return lao_.lightVersion(); }
+  bool relightsRegions() const override { return relights_; }
+  bool canRelight(const VolumeProperty& vp, const LAOParameters& p, const char** why) const override {
+    return lao_.canRelight(vp, p, why);
+  }
+  std::size_t beginRelight(const VolumeProperty& vp, const LAOParameters& p) override {
+    in_.vp = vp; // the renderer reads them too
+    in_.lao = p;
+    return lao_.beginRelight(vp, p);
+  }
+  bool relightStep(int chunks, const LAOComputeOptions& o) override { return lao_.relightStep(chunks, o); }
+  int relightPending() const override { return lao_.relightPending(); }
+  std::size_t relightPoints() const override { return lao_.relightPoints(); }
   LightVolume lightOnGrid() override { return lao_.toLightVolume(); }
   bool lightSlices(int z0, int z1, glm::vec3* out) override {
     packed_.reconstructFieldSlices(lao_.atlasLight(), lao_.blockLight(), z0, z1, out);
@@ -85,6 +101,7 @@ private:
   PassInputs in_;
   const PackedVolume& packed_;
   PackedLAO lao_;
+  bool relights_; // light LOD's grids are planned per state
 };
 
 // The first frame of a pass blends per sample: a one-frame run (lao render) never pays for the caches, which
@@ -102,6 +119,7 @@ public:
     } else if (lightVersion_ != pass_.lightVersion()) {
       renderer_->updateLight(pass_.lao());
     }
+    if (!(renderer_->parameters() == in.lao)) renderer_->setParameters(in.lao); // after a region update
     ++frames_;
     lightVersion_ = pass_.lightVersion();
     return renderer_->render(camera, rs, stats);

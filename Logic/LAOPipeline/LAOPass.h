@@ -39,6 +39,8 @@ public:
   virtual std::unique_ptr<class FrameRenderer> makeRenderer() = 0;
 
   // ---- region updates (Pipeline.h, "Re-lighting a region") ----
+  // Whether this pass re-lights regions at all (then canRelight() still checks each change).
+  virtual bool relightsRegions() const { return false; }
   // Whether beginRelight() can take the state (vp, p) in place of the pass's own: same grid, rays and
   // sampling, only TFs or clip planes changed. False: the pipeline restarts the pass (and says why).
   virtual bool canRelight(const VolumeProperty&, const LAOParameters&, const char** why) const {

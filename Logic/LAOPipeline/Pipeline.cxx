@@ -50,6 +50,7 @@ struct Pipeline::Work {
   LightSnapshot snapshot;
   long snapshotVersion = -1;
   std::string regionRestartReason;
+  bool relightBegan = false; // the last sync() began a region update: the step returns at once
 
   ~Work() {
     res.makeCurrent();
@@ -279,6 +280,7 @@ void Pipeline::apply(unsigned* taken) {
   Work& w = *work_;
   if (d == kDirtyRegion && relight(s)) {
     w.generation = gen;
+    w.relightBegan = true;
     return;
   }
   const bool released = !s.ct && w.res.pyramid && w.res.pyramid->released() && !(d & kDirtyData);
@@ -306,6 +308,7 @@ void Pipeline::apply(unsigned* taken) {
   }
   uploadForEngine(w.inputs(), w.res);
   w.resetLAO(); // the pass is built when step(), render() or light() needs it (ensurePass)
+  relightsRegions_ = false;
   w.generation = gen;
 }
 
@@ -342,6 +345,7 @@ void Pipeline::ensurePass() {
   Work& w = *work_;
   if (w.pass) return;
   w.pass = makePass(w.inputs(), w.res);
+  relightsRegions_ = w.pass->relightsRegions();
   std::lock_guard<std::mutex> lock(mutex_);
   ++counters_.laoRestarts;
 }
@@ -361,11 +365,12 @@ PipelineProgress Pipeline::step(double seconds, int maxDirections) {
   o.threads = w.state.threads;
   o.cancel = &cancel_;
   // A queued region update first: its points replay the steps taken so far, one step at a time.
-  while (w.pass->relightPending() > 0 && !cancel_) {
+  const bool began = std::exchange(w.relightBegan, false); // then the reset light is published first
+  while (!began && w.pass->relightPending() > 0 && !cancel_) {
     if (!w.pass->relightStep(1, o)) break;
     if (secondsSince(t0) >= seconds) break;
   }
-  while (w.pass->relightPending() == 0 && w.directionsDone() < target) {
+  while (w.pass->relightPending() == 0 && w.directionsDone() < target) { // (nothing left to re-light)
     const int before = w.directionsDone(), n = std::min(chunk, target - before);
     if (w.state.progress)
       o.progress = [&, before, n](double f) {

@@ -121,7 +121,14 @@ public:
   // Applies pending changes (engine, LOD selection) and traces nothing; on GL it builds the LAO pass (its
   // shaders), so engine() and engineReason() are final after it, GL fallbacks included.
   void prepare();
-  PipelineProgress computeAll(int maxDirections = 0) { return step(1e30, maxDirections); }
+  // A step that begins a region update returns at once (its points at zero directions), so a front end
+  // shows the new state's light without waiting; computeAll() goes on to the end.
+  PipelineProgress computeAll(int maxDirections = 0) {
+    PipelineProgress p;
+    do p = step(1e30, maxDirections);
+    while (p.relightLeft > 0 && !p.cancelled);
+    return p;
+  }
   LightSnapshot light(); // empty when the state changed since the light was computed
   // Slices [z0, z1) of that light into out (x fastest), false when light() would be empty. With auto LOD
   // only those slices are reconstructed, so a caller writing slab by slab never holds the whole grid.
@@ -137,6 +144,9 @@ public:
   bool tracesAllVoxels() const;                   // the light holds a traced value at every voxel
   std::size_t pointsTraced() const;               // voxels or atlas points the LAO pass lights
   const std::string& regionRestartReason() const; // why the last TF or clip change restarted the pass
+  // Any thread: the current pass re-lights a TF or clip change as a region (so a front end may keep the
+  // light it shows until the new state's arrives); false before the first pass and on GL.
+  bool relightsRegions() const { return relightsRegions_; }
   std::size_t bytesHeld() const; // the CT (while held), pyramid, atlas, packed light and renderer caches
 
 private:
@@ -156,6 +166,7 @@ private:
   std::uint64_t generation_ = 1;
   PipelineCounters counters_;
   std::atomic<bool> cancel_{false};
+  std::atomic<bool> relightsRegions_{false};
   std::unique_ptr<Work> work_; // the worker's state: data, LOD, LAO pass, engine
 };
 

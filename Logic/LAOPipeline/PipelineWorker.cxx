@@ -120,6 +120,7 @@ void PipelineWorker::stepOnce(bool* complete) {
   s.error = error;
   if (error.empty()) {
     s.done = p.done, s.total = p.total;
+    s.relighting = p.relightLeft > 0 ? std::max(p.relighting, 1e-9) : 0.0;
     s.engine = pipeline_.engineReason();
     const LODSelection* sel = pipeline_.lodSelection();
     s.lod = sel ? cat("auto LOD: ",

@@ -31,6 +31,7 @@ struct PublishedLight {
 
 struct PipelineWorkerStatus {
   int done = 0, total = 0;      // k of K of the last step (total 0 before the first)
+  double relighting = 0.0;      // a region update in progress: the fraction of the points it re-lights
   bool idle = true;             // asleep: the light of the current state complete, or the pipeline failed
   std::string error;            // the pipeline's line when the last step threw, else empty
   std::string engine;           // why this engine (Pipeline::engineReason), after a step

@@ -451,11 +451,11 @@ TEST(Pipeline, EachRowRestartsExactlyItsInvalidationLevel) {
       EXPECT_EQ(restarts, 0) << f.key;
       EXPECT_EQ(lods, 0) << f.key;
       break;
-    case Invalidation::Region: // the packed pass cannot re-light a region: a restart, counted apart, unless
-                               // the emission and absorption TFs change what is significant (a reselect)
-      EXPECT_EQ(restarts, 1) << f.key;
-      EXPECT_EQ(after.regionRestarts - before.regionRestarts + lods, 1) << f.key;
-      EXPECT_EQ(after.regionUpdates, before.regionUpdates) << f.key;
+    case Invalidation::Region: // a region update, unless the emission and absorption TFs change what is
+                               // significant: then a reselect and a restart
+      EXPECT_EQ(restarts, lods) << f.key;
+      EXPECT_EQ(after.regionUpdates - before.regionUpdates, 1 - lods) << f.key;
+      EXPECT_EQ(after.regionRestarts, before.regionRestarts) << f.key;
       break;
     case Invalidation::LAO:
       EXPECT_EQ(restarts, 1) << f.key;

@@ -48,9 +48,13 @@ std::size_t differing(const LightVolume& a, const LightVolume& b) {
   return n;
 }
 
-// A pipeline on the CPU with full LOD, its light complete for (vp, p).
-void lit(Pipeline& pl, const VolumeProperty& vp, const LAOParameters& p) {
+// A pipeline on the CPU (full or auto LOD), its light complete for (vp, p).
+void lit(Pipeline& pl, const VolumeProperty& vp, const LAOParameters& p, LODMode mode = LODMode::Full) {
+  LODOptions lod;
+  lod.mode = mode;
+  lod.settings.budgetBytes = 1 << 20;
   pl.setEngine(Engine::CPU);
+  pl.setLOD(lod);
   pl.setVolume(head());
   pl.setVolumeProperty(vp);
   pl.setParameters(p);
@@ -99,31 +103,42 @@ std::size_t slabBound(const Volume& ct, const LAOParameters& p, double mm) {
 }
 } // namespace
 
+// Full LOD: the light on the CT grid; auto LOD: the packed light (atlas texels and blocks), both compared
+// bit for bit with a new pipeline's full pass of the new state.
 TEST(RegionUpdate, EqualsAFullPassOfTheNewStateBitForBit) {
-  for (const Edit& e : edits()) {
-    Pipeline a;
-    lit(a, boneTF(), e.from);
-    const LightVolume before = *a.light().light;
-    const PipelineCounters c0 = a.counters();
-    a.setVolumeProperty(e.vp);
-    a.setParameters(e.lao);
-    ASSERT_TRUE(a.computeAll().complete()) << e.what;
-    const PipelineCounters c1 = a.counters();
-    EXPECT_EQ(c1.laoRestarts, c0.laoRestarts) << e.what << ": " << a.regionRestartReason();
-    EXPECT_GE(c1.regionUpdates - c0.regionUpdates, 1) << e.what;
-    Pipeline b;
-    lit(b, e.vp, e.lao);
-    const LightVolume& after = *a.light().light;
-    EXPECT_TRUE(sameBits(after, *b.light().light))
-        << e.what << ": " << differing(after, *b.light().light) << " voxels differ from a full pass";
-    const std::size_t traced = static_cast<std::size_t>(c1.regionPoints - c0.regionPoints);
-    EXPECT_LT(traced, head()->geometry.voxelCount()) << e.what;
-    if (e.slabMM > 0 && e.lao.clipMode == ClipMode::Cropped)
-      EXPECT_LE(traced, slabBound(*head(), e.lao, e.slabMM)) << e.what;
-    if (e.lao.clipMode == ClipMode::Context) EXPECT_EQ(traced, 0u) << "context mode: planes cast no light";
-    if (e.slabMM > 0 && e.lao.clipMode == ClipMode::Cropped)
-      EXPECT_GT(differing(before, after), 0u) << e.what << ": the edit changes the light";
-  }
+  for (LODMode mode : {LODMode::Full, LODMode::Auto})
+    for (const Edit& e : edits()) {
+      if (mode == LODMode::Auto && !(e.vp == boneTF())) continue; // auto LOD: the main TF reselects the LOD
+      const std::string what = std::string(e.what) + (mode == LODMode::Auto ? ", auto LOD" : ", full LOD");
+      Pipeline a;
+      lit(a, boneTF(), e.from, mode);
+      const LightVolume before = *a.light().light;
+      const PipelineCounters c0 = a.counters();
+      a.setVolumeProperty(e.vp);
+      a.setParameters(e.lao);
+      ASSERT_TRUE(a.computeAll().complete()) << what;
+      const PipelineCounters c1 = a.counters();
+      if (c1.lodSelections > c0.lodSelections) continue; // the emission edit changed what is significant
+      EXPECT_EQ(c1.laoRestarts, c0.laoRestarts) << what << ": " << a.regionRestartReason();
+      EXPECT_GE(c1.regionUpdates - c0.regionUpdates, 1) << what;
+      Pipeline b;
+      lit(b, e.vp, e.lao, mode);
+      const LightVolume& after = *a.light().light;
+      EXPECT_TRUE(sameBits(after, *b.light().light))
+          << what << ": " << differing(after, *b.light().light) << " voxels differ from a full pass";
+      const std::size_t traced = static_cast<std::size_t>(c1.regionPoints - c0.regionPoints);
+      // A TF edit with auto LOD seeds whole 16^3 blocks and their neighbours: on this 64^3 phantom that may
+      // be every point.
+      if (mode == LODMode::Full || e.slabMM > 0)
+        EXPECT_LT(traced, a.pointsTraced()) << what;
+      else
+        EXPECT_LE(traced, a.pointsTraced()) << what;
+      if (e.slabMM > 0 && e.lao.clipMode == ClipMode::Cropped && mode == LODMode::Full)
+        EXPECT_LE(traced, slabBound(*head(), e.lao, e.slabMM)) << what;
+      if (e.lao.clipMode == ClipMode::Context) EXPECT_EQ(traced, 0u) << "context mode: planes cast no light";
+      if (e.slabMM > 0 && e.lao.clipMode == ClipMode::Cropped)
+        EXPECT_GT(differing(before, after), 0u) << what << ": the edit changes the light";
+    }
 }
 
 // The pass's own direction steps are replayed, so a light made in several progressive steps is re-lit to
@@ -223,14 +238,19 @@ TEST(RegionUpdate, NoVoxelOutsideTheRegionChangesUnderRandomEdits) {
   }
 }
 
-// Passes that cannot re-light a region (packed; GL) restart, counted apart with the reason.
+// Passes that cannot re-light a region (light LOD's grids; GL) restart, counted apart with the reason.
 TEST(RegionUpdate, APassThatCannotReLightRestartsAndSaysWhy) {
   Pipeline p;
   LODOptions lod;
   lod.mode = LODMode::Auto;
   lod.settings.budgetBytes = 1 << 20;
+  lod.light.contrast = 0.7; // light LOD on
+  p.setEngine(Engine::CPU);
   p.setLOD(lod);
-  lit(p, boneTF(), baseLAO());
+  p.setVolume(head());
+  p.setVolumeProperty(boneTF());
+  p.setParameters(baseLAO());
+  ASSERT_TRUE(p.computeAll().complete());
   const PipelineCounters c0 = p.counters();
   LAOParameters moved = baseLAO();
   moved.clipPlanes[0].origin.z += 5;
@@ -239,5 +259,5 @@ TEST(RegionUpdate, APassThatCannotReLightRestartsAndSaysWhy) {
   EXPECT_EQ(p.counters().laoRestarts, c0.laoRestarts + 1);
   EXPECT_EQ(p.counters().regionRestarts, c0.regionRestarts + 1);
   EXPECT_EQ(p.counters().regionUpdates, c0.regionUpdates);
-  EXPECT_NE(p.regionRestartReason().find("full pass"), std::string::npos) << p.regionRestartReason();
+  EXPECT_NE(p.regionRestartReason().find("light LOD"), std::string::npos) << p.regionRestartReason();
 }

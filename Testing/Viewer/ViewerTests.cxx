@@ -159,7 +159,9 @@ TEST_F(Viewer, EmissionBrightensItsTissue) {
   EXPECT_GT(redder, 500);
 }
 
-TEST_F(Viewer, ClipPlaneMoveRestartsLAOOncePerCommittedMove) {
+// A clip plane drag re-lights the region each move reaches while the drag goes on (the moves that come
+// while one runs wait for it), with no full restart, and the light follows the cut before the release.
+TEST_F(Viewer, AClipPlaneDragReLightsItsRegionAsItMoves) {
   REQUIRE_DISPLAY();
   if (!fs::exists(headCT())) GTEST_SKIP() << headCT() << " is absent (the shared CT data)";
   ASSERT_TRUE(w->openPath(QString::fromStdString(headCT())));
@@ -167,13 +169,23 @@ TEST_F(Viewer, ClipPlaneMoveRestartsLAOOncePerCommittedMove) {
   w->setClipPlaneEnabled(0, true);
   ASSERT_TRUE(waitForLight(*w));
   const RGBImage before = toRGB(w->grabView());
-  const long restarts = w->pipeline().counters().laoRestarts;
+  const PipelineCounters c0 = w->pipeline().counters();
+  const int shown = w->lightUpdates();
   const Geometry& g = w->volume()->geometry;
   const glm::dvec3 c = g.indexToPhysical(glm::dvec3(g.dims - 1) * 0.5);
-  for (int i = 1; i <= 5; ++i) // a drag: five moves, then the release
-    w->moveClipPlane(0, c + glm::dvec3(0, 0, 4.0 * i), {0, 0, -1}, i == 5);
+  for (int i = 1; i <= 5; ++i) { // a drag: five moves, 300 ms apart
+    w->moveClipPlane(0, c + glm::dvec3(0, 0, 4.0 * i), {0, 0, -1}, false);
+    QElapsedTimer t;
+    t.start();
+    while (t.elapsed() < 300) QApplication::processEvents(QEventLoop::AllEvents, 20);
+  }
+  EXPECT_GT(w->lightUpdates(), shown) << "light shown during the drag";
+  w->moveClipPlane(0, c + glm::dvec3(0, 0, 20.0), {0, 0, -1}, true); // the release, where the drag ended
   ASSERT_TRUE(waitForLight(*w));
-  EXPECT_EQ(w->pipeline().counters().laoRestarts, restarts + 1);
+  const PipelineCounters c1 = w->pipeline().counters();
+  EXPECT_EQ(c1.laoRestarts, c0.laoRestarts) << w->pipeline().regionRestartReason();
+  EXPECT_GE(c1.regionUpdates - c0.regionUpdates, 1);
+  EXPECT_LE(c1.regionUpdates - c0.regionUpdates, 5);
   EXPECT_LT(psnr(before, toRGB(w->grabView())), 30.0); // the cut moved: the image changed
 }
 
