@@ -51,7 +51,10 @@ std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, double 
   const std::vector<glm::vec4>&a = before.clipIndex, &b = after.clipIndex;
   if (a == b) return 0;
   const glm::ivec3 d = after.geometry.dims;
-  const double D = regionReach(after) + extra, inf = std::numeric_limits<double>::infinity();
+  // A voxel both states keep starts its rays at itself (reach R); another may start at its projection
+  // onto the cut (regionReach). Segments are skipped with the larger reach.
+  const double far = regionReach(after) + extra, near = after.radius + 1e-3 + extra;
+  const double inf = std::numeric_limits<double>::infinity();
   const std::size_t n = std::max(a.size(), b.size());
   auto dist = [&](const std::vector<glm::vec4>& planes, std::size_t q, int i, int j, int k) {
     if (q >= planes.size()) return inf; // a plane only one set has: the other keeps everything
@@ -61,7 +64,7 @@ std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, double 
   // The ball of the reach meets the points classified differently unless, for every plane pair, it lies on
   // the same side of both planes, or both sets remove all of it. Tested with the margin m for a whole
   // segment of a row first (d is linear along it, changing by |c.x| a voxel), then per voxel.
-  auto unchanged = [&](int i, int j, int k, double m) {
+  auto unchanged = [&](int i, int j, int k, double m, double D) {
     bool goneBefore = false, goneAfter = false, same = true;
     for (std::size_t q = 0; q < n; ++q) {
       const double ma = q < a.size() ? m * std::abs(a[q].x) : 0.0,
@@ -73,6 +76,11 @@ std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, double 
     }
     return same || (goneBefore && goneAfter);
   };
+  auto keptByBoth = [&](int i, int j, int k) { // with a margin for the kernel's float planes
+    for (std::size_t q = 0; q < n; ++q)
+      if (dist(a, q, i, j, k) < 1e-3 || dist(b, q, i, j, k) < 1e-3) return false;
+    return true;
+  };
   constexpr int kSegment = 16;
   std::atomic<std::size_t> added{0};
   parallelFor(static_cast<long>(d.y) * d.z, defaultThreadCount(), nullptr, [&](long row) {
@@ -81,11 +89,10 @@ std::size_t addClipRegion(const LAOSetup& before, const LAOSetup& after, double 
     std::size_t local = 0;
     for (int i0 = 0; i0 < d.x; i0 += kSegment) {
       const int i1 = std::min(d.x, i0 + kSegment);
-      if (unchanged(i0, j, k, 0.0) && unchanged(i1 - 1, j, k, 0.0) &&
-          unchanged((i0 + i1) / 2, j, k, 0.5 * (i1 - i0)))
-        continue;
+      if (unchanged((i0 + i1) / 2, j, k, 0.5 * (i1 - i0), far)) continue;
       for (int i = i0; i < i1; ++i)
-        if (!r[i] && !unchanged(i, j, k, 0.0)) r[i] = 1, ++local;
+        if (!r[i] && !unchanged(i, j, k, 0.0, far) && !(keptByBoth(i, j, k) && unchanged(i, j, k, 0.0, near)))
+          r[i] = 1, ++local;
     }
     added += local;
   });

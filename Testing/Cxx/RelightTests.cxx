@@ -206,7 +206,7 @@ TEST(RegionUpdate, NoVoxelOutsideTheRegionChangesUnderRandomEdits) {
   std::mt19937 rng(20261221);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const BlockBounds bounds(ct);
-  for (int trial = 0; trial < 8; ++trial) {
+  for (int trial = 0; trial < 16; ++trial) {
     LAOParameters p0 = baseLAO(), p1 = baseLAO();
     VolumeProperty v0 = boneTF(), v1 = boneTF();
     p0.clipPlanes[0] = {{u(rng) * 40, u(rng) * 40, u(rng) * 40}, {u(rng), u(rng), 1.0 + u(rng) * 0.5}};
