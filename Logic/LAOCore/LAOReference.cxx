@@ -108,6 +108,8 @@ LAOReference::LAOReference(PaddedField field, const LAOSetup& setup, std::vector
       const glm::vec3 pt = r.start + glm::vec3(static_cast<float>(i * r.stride), 0.0f, 0.0f);
       if (removedByClip(clip, pt)) {
         runs_.push_back({projectToKept(clip, pt), 1, r.stride, activeCount_, activeCount_});
+        projected_.resize(activeCount_ + 1, 0);
+        projected_[activeCount_] = 1;
         ++activeCount_;
         ++i;
         continue;
@@ -126,6 +128,7 @@ LAOReference::LAOReference(PaddedField field, const LAOSetup& setup, std::vector
     }
   }
   assignLarge(pointLight_, activeCount_, glm::vec3(0.0f));
+  projected_.resize(activeCount_, 0);
 }
 
 LAOReference::Ray LAOReference::rayFor(int k) const {

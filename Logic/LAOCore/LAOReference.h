@@ -103,6 +103,8 @@ public:
   // Point mode: the positions of the points (run order), and a pass of another plan over the same points
   // taken over: their light, its direction steps, and the points flagged in `queued` re-lit (relightStep).
   std::vector<glm::vec3> pointPositions() const;
+  // Point mode: 1 for a removed point lit from its projection onto the cut (its position above).
+  const std::vector<std::uint8_t>& pointsProjected() const { return projected_; }
   std::size_t resume(std::vector<glm::vec3> light, std::vector<std::pair<int, int>> history,
                      std::vector<std::uint8_t> queued);
   const std::vector<std::pair<int, int>>& history() const { return history_; }
@@ -170,7 +172,8 @@ private:
   mutable LightVolume light_; // made by result() when first needed
   bool pointMode_ = false;
   std::vector<glm::vec3> pointLight_;
-  std::vector<glm::vec3> scratch_; // the directions of one addDirections call, per active point
+  std::vector<std::uint8_t> projected_; // point mode: per point, lit from its projection onto the cut
+  std::vector<glm::vec3> scratch_;      // the directions of one addDirections call, per active point
   double samplesTaken_ = 0.0;
   // Region updates: the direction steps taken (k0, n), which a re-light replays; the visibility mask the
   // runs were built from; the queued region, its runs and the next step to replay (-1: none queued).

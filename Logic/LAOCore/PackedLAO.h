@@ -101,6 +101,7 @@ private:
   LightLOD lightLOD_;
   std::vector<std::pair<int, int>> history_; // the direction steps taken (k0, n): a re-light replays them
   std::vector<std::uint8_t> pendingRegion_;  // voxels of a region update not yet replayed to the end
+  bool pendingClip_ = false;                 // it moved clip planes (its projected points are queued)
   std::size_t relightPoints_ = 0;
   long lightVersion_ = 0;
 };

@@ -43,12 +43,18 @@ std::size_t PackedLAO::beginRelight(const VolumeProperty& vp, const LAOParameter
   addBlockTableRegion(pv_.pyramid(), setup_, next, extra, pendingRegion_);
 
   auto engine = std::make_unique<LAOReference>(std::move(plan.field), next, std::move(plan.runs));
+  // Each point is looked up where its rays start. A removed texel starts at its projection onto the cut,
+  // up to its interpolation reach away, and that projection itself moves with the planes: after a clip
+  // change every such point is re-lit (a few, beside the cuts).
   const std::vector<glm::vec3> at = engine->pointPositions();
+  const std::vector<std::uint8_t>& projected = engine->pointsProjected();
+  pendingClip_ = pendingClip_ || next.clipIndex != setup_.clipIndex; // a queued clip change merges too
   std::vector<std::uint8_t> queued(at.size(), 0);
   const glm::ivec3 d = g.dims;
   for (std::size_t i = 0; i < at.size(); ++i) {
     const glm::ivec3 v = glm::clamp(glm::ivec3(glm::floor(at[i])), glm::ivec3(0), d - 1);
-    queued[i] = pendingRegion_[(static_cast<std::size_t>(v.z) * d.y + v.y) * d.x + v.x];
+    queued[i] = pendingRegion_[(static_cast<std::size_t>(v.z) * d.y + v.y) * d.x + v.x] ||
+                (pendingClip_ && projected[i]);
   }
   // Slots lit before and not now go back to 1, as a new pass leaves them; the new plan's points start from
   // their slot's light (the queued ones are re-lit).
@@ -73,7 +79,7 @@ std::size_t PackedLAO::beginRelight(const VolumeProperty& vp, const LAOParameter
   vp_ = vp;
   copyEngineLight();
   ++lightVersion_;
-  if (engine_->relightPending() == 0) std::vector<std::uint8_t>().swap(pendingRegion_);
+  if (engine_->relightPending() == 0) std::vector<std::uint8_t>().swap(pendingRegion_), pendingClip_ = false;
   return relightPoints_;
 }
 
@@ -84,6 +90,7 @@ bool PackedLAO::relightStep(int chunks, const LAOComputeOptions& opt) {
   ++lightVersion_;
   if (engine_->relightPending() == 0) {
     std::vector<std::uint8_t>().swap(pendingRegion_);
+    pendingClip_ = false;
     if (done_ == directionCount()) engine_.reset(); // as a complete pass: its field is 2 B a voxel
   }
   return true;

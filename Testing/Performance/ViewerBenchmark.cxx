@@ -1,6 +1,7 @@
 // lao-viewer's own pipeline on a CT (issue benchmark, not a test): the time from opening the folder to the
 // first LAO-shaded frame and to complete light, the UI event latency while LAO computes during a 10 s
-// camera drag (a 10 ms timer's lateness: max and 99th percentile), and frames per second while rotating.
+// camera drag (a 10 ms timer's lateness: max and 99th percentile), frames per second while rotating, and a
+// clip plane drag re-lit as it moves (light updates per second apart from VTK's frames).
 //   xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" build/Testing/Performance/lao-bench-viewer [--input DIR]
 //     [--size N] [--seconds S]
 #include "ViewerWindow.h"
@@ -74,6 +75,42 @@ void dragWhileComputing(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* wi
               seconds, frames / (clock.elapsed() / 1e3), late.empty() ? 0.0 : late.back(), p99,
               w.lightUpdates());
 }
+// A clip plane dragged through the CT, 2 mm per move, a move every 100 ms (20 mm/s), the view redrawn on
+// every event-loop pass: VTK frames, light updates shown, and how often the complete light of the plane's
+// current position arrives (each change of lightComplete() to true).
+void planeDrag(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* widget, double seconds) {
+  w.setClipPlaneEnabled(0, true);
+  while (!w.lightComplete()) QApplication::processEvents(QEventLoop::AllEvents, 10);
+  const lao::Geometry& g = w.volume()->geometry;
+  const glm::dvec3 c = g.indexToPhysical(glm::dvec3(g.dims - 1) * 0.5);
+  vtkRenderWindow* window = widget->renderWindow();
+  const int shown = w.lightUpdates();
+  QElapsedTimer clock, step;
+  clock.start();
+  step.start();
+  int frames = 0, moves = 0, completes = 0;
+  bool wasComplete = true;
+  w.moveClipPlane(0, c, {0, 0, 1}, false);
+  while (clock.elapsed() < seconds * 1000) {
+    if (step.elapsed() >= 100) {
+      w.moveClipPlane(0, c + glm::dvec3(0, 0, 2.0 * ++moves), {0, 0, 1}, false);
+      step.restart();
+    }
+    window->Render();
+    ++frames;
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+    const bool complete = w.lightComplete();
+    completes += complete && !wasComplete;
+    wasComplete = complete;
+  }
+  const double s = clock.elapsed() / 1e3;
+  w.moveClipPlane(0, c + glm::dvec3(0, 0, 2.0 * moves), {0, 0, 1}, true);
+  std::printf("clip plane drag (%.0f s, %d moves of 2 mm): %.2f frames/s, %.2f light updates/s, complete "
+              "light of the current position %.2f times/s; restarts %ld, region updates %ld\n",
+              s, moves, frames / s, (w.lightUpdates() - shown) / s, completes / s,
+              w.pipeline().counters().laoRestarts, w.pipeline().counters().regionUpdates);
+  w.setClipPlaneEnabled(0, false);
+}
 } // namespace
 
 int main(int argc, char** argv) {
@@ -115,6 +152,7 @@ int main(int argc, char** argv) {
 
   auto* widget = w.findChild<QVTKOpenGLNativeWidget*>();
   rotate(widget->renderWindow());
+  planeDrag(w, widget, seconds);
   w.setPresetName("ct-soft-tissue"); // a TF change restarts LAO
   dragWhileComputing(w, widget, seconds);
   return 0;
