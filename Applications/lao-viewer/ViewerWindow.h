@@ -49,7 +49,7 @@ public:
   QImage grabView();                                 // the 3D view as rendered now
   int lightUpdates() const { return lightUpdates_; } // light snapshots shown so far
   static constexpr double kDragRelightSeconds =
-      1.0; // a drag step re-lit within this: re-light while dragging
+      2.0; // a drag step re-lit within this: re-light while dragging
   const LightSnapshot& heldLight() const { return held_.snapshot; } // arrived during a drag, not yet shown
   widgets::ParametersModel* model() const { return model_; }        // what the panel edits
 
@@ -72,7 +72,7 @@ public slots:
   // Moves plane `index` (LPS origin and normal) as a drag of its widget does: commit = the mouse release.
   void moveClipPlane(int index, const glm::dvec3& origin, const glm::dvec3& normal, bool commit);
   // A camera drag or plane drag in progress (the interactor's Start/EndInteractionEvent): light that
-  // arrives meanwhile is shown at the release.
+  // arrives during a camera drag is shown at the release; a plane drag shows its re-lit light as it comes.
   void setInteracting(bool on);
 
 private slots:

@@ -90,6 +90,7 @@ void planeDrag(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* widget, dou
   step.start();
   int frames = 0, moves = 0, completes = 0;
   bool wasComplete = true;
+  w.setInteracting(true); // the widget's StartInteractionEvent: VTK's interactive rate
   w.moveClipPlane(0, c, {0, 0, 1}, false);
   while (clock.elapsed() < seconds * 1000) {
     if (step.elapsed() >= 100) {
@@ -105,6 +106,7 @@ void planeDrag(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* widget, dou
   }
   const double s = clock.elapsed() / 1e3;
   w.moveClipPlane(0, c + glm::dvec3(0, 0, 2.0 * moves), {0, 0, 1}, true);
+  w.setInteracting(false);
   std::printf("clip plane drag (%.0f s, %d moves of 2 mm): %.2f frames/s, %.2f light updates/s, complete "
               "light of the current position %.2f times/s; restarts %ld, region updates %ld\n",
               s, moves, frames / s, (w.lightUpdates() - shown) / s, completes / s,
