@@ -399,6 +399,9 @@ int vtkSlicerLAOLogic::GetNumberOfDirections() {
 long vtkSlicerLAOLogic::GetNumberOfLAORestarts() {
   return this->Pipeline->counters().laoRestarts;
 }
+long vtkSlicerLAOLogic::GetNumberOfRegionUpdates() {
+  return this->Pipeline->counters().regionUpdates;
+}
 const char* vtkSlicerLAOLogic::GetLastError() {
   return this->LastError.c_str();
 }

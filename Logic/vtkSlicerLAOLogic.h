@@ -82,6 +82,8 @@ public:
   int GetNumberOfDirections();
   /// LAO passes started from zero directions so far (each parameter change that needs one adds one).
   long GetNumberOfLAORestarts();
+  /// Clip plane and emission/absorption TF changes re-lit only where they reach, so far (not restarts).
+  long GetNumberOfRegionUpdates();
   const char* GetLastError();
   /// Why the engine was chosen, in words (after the first Step()).
   const char* GetEngineReason();

@@ -301,15 +301,17 @@ TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
   ASSERT_NO_FATAL_FAILURE(expectPickingAVolumeLightsIt(m, widget, ct, bar));
   vtkMRMLLAOParametersNode* node = logic->GetActiveParametersNode();
 
-  // Each edit below: the parameters node (or the TF node) modified once, LAO restarted once.
+  // Each edit below: the parameters node (or the TF node) modified once, LAO restarted or re-lit once.
   const EditOnce once = [&](const char* what, vtkObject* edited, const std::function<void()>& edit) {
     ModifiedCounter modified(edited);
-    const long restarts = logic->GetNumberOfLAORestarts();
+    const long restarts = logic->GetNumberOfLAORestarts(), regions = logic->GetNumberOfRegionUpdates();
     edit();
     QTest::qWait(50);
     ASSERT_TRUE(untilComplete(bar, logic)) << what << ": " << logic->GetLastError();
     EXPECT_EQ(modified.count, 1) << what;
-    EXPECT_EQ(logic->GetNumberOfLAORestarts(), restarts + 1) << what;
+    // A restart, or a region update for the TFs and planes (they re-light only what they reach).
+    EXPECT_EQ(logic->GetNumberOfLAORestarts() - restarts + logic->GetNumberOfRegionUpdates() - regions, 1)
+        << what;
   };
   auto* presets = widget->findChild<QComboBox*>("PresetComboBox");
   ASSERT_NE(presets, nullptr);

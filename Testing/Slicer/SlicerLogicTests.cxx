@@ -183,7 +183,7 @@ TEST_F(SlicerTest, ThickSlicesAreSubdividedWithinTheInputsExtent) {
   EXPECT_EQ(dims[2], (d.z - 1) * n + 1);
 }
 
-TEST_F(SlicerTest, MovingAClipPlaneRestartsLAOOnce) {
+TEST_F(SlicerTest, MovingAClipPlaneReLightsItsRegionOnce) {
   SlicerScene s;
   auto* plane = vtkMRMLMarkupsPlaneNode::SafeDownCast(s.scene->AddNewNodeByClass("vtkMRMLMarkupsPlaneNode"));
   const glm::dvec3 c = s.ct.geometry.indexToPhysical(glm::dvec3(s.ct.geometry.dims - 1) * 0.5);
@@ -192,18 +192,20 @@ TEST_F(SlicerTest, MovingAClipPlaneRestartsLAOOnce) {
   s.node->AddAndObserveClipPlaneNodeID(plane->GetID());
   ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
   const auto cut = s.logic->GetPipeline().light().light;
-  const long restarts = s.logic->GetNumberOfLAORestarts();
+  const long restarts = s.logic->GetNumberOfLAORestarts(), regions = s.logic->GetNumberOfRegionUpdates();
 
-  // A drag: several positions before the next Step(); then one restart.
+  // A drag: several positions before the next Step(); then one region update (no restart).
   for (double dz : {0.5, 1.0, 1.5}) plane->SetOriginWorld(-c.x, -c.y, c.z + dz);
-  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts) << "events only record the change";
+  EXPECT_EQ(s.logic->GetNumberOfRegionUpdates(), regions) << "events only record the change";
   ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
-  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts + 1);
+  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts);
+  EXPECT_EQ(s.logic->GetNumberOfRegionUpdates(), regions + 1);
   EXPECT_NEAR(s.logic->GetPipeline().parameters().clipPlanes.at(0).origin.z, c.z + 1.5, 1e-9);
   EXPECT_NE(s.logic->GetPipeline().light().light->voxels, cut->voxels) << "the cut moved, the light changed";
-  // Nothing changed: no restart.
+  // Nothing changed: nothing redone.
   ASSERT_TRUE(s.logic->Compute());
-  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts + 1);
+  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts);
+  EXPECT_EQ(s.logic->GetNumberOfRegionUpdates(), regions + 1);
 
   // What Slicer's 3D view draws is cut too: below the plane (normal +S) the render volume holds air.
   ASSERT_TRUE(s.logic->SetShowInThreeDViews(true)) << s.logic->GetLastError();
