@@ -3,7 +3,7 @@
 // camera drag (a 10 ms timer's lateness: max and 99th percentile), frames per second while rotating, and a
 // clip plane drag re-lit as it moves (light updates per second apart from VTK's frames).
 //   xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" build/Testing/Performance/lao-bench-viewer [--input DIR]
-//     [--size N] [--seconds S]
+//     [--size N] [--seconds S] [--drag-screenshot FILE]
 #include "ViewerWindow.h"
 
 #include <QApplication>
@@ -78,7 +78,8 @@ void dragWhileComputing(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* wi
 // A clip plane dragged through the CT, 2 mm per move, a move every 100 ms (20 mm/s), the view redrawn on
 // every event-loop pass: VTK frames, light updates shown, and how often the complete light of the plane's
 // current position arrives (each change of lightComplete() to true).
-void planeDrag(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* widget, double seconds) {
+void planeDrag(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* widget, double seconds,
+               const std::string& screenshot) {
   w.setClipPlaneEnabled(0, true);
   while (!w.lightComplete()) QApplication::processEvents(QEventLoop::AllEvents, 10);
   const lao::Geometry& g = w.volume()->geometry;
@@ -111,12 +112,16 @@ void planeDrag(lao::viewer::ViewerWindow& w, QVTKOpenGLNativeWidget* widget, dou
               "light of the current position %.2f times/s; restarts %ld, region updates %ld\n",
               s, moves, frames / s, (w.lightUpdates() - shown) / s, completes / s,
               w.pipeline().counters().laoRestarts, w.pipeline().counters().regionUpdates);
+  if (!screenshot.empty()) { // the view once the release's light is complete
+    while (!w.lightComplete()) QApplication::processEvents(QEventLoop::AllEvents, 10);
+    w.saveScreenshot(QString::fromStdString(screenshot));
+  }
   w.setClipPlaneEnabled(0, false);
 }
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001";
+  std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001", dragShot;
   int size = 512;
   double seconds = 10.0;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -127,6 +132,8 @@ int main(int argc, char** argv) {
       size = std::stoi(v);
     else if (a == "--seconds")
       seconds = std::stod(v);
+    else if (a == "--drag-screenshot")
+      dragShot = v;
   }
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
@@ -154,7 +161,7 @@ int main(int argc, char** argv) {
 
   auto* widget = w.findChild<QVTKOpenGLNativeWidget*>();
   rotate(widget->renderWindow());
-  planeDrag(w, widget, seconds);
+  planeDrag(w, widget, seconds, dragShot);
   w.setPresetName("ct-soft-tissue"); // a TF change restarts LAO
   dragWhileComputing(w, widget, seconds);
   return 0;
