@@ -18,16 +18,7 @@ bool LAOReference::canRelight(const VolumeProperty& vp, const LAOParameters& p, 
     return false;
   }
   const LAOSetup next(setup_.geometry, setup_.range, vp, p);
-  if (next.dirs != setup_.dirs || next.weights != setup_.weights || next.steps != setup_.steps ||
-      next.step != setup_.step || next.offset != setup_.offset || next.radius != setup_.radius) {
-    *why = "the rays or their sampling changed";
-    return false;
-  }
-  if (next.emissive != setup_.emissive) {
-    *why = "emission switched on or off (another kernel)";
-    return false;
-  }
-  return true;
+  return setup_.sameRays(next, why);
 }
 
 void LAOReference::takeState(LAOSetup setup, const VolumeProperty& vp) {

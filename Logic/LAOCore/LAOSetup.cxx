@@ -41,4 +41,17 @@ LAOSetup::LAOSetup(const Geometry& g, HURange r, const VolumeProperty& vp, const
 LAOSetup::LAOSetup(const PackedVolume& pv, const VolumeProperty& vp, const LAOParameters& p)
     : LAOSetup(pv.pyramid().geometry(), scalarRange(pv.pyramid()), vp, p) {}
 
+bool LAOSetup::sameRays(const LAOSetup& o, const char** why) const {
+  if (o.dirs != dirs || o.weights != weights || o.steps != steps || o.step != step || o.offset != offset ||
+      o.radius != radius) {
+    *why = "the rays or their sampling changed";
+    return false;
+  }
+  if (o.emissive != emissive) {
+    *why = "emission switched on or off (another kernel)";
+    return false;
+  }
+  return true;
+}
+
 } // namespace lao

@@ -44,6 +44,9 @@ struct LAOSetup {
   int samplesPerRay() const { return steps + 1; }
   // l_i = s_i / (R - a) of an interior full-resolution sample (s_i = Delta); the two end samples get half.
   float lightPerStep() const { return static_cast<float>(step / (radius - offset)); }
+  // Whether `other` traces the same rays with the same sampling and kernel (emission on or off), so that a
+  // pass may take it by a region update (LightRegion.h); *why says what differs.
+  bool sameRays(const LAOSetup& other, const char** why) const;
   // Direction k as a step in index units per mm.
   glm::dvec3 indexDirection(int k) const { return geometry.physicalToIndexVector(dirs[k]); }
 };

@@ -20,16 +20,7 @@ bool PackedLAO::canRelight(const VolumeProperty& vp, const LAOParameters& p, con
     return false;
   }
   const LAOSetup next(pv_, vp, p);
-  if (next.dirs != setup_.dirs || next.weights != setup_.weights || next.steps != setup_.steps ||
-      next.step != setup_.step || next.offset != setup_.offset || next.radius != setup_.radius) {
-    *why = "the rays or their sampling changed";
-    return false;
-  }
-  if (next.emissive != setup_.emissive) {
-    *why = "emission switched on or off (another kernel)";
-    return false;
-  }
-  return true;
+  return setup_.sameRays(next, why);
 }
 
 std::size_t PackedLAO::beginRelight(const VolumeProperty& vp, const LAOParameters& p) {

@@ -3,21 +3,21 @@
 #include "LAOCore/PackedLAO.h"
 #include "LAOPipeline/PassImpl.h"
 
+#include <utility>
+
 namespace lao {
 namespace {
 
-class CPUFullPass final : public LAOPass {
+// What both CPU passes forward to their LAOReference or PackedLAO alike: progress, region updates.
+template <typename Lao> class CPUPass : public LAOPass {
 public:
-  explicit CPUFullPass(const PassInputs& in) : in_(in), lao_(*in.ct, in.vp, in.lao) {}
-  static constexpr bool relights_ = true;
+  template <typename... Args>
+  CPUPass(const PassInputs& in, bool relights, Args&&... args)
+      : in_(in), lao_(std::forward<Args>(args)...), relights_(relights) {}
   int directionCount() const override { return lao_.directionCount(); }
   int directionsDone() const override { return lao_.directionsDone(); }
-  bool addDirections(int n, const LAOComputeOptions& o) override {
-    LAOComputeOptions opt = o;
-    opt.skipEmpty = !in_.traceAll;
-    return lao_.addDirections(n, opt);
-  }
   long lightVersion() const override { return lao_.lightVersion(); }
+  double raySamples() const override { return lao_.raySamples(); }
   bool relightsRegions() const override { return relights_; }
   bool canRelight(const VolumeProperty& vp, const LAOParameters& p, const char** why) const override {
     return lao_.canRelight(vp, p, why);
@@ -30,18 +30,27 @@ public:
   bool relightStep(int chunks, const LAOComputeOptions& o) override { return lao_.relightStep(chunks, o); }
   int relightPending() const override { return lao_.relightPending(); }
   std::size_t relightPoints() const override { return lao_.relightPoints(); }
+  const PassInputs& inputs() const { return in_; }
+
+protected:
+  PassInputs in_;
+  Lao lao_;
+  bool relights_;
+};
+
+class CPUFullPass final : public CPUPass<LAOReference> {
+public:
+  explicit CPUFullPass(const PassInputs& in) : CPUPass(in, true, *in.ct, in.vp, in.lao) {}
+  bool addDirections(int n, const LAOComputeOptions& o) override {
+    LAOComputeOptions opt = o;
+    opt.skipEmpty = !in_.traceAll;
+    return lao_.addDirections(n, opt);
+  }
   LightVolume lightOnGrid() override { return lao_.result(); }
-  double raySamples() const override { return lao_.raySamples(); }
   std::size_t pointsTraced() const override { return in_.ct->geometry.voxelCount(); }
   bool tracesAllVoxels() const override { return in_.traceAll; }
   std::unique_ptr<FrameRenderer> makeRenderer() override;
-
   const LightVolume& light() const { return lao_.result(); }
-  const PassInputs& inputs() const { return in_; }
-
-private:
-  PassInputs in_;
-  LAOReference lao_;
 };
 
 class CPUFullRenderer final : public FrameRenderer {
@@ -61,47 +70,27 @@ std::unique_ptr<FrameRenderer> CPUFullPass::makeRenderer() {
   return std::make_unique<CPUFullRenderer>(*this);
 }
 
-class CPUPackedPass final : public LAOPass {
+class CPUPackedPass final : public CPUPass<PackedLAO> {
 public:
+  // Light LOD's grids are planned per state: no region updates with it.
   CPUPackedPass(const PassInputs& in, const PackedVolume& packed)
-      : in_(in), packed_(packed), lao_(packed, in.vp, in.lao, PackedLAOMethod::Fast, in.lod.light),
-        relights_(!in.lod.light.on()) {}
-  int directionCount() const override { return lao_.directionCount(); }
-  int directionsDone() const override { return lao_.directionsDone(); }
+      : CPUPass(in, !in.lod.light.on(), packed, in.vp, in.lao, PackedLAOMethod::Fast, in.lod.light),
+        packed_(packed) {}
   bool addDirections(int n, const LAOComputeOptions& o) override { return lao_.addDirections(n, o); }
-  long lightVersion() const override { return lao_.lightVersion(); }
-  bool relightsRegions() const override { return relights_; }
-  bool canRelight(const VolumeProperty& vp, const LAOParameters& p, const char** why) const override {
-    return lao_.canRelight(vp, p, why);
-  }
-  std::size_t beginRelight(const VolumeProperty& vp, const LAOParameters& p) override {
-    in_.vp = vp; // the renderer reads them too
-    in_.lao = p;
-    return lao_.beginRelight(vp, p);
-  }
-  bool relightStep(int chunks, const LAOComputeOptions& o) override { return lao_.relightStep(chunks, o); }
-  int relightPending() const override { return lao_.relightPending(); }
-  std::size_t relightPoints() const override { return lao_.relightPoints(); }
   LightVolume lightOnGrid() override { return lao_.toLightVolume(); }
   bool lightSlices(int z0, int z1, glm::vec3* out) override {
     packed_.reconstructFieldSlices(lao_.atlasLight(), lao_.blockLight(), z0, z1, out);
     return true;
   }
-  double raySamples() const override { return lao_.raySamples(); }
   std::size_t pointsTraced() const override { return lao_.texelCount(); }
   std::size_t lightBytes() const override { return lao_.lightBytes(); }
   bool tracesAllVoxels() const override { return false; } // what the renderer can read
   std::unique_ptr<FrameRenderer> makeRenderer() override;
-
   const PackedLAO& lao() const { return lao_; }
-  const PassInputs& inputs() const { return in_; }
   const PackedVolume& packed() const { return packed_; }
 
 private:
-  PassInputs in_;
   const PackedVolume& packed_;
-  PackedLAO lao_;
-  bool relights_; // light LOD's grids are planned per state
 };
 
 // The first frame of a pass blends per sample: a one-frame run (lao render) never pays for the caches, which
