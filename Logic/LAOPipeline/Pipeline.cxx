@@ -387,7 +387,10 @@ PipelineProgress Pipeline::step(double seconds, int maxDirections) {
     }
     const double elapsed = secondsSince(t0);
     if (elapsed >= seconds) break;
-    chunk = std::max(1, static_cast<int>((seconds - elapsed) / std::max(secondsSince(tk) / n, 1e-9)));
+    // As many as fit, in double first: computeAll's 1e30 s would overflow an int (one direction a chunk).
+    const double fit = (seconds - elapsed) / std::max(secondsSince(tk) / n, 1e-9);
+    chunk =
+        static_cast<int>(std::clamp(fit, 1.0, static_cast<double>(std::max(1, target - w.directionsDone()))));
   }
   out.done = w.directionsDone();
   out.relightLeft = w.pass->relightPending();
