@@ -233,4 +233,80 @@ std::size_t addChangedVisibility(const std::vector<std::uint8_t>& before,
   return added;
 }
 
+namespace {
+// Whether the box [lo, hi] (index space) meets plane n.x + w = 0.
+bool boxMeetsPlane(const glm::vec3& lo, const glm::vec3& hi, const glm::vec4& plane) {
+  float mn = plane.w, mx = plane.w;
+  for (int a = 0; a < 3; ++a) {
+    const float u = plane[a] * lo[a], v = plane[a] * hi[a];
+    mn += std::min(u, v);
+    mx += std::max(u, v);
+  }
+  return mn <= 0.0f && mx >= 0.0f;
+}
+
+// Blocks holding a voxel of the region, or within one voxel of it (the texels look up the voxel below).
+void seedBlocks(const RegionMask& region, const glm::ivec3& d, const glm::ivec3& nb,
+                std::vector<std::uint8_t>& out) {
+  auto range = [](int x, int n, int* b0, int* b1) {
+    *b0 = std::max(0, (x - 1) / multires::kBlockSize);
+    *b1 = std::min(n - 1, (x + 1) / multires::kBlockSize);
+  };
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y) {
+      const std::uint8_t* row = region.data() + (static_cast<std::size_t>(z) * d.y + y) * d.x;
+      int z0, z1, y0, y1;
+      range(z, nb.z, &z0, &z1);
+      range(y, nb.y, &y0, &y1);
+      for (int x = 0; x < d.x; ++x) {
+        if (!row[x]) continue;
+        int x0, x1;
+        range(x, nb.x, &x0, &x1);
+        for (int bz = z0; bz <= z1; ++bz)
+          for (int by = y0; by <= y1; ++by)
+            for (int bx = x0; bx <= x1; ++bx) out[(static_cast<std::size_t>(bz) * nb.y + by) * nb.x + bx] = 1;
+      }
+    }
+}
+} // namespace
+
+std::vector<std::uint8_t> changedBlocks(const BlockPyramid& py, const LAOSetup& before, const LAOSetup& after,
+                                        double removedReach) {
+  const Geometry& g = after.geometry;
+  const glm::ivec3 d = g.dims, nb = py.blockCounts();
+  RegionMask region(g.voxelCount(), 0);
+  const double extra = glm::length(g.spacing);
+  addClipRegion(before, after, extra, region);
+  addBlockTableRegion(py, before, after, extra, region);
+  std::vector<std::uint8_t> seeded(static_cast<std::size_t>(py.blockCount()), 0);
+  seedBlocks(region, d, nb, seeded);
+  std::vector<std::uint8_t> out = seeded;
+  const float reach = static_cast<float>(removedReach) + 1.0f;
+  auto besidePlane = [&](const glm::ivec3& b, const std::vector<glm::vec4>& planes) {
+    const glm::vec3 lo = glm::vec3(b * multires::kBlockSize) - 0.5f - reach,
+                    hi = glm::vec3((b + 1) * multires::kBlockSize) - 0.5f + reach;
+    for (const glm::vec4& p : planes)
+      if (boxMeetsPlane(lo, hi, p)) return true;
+    return false;
+  };
+  const bool clipChanged = before.clipIndex != after.clipIndex;
+  for (int z = 0; z < nb.z; ++z)
+    for (int y = 0; y < nb.y; ++y)
+      for (int x = 0; x < nb.x; ++x) {
+        const glm::ivec3 b(x, y, z);
+        std::uint8_t& flag = out[static_cast<std::size_t>(py.blockIndex(b))];
+        if (flag) continue;
+        if (clipChanged && (besidePlane(b, before.clipIndex) || besidePlane(b, after.clipIndex))) {
+          flag = 1;
+          continue;
+        }
+        if (!besidePlane(b, after.clipIndex)) continue;
+        for (int bz = std::max(0, z - 2); bz <= std::min(nb.z - 1, z + 2) && !flag; ++bz)
+          for (int by = std::max(0, y - 2); by <= std::min(nb.y - 1, y + 2) && !flag; ++by)
+            for (int bx = std::max(0, x - 2); bx <= std::min(nb.x - 1, x + 2) && !flag; ++bx)
+              flag = seeded[static_cast<std::size_t>(py.blockIndex({bx, by, bz}))];
+      }
+  return out;
+}
+
 } // namespace lao

@@ -56,4 +56,14 @@ std::size_t addChangedVisibility(const std::vector<std::uint8_t>& before,
 
 std::size_t regionCount(const RegionMask& region);
 
+// Per block of the pyramid (BlockPyramid::blockIndex), 1 where a point of the block (a texel, or the block
+// centre) can have a different light: for a GPU pass that lights every texel, its removed ones too (those
+// within `removedReach` voxels, a box, of the kept region, at their projection onto the cut). Seeded by
+// the voxel region of addClipRegion and addBlockTableRegion (one voxel diagonal wider, as the texels are
+// off the grid) within one voxel of the block; after a clip change also every block within removedReach
+// of a plane of either state; with planes, a block beside a plane also when a seeded block lies within
+// two blocks (a removed texel's projection onto the cut is that close).
+std::vector<std::uint8_t> changedBlocks(const BlockPyramid& pyramid, const LAOSetup& before,
+                                        const LAOSetup& after, double removedReach);
+
 } // namespace lao

@@ -23,6 +23,13 @@
 #define LAO_LAO_GROUP_X 8
 #define LAO_LAO_GROUP_Y 8
 #define LAO_LAO_GROUP_Z 1
+// Which invocations an LAO compute dispatch runs (uniform `tileMode`): the whole grid, or the work-group
+// tiles of a region update listed in a buffer (dispatched LAO_MAX_TILES_PER_ROW a row), lit or reset to
+// light 1.
+#define LAO_TILES_ALL 0
+#define LAO_TILES_LISTED 1
+#define LAO_TILES_RESET 2
+#define LAO_MAX_TILES_PER_ROW 65535
 // Work-group size of the ray-casting pass (x, y invocations: pixels).
 #define LAO_RENDER_GROUP_X 8
 #define LAO_RENDER_GROUP_Y 8

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <mutex>
 
 namespace lao::gl {
 
@@ -34,6 +36,23 @@ EGLDisplay deviceDisplay(std::string* why) {
   }
   *why = eglError("eglInitialize on every EGL device");
   return EGL_NO_DISPLAY;
+}
+// Every context of a device shares its EGLDisplay, and eglTerminate is not counted: the last context of a
+// display terminates it (two pipelines in one process, each with its own context).
+std::mutex displaysMutex;
+std::map<EGLDisplay, int>& displayUsers() {
+  static std::map<EGLDisplay, int> users;
+  return users;
+}
+void holdDisplay(EGLDisplay d) {
+  std::lock_guard<std::mutex> lock(displaysMutex);
+  ++displayUsers()[d];
+}
+void releaseDisplay(EGLDisplay d) {
+  std::lock_guard<std::mutex> lock(displaysMutex);
+  if (--displayUsers()[d] > 0) return;
+  displayUsers().erase(d);
+  eglTerminate(d);
 }
 } // namespace
 
@@ -66,6 +85,7 @@ std::unique_ptr<HeadlessContext> HeadlessContext::create() {
     c->info_.platform = "EGL surfaceless (Mesa)";
   }
   c->display_ = dpy;
+  holdDisplay(dpy);
   if (!eglBindAPI(EGL_OPENGL_API)) throw Error(eglError("eglBindAPI(EGL_OPENGL_API)"));
   const bool impossible = faultInjected("context"); // a version no driver offers: the real failure path
   const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
@@ -95,7 +115,7 @@ HeadlessContext::~HeadlessContext() {
   if (display_) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_) eglDestroyContext(display_, context_);
-    eglTerminate(display_);
+    releaseDisplay(display_);
   }
 }
 

@@ -36,6 +36,19 @@ public:
   double raySamplesPerDirection() const; // upper bound: voxels x samples per ray (M + 1)
   const LAOSetup& setup() const { return setup_; }
 
+  // ---- region updates (docs/METHOD.md, "Re-lighting a region") ----
+  // Takes the tables and clip planes of (vp, p): the same grid, rays and sampling (the caller checks).
+  void takeState(const VolumeProperty& vp, const LAOParameters& p);
+  // Work-group tiles of the grid (LAO_LAO_GROUP_X x _Y x _Z voxels, x fastest), as queueTiles() takes them.
+  glm::ivec3 tileCounts() const;
+  // Queues the flagged tiles (merged with those still queued): their light restarts at 1 (zero directions)
+  // and relightStep() replays directions 0 .. k-1 on them with the same dispatch, so they get a full pass's
+  // light of the current state. Returns the voxels queued.
+  std::size_t queueTiles(const std::vector<std::uint8_t>& flags);
+  void relightStep(int n);                                                 // n directions of the replay
+  int relightPending() const { return replay_ < 0 ? 0 : done_ - replay_; } // directions left to replay
+  std::size_t relightVoxels() const { return queuedVoxels_; }
+
 private:
   GLLAOPass(std::unique_ptr<GLVolumeTexture> owned, const VolumeProperty& vp, const LAOParameters& p);
   std::unique_ptr<GLVolumeTexture> owned_;
@@ -45,6 +58,13 @@ private:
   Texture light_;
   Buffer halfT_, emission_;
   int done_ = 0;
+  void uploadTables();
+  void bindProgram() const;
+  void dispatch(int direction, int k, int tileMode) const; // direction's A_k, Eq. 9 as the k-th
+  std::vector<std::uint8_t> queued_;                       // per tile, while a replay is pending
+  Buffer tiles_;
+  int tileCount_ = 0, replay_ = -1; // the next direction to replay (-1: none)
+  std::size_t queuedVoxels_ = 0;
 };
 
 } // namespace lao::gl

@@ -37,6 +37,22 @@ public:
   GLuint atlasLightTexture() const { return atlasLight_.id(); }
   GLuint blockLightTexture() const { return blockLight_.id(); }
 
+  // ---- region updates (docs/METHOD.md, "Re-lighting a region") ----
+  // Takes the tables and clip planes of (vp, p): the same packed volume, rays and sampling (the caller
+  // checks).
+  void takeState(const VolumeProperty& vp, const LAOParameters& p);
+  // Work-group tiles (LAO_LAO_GROUP_X x _Y x _Z, x fastest) of the atlas and of the block grid.
+  glm::ivec3 atlasTiles() const;
+  glm::ivec3 blockTiles() const;
+  // Queues the flagged tiles of both (merged with those still queued): their light restarts at 1 and
+  // relightStep() replays the pass's own dispatches (the same direction groups) on them. Returns the
+  // texels and blocks queued.
+  std::size_t queueTiles(const std::vector<std::uint8_t>& atlasFlags,
+                         const std::vector<std::uint8_t>& blockFlags);
+  void relightStep(int n); // n dispatches of the replay
+  int relightPending() const { return replay_ < 0 ? 0 : static_cast<int>(history_.size()) - replay_; }
+  std::size_t relightPoints() const { return queuedPoints_; }
+
 private:
   GLPackedLAOPass(std::unique_ptr<GLPackedTextures> owned, const VolumeProperty& vp, const LAOParameters& p);
   std::unique_ptr<GLPackedTextures> owned_;
@@ -47,6 +63,20 @@ private:
   Texture atlasLight_, blockLight_;
   Buffer tau_, emission_, directions_;
   int done_ = 0;
+  struct Queue { // a region update's tiles of one dispatch mode
+    std::vector<std::uint8_t> flags;
+    Buffer list;
+    int count = 0;
+  };
+  void uploadTables();
+  void bindProgram() const;
+  void dispatch(int k0, int count, int tileMode) const; // both modes, Eq. 9 over directions k0 .. k0+count-1
+  void dispatchMode(int mode, const glm::ivec3& size, int tileMode, const Queue& q) const;
+  std::size_t queue(Queue& q, const std::vector<std::uint8_t>& flags, const glm::ivec3& size);
+  std::vector<std::pair<int, int>> history_; // the dispatches so far (k0, directions)
+  Queue atlasQueue_, blockQueue_;
+  int replay_ = -1; // the next dispatch of history_ to replay (-1: none)
+  std::size_t queuedPoints_ = 0;
 };
 
 } // namespace lao::gl

@@ -55,6 +55,13 @@ void GLRenderPass::init() {
         cat(params_.clipPlanes.size(), " clip planes: the GL renderer takes at most ", LAO_MAX_CLIP_PLANES));
 }
 
+void GLRenderPass::setState(const VolumeProperty& vp, const LAOParameters& p) {
+  vp_ = vp;
+  params_ = p;
+  init();
+  tableStepFactor_ = -1.0; // the render tables follow the TFs
+}
+
 RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s, const GLLAOPass* light) const {
   if (packed_) throw Error("GL render: a packed render pass needs the packed LAO pass's light");
   glBindTextureUnit(0, ct_->id());

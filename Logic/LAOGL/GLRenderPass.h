@@ -33,6 +33,10 @@ public:
   // light's layout must match this pass (full resolution or packed).
   RGBImage render(const Camera& camera, const RenderSettings& settings, const GLLAOPass* light) const;
   RGBImage render(const Camera& camera, const RenderSettings& settings, const GLPackedLAOPass* light) const;
+  // After a region update: the TFs and clip planes of the new state (its tables upload at the next frame).
+  void setState(const VolumeProperty& vp, const LAOParameters& p);
+  const VolumeProperty& volumeProperty() const { return vp_; }
+  const LAOParameters& parameters() const { return params_; }
 
 private:
   RGBImage renderImpl(const Camera& camera, const RenderSettings& settings, bool haveLight) const;

@@ -10,6 +10,7 @@ layout(local_size_x = LAO_LAO_GROUP_X, local_size_y = LAO_LAO_GROUP_Y, local_siz
 layout(binding = 0) uniform isampler3D volume; // R16I HU, texelFetch only
 layout(std430, binding = 0) readonly buffer HalfT { float halfT[]; };      // per HU from huLo (+1 spare)
 layout(std430, binding = 1) readonly buffer Emission { vec4 emission[]; }; // c_E per HU (+1 spare)
+layout(std430, binding = 2) readonly buffer Tiles { uint tiles[]; };       // region updates: tile indices
 layout(rgba32f, binding = 0) uniform image3D light;                          // incident light, Eq. 9
 
 uniform ivec3 dims;
@@ -21,6 +22,11 @@ uniform float lInner;      // l_i of interior samples (LAOSetup::lightPerStep)
 uniform float weight;      // w_k of this direction (Eq. 7)
 uniform float keep;        // (k - 1) / k
 uniform float add;         // 1 / k
+// LAO_TILES_ALL: one invocation per voxel of the grid; LAO_TILES_LISTED: per voxel of the workgroup tiles
+// listed in `tiles` (a region update, the same arithmetic per voxel); LAO_TILES_RESET: those tiles set to
+// light 1 (zero directions), as a new pass starts.
+uniform int tileMode;
+uniform int tileCount;
 
 #include "clip_planes.glsl"
 
@@ -53,9 +59,23 @@ int insideCount(vec3 q) {
   return mMax < 0.0 ? 0 : int(mMax) + 1;
 }
 
+ivec3 voxel() {
+  if (tileMode == LAO_TILES_ALL) return ivec3(gl_GlobalInvocationID);
+  uint t = gl_WorkGroupID.y * uint(LAO_MAX_TILES_PER_ROW) + gl_WorkGroupID.x;
+  if (t >= uint(tileCount)) return dims; // past the list: no voxel
+  ivec3 size = ivec3(LAO_LAO_GROUP_X, LAO_LAO_GROUP_Y, LAO_LAO_GROUP_Z), n = (dims + size - 1) / size;
+  uint i = tiles[t];
+  ivec3 tile = ivec3(int(i % uint(n.x)), int((i / uint(n.x)) % uint(n.y)), int(i / uint(n.x * n.y)));
+  return tile * size + ivec3(gl_LocalInvocationID);
+}
+
 void main() {
-  ivec3 v = ivec3(gl_GlobalInvocationID);
+  ivec3 v = voxel();
   if (any(greaterThanEqual(v, dims))) return;
+  if (tileMode == LAO_TILES_RESET) {
+    imageStore(light, v, vec4(1.0));
+    return;
+  }
   vec3 A;
   // A removed voxel within one voxel of the kept region takes the light of its projection onto the cut
   // (LAOReference's voxel runs), so the light stays continuous across the cut face.

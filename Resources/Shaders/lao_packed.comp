@@ -13,6 +13,7 @@ layout(local_size_x = LAO_LAO_GROUP_X, local_size_y = LAO_LAO_GROUP_Y, local_siz
 layout(std430, binding = 0) readonly buffer Tau { float tau[]; };          // optical depth per Delta_0 per HU
 layout(std430, binding = 1) readonly buffer Emission { vec4 emission[]; }; // c_E per HU
 layout(std430, binding = 2) readonly buffer Directions { vec4 dirWeight[]; }; // index units per mm, w_k
+layout(std430, binding = 3) readonly buffer Tiles { uint tiles[]; }; // region updates: tile indices
 layout(rgba16f, binding = 0) uniform image3D atlasLight;
 layout(rgba16f, binding = 1) uniform image3D blockLight;
 
@@ -27,9 +28,17 @@ uniform float delta;            // Delta (LAOSetup::step)
 uniform float invLength;        // 1 / (R - a): l_i = s_i / (R - a)
 uniform float invUnit;          // 1 / Delta_0
 uniform float keep, add; // Eq. 9 over the whole dispatch: k0 / k1 and 1 / k1
+// LAO_TILES_ALL: every texel (or block) of the mode; LAO_TILES_LISTED: those of the work-group tiles listed
+// in `tiles` (a region update, the same arithmetic per texel); LAO_TILES_RESET: those set to light 1.
+uniform int tileMode;
+uniform int tileCount;
 
 #include "packed_field.glsl"
 #include "clip_planes.glsl"
+
+// A removed point this far (index units, a box) from the kept region is never read: the renderer's blends
+// read texels within one block of a sample. It keeps light 1, as PackedLAO leaves the points it skips.
+const float kRemovedReach = float(BS);
 
 // A_k at voxel position x (PackedLAO::directionalLight).
 vec3 directionalLight(vec3 texel, vec3 dir) {
@@ -91,10 +100,27 @@ vec3 weightedLight(vec3 x) {
   return sum;
 }
 
+// The invocation's texel (atlas mode) or block (blocks mode) in a grid of `size`, whole or tile by tile.
+ivec3 invocation(ivec3 size) {
+  if (tileMode == LAO_TILES_ALL) return ivec3(gl_GlobalInvocationID);
+  uint t = gl_WorkGroupID.y * uint(LAO_MAX_TILES_PER_ROW) + gl_WorkGroupID.x;
+  if (t >= uint(tileCount)) return size; // past the list: nothing
+  ivec3 g = ivec3(LAO_LAO_GROUP_X, LAO_LAO_GROUP_Y, LAO_LAO_GROUP_Z), n = (size + g - 1) / g;
+  uint i = tiles[t];
+  ivec3 tile = ivec3(int(i % uint(n.x)), int((i / uint(n.x)) % uint(n.y)), int(i / uint(n.x * n.y)));
+  return tile * g + ivec3(gl_LocalInvocationID);
+}
+
+// Eq. 9 at one texel or block whose rays start at x.
+vec4 accumulated(vec4 old, vec3 x) {
+  if (tileMode == LAO_TILES_RESET || (clipped(x) && !nearKept(x, kRemovedReach))) return vec4(1.0);
+  return vec4(keep * old.rgb + add * weightedLight(x), 1.0);
+}
+
 void main() {
-  ivec3 id = ivec3(gl_GlobalInvocationID);
   if (mode == LAO_PACKED_MODE_ATLAS) {
     ivec3 size = imageSize(atlasLight);
+    ivec3 id = invocation(size);
     if (any(greaterThanEqual(id, size))) return;
     uvec4 r = texelFetch(reverseIndex, id / LAO_CELL_SIZE, 0);
     if (r.a == uint(LAO_UNUSED_CELL)) return;
@@ -103,13 +129,12 @@ void main() {
     ivec3 local = cell * LAO_CELL_SIZE + id % LAO_CELL_SIZE;
     if (any(greaterThanEqual(local, ivec3(BS >> L)))) return; // 2^3 / 1^3 blocks fill part of a cell
     vec3 x = vec3(ivec3(r.rgb) * BS) + (vec3(local) + 0.5) * spacingOf(L) - 0.5;
-    vec4 old = imageLoad(atlasLight, id);
-    imageStore(atlasLight, id, vec4(keep * old.rgb + add * weightedLight(x), 1.0));
+    imageStore(atlasLight, id, accumulated(imageLoad(atlasLight, id), x));
   } else { // LAO_PACKED_MODE_BLOCKS
+    ivec3 id = invocation(blocks);
     if (any(greaterThanEqual(id, blocks))) return;
     if (levelValue(id) != LAO_EMPTY_LEVEL) return;
     vec3 x = vec3(id * BS) + 7.5;
-    vec4 old = imageLoad(blockLight, id);
-    imageStore(blockLight, id, vec4(keep * old.rgb + add * weightedLight(x), 1.0));
+    imageStore(blockLight, id, accumulated(imageLoad(blockLight, id), x));
   }
 }
