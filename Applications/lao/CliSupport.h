@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct Setup {
   LODOptions lod;
   Engine engine = Engine::Auto;
   int progressive = 0; // 0: all directions
+  // --clip-from: the clip planes the light is made for first, before the move to the preset's and --clip's
+  // planes re-lights its region (empty: no move).
+  std::optional<std::vector<ClipPlane>> clipFrom;
   bool verbose = false;
   bool releaseData = false; // the pipeline drops the CT once packed (Pipeline::setReleaseDataFlag)
   std::size_t memoryLimit = std::numeric_limits<std::size_t>::max(); // --max-memory (renderer caches)

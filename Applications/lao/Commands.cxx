@@ -112,13 +112,34 @@ void configure(Pipeline& p, std::shared_ptr<const Volume> ct, const Setup& s) {
   p.setLOD(s.lod);
   p.setVolume(std::move(ct));
   p.setVolumeProperty(s.preset.volumeProperty);
-  p.setParameters(s.preset.lao);
+  LAOParameters first = s.preset.lao;
+  if (s.clipFrom) first.clipPlanes = *s.clipFrom; // the move to s.preset.lao's planes comes in computeLAO
+  p.setParameters(first);
   const auto t0 = std::chrono::steady_clock::now();
   p.prepare();
   if (p.engine() == Engine::CPU && s.engine != Engine::CPU) std::cerr << "lao: " << p.engineReason() << "\n";
   if (s.verbose) std::cerr << "engine: " << p.engineReason() << "\n";
   if (p.lodSelection())
     std::cerr << lodSummary(*p.lodSelection()) << "; selected and packed in " << secondsSince(t0) << " s\n";
+}
+
+// --clip-from: the light is complete for those planes; the move to the preset's and --clip's re-lights the
+// region it reaches (or restarts, saying why), timed apart: the pipeline path of a viewer's plane drag.
+void moveClipPlanes(Pipeline& p, const Setup& s, int n) {
+  const PipelineCounters c0 = p.counters();
+  const auto t0 = std::chrono::steady_clock::now();
+  p.setParameters(s.preset.lao);
+  p.computeAll(n);
+  const PipelineCounters c1 = p.counters();
+  if (c1.regionUpdates > c0.regionUpdates) {
+    const double points = static_cast<double>(c1.regionPoints - c0.regionPoints);
+    std::cerr << cat("LAO move to --clip's planes: region update, ", points, " points re-lit (",
+                     100.0 * points / std::max<std::size_t>(1, p.pointsTraced()), "% of the pass's) in ",
+                     secondsSince(t0), " s\n");
+  } else {
+    std::cerr << cat("LAO move to --clip's planes: full restart (", p.regionRestartReason(), ") in ",
+                     secondsSince(t0), " s\n");
+  }
 }
 
 // Runs the LAO pass (all directions, or the first --progressive), with a progress bar and a summary line.
@@ -135,7 +156,9 @@ void computeLAO(Pipeline& p, const Setup& s) {
   p.setProgressCallback({});
   std::cerr << cat("LAO (", what, "): ", done.done, " directions over ", p.pointsTraced(), " points",
                    p.raySamples() > 0 ? cat(", ", p.raySamples() / 1e6, " M ray samples") : std::string(),
-                   " in ", secondsSince(t0), " s on ", p.renderer(), "\n");
+                   " in ", secondsSince(t0), s.clipFrom ? " s for --clip-from's planes" : " s", " on ",
+                   p.renderer(), "\n");
+  if (s.clipFrom) moveClipPlanes(p, s, n);
 }
 
 std::string statisticsText(const ErrorStatistics& e) {

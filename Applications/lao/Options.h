@@ -101,6 +101,7 @@ struct LAOOptions {
   FieldTexts fields; // LAO, multiresolution and engine rows set by their own option
   std::string rays;  // FAMILY[:LEVEL]
   std::vector<std::string> clips;
+  std::vector<std::string> clipsFrom; // --clip-from: the planes a move to --clip's starts from
   int progressive = 0, threads = 0;
   bool verbose = false;
   // --lod auto, or --budget without --lod (the CLI's shorthand), and the budget given (or the default).

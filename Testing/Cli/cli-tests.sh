@@ -70,6 +70,18 @@ check png-signature 0 "^89504e470d0a1a0a0000000d4948445200000028" -- sh -c "head
 check render-clipped 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/clip.png" --size 32x32 --rays octahedron-vertices:0 \
   --clip superior:0.3 --clip 0,0,0,1,0,0 --clip-mode context --shading lao+phong --view superior --projection perspective
 
+# --clip-from: the light made for those planes, then the move to --clip's re-lights its region; on the CPU
+# the file equals a direct run for --clip's planes byte for byte.
+check clip-from 0 "move to --clip's planes: region update, [0-9]+ points" -- "$lao" compute "$tmp/ph.nrrd" \
+  -o "$tmp/moved.nrrd" --backend cpu --rays octahedron-vertices:0 --radius 6 --clip superior:0.3 --clip-from superior:0.4
+check clip-direct 0 "wrote" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/direct.nrrd" --backend cpu \
+  --rays octahedron-vertices:0 --radius 6 --clip superior:0.3
+check clip-from-equals-direct 0 "^same$" -- sh -c "cmp -s '$tmp/moved.nrrd' '$tmp/direct.nrrd' && echo same"
+check clip-from-gl 0 "move to --clip's planes: region update" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/moved-gl.nrrd" \
+  --backend gl --lod auto --rays octahedron-vertices:0 --radius 6 --clip superior:0.3 --clip-from superior:0.4
+check1 bad-clip-from 1 "^lao: error: --clip-from '0,0,0,0,0,0': expected a normal of length in" -- "$lao" compute \
+  "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --clip-from 0,0,0,0,0,0
+rm -f "$tmp/moved.nrrd" "$tmp/direct.nrrd" "$tmp/moved-gl.nrrd"
 check compute-gl 0 "LAO \\(GL\\): 6 directions" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/light-gl.nrrd" --backend gl \
   --rays octahedron-vertices:0 --radius 6
 check render-gl 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/img-gl.png" --backend gl --size 40x30 \

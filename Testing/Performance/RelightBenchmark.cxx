@@ -1,10 +1,10 @@
-// Re-lighting a region against a full restart (issue benchmark, not a test), pancreas CT, CPU engine: for a
+// Re-lighting a region against a full restart (issue benchmark, not a test), pancreas CT, CPU or GL: for a
 // clip plane moved by 1, 5 and 20 mm (axial and sagittal) and a TF ramp narrowed by 50 HU, the time to the
 // complete light of the new state, the points traced and the ratio. The full restart of each row is a fresh
 // pass of the new state (what the pipeline does when it cannot re-light: a new pass, all directions); one
 // per plane axis, at the 5 mm move (the pass costs the same within a few % for the other moves).
 //   build/Testing/Performance/lao-bench-relight [--input DIR] [--presets a,b] [--lod full,auto]
-//                                                [--slice-subdivision N]
+//                                                [--slice-subdivision N] [--engine cpu|gl]
 #include "LAOIO/Presets.h"
 #include "LAOIO/VolumeIO.h"
 #include "LAOPipeline/Pipeline.h"
@@ -33,12 +33,13 @@ struct Config {
   std::shared_ptr<const Volume> ct;
   Preset preset;
   LODMode mode;
+  Engine engine = Engine::CPU;
 };
 
 void setUp(Pipeline& p, const Config& c, const VolumeProperty& vp, const LAOParameters& lao) {
   LODOptions lod;
   lod.mode = c.mode;
-  p.setEngine(Engine::CPU);
+  p.setEngine(c.engine);
   p.setLOD(lod);
   p.setVolume(c.ct);
   p.setVolumeProperty(vp);
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
   std::string input = std::string(LAO_SHARED_DATA) + "/ct/pancreas_ct_cb_001",
               presets = "ct-bone,ct-soft-tissue", lods = "full,auto";
   int subdivision = 0;
+  Engine engine = Engine::CPU;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--input")
@@ -139,19 +141,21 @@ int main(int argc, char** argv) {
       lods = v;
     else if (a == "--slice-subdivision")
       subdivision = std::stoi(v);
+    else if (a == "--engine")
+      engine = parseEngine(v);
   }
   try {
     ReadOptions ro;
     ro.sliceSubdivision = subdivision;
     const auto ct = std::make_shared<const Volume>(readVolume(input, ro).volume);
-    std::printf("input %s: %dx%dx%d, CPU engine\n", input.c_str(), ct->geometry.dims.x, ct->geometry.dims.y,
-                ct->geometry.dims.z);
+    std::printf("input %s: %dx%dx%d, %s engine\n", input.c_str(), ct->geometry.dims.x, ct->geometry.dims.y,
+                ct->geometry.dims.z, toString(engine));
     std::printf("%-16s %-5s %-16s %10s %10s %9s %12s %12s\n", "preset", "LOD", "edit", "full_s", "region_s",
                 "ratio", "full_points", "points");
     for (const std::string& name : split(presets))
       for (const std::string& lod : split(lods)) {
         Preset preset = findPreset(name);
-        run({ct, preset, lod == "auto" ? LODMode::Auto : LODMode::Full}, name);
+        run({ct, preset, lod == "auto" ? LODMode::Auto : LODMode::Full, engine}, name);
       }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lao-bench-relight: %s\n", e.what());
