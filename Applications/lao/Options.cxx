@@ -463,10 +463,11 @@ void addLAOOptions(CLI::App& app, LAOOptions& o) {
           ->allow_extra_args(false)
           ->check(validatorOf(parseClipSpec))
           ->group("LAO");
-      app.add_option("--clip-from", o.clipsFrom,
-                     "clip plane (repeatable, as --clip) the light is made for first; then the planes move to "
-                     "the preset's and --clip's and only the region the move reaches is re-lit, timed on its "
-                     "own line (a measure of a plane move)")
+      app.add_option(
+             "--clip-from", o.clipsFrom,
+             "clip plane (repeatable, as --clip) the light is made for first; then the planes move to "
+             "the preset's and --clip's and only the region the move reaches is re-lit, timed on its "
+             "own line (a measure of a plane move)")
           ->type_name("SPEC")
           ->expected(1)
           ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
@@ -541,7 +542,8 @@ Setup makeSetup(const LAOOptions& o, const Geometry& g) {
     for (const std::string& c : o.clipsFrom) from.lao.clipPlanes.push_back(clipPlane(c, g));
     if (const auto pr = rangeProblem(parameterField("clipPlanes"), from);
         pr && pr->element >= static_cast<int>(presetPlanes))
-      throw Error(cat("--clip-from '", o.clipsFrom[pr->element - presetPlanes], "': expected ", pr->expected));
+      throw Error(
+          cat("--clip-from '", o.clipsFrom[pr->element - presetPlanes], "': expected ", pr->expected));
     s.clipFrom = from.lao.clipPlanes;
   }
   if (given("multiresolutionBudgetMB") && st.lodMode != LODMode::Auto)

@@ -100,7 +100,8 @@ void Pipeline::setVolumeProperty(const VolumeProperty& vp) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (vp == wanted_->vp) return;
   wanted_->vp = vp;
-  markDirty(wanted_->lod.mode == LODMode::Auto ? kDirtyLOD : kDirtyRegion); // the LOD selection reads it
+  // The LOD selection reads it.
+  markDirty(wanted_->lod.mode == LODMode::Auto ? kDirtyLOD | kDirtyRegionLOD : kDirtyRegion);
 }
 
 // Every setting change goes through here: the field table says what each changed row invalidates
@@ -141,7 +142,7 @@ void Pipeline::setSettings(const Settings& s) {
       (!(s.lao.absorption == w.lao.absorption) || !(s.lao.emission == w.lao.emission)) &&
       significanceTable(w.vp, s.lao, w.range.lo, w.range.hi) !=
           significanceTable(w.vp, w.lao, w.range.lo, w.range.hi))
-    level |= kDirtyLOD;
+    level |= kDirtyLOD | kDirtyRegionLOD;
   if (!level) return;
   w.lao = s.lao;
   w.lod = lod;
@@ -282,6 +283,12 @@ void Pipeline::apply(unsigned* taken) {
     w.generation = gen;
     w.relightBegan = true;
     return;
+  }
+  if ((d & kDirtyRegionLOD) && !(d & ~(kDirtyRegion | kDirtyLOD | kDirtyRegionLOD)) && w.pass) {
+    std::lock_guard<std::mutex> lock(mutex_); // a TF edit a region update could take, but for the LOD
+    ++counters_.regionRestarts;
+    w.regionRestartReason = "the TF edit changes what the auto LOD selection reads: the volume is packed "
+                            "again (re-packing only the blocks whose level changes is not done)";
   }
   const bool released = !s.ct && w.res.pyramid && w.res.pyramid->released() && !(d & kDirtyData);
   if (!s.ct && !released) throw Error("the pipeline has no volume: load one first");

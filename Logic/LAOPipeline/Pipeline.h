@@ -152,7 +152,15 @@ public:
 private:
   struct State;
   struct Work;
-  enum Dirty : unsigned { kDirtyLAO = 1, kDirtyLOD = 2, kDirtyData = 4, kDirtyEngine = 8, kDirtyRegion = 16 };
+  // kDirtyRegionLOD: a change of the region level that the LOD selection reads (auto LOD), so it restarts.
+  enum Dirty : unsigned {
+    kDirtyLAO = 1,
+    kDirtyLOD = 2,
+    kDirtyData = 4,
+    kDirtyEngine = 8,
+    kDirtyRegion = 16,
+    kDirtyRegionLOD = 32
+  };
   void markDirty(unsigned level); // with mutex_ held
   void sync();                    // the worker's apply step (pending changes stay pending if it throws)
   void apply(unsigned* taken);

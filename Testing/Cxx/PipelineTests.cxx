@@ -452,10 +452,10 @@ TEST(Pipeline, EachRowRestartsExactlyItsInvalidationLevel) {
       EXPECT_EQ(lods, 0) << f.key;
       break;
     case Invalidation::Region: // a region update, unless the emission and absorption TFs change what is
-                               // significant: then a reselect and a restart
+                               // significant: then a reselect and a restart, counted as a region restart
       EXPECT_EQ(restarts, lods) << f.key;
       EXPECT_EQ(after.regionUpdates - before.regionUpdates, 1 - lods) << f.key;
-      EXPECT_EQ(after.regionRestarts, before.regionRestarts) << f.key;
+      EXPECT_EQ(after.regionRestarts - before.regionRestarts, lods) << f.key;
       break;
     case Invalidation::LAO:
       EXPECT_EQ(restarts, 1) << f.key;

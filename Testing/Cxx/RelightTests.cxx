@@ -141,3 +141,26 @@ TEST(RegionUpdate, APassThatCannotReLightRestartsAndSaysWhy) {
   EXPECT_EQ(p.counters().regionUpdates, c0.regionUpdates);
   EXPECT_NE(p.regionRestartReason().find("light LOD"), std::string::npos) << p.regionRestartReason();
 }
+
+// With auto LOD the main TF decides the LOD selection: its edit re-packs and restarts, counted as a region
+// restart with the reason, where full LOD re-lights the region.
+TEST(RegionUpdate, AMainTFEditWithAutoLODRestartsAndSaysWhy) {
+  VolumeProperty narrowed = boneTF();
+  narrowed.scalarOpacity.points = {{-1000, 0.0}, {150, 0.0}, {250, 0.6}, {1500, 0.9}};
+  for (LODMode mode : {LODMode::Auto, LODMode::Full}) {
+    Pipeline p;
+    lit(p, boneTF(), baseLAO(), mode, Engine::CPU);
+    const PipelineCounters c0 = p.counters();
+    p.setVolumeProperty(narrowed);
+    ASSERT_TRUE(p.computeAll().complete());
+    const PipelineCounters c1 = p.counters();
+    if (mode == LODMode::Auto) {
+      EXPECT_EQ(c1.regionRestarts, c0.regionRestarts + 1);
+      EXPECT_EQ(c1.laoRestarts, c0.laoRestarts + 1);
+      EXPECT_NE(p.regionRestartReason().find("LOD selection"), std::string::npos) << p.regionRestartReason();
+    } else {
+      EXPECT_EQ(c1.regionRestarts, c0.regionRestarts) << p.regionRestartReason();
+      EXPECT_EQ(c1.regionUpdates, c0.regionUpdates + 1);
+    }
+  }
+}
