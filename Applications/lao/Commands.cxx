@@ -373,7 +373,16 @@ void runCompare(const CompareArgs& a) {
 
 void runPhantom(const PhantomArgs& a) {
   if (a.output.empty()) throw Error("phantom needs -o FILE");
-  writeVolume(makeHeadPhantom(parsePhantomSize(a.size)), a.output);
+  const glm::ivec3 dims = parsePhantomSize(a.size);
+  if (writesSlabs(a.output)) { // raw .nrrd or .mha, 32 M voxels (64 MB) at a time: any size fits in memory
+    const Geometry g = headPhantomGeometry(dims);
+    const std::size_t plane = static_cast<std::size_t>(dims.x) * dims.y;
+    const int slab = static_cast<int>(std::max<std::size_t>(1, (std::size_t(32) << 20) / plane));
+    writeVolumeSlabs(
+        g, slab, [&](int z0, int z1, std::int16_t* out) { headPhantomSlices(g, z0, z1, out); }, a.output);
+  } else {
+    writeVolume(makeHeadPhantom(dims), a.output);
+  }
   std::cerr << "wrote " << a.output << "\n";
 }
 
@@ -493,8 +502,10 @@ void addPhantom(CLI::App& app) {
   auto a = std::make_shared<PhantomArgs>();
   CLI::App* c = addCommand(
       app, "phantom", "write a synthetic head-like CT (for machines without data)", "-o phantom.nrrd",
-      "Writes a synthetic head-like CT in HU (skull shell with orbits, soft tissue, a cavity).");
-  c->add_option("-o", a->output, "output volume (.nrrd, .mha, .nii, .nii.gz); required")
+      "Writes a synthetic head-like CT in HU (skull shell with orbits, soft tissue, a cavity). .nrrd (raw) "
+      "and .mha are written slab by slab, so volumes larger than memory can be made.");
+  c->add_option("-o", a->output,
+                "output volume (.nrrd and .mha uncompressed, slab by slab; .nii, .nii.gz whole); required")
       ->type_name("FILE")
       ->group("output");
   c->add_option(

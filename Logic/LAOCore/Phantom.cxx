@@ -45,7 +45,7 @@ bool farFromSurfaces(const glm::dvec3& p, double reach) {
 }
 } // namespace
 
-Volume makeHeadPhantom(const glm::ivec3& dims) {
+Geometry headPhantomGeometry(const glm::ivec3& dims) {
   if (glm::any(glm::lessThan(dims, glm::ivec3(kPhantomMinSide))) ||
       glm::any(glm::greaterThan(dims, glm::ivec3(kPhantomMaxSide))))
     throw Error(cat("phantom size ", dims.x, " x ", dims.y, " x ", dims.z, ": expected ", kPhantomMinSide,
@@ -54,12 +54,17 @@ Volume makeHeadPhantom(const glm::ivec3& dims) {
   g.dims = dims;
   g.spacing = glm::dvec3(220.0 / std::max({dims.x, dims.y, dims.z}));
   g.origin = -0.5 * glm::dvec3(dims - 1) * g.spacing;
-  Volume v(g);
+  return g;
+}
+
+void headPhantomSlices(const Geometry& g, int z0, int z1, std::int16_t* out) {
+  const glm::ivec3 dims = g.dims;
   // 3x3x3 supersampling gives the partial-volume edges of a real scan instead of aliased binary steps; it is
   // skipped where no surface is within reach (the same result, most voxels).
   const double h = g.spacing.x / 3.0, reach = h * std::sqrt(3.0);
-  parallelFor(static_cast<long>(dims.z) * dims.y, defaultThreadCount(), nullptr, [&](long row) {
-    const int j = static_cast<int>(row % dims.y), k = static_cast<int>(row / dims.y);
+  parallelFor(static_cast<long>(z1 - z0) * dims.y, defaultThreadCount(), nullptr, [&](long row) {
+    const int j = static_cast<int>(row % dims.y), k = z0 + static_cast<int>(row / dims.y);
+    std::int16_t* line = out + static_cast<std::size_t>(row) * dims.x;
     for (int i = 0; i < dims.x; ++i) {
       const glm::dvec3 c = g.indexToPhysical(glm::dvec3(i, j, k));
       double sum = 0.0;
@@ -70,9 +75,14 @@ Volume makeHeadPhantom(const glm::ivec3& dims) {
           for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) sum += headPhantomHU(c + h * glm::dvec3(dx, dy, dz));
       }
-      v.at(i, j, k) = static_cast<std::int16_t>(std::lround(sum / 27.0));
+      line[i] = static_cast<std::int16_t>(std::lround(sum / 27.0));
     }
   });
+}
+
+Volume makeHeadPhantom(const glm::ivec3& dims) {
+  Volume v(headPhantomGeometry(dims));
+  headPhantomSlices(v.geometry, 0, dims.z, v.voxels.data());
   return v;
 }
 

@@ -483,6 +483,62 @@ void writeLightVolumeSlabs(const Geometry& g, int slabSlices, const LightSlabFil
   });
 }
 
+namespace {
+// The raw int16 headers as ITK's NrrdImageIO and MetaImageIO read them (LPS; MetaImage's TransformMatrix
+// lists each axis's direction in turn, as ITK writes it).
+std::string rawVolumeHeader(const Geometry& g, bool nrrd) {
+  std::ostringstream h;
+  h << std::setprecision(17);
+  if (nrrd) {
+    h << "NRRD0004\ntype: short\ndimension: 3\nspace: left-posterior-superior\nsizes: " << g.dims.x << " "
+      << g.dims.y << " " << g.dims.z << "\nspace directions:";
+    for (int a = 0; a < 3; ++a) {
+      const glm::dvec3 d = g.direction[a] * g.spacing[a];
+      h << " (" << d.x << "," << d.y << "," << d.z << ")";
+    }
+    h << "\nkinds: domain domain domain\nendian: little\nencoding: raw\nspace origin: (" << g.origin.x << ","
+      << g.origin.y << "," << g.origin.z << ")\n\n";
+    return h.str();
+  }
+  h << "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n"
+    << "CompressedData = False\nTransformMatrix =";
+  for (int a = 0; a < 3; ++a)
+    h << " " << g.direction[a].x << " " << g.direction[a].y << " " << g.direction[a].z;
+  h << "\nOffset = " << g.origin.x << " " << g.origin.y << " " << g.origin.z
+    << "\nCenterOfRotation = 0 0 0\nAnatomicalOrientation = RAI\nElementSpacing = " << g.spacing.x << " "
+    << g.spacing.y << " " << g.spacing.z << "\nDimSize = " << g.dims.x << " " << g.dims.y << " " << g.dims.z
+    << "\nElementType = MET_SHORT\nElementDataFile = LOCAL\n";
+  return h.str();
+}
+} // namespace
+
+bool writesSlabs(const std::string& path) {
+  const std::string e = lower(extensionOf(path));
+  return e == ".nrrd" || e == ".mha";
+}
+
+void writeVolumeSlabs(const Geometry& g, int slabSlices, const VolumeSlabFill& fill,
+                      const std::string& path) {
+  g.validate("writeVolumeSlabs");
+  if (!writesSlabs(path))
+    throw Error(cat("cannot write '", path, "' slab by slab: expected a .nrrd or .mha file"));
+  if (slabSlices < 1) throw Error(cat("writeVolumeSlabs: slabs of ", slabSlices, " slices"));
+  static_assert(sizeof(std::int16_t) == 2, "int16 little-endian on every supported machine");
+  atomicWrite(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << rawVolumeHeader(g, lower(extensionOf(path)) == ".nrrd");
+    const std::size_t plane = static_cast<std::size_t>(g.dims.x) * g.dims.y;
+    std::vector<std::int16_t> slab(plane * static_cast<std::size_t>(std::min(slabSlices, g.dims.z)));
+    for (int z0 = 0; z0 < g.dims.z && out; z0 += slabSlices) {
+      const int z1 = std::min(g.dims.z, z0 + slabSlices);
+      fill(z0, z1, slab.data());
+      out.write(reinterpret_cast<const char*>(slab.data()),
+                static_cast<std::streamsize>(plane * (z1 - z0) * sizeof(std::int16_t)));
+    }
+    if (!out.flush()) throw Error(cat("cannot write '", tmp, "': ", std::strerror(errno)));
+  });
+}
+
 void writeLightVolume(const LightVolume& light, const std::string& path, const AttributeMap& keys) {
   checkVoxelCount(light.geometry, light.voxels.size(), "writeLightVolume");
   if (lower(extensionOf(path)) == ".nrrd") { // one NRRD writer for whole volumes and slabs

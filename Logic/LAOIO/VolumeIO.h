@@ -55,6 +55,12 @@ LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options 
 // temporary on failure, so path is either the old file or the complete new one. Detached-header formats
 // (.nhdr/.mhd) are refused because their data file could not be renamed with the header.
 void writeVolume(const Volume& volume, const std::string& path); // .nrrd, .mha, .nii, .nii.gz; int16
+// An int16 volume written slab by slab, never held whole: fill(z0, z1, out) puts slices [z0, z1) of grid g
+// into out (x fastest), at most slabSlices at a time; uncompressed .nrrd (encoding raw) or .mha (one
+// file), so readers can reach any slice by its offset. Atomic as writeVolume.
+using VolumeSlabFill = std::function<void(int z0, int z1, std::int16_t* out)>;
+void writeVolumeSlabs(const Geometry& g, int slabSlices, const VolumeSlabFill& fill, const std::string& path);
+bool writesSlabs(const std::string& path); // whether writeVolumeSlabs takes the file's extension
 // 3-component float vector image; .nrrd (Slicer loads it as a vector volume) or .mha.
 // `keys` become NRRD key/value pairs ("key:=value") in the header.
 void writeLightVolume(const LightVolume& light, const std::string& path, const AttributeMap& keys = {});

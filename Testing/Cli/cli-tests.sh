@@ -142,7 +142,7 @@ check help-light-lod 0 "--light-lod X\\|off +CPU engine with auto multiresolutio
 check help-progressive 0 "--progressive N +stop after the first N ray directions" -- "$lao" render --help
 check help-progressive-engines 0 "on every engine, --lod full or auto" -- "$lao" render --help
 check help-renderer 0 "needs an X server" -- "$lao" render --help
-check help-phantom 0 "same spacing\); \\[16, 2048\\] \\(default 128\\)" -- "$lao" phantom --help
+check help-phantom 0 "same spacing\); \\[16, 4096\\] \\(default 128\\)" -- "$lao" phantom --help
 check1 bad-offset 1 "^lao: error: --offset 20: expected a value in \\[0, 9\\.99\\] mm$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" \
   --offset 20
 check1 bad-offset-radius 1 "^lao: error: --offset 3: expected a value in \\[0, 1\\.998\\] mm$" -- "$lao" compute "$tmp/ph.nrrd" \
@@ -166,7 +166,7 @@ check1 given-twice 1 "^lao: error: option --radius given 2 times: expected once$
 check1 missing-value 1 "^lao: error: option --radius needs a value MM$" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --radius
 check1 vtk-shade-shading 1 "--shading 'lao': --renderer vtk-shade draws VTK's own phong shading only" -- "$lao" \
   render "$tmp/ph.nrrd" -o "$tmp/x.png" --renderer vtk-shade --shading lao
-check1 phantom-bad-size 1 "--size '64x64': expected N or WxHxD, each in \\[16, 2048\\] voxels" -- "$lao" phantom -o "$tmp/x.nrrd" --size 64x64
+check1 phantom-bad-size 1 "--size '64x64': expected N or WxHxD, each in \\[16, 4096\\] voxels" -- "$lao" phantom -o "$tmp/x.nrrd" --size 64x64
 check phantom-slab 0 "wrote" -- "$lao" phantom -o "$tmp/slab.nrrd" --size 40x32x20
 check phantom-slab-dims 0 "dimensions: 40 x 32 x 20 voxels" -- "$lao" info "$tmp/slab.nrrd"
 check1 phantom-extra 1 "unexpected argument 'extra'" -- "$lao" phantom -o "$tmp/x.nrrd" extra

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace lao;
 
@@ -44,4 +46,23 @@ TEST(Phantom, SlabKeepsTheSpacingOfItsLargestSide) {
   for (int j = 0; j < 64; j += 7)
     for (int i = 0; i < 64; i += 5) EXPECT_EQ(slab.at(i, j, 15), cube.at(i, j, 31));
   EXPECT_THROW(makeHeadPhantom(glm::ivec3(64, 64, 8)), Error);
+}
+
+// A slab of slices (what lao phantom writes at a time) is the same slices of the whole volume, made from
+// the brute-force model wherever a slab begins.
+TEST(Phantom, SlabsOfSlicesAreTheWholeVolumesSlices) {
+  const glm::ivec3 dims(23, 19, 17);
+  const Geometry g = headPhantomGeometry(dims);
+  std::vector<std::int16_t> slab(static_cast<std::size_t>(dims.x) * dims.y * 5);
+  for (int z0 = 0; z0 < dims.z; z0 += 5) {
+    const int z1 = std::min(dims.z, z0 + 5);
+    headPhantomSlices(g, z0, z1, slab.data());
+    for (int k = z0; k < z1; ++k)
+      for (int j = 0; j < dims.y; ++j)
+        for (int i = 0; i < dims.x; ++i)
+          ASSERT_EQ(slab[(static_cast<std::size_t>(k - z0) * dims.y + j) * dims.x + i],
+                    bruteForce(g, i, j, k))
+              << i << "," << j << "," << k;
+  }
+  EXPECT_THROW(headPhantomGeometry(glm::ivec3(64, 64, kPhantomMaxSide + 1)), Error);
 }

@@ -226,6 +226,36 @@ TEST(LightVolumeFiles, SlabBySlabEqualsTheWholeVolume) {
   EXPECT_THROW(writeLightVolumeSlabs(g, 3, {}, dir.str() + "/light.nhdr"), Error);
 }
 
+// An int16 volume written slab by slab (raw .nrrd, .mha) reads back through ITK as the whole volume: the
+// voxels, and the oblique geometry (MetaImage's TransformMatrix order, NRRD's space directions).
+TEST(VolumeFiles, SlabBySlabEqualsTheWholeVolume) {
+  TempDir dir;
+  const Volume v = obliqueVolume();
+  const std::size_t plane = static_cast<std::size_t>(v.dims().x) * v.dims().y;
+  for (const char* ext : {".nrrd", ".mha"}) {
+    const std::string path = dir / (std::string("slabs") + ext);
+    int calls = 0;
+    writeVolumeSlabs(
+        v.geometry, 2,
+        [&](int z0, int z1, std::int16_t* out) {
+          ++calls;
+          EXPECT_LE(z1 - z0, 2);
+          std::copy(v.voxels.begin() + plane * z0, v.voxels.begin() + plane * z1, out);
+        },
+        path);
+    EXPECT_EQ(calls, 2) << ext; // 2 + 1 slices
+    expectSameVolume(v, readVolume(path).volume);
+    std::ifstream in(path, std::ios::binary);
+    std::string header((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(header.size(), header.find(ext == std::string(".nrrd") ? "\n\n" : "LOCAL\n") +
+                                 (ext == std::string(".nrrd") ? 2 : 6) + v.voxels.size() * 2)
+        << ext << ": the header, then the voxels uncompressed";
+  }
+  EXPECT_EQ(listNames(dir.str()), (std::vector<std::string>{"slabs.mha", "slabs.nrrd"})); // no temp left
+  EXPECT_THROW(writeVolumeSlabs(v.geometry, 2, {}, dir / "x.nii.gz"), Error);
+  EXPECT_FALSE(writesSlabs("x.nii"));
+}
+
 // An int16 file is read straight into the volume (2 B a voxel); any other type through float (6 B).
 TEST(VolumeFile, BudgetCountsTheReadersOwnCopy) {
   TempDir dir;
