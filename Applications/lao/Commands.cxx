@@ -104,13 +104,17 @@ std::string lodSummary(const LODSelection& sel) {
 }
 
 // The pipeline for one command: the volume, the preset's TFs, the LAO and LOD settings and the engine.
-void configure(Pipeline& p, std::shared_ptr<const Volume> ct, const Setup& s) {
+void configure(Pipeline& p, std::shared_ptr<const Volume> ct, const Setup& s,
+               std::shared_ptr<const VolumeSource> source = nullptr) {
   p.setThreads(s.threads);
   p.setReleaseDataFlag(s.releaseData);
   p.setMemoryLimit(s.memoryLimit);
   p.setEngine(s.engine);
   p.setLOD(s.lod);
-  p.setVolume(std::move(ct));
+  if (source)
+    p.setVolumeSource(std::move(source));
+  else
+    p.setVolume(std::move(ct));
   p.setVolumeProperty(s.preset.volumeProperty);
   LAOParameters first = s.preset.lao;
   if (s.clipFrom) first.clipPlanes = *s.clipFrom; // the move to s.preset.lao's planes comes in computeLAO
@@ -186,15 +190,29 @@ void runInfo(const InfoArgs& a) {
       std::cout << "  " << s.uid << "  " << s.modality << "  " << s.sliceCount << " slices  " << s.columns
                 << "x" << s.rows << "  \"" << s.description << "\"\n";
   }
-  LoadedVolume v = load(a.input, costOf("info", a.lao));
-  const auto ct = std::make_shared<const Volume>(std::move(v.volume)); // shared with the pipeline, not copied
-  const Geometry& g = ct->geometry;
-  const HURange r = scalarRange(*ct);
-  std::cout << "source:     " << v.source << "\n";
+  // Streamed when it can be (a volume beyond memory): --lao-error traces the volume itself.
+  std::shared_ptr<const VolumeSource> source = a.laoError ? nullptr : streamedInput(a.input, a.lao.verbose);
+  std::shared_ptr<const Volume> ct;
+  LoadedVolume v;
+  if (!source) {
+    v = load(a.input, costOf("info", a.lao));
+    ct = std::make_shared<const Volume>(std::move(v.volume)); // shared with the pipeline, not copied
+  }
+  const Geometry g = source ? source->geometry() : ct->geometry;
+  Setup s = makeSetup(a.lao, g);
+  s.lod.mode = LODMode::Auto; // the summary of what --lod auto would choose
+  s.lod.light = {};
+  s.engine = Engine::CPU;
+  Pipeline p;
+  configure(p, ct, s, source);
+  const HURange r = p.range();
+  std::cout << "source:     " << (source ? cat(source->describe(), " (read slab by slab)") : v.source)
+            << "\n";
   if (!v.seriesUid.empty())
     std::cout << "series:     " << v.seriesUid << " (" << v.modality << ") \"" << v.description << "\"\n";
   std::cout << cat("dimensions: ", g.dims.x, " x ", g.dims.y, " x ", g.dims.z, " voxels (",
-                   ct->voxels.size() * 2 / 1048576.0, " MiB as int16)\n");
+                   g.voxelCount() * 2 / 1048576.0, " MiB as int16", source ? ", never held whole" : "",
+                   ")\n");
   std::cout << cat("spacing:    ", g.spacing.x, " x ", g.spacing.y, " x ", g.spacing.z, " mm\n");
   std::cout << cat("origin:     ", g.origin.x, ", ", g.origin.y, ", ", g.origin.z,
                    " mm (LPS; RAS = ", -g.origin.x, ", ", -g.origin.y, ", ", g.origin.z, ")\n");
@@ -202,12 +220,6 @@ void runInfo(const InfoArgs& a) {
     std::cout << cat(c == 0 ? "direction:  " : "            ", "axis ", "ijk"[c], " = (", g.direction[c].x,
                      ", ", g.direction[c].y, ", ", g.direction[c].z, ") LPS\n");
   std::cout << cat("HU range:   ", r.lo, " .. ", r.hi, "\n");
-  Setup s = makeSetup(a.lao, g);
-  s.lod.mode = LODMode::Auto; // the summary of what --lod auto would choose
-  s.lod.light = {};
-  s.engine = Engine::CPU;
-  Pipeline p;
-  configure(p, ct, s);
   std::cout << cat("preset:     ", s.preset.name, " (", s.preset.source, ")\n");
   std::cout << lodSummary(*p.lodSelection()) << " (budget " << s.lod.settings.budgetBytes / 1048576.0
             << " MiB)\n";
@@ -217,16 +229,20 @@ void runInfo(const InfoArgs& a) {
 void runCompute(const ComputeArgs& a) {
   if (a.output.empty()) throw Error("compute needs -o FILE for the incident-light volume");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
-  LoadedVolume v = load(a.input, costOf("compute", a.lao, a.output));
-  Setup s = makeSetup(a.lao, v.volume.geometry);
-  const Geometry grid = v.volume.geometry;
+  // With auto LOD a raw NRRD or MetaImage is read slab by slab, never whole (volumes beyond memory).
+  const bool autoLOD = LAOOptions(a.lao).packed();
+  std::shared_ptr<const VolumeSource> source = autoLOD ? streamedInput(a.input, a.lao.verbose) : nullptr;
+  LoadedVolume v;
+  if (!source) v = load(a.input, costOf("compute", a.lao, a.output));
+  const Geometry grid = source ? source->geometry() : v.volume.geometry;
+  Setup s = makeSetup(a.lao, grid);
   s.releaseData = true; // nothing below reads the CT again
   s.memoryLimit = a.input.maxMemoryBytes();
   if (a.allVoxels && s.lod.mode == LODMode::Auto)
     throw Error("--all-voxels traces the full-resolution grid: it works with --lod full only");
   Pipeline p;
   p.setTraceAllVoxels(a.allVoxels);
-  configure(p, std::make_shared<const Volume>(std::move(v.volume)), s);
+  configure(p, source ? nullptr : std::make_shared<const Volume>(std::move(v.volume)), s, source);
   computeLAO(p, s);
   // Says in the file whether every voxel was traced (readers of the light outside a renderer need it).
   const AttributeMap keys = {{"lao_traced", p.tracesAllVoxels()

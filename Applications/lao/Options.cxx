@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <regex>
@@ -420,6 +421,21 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
   for (const std::string& w : v.warnings) std::cerr << "lao: warning: " << w << "\n";
   for (const std::string& n : v.notes) std::cerr << "lao: " << n << "\n";
   return v;
+}
+
+std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, bool verbose) {
+  if (o.inputs.size() != 1 || !std::filesystem::is_regular_file(o.inputs[0])) return nullptr;
+  const std::string& path = o.inputs[0];
+  std::string why;
+  std::shared_ptr<const VolumeSource> source = openVolumeSource(path, &why);
+  if (source && sliceSubdivision(source->geometry(), o.sliceSubdivision()) > 1) {
+    why = "its slices are subdivided (--slice-subdivision 1 keeps them)";
+    source.reset();
+  }
+  if (verbose)
+    std::cerr << (source ? cat("lao: reading ", path, " slab by slab\n")
+                         : cat("lao: reading ", path, " whole, not slab by slab: ", why, "\n"));
+  return source;
 }
 
 CLI::Option* addPresetOption(CLI::App& app, std::string& preset, const std::string& group) {

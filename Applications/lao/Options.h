@@ -95,6 +95,11 @@ struct CommandCost {
 // reader's warnings.
 LoadedVolume load(const InputOptions& o, const CommandCost& cost);
 
+// The one input as a volume read slab by slab (never held whole), when the file can be read so (raw NRRD,
+// MetaImage) and no slice subdivision applies; null otherwise, and the caller loads it whole. --verbose
+// says which, and why not.
+std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, bool verbose);
+
 // The preset, the LAO parameters given as options, the LOD and the engine (info, compute, render).
 struct LAOOptions {
   std::string preset = "ct-bone", params, slicerPresets;

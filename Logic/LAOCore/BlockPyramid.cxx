@@ -29,64 +29,127 @@ BlockPyramid::BlockPyramid(const Volume& ct) : geometry_(ct.geometry), ct_(&ct) 
   if (d.x < 1 || d.y < 1 || d.z < 1 || ct.voxels.size() != ct.geometry.voxelCount())
     throw Error(
         cat("block pyramid: volume of ", d.x, "x", d.y, "x", d.z, " with ", ct.voxels.size(), " voxels"));
-  blocks_ = (d + kBlockSize - 1) / kBlockSize;
+  allocate();
+  parallelFor(blockCount(), defaultThreadCount(), nullptr, [&](long b) {
+    std::int16_t full[kFullSamples];
+    copyLevel(static_cast<int>(b), 0, full);
+    buildBlock(static_cast<int>(b), full);
+  });
+}
+
+BlockPyramid::BlockPyramid(std::shared_ptr<const VolumeSource> source)
+    : geometry_(source->geometry()), source_(std::move(source)) {
+  geometry_.validate(source_->describe().c_str());
+  allocate();
+  const glm::ivec3 d = geometry_.dims;
+  const std::size_t plane = static_cast<std::size_t>(d.x) * d.y;
+  std::vector<std::int16_t> slab(plane * kBlockSize);
+  for (int bz = 0; bz < blocks_.z; ++bz) { // one block row of slices at a time, read once
+    const int z0 = bz * kBlockSize, slices = std::min(kBlockSize, d.z - z0);
+    source_->readSlices(z0, z0 + slices, slab.data());
+    const int row = blocks_.x * blocks_.y;
+    parallelFor(row, defaultThreadCount(), nullptr, [&](long i) {
+      const int b = bz * row + static_cast<int>(i);
+      std::int16_t full[kFullSamples];
+      copyFromSlab(b, slab.data(), z0, slices, full);
+      buildBlock(b, full);
+    });
+  }
+}
+
+void BlockPyramid::allocate() {
+  blocks_ = (geometry_.dims + kBlockSize - 1) / kBlockSize;
   const int nb = blockCount();
   data_.resize(static_cast<std::size_t>(nb) * kBlockSamples);
   stats_.resize(nb);
   joint_.assign(static_cast<std::size_t>(nb) * (kLevels - 1) * kJoint, 0);
-  parallelFor(nb, defaultThreadCount(), nullptr, [&](long b) {
-    const glm::ivec3 bc = blockCoord(static_cast<int>(b));
-    std::int16_t full[kFullSamples];
-    copyLevel(static_cast<int>(b), 0, full);
-    Stats& st = stats_[b];
-    st.min = 32767;
-    st.max = -32768;
+}
+
+void BlockPyramid::buildBlock(int b, const std::int16_t* full) {
+  const glm::ivec3 d = geometry_.dims, bc = blockCoord(b);
+  Stats& st = stats_[b];
+  st.min = 32767;
+  st.max = -32768;
+  for (int z = 0; z < kBlockSize; ++z)
+    for (int y = 0; y < kBlockSize; ++y)
+      for (int x = 0; x < kBlockSize; ++x) {
+        const glm::ivec3 v = bc * kBlockSize + glm::ivec3(x, y, z);
+        if (v.x >= d.x || v.y >= d.y || v.z >= d.z) continue;
+        const std::int16_t h = full[(z * kBlockSize + y) * kBlockSize + x];
+        st.min = std::min(st.min, h);
+        st.max = std::max(st.max, h);
+        ++st.voxels;
+      }
+  // Each level is the mean of 2x2x2 samples of the one above (box filter), kept in float until rounding.
+  std::vector<float> prev(full, full + kFullSamples), next;
+  for (int l = 1; l < kLevels; ++l) {
+    const int n = samplesPerEdge(l), m = 2 * n;
+    next.assign(static_cast<std::size_t>(n) * n * n, 0.0f);
+    std::int16_t* out = data_.data() + static_cast<std::size_t>(b) * kBlockSamples + levelOffset(l);
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          float s = 0.0f;
+          for (int c = 0; c < 8; ++c)
+            s += prev[((2 * z + (c >> 2)) * m + 2 * y + ((c >> 1) & 1)) * m + 2 * x + (c & 1)];
+          next[(z * n + y) * n + x] = s / 8.0f;
+          out[(z * n + y) * n + x] = static_cast<std::int16_t>(std::lround(s / 8.0f));
+        }
+    prev.swap(next);
+  }
+  // Joint histograms of (voxel, its sample at level L) over the real voxels.
+  const double lo = st.min, span = std::max(1, st.max - st.min);
+  auto bin = [&](int h) {
+    return std::min(kHistogramBins - 1, static_cast<int>((h - lo) / span * kHistogramBins));
+  };
+  for (int l = 1; l < kLevels; ++l) {
+    const int n = samplesPerEdge(l), f = kBlockSize / n;
+    const std::int16_t* lev = level(b, l);
+    std::uint16_t* J = joint_.data() + (static_cast<std::size_t>(b) * (kLevels - 1) + (l - 1)) * kJoint;
     for (int z = 0; z < kBlockSize; ++z)
       for (int y = 0; y < kBlockSize; ++y)
         for (int x = 0; x < kBlockSize; ++x) {
           const glm::ivec3 v = bc * kBlockSize + glm::ivec3(x, y, z);
           if (v.x >= d.x || v.y >= d.y || v.z >= d.z) continue;
-          const std::int16_t h = full[(z * kBlockSize + y) * kBlockSize + x];
-          st.min = std::min(st.min, h);
-          st.max = std::max(st.max, h);
-          ++st.voxels;
+          const int s = lev[((z / f) * n + y / f) * n + x / f];
+          ++J[bin(full[(z * kBlockSize + y) * kBlockSize + x]) * kHistogramBins + bin(s)];
         }
-    // Each level is the mean of 2x2x2 samples of the one above (box filter), kept in float until rounding.
-    std::vector<float> prev(full, full + kFullSamples), next;
-    for (int l = 1; l < kLevels; ++l) {
-      const int n = samplesPerEdge(l), m = 2 * n;
-      next.assign(static_cast<std::size_t>(n) * n * n, 0.0f);
-      std::int16_t* out = data_.data() + b * kBlockSamples + levelOffset(l);
-      for (int z = 0; z < n; ++z)
-        for (int y = 0; y < n; ++y)
-          for (int x = 0; x < n; ++x) {
-            float s = 0.0f;
-            for (int c = 0; c < 8; ++c)
-              s += prev[((2 * z + (c >> 2)) * m + 2 * y + ((c >> 1) & 1)) * m + 2 * x + (c & 1)];
-            next[(z * n + y) * n + x] = s / 8.0f;
-            out[(z * n + y) * n + x] = static_cast<std::int16_t>(std::lround(s / 8.0f));
-          }
-      prev.swap(next);
+  }
+}
+
+void BlockPyramid::copyFromSlab(int block, const std::int16_t* slab, int z0, int slices,
+                                std::int16_t* out) const {
+  const glm::ivec3 d = geometry_.dims, o = blockCoord(block) * kBlockSize;
+  for (int z = 0; z < kBlockSize; ++z)
+    for (int y = 0; y < kBlockSize; ++y) {
+      const int zz = std::min(o.z + z, d.z - 1) - z0, yy = std::min(o.y + y, d.y - 1);
+      if (zz < 0 || zz >= slices) throw Error("block pyramid: a slab without the block's slices");
+      const std::int16_t* row = slab + (static_cast<std::size_t>(zz) * d.y + yy) * d.x;
+      for (int x = 0; x < kBlockSize; ++x) *out++ = row[std::min(o.x + x, d.x - 1)];
     }
-    // Joint histograms of (voxel, its sample at level L) over the real voxels.
-    const double lo = st.min, span = std::max(1, st.max - st.min);
-    auto bin = [&](int h) {
-      return std::min(kHistogramBins - 1, static_cast<int>((h - lo) / span * kHistogramBins));
-    };
-    for (int l = 1; l < kLevels; ++l) {
-      const int n = samplesPerEdge(l), f = kBlockSize / n;
-      const std::int16_t* lev = level(static_cast<int>(b), l);
-      std::uint16_t* J = joint_.data() + (b * (kLevels - 1) + (l - 1)) * kJoint;
-      for (int z = 0; z < kBlockSize; ++z)
-        for (int y = 0; y < kBlockSize; ++y)
-          for (int x = 0; x < kBlockSize; ++x) {
-            const glm::ivec3 v = bc * kBlockSize + glm::ivec3(x, y, z);
-            if (v.x >= d.x || v.y >= d.y || v.z >= d.z) continue;
-            const int s = lev[((z / f) * n + y / f) * n + x / f];
-            ++J[bin(full[(z * kBlockSize + y) * kBlockSize + x]) * kHistogramBins + bin(s)];
-          }
-    }
-  });
+}
+
+void BlockPyramid::forEachFullBlock(const std::vector<std::uint8_t>& wanted,
+                                    const std::function<void(int, const std::int16_t*)>& fn) const {
+  if (released()) throw Error("block pyramid: its data was released after packing");
+  std::int16_t full[kFullSamples];
+  const int row = blocks_.x * blocks_.y;
+  if (!source_) {
+    for (int b = 0; b < blockCount(); ++b)
+      if (wanted[static_cast<std::size_t>(b)]) copyLevel(b, 0, full), fn(b, full);
+    return;
+  }
+  const glm::ivec3 d = geometry_.dims;
+  std::vector<std::int16_t> slab;
+  for (int bz = 0; bz < blocks_.z; ++bz) {
+    const auto first = wanted.begin() + static_cast<std::ptrdiff_t>(bz) * row;
+    if (std::find(first, first + row, std::uint8_t(1)) == first + row) continue; // nothing read here
+    const int z0 = bz * kBlockSize, slices = std::min(kBlockSize, d.z - z0);
+    slab.resize(static_cast<std::size_t>(d.x) * d.y * slices);
+    source_->readSlices(z0, z0 + slices, slab.data());
+    for (int b = bz * row; b < (bz + 1) * row; ++b)
+      if (wanted[static_cast<std::size_t>(b)]) copyFromSlab(b, slab.data(), z0, slices, full), fn(b, full);
+  }
 }
 
 glm::ivec3 BlockPyramid::blockCoord(int i) const {
@@ -97,6 +160,7 @@ void BlockPyramid::releaseData() {
   std::vector<std::int16_t>().swap(data_);
   std::vector<std::uint16_t>().swap(joint_);
   ct_ = nullptr;
+  source_.reset();
 }
 
 std::size_t BlockPyramid::bytes() const {
@@ -116,6 +180,13 @@ void BlockPyramid::copyLevel(int block, int level, std::int16_t* out) const {
   }
   if (released()) throw Error("block pyramid: its data was released after packing");
   const glm::ivec3 d = geometry_.dims, o = blockCoord(block) * kBlockSize;
+  if (source_) { // the block's slices, then its voxels
+    const int z0 = o.z, slices = std::min(kBlockSize, d.z - z0);
+    std::vector<std::int16_t> slab(static_cast<std::size_t>(d.x) * d.y * slices);
+    source_->readSlices(z0, z0 + slices, slab.data());
+    copyFromSlab(block, slab.data(), z0, slices, out);
+    return;
+  }
   for (int z = 0; z < kBlockSize; ++z)
     for (int y = 0; y < kBlockSize; ++y) {
       const std::int16_t* row = &ct_->at(0, std::min(o.y + y, d.y - 1), std::min(o.z + z, d.z - 1));

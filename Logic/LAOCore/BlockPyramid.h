@@ -4,9 +4,12 @@
 // that a TF change never re-reads the full-resolution voxels. Built once per volume.
 #include "LAOCore/MultiresConstants.h"
 #include "LAOCore/Volume.h"
+#include "LAOCore/VolumeSource.h"
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <vector>
 
 namespace lao {
@@ -44,6 +47,10 @@ public:
   // Edge blocks are padded logically: voxels past the volume repeat the last voxel. Level 0 is not copied:
   // it is read from ct, which must outlive the pyramid (the levels below add 1/7 of the volume's bytes).
   explicit BlockPyramid(const Volume& ct);
+  // Streamed: one pass over the source's slices, 16 at a time (a block row); level 0 is read from the
+  // source again when it is needed (forEachFullBlock), so the source must outlive the pyramid. The same
+  // samples, statistics and histograms as from the volume in memory.
+  explicit BlockPyramid(std::shared_ptr<const VolumeSource> source);
 
   const Geometry& geometry() const { return geometry_; }
   const glm::ivec3& blockCounts() const { return blocks_; }
@@ -54,8 +61,13 @@ public:
   // Samples of one block at level L in 1..4, x fastest; sample s covers voxels [s * 2^L, (s+1) * 2^L) of
   // the block and holds their mean (rounded).
   const std::int16_t* level(int block, int level) const;
-  // The (16 >> L)^3 samples of any level, level 0 (the padded voxels) included, into out.
+  // The (16 >> L)^3 samples of any level, level 0 (the padded voxels) included, into out; level 0 of a
+  // streamed pyramid reads the source for each call (forEachFullBlock reads it a block row at a time).
   void copyLevel(int block, int level, std::int16_t* out) const;
+  // fn(block, its 16^3 padded voxels) for every block flagged in `wanted` (per block), in block order.
+  void forEachFullBlock(const std::vector<std::uint8_t>& wanted,
+                        const std::function<void(int, const std::int16_t*)>& fn) const;
+  bool streamed() const { return source_ != nullptr; }
   std::int16_t minimum(int block) const { return stats_[block].min; }
   std::int16_t maximum(int block) const { return stats_[block].max; }
   // Joint histogram of (full-resolution voxel, its level-L sample) over kHistogramBins bins spanning the
@@ -68,7 +80,7 @@ public:
   // Drops the samples and histograms (and the reference to the CT): geometry, blocks and min/max stay, so
   // what was packed from the pyramid keeps working, but nothing can be selected or packed from it again.
   void releaseData();
-  bool released() const { return ct_ == nullptr; }
+  bool released() const { return ct_ == nullptr && !source_; }
   std::size_t bytes() const; // what the pyramid holds beyond the CT
 
 private:
@@ -76,8 +88,13 @@ private:
     std::int16_t min = 0, max = 0;
     int voxels = 0;
   };
+  void allocate();
+  void buildBlock(int b, const std::int16_t* full); // stats, levels 1-4 and histograms from level 0
+  // Block row bz's padded voxels, from the slices [16 bz, 16 bz + 16) of `slab` (clamped at the edges).
+  void copyFromSlab(int block, const std::int16_t* slab, int z0, int slices, std::int16_t* out) const;
   Geometry geometry_;
-  const Volume* ct_;
+  const Volume* ct_ = nullptr;
+  std::shared_ptr<const VolumeSource> source_;
   glm::ivec3 blocks_{0};
   std::vector<std::int16_t> data_; // per block: levels 1-4 back to back (585 samples)
   std::vector<Stats> stats_;

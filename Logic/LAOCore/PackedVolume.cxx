@@ -110,23 +110,33 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
   for (int b = 0; b < nb; ++b) blockValue_[b] = pyramid.level(b, kLevels - 1)[0];
   blockValueF_.assign(blockValue_.begin(), blockValue_.end());
   uniform_ = uniformNeighbourhoods(pyramid, levels);
+  // Level-0 blocks are copied in block order, a block row at a time (a streamed pyramid reads them so).
+  std::vector<glm::ivec3> origins(nb);
+  std::vector<std::uint8_t> full(nb, 0);
   for (int b : order) {
     const int slot = firstCell[b] / kSlotCells;
     const glm::ivec3 slotOrigin =
         glm::ivec3(slot % grid.x, (slot / grid.x) % grid.y, slot / (grid.x * grid.y)) * kBlockSize;
-    place(b, levels[b], slotOrigin + mortonCell(firstCell[b] % kSlotCells) * kCellSize);
+    origins[b] = slotOrigin + mortonCell(firstCell[b] % kSlotCells) * kCellSize;
+    if (storageLevel(levels[b]) == 0) {
+      full[b] = 1;
+      continue;
+    }
+    std::int16_t src[kBlockSize * kBlockSize * kBlockSize];
+    pyramid.copyLevel(b, storageLevel(levels[b]), src);
+    place(b, levels[b], origins[b], src);
   }
+  pyramid.forEachFullBlock(full,
+                           [&](int b, const std::int16_t* src) { place(b, levels[b], origins[b], src); });
 }
 
-// Block b's samples at its level into the atlas at `origin`, with its forward-index texel and the
+// Block b's samples at its level (src) into the atlas at `origin`, with its forward-index texel and the
 // reverse-index texels of its cells.
-void PackedVolume::place(int b, int levelValue, const glm::ivec3& origin) {
+void PackedVolume::place(int b, int levelValue, const glm::ivec3& origin, const std::int16_t* src) {
   const int L = storageLevel(levelValue), n = samplesPerEdge(L);
   const glm::ivec3 cg = cellCount();
   forward_[b] = {static_cast<std::uint16_t>(origin.x), static_cast<std::uint16_t>(origin.y),
                  static_cast<std::uint16_t>(origin.z), static_cast<std::uint16_t>(levelValue)};
-  std::int16_t src[kBlockSize * kBlockSize * kBlockSize];
-  pyramid_->copyLevel(b, L, src);
   for (int z = 0; z < n; ++z)
     for (int y = 0; y < n; ++y)
       std::copy_n(

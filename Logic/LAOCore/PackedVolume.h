@@ -77,7 +77,7 @@ public:
   int levelAt(const glm::vec3& p) const;
 
 private:
-  void place(int block, int levelValue, const glm::ivec3& origin);
+  void place(int block, int levelValue, const glm::ivec3& origin, const std::int16_t* samples);
   template <typename T, typename Get>
   T trilinearIn(int block, const glm::ivec3& bc, int level, const glm::vec3& q, Get get) const;
   template <typename T, typename Get>

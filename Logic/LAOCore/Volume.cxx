@@ -1,4 +1,5 @@
 #include "LAOCore/Volume.h"
+#include "LAOCore/VolumeSource.h"
 
 #include <algorithm>
 #include <cmath>
@@ -58,6 +59,14 @@ Volume subdivideSlices(const Volume& v, int n) {
     }
   }
   return out;
+}
+
+void VolumeInMemory::readSlices(int z0, int z1, std::int16_t* out) const {
+  const glm::ivec3 d = ct_.dims();
+  if (z0 < 0 || z1 > d.z || z0 > z1) throw Error(cat("slices [", z0, ", ", z1, ") of ", d.z));
+  const std::size_t plane = static_cast<std::size_t>(d.x) * d.y;
+  std::copy(ct_.voxels.begin() + static_cast<std::ptrdiff_t>(plane * z0),
+            ct_.voxels.begin() + static_cast<std::ptrdiff_t>(plane * z1), out);
 }
 
 } // namespace lao

@@ -11,6 +11,7 @@ add_library(LAOIO STATIC
   DicomSeriesReader.cxx  # series choice, pixel reading, HU conversion
   DicomResample.cxx      # irregular stacks onto a regular grid
   VolumeIO.cxx           # ITK files, light volumes, PNG, atomic writes
+  VolumeSources.cxx      # raw NRRD / MetaImage read slab by slab
   Presets.cxx            # LAO JSON presets/parameters, Slicer presets.xml and .vp
   LibraryMessages.cxx    # ITK/Teem/GDCM reports as one line (the whole text for --verbose)
 )

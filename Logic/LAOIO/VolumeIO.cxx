@@ -304,22 +304,37 @@ void checkVoxelCount(const Geometry& g, std::size_t n, const char* what) {
 
 } // namespace
 
-LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options) {
-  itk::ImageIOBase::Pointer io = openImage(path, 1);
+namespace {
+// The voxel counts of an opened 3D scalar image (2D images and sizes past int refused).
+glm::ivec3 dimsOf(const itk::ImageIOBase& io, const std::string& path) {
   glm::ivec3 dims(1);
-  for (unsigned a = 0; a < io->GetNumberOfDimensions(); ++a) {
+  for (unsigned a = 0; a < io.GetNumberOfDimensions(); ++a) {
     // Checked before the cast: a wrapped size would slip past the memory check (fuzz finding: an axis of
     // 8888888888881 voxels made ITK allocate 10 GB).
-    const std::size_t n = io->GetDimensions(a);
+    const std::size_t n = io.GetDimensions(a);
     if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
       throw Error(cat("'", path, "': axis ", a, " has ", n, " voxels, expected at most ",
                       std::numeric_limits<int>::max()));
     dims[a] = static_cast<int>(n);
   }
   // Occlusion needs a neighbourhood in 3D: a single image has none.
-  if (io->GetNumberOfDimensions() == 2)
+  if (io.GetNumberOfDimensions() == 2)
     throw Error(cat("'", path, "' is a 2D image (", dims.x, " x ", dims.y,
                     " pixels): expected a 3D volume (a CT series or a 3D file)"));
+  return dims;
+}
+} // namespace
+
+Geometry readVolumeGeometry(const std::string& path) {
+  itk::ImageIOBase::Pointer io = openImage(path, 1);
+  Geometry g = geometryOf(*io, dimsOf(*io, path));
+  g.validate(path.c_str());
+  return g;
+}
+
+LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options) {
+  itk::ImageIOBase::Pointer io = openImage(path, 1);
+  const glm::ivec3 dims = dimsOf(*io, path);
   glm::dvec3 spacing(1.0);
   for (unsigned a = 0; a < io->GetNumberOfDimensions() && a < 3; ++a) spacing[a] = io->GetSpacing(a);
   const bool int16 = io->GetComponentType() == itk::IOComponentEnum::SHORT;

@@ -7,9 +7,11 @@
 #include "LAOCore/AttributeMap.h"
 #include "LAOCore/RGBImage.h"
 #include "LAOCore/Volume.h"
+#include "LAOCore/VolumeSource.h"
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,12 @@ LoadedVolume readOriginalVolume(const std::string& pathOrFolder, const ReadOptio
 // int16 files are read straight into the volume; other types through float, rounded to int16 (values
 // outside int16 are an error). 2D images are refused.
 LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options = {});
+// The grid a volume file's header gives (as readVolumeFile reads it), without its voxels.
+Geometry readVolumeGeometry(const std::string& path);
+// The file read slab by slab with positioned reads (volumes beyond memory): raw int16 NRRD (.nrrd, .nhdr)
+// and MetaImage (.mha, .mhd), any byte order. Null, with the reason in *why, for any other file
+// (compressed, another voxel type, NIfTI, DICOM): readVolume reads those whole. No slice subdivision.
+std::shared_ptr<const VolumeSource> openVolumeSource(const std::string& path, std::string* why);
 
 // Writers are atomic: they write "<dir>/.<name>.tmp-<pid>.<ext>" and rename it onto path, removing the
 // temporary on failure, so path is either the old file or the complete new one. Detached-header formats

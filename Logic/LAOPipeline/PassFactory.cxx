@@ -72,7 +72,8 @@ bool buildResolution(const PassInputs& in, EngineResources& r) {
   r.packed.reset();
   r.selection.reset();
   if (!autoLOD(in)) return false;
-  if (!r.pyramid) r.pyramid = std::make_unique<BlockPyramid>(*in.ct);
+  if (!r.pyramid)
+    r.pyramid = in.ct ? std::make_unique<BlockPyramid>(*in.ct) : std::make_unique<BlockPyramid>(in.source);
   r.selection = std::make_unique<LODSelection>(selectLOD(*r.pyramid, in.vp, in.lao, in.lod.settings));
   r.packed = std::make_unique<PackedVolume>(*r.pyramid, r.selection->level);
   return true;

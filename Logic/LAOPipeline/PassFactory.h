@@ -19,7 +19,8 @@ namespace lao {
 
 // What a pass reads: the applied state.
 struct PassInputs {
-  const Volume* ct = nullptr; // null once released (auto LOD, release-data flag)
+  const Volume* ct = nullptr; // null once released (auto LOD, release-data flag) or when streamed
+  std::shared_ptr<const VolumeSource> source; // a volume read slab by slab (auto LOD), instead of ct
   VolumeProperty vp;
   LAOParameters lao;
   LODOptions lod;

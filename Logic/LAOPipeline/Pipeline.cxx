@@ -13,6 +13,7 @@ namespace lao {
 
 struct Pipeline::State {
   std::shared_ptr<const Volume> ct;
+  std::shared_ptr<const VolumeSource> source; // instead of ct: read slab by slab (auto LOD)
   HURange range;
   VolumeProperty vp;
   LAOParameters lao;
@@ -67,6 +68,7 @@ struct Pipeline::Work {
   PassInputs inputs() const {
     PassInputs in;
     in.ct = state.ct.get();
+    in.source = state.source;
     in.vp = state.vp;
     in.lao = state.lao;
     in.lod = state.lod;
@@ -91,7 +93,18 @@ void Pipeline::setVolume(std::shared_ptr<const Volume> ct) {
   const HURange range = scalarRange(*ct);
   std::lock_guard<std::mutex> lock(mutex_);
   wanted_->ct = std::move(ct);
+  wanted_->source.reset();
   wanted_->range = range;
+  markDirty(kDirtyData);
+}
+
+void Pipeline::setVolumeSource(std::shared_ptr<const VolumeSource> source) {
+  if (!source) throw Error("setVolumeSource: no source");
+  source->geometry().validate(source->describe().c_str());
+  std::lock_guard<std::mutex> lock(mutex_);
+  wanted_->ct.reset();
+  wanted_->source = std::move(source);
+  wanted_->range = {}; // the pyramid's block ranges give it, once built
   markDirty(kDirtyData);
 }
 
@@ -240,6 +253,10 @@ std::shared_ptr<const Volume> Pipeline::volume() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return wanted_->ct;
 }
+HURange Pipeline::range() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return wanted_->range;
+}
 VolumeProperty Pipeline::volumeProperty() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return wanted_->vp;
@@ -291,7 +308,11 @@ void Pipeline::apply(unsigned* taken) {
                             "again (re-packing only the blocks whose level changes is not done)";
   }
   const bool released = !s.ct && w.res.pyramid && w.res.pyramid->released() && !(d & kDirtyData);
-  if (!s.ct && !released) throw Error("the pipeline has no volume: load one first");
+  if (!s.ct && !s.source && !released) throw Error("the pipeline has no volume: load one first");
+  if (s.source && s.lod.mode != LODMode::Auto)
+    throw Error(cat(s.source->describe(),
+                    " is read slab by slab, which needs auto LOD (--lod auto): full LOD "
+                    "holds the whole volume"));
   if (released && (d & (kDirtyLOD | kDirtyEngine)))
     throw Error("the pipeline released the CT after packing (release-data flag): set the volume again before "
                 "changing the TF, the LOD or the engine");
@@ -311,6 +332,7 @@ void Pipeline::apply(unsigned* taken) {
   w.state = s;
   if (d & kDirtyLOD) {
     if (buildResolution(w.inputs(), w.res)) count(&PipelineCounters::lodSelections);
+    if (s.source && w.res.pyramid) streamedRange(s);
     if (w.res.packed && s.releaseData) releaseData(s);
   }
   uploadForEngine(w.inputs(), w.res);
@@ -336,6 +358,14 @@ bool Pipeline::relight(const State& s) {
   ++counters_.regionUpdates;
   counters_.regionPoints += static_cast<long>(points);
   return true;
+}
+
+// A streamed volume's HU range: its blocks' (the pyramid holds no voxel outside them).
+void Pipeline::streamedRange(const State& s) {
+  const HURange r = scalarRange(*work_->res.pyramid);
+  work_->state.range = r;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (wanted_->source == s.source) wanted_->range = r;
 }
 
 // The release-data flag, right after packing: the packed volume needs neither the CT nor the pyramid's data.

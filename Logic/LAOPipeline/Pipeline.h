@@ -27,6 +27,7 @@
 // returns nothing when the state changed after the light was computed, and every LightSnapshot carries
 // the generation it belongs to, so a consumer on another thread compares it with generation().
 #include "LAOCore/Camera.h"
+#include "LAOCore/Classification.h"
 #include "LAOCore/LAOParameters.h"
 #include "LAOCore/LODSelection.h"
 #include "LAOCore/RGBImage.h"
@@ -34,6 +35,7 @@
 #include "LAOCore/Settings.h"
 #include "LAOCore/Volume.h"
 #include "LAOCore/VolumeProperty.h"
+#include "LAOCore/VolumeSource.h"
 
 #include <atomic>
 #include <cstdint>
@@ -82,6 +84,10 @@ public:
 
   // ---- any thread ----
   void setVolume(std::shared_ptr<const Volume> ct);
+  // A volume read slab by slab, never held whole (volumes beyond memory; LAOIO's openVolumeSource): the
+  // block pyramid is built from it in one pass and the packed volume reads its full-resolution blocks
+  // from it. Needs auto LOD (a step with full LOD throws lao::Error saying so); volume() stays null.
+  void setVolumeSource(std::shared_ptr<const VolumeSource> source);
   void setVolumeProperty(const VolumeProperty& vp); // validated (throws lao::Error)
   void setParameters(const LAOParameters& p);       // validated (throws lao::Error)
   void setLOD(const LODOptions& lod);               // validated; light LOD needs auto LOD
@@ -108,6 +114,7 @@ public:
   std::uint64_t generation() const;
   PipelineCounters counters() const;
   std::shared_ptr<const Volume> volume() const;
+  HURange range() const; // the volume's HU range (a streamed one's once its pyramid is built)
   VolumeProperty volumeProperty() const;
   LAOParameters parameters() const;
   LODOptions lod() const;
@@ -167,6 +174,7 @@ private:
   bool relight(const State& s); // a region update of the pass (true), or false: restart it
   void ensurePass();            // the LAO pass of the applied state, at 0 directions when new
   void releaseData(State& s);
+  void streamedRange(const State& s);
   std::size_t wantedMemoryLimit() const;
   mutable std::mutex mutex_;
   std::unique_ptr<State> wanted_; // what the set*() calls asked for (mutex_)

@@ -70,6 +70,21 @@ check png-signature 0 "^89504e470d0a1a0a0000000d4948445200000028" -- sh -c "head
 check render-clipped 0 "wrote" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/clip.png" --size 32x32 --rays octahedron-vertices:0 \
   --clip superior:0.3 --clip 0,0,0,1,0,0 --clip-mode context --shading lao+phong --view superior --projection perspective
 
+# A raw NRRD (what lao phantom writes) is read slab by slab with --lod auto; a NIfTI is read whole; the
+# light's data is the same byte for byte (the headers differ only in NIfTI's signed zeros).
+check phantom-nii 0 "wrote" -- "$lao" phantom -o "$tmp/ph.nii.gz" --size 32
+check streamed 0 "reading .*ph.nrrd slab by slab" -- "$lao" compute "$tmp/ph.nrrd" -o "$tmp/l-raw.nrrd" --lod auto \
+  --backend cpu --verbose
+check not-streamed 0 "ph.nii.gz whole, not slab by slab: only raw NRRD and MetaImage" -- "$lao" compute \
+  "$tmp/ph.nii.gz" -o "$tmp/l-nii.nrrd" --lod auto --backend cpu --verbose
+payload() { tail -c +$(($(grep -abx '' "$1" | head -1 | cut -d: -f1) + 2)) "$1"; }
+if cmp -s <(payload "$tmp/l-raw.nrrd") <(payload "$tmp/l-nii.nrrd"); then
+  echo "ok   streamed-light-equals-whole"; pass=$((pass + 1))
+else
+  echo "FAIL streamed-light-equals-whole: the light data differ"; fail=$((fail + 1))
+fi
+check info-streamed 0 "read slab by slab" -- "$lao" info "$tmp/ph.nrrd"
+rm -f "$tmp/l-raw.nrrd" "$tmp/l-nii.nrrd" "$tmp/ph.nii.gz"
 # --clip-from: the light made for those planes, then the move to --clip's re-lights its region; on the CPU
 # the file equals a direct run for --clip's planes byte for byte.
 check clip-from 0 "move to --clip's planes: region update, [0-9]+ points" -- "$lao" compute "$tmp/ph.nrrd" \

@@ -3,7 +3,8 @@
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKGDCM ITKIOGDCM ITKIONRRD ITKIOMeta
   ITKIONIFTI ITKIOPNG)
 
-add_executable(LAOIOTests ${CMAKE_CURRENT_LIST_DIR}/IOTests.cxx ${CMAKE_CURRENT_LIST_DIR}/VolumeFileTests.cxx)
+add_executable(LAOIOTests ${CMAKE_CURRENT_LIST_DIR}/IOTests.cxx ${CMAKE_CURRENT_LIST_DIR}/VolumeFileTests.cxx
+  ${CMAKE_CURRENT_LIST_DIR}/StreamTests.cxx)
 target_include_directories(LAOIOTests PRIVATE ${ITK_INCLUDE_DIRS})
 target_compile_definitions(LAOIOTests PRIVATE LAO_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/Testing/Fuzz/regressions")
 target_link_libraries(LAOIOTests PRIVATE LAOIO ${ITK_LIBRARIES} GTest::gtest_main)

@@ -501,3 +501,34 @@ TEST(Pipeline, TheHURangeIsScannedOncePerVolume) {
   EXPECT_EQ(total, static_cast<double>(changed.voxels.size()));
   EXPECT_EQ(volumeHistogram(changed).get(), h.get()) << "kept, not recomputed";
 }
+
+// A volume read slab by slab (here from memory through the same interface as a file): the same LOD
+// selection and light as the volume set whole, bit for bit; full LOD is refused in one line.
+TEST(Pipeline, AStreamedVolumeLightsAsTheWholeVolume) {
+  const auto ct = phantom();
+  LODOptions lod;
+  lod.mode = LODMode::Auto;
+  lod.settings.budgetBytes = 1 << 20;
+  Pipeline whole, streamed;
+  for (Pipeline* p : {&whole, &streamed}) {
+    p->setEngine(Engine::CPU);
+    p->setLOD(lod);
+    p->setVolumeProperty(boneTF());
+    p->setParameters(smallLAO());
+  }
+  whole.setVolume(ct);
+  streamed.setVolumeSource(std::make_shared<VolumeInMemory>(*ct));
+  ASSERT_TRUE(whole.computeAll().complete());
+  ASSERT_TRUE(streamed.computeAll().complete());
+  EXPECT_EQ(streamed.volume(), nullptr);
+  EXPECT_EQ(streamed.lodSelection()->level, whole.lodSelection()->level);
+  EXPECT_EQ(streamed.light().light->voxels, whole.light().light->voxels);
+  LODOptions full;
+  streamed.setLOD(full);
+  try {
+    streamed.computeAll();
+    ADD_FAILURE() << "full LOD on a streamed volume";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("needs auto LOD"), std::string::npos) << e.what();
+  }
+}
