@@ -191,7 +191,8 @@ void runInfo(const InfoArgs& a) {
                 << "x" << s.rows << "  \"" << s.description << "\"\n";
   }
   // Streamed when it can be (a volume beyond memory): --lao-error traces the volume itself.
-  std::shared_ptr<const VolumeSource> source = a.laoError ? nullptr : streamedInput(a.input, a.lao.verbose);
+  std::shared_ptr<const VolumeSource> source =
+      a.laoError ? nullptr : streamedInput(a.input, costOf("info", a.lao), a.lao.verbose);
   std::shared_ptr<const Volume> ct;
   LoadedVolume v;
   if (!source) {
@@ -231,7 +232,8 @@ void runCompute(const ComputeArgs& a) {
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
   // With auto LOD a raw NRRD or MetaImage is read slab by slab, never whole (volumes beyond memory).
   const bool autoLOD = LAOOptions(a.lao).packed();
-  std::shared_ptr<const VolumeSource> source = autoLOD ? streamedInput(a.input, a.lao.verbose) : nullptr;
+  std::shared_ptr<const VolumeSource> source =
+      autoLOD ? streamedInput(a.input, costOf("compute", a.lao, a.output), a.lao.verbose) : nullptr;
   LoadedVolume v;
   if (!source) v = load(a.input, costOf("compute", a.lao, a.output));
   const Geometry grid = source ? source->geometry() : v.volume.geometry;
@@ -297,9 +299,15 @@ void runRender(const RenderArgs& a) {
   const ViewPreset view = parseViewPreset(a.view);
   if (vtkRenderer) requireVTKRenderer(); // before any work: no X server is one line and exit 2
   LightVolume light;
-  // One copy of the CT for the whole run: the pipeline shares it (1.2 GB for 1024 x 1024 x 600).
-  auto ct = std::make_shared<const Volume>(std::move(loadForRender(a, &light).volume));
-  Setup s = makeSetup(a.lao, ct->geometry);
+  // The own renderer with auto LOD reads a raw NRRD or MetaImage slab by slab (volumes beyond memory).
+  const std::shared_ptr<const VolumeSource> source =
+      !vtkRenderer && a.light.empty() && a.lao.packed()
+          ? streamedInput(a.input, costOf("render", a.lao), a.lao.verbose)
+          : nullptr;
+  // One copy of the CT for the whole run otherwise: the pipeline shares it (1.2 GB for 1024 x 1024 x 600).
+  auto ct = source ? nullptr : std::make_shared<const Volume>(std::move(loadForRender(a, &light).volume));
+  const Geometry grid = source ? source->geometry() : ct->geometry;
+  Setup s = makeSetup(a.lao, grid);
   rs = s.settings.render(rs); // shading, --step, --exposure, --light-read, jitter, emission
   if (vtkShade) rs.shading = Shading::Phong;
   s.releaseData = !vtkRenderer; // VTK draws the CT itself; the own renderer reads the packed volume only
@@ -308,9 +316,10 @@ void runRender(const RenderArgs& a) {
   rs.validate();
   const bool needLight = !vtkShade && (rs.shading == Shading::LAO || rs.shading == Shading::LAOPhong);
   // The view frames the tissue the TF shows (the scanned box when it shows nothing, or with --fit volume).
-  glm::ivec3 lo(0), hi = ct->geometry.dims - 1;
-  if (a.fit == "tissue") visibleIndexBox(*ct, s.preset.volumeProperty, &lo, &hi);
-  const Camera cam = Camera::fitBox(view, ct->geometry, s.settings.projection, lo, hi,
+  glm::ivec3 lo(0), hi = grid.dims - 1;
+  if (a.fit == "tissue" && source) visibleIndexBox(*source, s.preset.volumeProperty, &lo, &hi);
+  if (a.fit == "tissue" && !source) visibleIndexBox(*ct, s.preset.volumeProperty, &lo, &hi);
+  const Camera cam = Camera::fitBox(view, grid, s.settings.projection, lo, hi,
                                     static_cast<double>(rs.width) / rs.height, 0.02, a.zoom);
   RenderStats stats;
   RGBImage img;
@@ -329,7 +338,7 @@ void runRender(const RenderArgs& a) {
                          &stats);
   } else {
     Pipeline p;
-    configure(p, ct, s);
+    configure(p, ct, s, source);
     if (!vtkRenderer) ct.reset(); // with --lod auto the pipeline has released its own: the CT is freed
     if (needLight) computeLAO(p, s);
     if (vtkRenderer) {

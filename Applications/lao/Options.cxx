@@ -402,9 +402,8 @@ void addInputOptions(CLI::App& app, InputOptions& o) {
       ->group("input");
 }
 
-LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
-  if (o.inputs.size() != 1)
-    throw Error(cat("expected exactly one input (DICOM folder or volume file), got ", o.inputs.size()));
+namespace {
+ReadOptions readOptionsFor(const InputOptions& o, const CommandCost& cost) {
   ReadOptions r;
   r.seriesUid = o.series;
   r.resample = o.resample;
@@ -417,13 +416,22 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
           ")");
   r.limitName = "--max-memory";
   r.sliceSubdivision = o.sliceSubdivision();
+  return r;
+}
+} // namespace
+
+LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
+  if (o.inputs.size() != 1)
+    throw Error(cat("expected exactly one input (DICOM folder or volume file), got ", o.inputs.size()));
+  const ReadOptions r = readOptionsFor(o, cost);
   LoadedVolume v = readVolume(o.inputs[0], r);
   for (const std::string& w : v.warnings) std::cerr << "lao: warning: " << w << "\n";
   for (const std::string& n : v.notes) std::cerr << "lao: " << n << "\n";
   return v;
 }
 
-std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, bool verbose) {
+std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, const CommandCost& cost,
+                                                  bool verbose) {
   if (o.inputs.size() != 1 || !std::filesystem::is_regular_file(o.inputs[0])) return nullptr;
   const std::string& path = o.inputs[0];
   std::string why;
@@ -432,6 +440,7 @@ std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, bool ve
     why = "its slices are subdivided (--slice-subdivision 1 keeps them)";
     source.reset();
   }
+  if (source) checkReadBudget(source->geometry(), readOptionsFor(o, cost), cat("'", path, "'"));
   if (verbose)
     std::cerr << (source ? cat("lao: reading ", path, " slab by slab\n")
                          : cat("lao: reading ", path, " whole, not slab by slab: ", why, "\n"));

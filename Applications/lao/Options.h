@@ -98,7 +98,9 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost);
 // The one input as a volume read slab by slab (never held whole), when the file can be read so (raw NRRD,
 // MetaImage) and no slice subdivision applies; null otherwise, and the caller loads it whole. --verbose
 // says which, and why not.
-std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, bool verbose);
+// The budget is checked as load() checks it, from the header.
+std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, const CommandCost& cost,
+                                                  bool verbose);
 
 // The preset, the LAO parameters given as options, the LOD and the engine (info, compute, render).
 struct LAOOptions {

@@ -1,4 +1,5 @@
 #include "LAOCore/Classification.h"
+#include "LAOCore/VolumeSource.h"
 
 #include "LAOCore/BlockPyramid.h"
 #include "LAOCore/VolumeStats.h"
@@ -134,6 +135,32 @@ bool visibleIndexBox(const Volume& v, const VolumeProperty& vp, glm::ivec3* lo, 
           a = glm::min(a, glm::ivec3(x, y, z));
           b = glm::max(b, glm::ivec3(x, y, z));
         }
+  if (b.x < 0) return false;
+  *lo = a;
+  *hi = b;
+  return true;
+}
+
+bool visibleIndexBox(const VolumeSource& v, const VolumeProperty& vp, glm::ivec3* lo, glm::ivec3* hi,
+                     double threshold) {
+  std::vector<std::uint8_t> shown(65536); // every int16: the range is not known before the slabs are read
+  for (int hu = -32768; hu <= 32767; ++hu) shown[hu + 32768] = vp.scalarOpacity.evaluate(hu) > threshold;
+  const glm::ivec3 d = v.geometry().dims;
+  const std::size_t plane = static_cast<std::size_t>(d.x) * d.y;
+  std::vector<std::int16_t> slab(plane * 16);
+  glm::ivec3 a(d), b(-1);
+  for (int z0 = 0; z0 < d.z; z0 += 16) {
+    const int z1 = std::min(d.z, z0 + 16);
+    v.readSlices(z0, z1, slab.data());
+    std::size_t i = 0;
+    for (int z = z0; z < z1; ++z)
+      for (int y = 0; y < d.y; ++y)
+        for (int x = 0; x < d.x; ++x, ++i)
+          if (shown[slab[i] + 32768]) {
+            a = glm::min(a, glm::ivec3(x, y, z));
+            b = glm::max(b, glm::ivec3(x, y, z));
+          }
+  }
   if (b.x < 0) return false;
   *lo = a;
   *hi = b;

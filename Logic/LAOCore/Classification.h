@@ -12,6 +12,8 @@
 
 namespace lao {
 
+class VolumeSource;
+
 class BlockPyramid;
 
 // What the renderer needs per HU: color, opacity (per Delta_0) and emission.
@@ -57,6 +59,9 @@ double emissionStrength(const LAOParameters& p, double hu, glm::dvec3* color);
 // The index box [lo, hi] of the voxels the main TF shows (opacity above `threshold`): what a camera reset
 // frames. False (lo, hi untouched) when no voxel is visible.
 bool visibleIndexBox(const Volume& v, const VolumeProperty& vp, glm::ivec3* lo, glm::ivec3* hi,
+                     double threshold = 0.01);
+// The same over a volume read slab by slab (16 slices at a time).
+bool visibleIndexBox(const VolumeSource& v, const VolumeProperty& vp, glm::ivec3* lo, glm::ivec3* hi,
                      double threshold = 0.01);
 
 } // namespace lao

@@ -325,6 +325,10 @@ glm::ivec3 dimsOf(const itk::ImageIOBase& io, const std::string& path) {
 }
 } // namespace
 
+void checkReadBudget(const Geometry& g, const ReadOptions& o, const std::string& what) {
+  detail::checkBudget(g.dims, g.spacing, o, what, 2.0);
+}
+
 Geometry readVolumeGeometry(const std::string& path) {
   itk::ImageIOBase::Pointer io = openImage(path, 1);
   Geometry g = geometryOf(*io, dimsOf(*io, path));

@@ -52,6 +52,9 @@ LoadedVolume readOriginalVolume(const std::string& pathOrFolder, const ReadOptio
 // int16 files are read straight into the volume; other types through float, rounded to int16 (values
 // outside int16 are an error). 2D images are refused.
 LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options = {});
+// The run's budget check of readVolume (ReadOptions::maxBytes against bytesPerVoxel and fixedBytes) for a
+// volume that is not read whole (a VolumeSource): the same one-line refusal, naming `what`.
+void checkReadBudget(const Geometry& g, const ReadOptions& o, const std::string& what);
 // The grid a volume file's header gives (as readVolumeFile reads it), without its voxels.
 Geometry readVolumeGeometry(const std::string& path);
 // The file read slab by slab with positioned reads (volumes beyond memory): raw int16 NRRD (.nrrd, .nhdr)

@@ -84,7 +84,11 @@ else
   echo "FAIL streamed-light-equals-whole: the light data differ"; fail=$((fail + 1))
 fi
 check info-streamed 0 "read slab by slab" -- "$lao" info "$tmp/ph.nrrd"
-rm -f "$tmp/l-raw.nrrd" "$tmp/l-nii.nrrd" "$tmp/ph.nii.gz"
+check render-streamed 0 "reading .*ph.nrrd slab by slab" -- "$lao" render "$tmp/ph.nrrd" -o "$tmp/i-raw.png" \
+  --lod auto --backend cpu --size 48x40 --verbose
+check render-whole 0 "wrote" -- "$lao" render "$tmp/ph.nii.gz" -o "$tmp/i-nii.png" --lod auto --backend cpu --size 48x40
+check render-streamed-equals-whole 0 "PSNR inf dB" -- "$lao" compare "$tmp/i-raw.png" "$tmp/i-nii.png"
+rm -f "$tmp/l-raw.nrrd" "$tmp/l-nii.nrrd" "$tmp/ph.nii.gz" "$tmp/i-raw.png" "$tmp/i-nii.png"
 # --clip-from: the light made for those planes, then the move to --clip's re-lights its region; on the CPU
 # the file equals a direct run for --clip's planes byte for byte.
 check clip-from 0 "move to --clip's planes: region update, [0-9]+ points" -- "$lao" compute "$tmp/ph.nrrd" \
