@@ -73,9 +73,16 @@ std::string lowerExtension(const std::string& path) {
 // holds 14 (float RGB light).
 // lao compute writes a .nrrd slab by slab (a .mha from the light on the whole grid: 12 B a voxel and ITK's
 // copy).
-CommandCost costOf(const char* command, const LAOOptions& o, const std::string& output = {}) {
+// Read slab by slab (streamed): no CT; the pyramid holds 0.8 B a voxel while the LOD is chosen and packed,
+// then the CPU packed pass's field 2 B (the larger of the two phases), with the atlases.
+CommandCost costOf(const char* command, const LAOOptions& o, const std::string& output = {},
+                   bool streamed = false) {
   const bool packed = o.packed();
   const double atlases = 1.4 * o.budgetMB() * 1048576.0;
+  if (streamed && std::string(command) == "info") return {"lao info read slab by slab", 0.8, atlases};
+  if (streamed && std::string(command) == "compute")
+    return {"lao compute --lod auto read slab by slab", 2.1, atlases};
+  if (streamed) return {"lao render --lod auto read slab by slab", 2.1, atlases};
   if (std::string(command) == "info") return {"lao info", 4};
   if (std::string(command) == "compute" && !packed) return {"lao compute --lod full", 64};
   if (std::string(command) == "compute")
@@ -192,7 +199,7 @@ void runInfo(const InfoArgs& a) {
   }
   // Streamed when it can be (a volume beyond memory): --lao-error traces the volume itself.
   std::shared_ptr<const VolumeSource> source =
-      a.laoError ? nullptr : streamedInput(a.input, costOf("info", a.lao), a.lao.verbose);
+      a.laoError ? nullptr : streamedInput(a.input, costOf("info", a.lao, {}, true), a.lao.verbose);
   std::shared_ptr<const Volume> ct;
   LoadedVolume v;
   if (!source) {
@@ -233,7 +240,7 @@ void runCompute(const ComputeArgs& a) {
   // With auto LOD a raw NRRD or MetaImage is read slab by slab, never whole (volumes beyond memory).
   const bool autoLOD = LAOOptions(a.lao).packed();
   std::shared_ptr<const VolumeSource> source =
-      autoLOD ? streamedInput(a.input, costOf("compute", a.lao, a.output), a.lao.verbose) : nullptr;
+      autoLOD ? streamedInput(a.input, costOf("compute", a.lao, a.output, true), a.lao.verbose) : nullptr;
   LoadedVolume v;
   if (!source) v = load(a.input, costOf("compute", a.lao, a.output));
   const Geometry grid = source ? source->geometry() : v.volume.geometry;
@@ -302,7 +309,7 @@ void runRender(const RenderArgs& a) {
   // The own renderer with auto LOD reads a raw NRRD or MetaImage slab by slab (volumes beyond memory).
   const std::shared_ptr<const VolumeSource> source =
       !vtkRenderer && a.light.empty() && a.lao.packed()
-          ? streamedInput(a.input, costOf("render", a.lao), a.lao.verbose)
+          ? streamedInput(a.input, costOf("render", a.lao, {}, true), a.lao.verbose)
           : nullptr;
   // One copy of the CT for the whole run otherwise: the pipeline shares it (1.2 GB for 1024 x 1024 x 600).
   auto ct = source ? nullptr : std::make_shared<const Volume>(std::move(loadForRender(a, &light).volume));

@@ -84,9 +84,10 @@ int subdivisionFor(const glm::ivec3& dims, const glm::dvec3& spacing, const Read
                    int* wanted = nullptr);
 // spacing: for ReadOptions::sliceSubdivision (the subdivided voxels are counted); zero: not subdivided.
 // readerBytes: what the read itself holds a voxel (int16 read straight: 2; through float: 6), counted
-// when it is more than the run's options.bytesPerVoxel.
+// when it is more than the run's options.bytesPerVoxel. held: the least a voxel costs (the int16 volume,
+// 2; 0 for a volume read slab by slab, which only the run's cost counts).
 void checkBudget(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& options,
-                 const std::string& source, double readerBytes = kFloatReadBytes);
+                 const std::string& source, double readerBytes = kFloatReadBytes, double held = 2.0);
 
 std::string trim(const std::string& s);
 

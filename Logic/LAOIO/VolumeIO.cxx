@@ -80,12 +80,12 @@ int subdivisionFor(const glm::ivec3& dims, const glm::dvec3& spacing, const Read
 }
 
 void checkBudget(const glm::ivec3& dims, const glm::dvec3& spacing, const ReadOptions& o,
-                 const std::string& source, double readerBytes) {
+                 const std::string& source, double readerBytes, double held) {
   glm::ivec3 d = dims;
   if (spacing.x > 0.0) d.z = (dims.z - 1) * subdivisionFor(dims, spacing, o) + 1;
   const bool reading = readerBytes > o.bytesPerVoxel;
   const double voxels = double(d.x) * d.y * d.z,
-               bytes = voxels * std::max({2.0, o.bytesPerVoxel, readerBytes}) + double(o.fixedBytes);
+               bytes = voxels * std::max({held, o.bytesPerVoxel, readerBytes}) + double(o.fixedBytes);
   auto mib = [](double b) { // whole MiB, or 3 significant digits below 10 MiB
     std::ostringstream t;
     if (b >= 10.0 * 1048576.0)
@@ -326,7 +326,7 @@ glm::ivec3 dimsOf(const itk::ImageIOBase& io, const std::string& path) {
 } // namespace
 
 void checkReadBudget(const Geometry& g, const ReadOptions& o, const std::string& what) {
-  detail::checkBudget(g.dims, g.spacing, o, what, 2.0);
+  detail::checkBudget(g.dims, g.spacing, o, what, 0.0, 0.0); // nothing held whole: the run's cost alone
 }
 
 Geometry readVolumeGeometry(const std::string& path) {
