@@ -165,7 +165,9 @@ void computeLAO(Pipeline& p, const Setup& s) {
   PipelineProgress done = p.computeAll(n);
   bar(1.0);
   p.setProgressCallback({});
-  std::cerr << cat("LAO (", what, "): ", done.done, " directions over ", p.pointsTraced(), " points",
+  const std::string method = p.passMethod();
+  std::cerr << cat("LAO (", what, method.empty() ? "" : ", ", method, "): ", done.done, " directions over ",
+                   p.pointsTraced(), " points",
                    p.raySamples() > 0 ? cat(", ", p.raySamples() / 1e6, " M ray samples") : std::string(),
                    " in ", secondsSince(t0), s.clipFrom ? " s for --clip-from's planes" : " s", " on ",
                    p.renderer(), "\n");

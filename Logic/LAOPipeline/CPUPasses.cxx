@@ -3,6 +3,7 @@
 #include "LAOCore/PackedLAO.h"
 #include "LAOPipeline/PassImpl.h"
 
+#include <limits>
 #include <utility>
 
 namespace lao {
@@ -70,12 +71,33 @@ std::unique_ptr<FrameRenderer> CPUFullPass::makeRenderer() {
   return std::make_unique<CPUFullRenderer>(*this);
 }
 
+// The fast method traces through the CT grid reconstructed from the atlas (2 B a voxel, padded); when that
+// does not fit the memory limit beside the pyramid, the atlas and the light, the exact method blends the
+// packed volume at every sample instead (no field; slower, and no region updates).
+std::size_t fieldBytes(const PackedVolume& pv) {
+  const glm::ivec3 d = pv.pyramid().geometry().dims + 2;
+  return static_cast<std::size_t>(d.x) * d.y * d.z * sizeof(std::int16_t);
+}
+bool fieldFits(const PassInputs& in, const PackedVolume& pv) {
+  if (in.lod.light.on() || in.memoryLimit == std::numeric_limits<std::size_t>::max()) return true;
+  const std::size_t light = (pv.atlas().size() + static_cast<std::size_t>(pv.pyramid().blockCount())) * 12,
+                    held = pv.bytes() + pv.pyramid().bytes() + light;
+  return held + fieldBytes(pv) <= in.memoryLimit;
+}
+
 class CPUPackedPass final : public CPUPass<PackedLAO> {
 public:
-  // Light LOD's grids are planned per state: no region updates with it.
+  // Light LOD's grids are planned per state, and the exact method has no plan: no region updates with them.
   CPUPackedPass(const PassInputs& in, const PackedVolume& packed)
-      : CPUPass(in, !in.lod.light.on(), packed, in.vp, in.lao, PackedLAOMethod::Fast, in.lod.light),
+      : CPUPass(in, !in.lod.light.on() && fieldFits(in, packed), packed, in.vp, in.lao,
+                fieldFits(in, packed) ? PackedLAOMethod::Fast : PackedLAOMethod::Exact, in.lod.light),
         packed_(packed) {}
+  std::string method() const override {
+    return relights_ || in_.lod.light.on()
+               ? std::string()
+               : cat("exact method: the fast method's field of ", fieldBytes(packed_) / 1048576,
+                     " MiB does not fit the memory limit");
+  }
   bool addDirections(int n, const LAOComputeOptions& o) override { return lao_.addDirections(n, o); }
   LightVolume lightOnGrid() override { return lao_.toLightVolume(); }
   bool lightSlices(int z0, int z1, glm::vec3* out) override {

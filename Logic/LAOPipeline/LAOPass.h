@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace lao {
@@ -35,6 +36,8 @@ public:
   virtual std::size_t pointsTraced() const = 0;
   virtual std::size_t lightBytes() const { return 0; }
   virtual bool tracesAllVoxels() const = 0;
+  // How the pass traces, when it is not its usual way (the CPU packed pass without its field), in words.
+  virtual std::string method() const { return {}; }
   // The renderer of this engine and resolution over this pass's light.
   virtual std::unique_ptr<class FrameRenderer> makeRenderer() = 0;
 

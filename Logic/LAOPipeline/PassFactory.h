@@ -12,6 +12,7 @@
 #include "LAOGL/GLVolumeTextures.h"
 #include "LAOPipeline/LAOPass.h"
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -26,6 +27,9 @@ struct PassInputs {
   LODOptions lod;
   Engine asked = Engine::Auto;
   bool traceAll = false; // CPU full LOD: trace the voxels no visible cell reads too
+  // The pipeline's memory limit: the CPU packed pass traces without its field (2 B a voxel) when that
+  // does not fit beside what the pipeline holds (PackedLAOMethod::Exact, slower).
+  std::size_t memoryLimit = std::numeric_limits<std::size_t>::max();
 };
 
 // What the engine, data and LOD levels build, shared by the passes and renderers. GL objects are declared

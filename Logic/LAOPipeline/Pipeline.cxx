@@ -74,6 +74,7 @@ struct Pipeline::Work {
     in.lod = state.lod;
     in.asked = state.engine;
     in.traceAll = state.traceAll;
+    in.memoryLimit = state.memoryLimit;
     return in;
   }
 };
@@ -517,6 +518,10 @@ std::string Pipeline::renderer() const {
 }
 const LODSelection* Pipeline::lodSelection() const {
   return work_->res.selection.get();
+}
+
+std::string Pipeline::passMethod() const {
+  return work_->pass ? work_->pass->method() : std::string();
 }
 
 const std::string& Pipeline::regionRestartReason() const {

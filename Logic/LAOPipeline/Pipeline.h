@@ -151,6 +151,7 @@ public:
   bool tracesAllVoxels() const;                   // the light holds a traced value at every voxel
   std::size_t pointsTraced() const;               // voxels or atlas points the LAO pass lights
   const std::string& regionRestartReason() const; // why the last TF or clip change restarted the pass
+  std::string passMethod() const; // how the pass traces when not its usual way ("exact method: ..."), or ""
   // Any thread: the current pass re-lights a TF or clip change as a region (so a front end may keep the
   // light it shows until the new state's arrives); false before the first pass and on GL.
   bool relightsRegions() const { return relightsRegions_; }

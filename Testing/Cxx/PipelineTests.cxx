@@ -532,3 +532,48 @@ TEST(Pipeline, AStreamedVolumeLightsAsTheWholeVolume) {
     EXPECT_NE(std::string(e.what()).find("needs auto LOD"), std::string::npos) << e.what();
   }
 }
+
+// Without room for the fast method's field (2 B a voxel) beside the pyramid, atlas and light, the CPU
+// packed pass traces by the exact method (no field) and says so: the light agrees with the fast method's
+// on the visible voxels as closely as the two methods agree (PackedLAOTests), and a clip move restarts.
+TEST(Pipeline, WithoutRoomForItsFieldThePackedPassTracesExactly) {
+  const auto ct = phantom(48);
+  LODOptions lod;
+  lod.mode = LODMode::Auto;
+  lod.settings.budgetBytes = 1 << 20;
+  LAOParameters p = smallLAO();
+  p.clipPlanes = {{{0, 0, 0}, {0, 0, 1}}};
+  Pipeline fast, exact;
+  for (Pipeline* pl : {&fast, &exact}) {
+    pl->setEngine(Engine::CPU);
+    pl->setLOD(lod);
+    pl->setVolume(ct);
+    pl->setVolumeProperty(boneTF());
+    pl->setParameters(p);
+  }
+  exact.setMemoryLimit(1); // no room at all: the renderer makes no caches either
+  ASSERT_TRUE(fast.computeAll().complete());
+  ASSERT_TRUE(exact.computeAll().complete());
+  EXPECT_EQ(fast.passMethod(), "");
+  EXPECT_NE(exact.passMethod().find("exact method"), std::string::npos) << exact.passMethod();
+  const std::vector<std::uint8_t> seen = visibleVoxels(*ct, boneTF());
+  const LightVolume &a = *fast.light().light, &b = *exact.light().light;
+  double worst = 0.0;
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const bool kept = ct->geometry.indexToPhysical(glm::dvec3(i % 48, i / 48 % 48, i / 2304)).z >= 0.0;
+    if (!seen[i] || !kept) continue;
+    ++compared;
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, static_cast<double>(std::abs(a.voxels[i][c] - b.voxels[i][c])));
+  }
+  EXPECT_GT(compared, 1000u);
+  EXPECT_LT(worst, 2e-2);
+  p.clipPlanes[0].origin.z += 5;
+  const PipelineCounters c0 = exact.counters();
+  exact.setParameters(p);
+  ASSERT_TRUE(exact.computeAll().complete());
+  EXPECT_EQ(exact.counters().regionRestarts, c0.regionRestarts + 1);
+  EXPECT_NE(exact.regionRestartReason().find("fast method"), std::string::npos)
+      << exact.regionRestartReason();
+}
