@@ -74,15 +74,16 @@ std::string lowerExtension(const std::string& path) {
 // lao compute writes a .nrrd slab by slab (a .mha from the light on the whole grid: 12 B a voxel and ITK's
 // copy).
 // Read slab by slab (streamed): no CT; the pyramid holds 0.8 B a voxel while the LOD is chosen and packed,
-// then the CPU packed pass's field 2 B (the larger of the two phases), with the atlases.
+// with the atlases; the CPU packed pass adds its field (2 B a voxel) only where --max-memory leaves room
+// for it, and traces by the exact method otherwise (Pipeline::passMethod).
 CommandCost costOf(const char* command, const LAOOptions& o, const std::string& output = {},
                    bool streamed = false) {
   const bool packed = o.packed();
   const double atlases = 1.4 * o.budgetMB() * 1048576.0;
   if (streamed && std::string(command) == "info") return {"lao info read slab by slab", 0.8, atlases};
   if (streamed && std::string(command) == "compute")
-    return {"lao compute --lod auto read slab by slab", 2.1, atlases};
-  if (streamed) return {"lao render --lod auto read slab by slab", 2.1, atlases};
+    return {"lao compute --lod auto read slab by slab", 0.8, atlases};
+  if (streamed) return {"lao render --lod auto read slab by slab", 0.8, atlases};
   if (std::string(command) == "info") return {"lao info", 4};
   if (std::string(command) == "compute" && !packed) return {"lao compute --lod full", 64};
   if (std::string(command) == "compute")

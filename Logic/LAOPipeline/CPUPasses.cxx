@@ -80,9 +80,13 @@ std::size_t fieldBytes(const PackedVolume& pv) {
 }
 bool fieldFits(const PassInputs& in, const PackedVolume& pv) {
   if (in.lod.light.on() || in.memoryLimit == std::numeric_limits<std::size_t>::max()) return true;
+  // The packed light (12 B a slot), and as much again for the fast method's engine (its points' light and
+  // runs), beside the atlas and what the pyramid still holds.
   const std::size_t light = (pv.atlas().size() + static_cast<std::size_t>(pv.pyramid().blockCount())) * 12,
-                    held = pv.bytes() + pv.pyramid().bytes() + light;
-  return held + fieldBytes(pv) <= in.memoryLimit;
+                    held = pv.bytes() + pv.pyramid().bytes() + 2 * light;
+  // The field and half as much again: the plan's runs and segments, the engine's scratch (measured on a
+  // 320^3 phantom, test Pipeline.AStreamedRunStaysWithinItsMemoryLimit).
+  return held + fieldBytes(pv) * 3 / 2 <= in.memoryLimit;
 }
 
 class CPUPackedPass final : public CPUPass<PackedLAO> {

@@ -270,7 +270,7 @@ for fault in no-device:"no headless OpenGL" context:"eglCreateContext failed" sh
 done
 rm -f "$tmp/light-f.nrrd"
 # Memory: a run that would need more than --max-memory is refused from the header, before any work.
-check1 max-memory-packed 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 358 MiB for lao render --lod auto read slab by slab \(about 2\.1 bytes a voxel \+ 358 MiB of atlases\), over the limit of 100 MiB \(--max-memory\)$" -- \
+check1 max-memory-packed 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 358 MiB for lao render --lod auto read slab by slab \(about 0\.8 bytes a voxel \+ 358 MiB of atlases\), over the limit of 100 MiB \(--max-memory\)$" -- \
   "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --budget 256 --max-memory 100
 check1 max-memory 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 2 MiB for lao compute --lod full \(about 64 bytes a voxel\), over the limit of 1 MiB \(--max-memory\)$" -- \
   "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --max-memory 1

@@ -10,6 +10,7 @@
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <cmath>
@@ -576,4 +577,48 @@ TEST(Pipeline, WithoutRoomForItsFieldThePackedPassTracesExactly) {
   EXPECT_EQ(exact.counters().regionRestarts, c0.regionRestarts + 1);
   EXPECT_NE(exact.regionRestartReason().find("fast method"), std::string::npos)
       << exact.regionRestartReason();
+}
+
+namespace {
+// The head phantom made slice by slab on demand: a volume that is never held whole.
+class PhantomSource final : public VolumeSource {
+public:
+  explicit PhantomSource(int n) : g_(headPhantomGeometry(glm::ivec3(n))) {}
+  const Geometry& geometry() const override { return g_; }
+  void readSlices(int z0, int z1, std::int16_t* out) const override { headPhantomSlices(g_, z0, z1, out); }
+  std::string describe() const override { return "the phantom made slab by slab"; }
+
+private:
+  Geometry g_;
+};
+
+long peakRSSKiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss; // KiB on Linux
+}
+} // namespace
+
+// A 320^3 volume (62.5 MiB as int16) read slab by slab with a 96 MiB limit: this test process's peak RSS
+// stays under it (the whole volume, its pyramid and the fast method's field would need about 150 MiB).
+TEST(Pipeline, AStreamedRunStaysWithinItsMemoryLimit) {
+  const std::size_t limit = std::size_t(96) << 20;
+  LODOptions lod;
+  lod.mode = LODMode::Auto;
+  lod.settings.budgetBytes = 8 << 20;
+  Pipeline p;
+  p.setEngine(Engine::CPU);
+  p.setLOD(lod);
+  p.setMemoryLimit(limit);
+  p.setReleaseDataFlag(true);
+  p.setVolumeSource(std::make_shared<PhantomSource>(320));
+  p.setVolumeProperty(boneTF());
+  p.setParameters(smallLAO());
+  ASSERT_TRUE(p.computeAll().complete());
+  std::vector<glm::vec3> slab(static_cast<std::size_t>(320) * 320 * 16);
+  for (int z = 0; z < 320; z += 16) ASSERT_TRUE(p.lightSlices(z, z + 16, slab.data())); // as lao compute
+  EXPECT_NE(p.passMethod().find("exact method"), std::string::npos) << p.passMethod();
+  const long peak = peakRSSKiB();
+  std::printf("peak RSS %.1f MiB of a %.0f MiB limit\n", peak / 1024.0, limit / 1048576.0);
+  EXPECT_LT(static_cast<std::size_t>(peak) * 1024, limit);
 }
