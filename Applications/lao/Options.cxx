@@ -455,6 +455,19 @@ CLI::Option* addPresetOption(CLI::App& app, std::string& preset, const std::stri
       ->group(group);
 }
 
+namespace {
+// A repeatable clip-plane SPEC option (--clip, --clip-from), checked by parseClipSpec.
+void addClipSpecs(CLI::App& app, const char* name, std::vector<std::string>& specs, const std::string& help) {
+  app.add_option(name, specs, help)
+      ->type_name("SPEC")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false)
+      ->check(validatorOf(parseClipSpec))
+      ->group("LAO");
+}
+} // namespace
+
 void addLAOOptions(CLI::App& app, LAOOptions& o) {
   addPresetOption(app, o.preset, "LAO");
   app.add_option("--params", o.params, "JSON parameter file; its sections override the preset's")
@@ -477,28 +490,15 @@ void addLAOOptions(CLI::App& app, LAOOptions& o) {
           ->check(validatorOf(parseRays))
           ->group("LAO");
     } else if (option == "--clip") {
-      app.add_option("--clip", o.clips,
-                     cat("clip plane (repeatable; added to the preset's): 'ox,oy,oz,nx,ny,nz' with a normal "
-                         "length in ",
-                         f.range.text(), ", or 'SIDE:FRACTION' removing FRACTION in ", kFraction.text(),
-                         " of the volume from SIDE (", kSides, "); ", f.help))
-          ->type_name("SPEC")
-          ->expected(1)
-          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-          ->allow_extra_args(false)
-          ->check(validatorOf(parseClipSpec))
-          ->group("LAO");
-      app.add_option(
-             "--clip-from", o.clipsFrom,
-             "clip plane (repeatable, as --clip) the light is made for first; then the planes move to "
-             "the preset's and --clip's and only the region the move reaches is re-lit, timed on its "
-             "own line (a measure of a plane move)")
-          ->type_name("SPEC")
-          ->expected(1)
-          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-          ->allow_extra_args(false)
-          ->check(validatorOf(parseClipSpec))
-          ->group("LAO");
+      addClipSpecs(app, "--clip", o.clips,
+                   cat("clip plane (repeatable; added to the preset's): 'ox,oy,oz,nx,ny,nz' with a normal "
+                       "length in ",
+                       f.range.text(), ", or 'SIDE:FRACTION' removing FRACTION in ", kFraction.text(),
+                       " of the volume from SIDE (", kSides, "); ", f.help));
+      addClipSpecs(app, "--clip-from", o.clipsFrom,
+                   "clip plane (repeatable, as --clip) the light is made for first; then the planes move to "
+                   "the preset's and --clip's and only the region the move reaches is re-lit, timed on its "
+                   "own line (a measure of a plane move)");
     } else {
       addFieldOption(app, f, o.fields);
     }

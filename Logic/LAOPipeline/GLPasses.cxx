@@ -24,6 +24,28 @@ template <typename Pass> bool glDirections(Pass& pass, int n, const LAOComputeOp
   return true;
 }
 
+// A region update's replay, one dispatch step at a time (a cancel is seen between them); `changes` moves
+// the pass's light version.
+template <typename Pass>
+bool glRelightSteps(Pass& pass, int chunks, const LAOComputeOptions& o, long* changes) {
+  for (; chunks > 0 && pass.relightPending() > 0; --chunks) {
+    if (o.cancel && o.cancel->load()) return false;
+    pass.relightStep(1);
+    glFinish(); // as glDirections: the step's timing needs the work done
+    ++*changes;
+  }
+  return true;
+}
+
+// Whether a GL pass set up as `now` can take `next` by a region update.
+bool glCanTake(const LAOSetup& now, const LAOSetup& next, const char** why) {
+  if (next.clipIndex.size() > LAO_MAX_CLIP_PLANES) {
+    *why = "more clip planes than the GL pass takes";
+    return false;
+  }
+  return now.sameRays(next, why);
+}
+
 // The renderer of either layout: GLRenderPass reads the textures the pass was made on, and the pass's state
 // (`in`, which a region update changes).
 template <typename Pass, typename Textures> class GLRenderer final : public FrameRenderer {
@@ -72,21 +94,11 @@ public:
     }
     const LAOSetup& now = lao_.setup();
     const LAOSetup next(now.geometry, now.range, vp, p);
-    if (next.clipIndex.size() > LAO_MAX_CLIP_PLANES) {
-      *why = "more clip planes than the GL pass takes";
-      return false;
-    }
-    return now.sameRays(next, why);
+    return glCanTake(now, next, why);
   }
   std::size_t beginRelight(const VolumeProperty& vp, const LAOParameters& p) override;
   bool relightStep(int chunks, const LAOComputeOptions& o) override {
-    for (; chunks > 0 && lao_.relightPending() > 0; --chunks) {
-      if (o.cancel && o.cancel->load()) return false;
-      lao_.relightStep(1);
-      glFinish(); // as glDirections: the step's timing needs the work done
-      ++changes_;
-    }
-    return true;
+    return glRelightSteps(lao_, chunks, o, &changes_);
   }
   int relightPending() const override { return lao_.relightPending(); }
   std::size_t relightPoints() const override { return lao_.relightVoxels(); }
@@ -159,21 +171,11 @@ public:
       return false;
     }
     const LAOSetup next(textures_.volume(), vp, p);
-    if (next.clipIndex.size() > LAO_MAX_CLIP_PLANES) {
-      *why = "more clip planes than the GL pass takes";
-      return false;
-    }
-    return lao_.setup().sameRays(next, why);
+    return glCanTake(lao_.setup(), next, why);
   }
   std::size_t beginRelight(const VolumeProperty& vp, const LAOParameters& p) override;
   bool relightStep(int chunks, const LAOComputeOptions& o) override {
-    for (; chunks > 0 && lao_.relightPending() > 0; --chunks) {
-      if (o.cancel && o.cancel->load()) return false;
-      lao_.relightStep(1);
-      glFinish(); // as glDirections: the step's timing needs the work done
-      ++changes_;
-    }
-    return true;
+    return glRelightSteps(lao_, chunks, o, &changes_);
   }
   int relightPending() const override { return lao_.relightPending(); }
   std::size_t relightPoints() const override { return lao_.relightPoints(); }
