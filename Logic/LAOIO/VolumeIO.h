@@ -57,9 +57,11 @@ LoadedVolume readVolumeFile(const std::string& path, const ReadOptions& options 
 void checkReadBudget(const Geometry& g, const ReadOptions& o, const std::string& what);
 // The grid a volume file's header gives (as readVolumeFile reads it), without its voxels.
 Geometry readVolumeGeometry(const std::string& path);
-// The file read slab by slab with positioned reads (volumes beyond memory): raw int16 NRRD (.nrrd, .nhdr)
-// and MetaImage (.mha, .mhd), any byte order. Null, with the reason in *why, for any other file
-// (compressed, another voxel type, NIfTI, DICOM): readVolume reads those whole. No slice subdivision.
+// The file read slab by slab with positioned reads (volumes beyond memory): int16 NRRD (.nrrd, .nhdr) raw,
+// or gzip inflated once, in order, into an unnamed file in the temporary folder; raw MetaImage (.mha,
+// .mhd); any byte order. Null, with the reason in *why, for any other file (compressed MetaImage, another
+// voxel type, NIfTI, DICOM) or a gzip NRRD without room for its copy: readVolume reads those whole. No
+// slice subdivision.
 std::shared_ptr<const VolumeSource> openVolumeSource(const std::string& path, std::string* why);
 
 // Writers are atomic: they write "<dir>/.<name>.tmp-<pid>.<ext>" and rename it onto path, removing the

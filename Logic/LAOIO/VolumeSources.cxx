@@ -1,12 +1,15 @@
-// Volume files read slab by slab (LAOCore/VolumeSource.h): raw int16 NRRD (.nrrd, .nhdr) and MetaImage
-// (.mha, .mhd). ITK reads the header's geometry (the same as readVolumeFile's); the data's place, type,
-// encoding and byte order come from the header's own fields, and slices are read with positioned reads.
+// Volume files read slab by slab (LAOCore/VolumeSource.h): int16 NRRD (.nrrd, .nhdr; raw, or gzip inflated
+// once, in order, into an unnamed temporary file) and raw MetaImage (.mha, .mhd). ITK reads the header's
+// geometry (the same as readVolumeFile's); the data's place, type, encoding and byte order come from the
+// header's own fields, and slices are read with positioned reads.
 #include "IOInternal.h"
 #include "LAOCore/Error.h"
 #include "LAOIO/VolumeIO.h"
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -27,6 +30,10 @@ public:
     fd_ = ::open(file_.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) throw Error(cat("cannot open '", file_, "': ", std::strerror(errno)));
   }
+  // Over a file already open (the inflated copy of a gzip NRRD), which it closes.
+  RawFileSource(Geometry g, int fd, bool bigEndian, std::string source)
+      : g_(g), file_(cat("the inflated copy of '", source, "'")), offset_(0), swap_(bigEndian),
+        source_(std::move(source)), fd_(fd) {}
   ~RawFileSource() override { ::close(fd_); }
   const Geometry& geometry() const override { return g_; }
   std::string describe() const override { return source_; }
@@ -74,8 +81,64 @@ std::string trimmed(const std::string& s) {
 struct DataPlace {
   std::string file, why;
   std::uint64_t offset = 0;
-  bool bigEndian = false;
+  bool bigEndian = false, gzip = false;
 };
+
+// The gzip stream of `file` from `offset` inflated into an unnamed file in the temporary folder (gone when
+// closed): `bytes` of voxels, read once in order. -1 with *why when there is no room for it.
+int inflateToTemporary(const std::string& file, std::uint64_t offset, std::uint64_t bytes, std::string* why) {
+  const std::string dir = fs::temp_directory_path().string();
+  struct statvfs st {};
+  if (::statvfs(dir.c_str(), &st) == 0 && static_cast<std::uint64_t>(st.f_bavail) * st.f_frsize < bytes) {
+    *why = cat("gzip data needs ", bytes / 1048576, " MiB free in ", dir, " for its inflated copy");
+    return -1;
+  }
+  const int out = ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  if (out < 0) {
+    *why = cat("no unnamed temporary file in ", dir, " (", std::strerror(errno), ")");
+    return -1;
+  }
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(offset));
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK) throw Error("zlib: cannot start inflating");
+  std::vector<unsigned char> src(1 << 20), dst(4 << 20);
+  std::uint64_t written = 0;
+  int rc = Z_OK;
+  try {
+    while (rc != Z_STREAM_END) {
+      if (z.avail_in == 0) {
+        in.read(reinterpret_cast<char*>(src.data()), static_cast<std::streamsize>(src.size()));
+        z.next_in = src.data();
+        z.avail_in = static_cast<uInt>(in.gcount());
+        if (z.avail_in == 0) break; // the file ends before the stream does
+      }
+      z.next_out = dst.data();
+      z.avail_out = static_cast<uInt>(dst.size());
+      rc = inflate(&z, Z_NO_FLUSH);
+      if (rc != Z_OK && rc != Z_STREAM_END)
+        throw Error(cat("'", file, "': its gzip data is damaged after ", written, " bytes (zlib ", rc, ")"));
+      const std::size_t n = dst.size() - z.avail_out;
+      for (std::size_t done = 0; done < n;) {
+        const ssize_t w = ::write(out, dst.data() + done, n - done);
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) throw Error(cat("cannot write the inflated copy of '", file, "': ", std::strerror(errno)));
+        done += static_cast<std::size_t>(w);
+      }
+      written += n;
+    }
+  } catch (...) {
+    inflateEnd(&z);
+    ::close(out);
+    throw;
+  }
+  inflateEnd(&z);
+  if (written < bytes) {
+    ::close(out);
+    throw Error(cat("'", file, "': the gzip data ends after ", written, " of ", bytes, " bytes"));
+  }
+  return out;
+}
 
 DataPlace nrrdPlace(const std::string& path) {
   DataPlace d;
@@ -96,14 +159,15 @@ DataPlace nrrdPlace(const std::string& path) {
   if (type != "short" && type != "int16" && type != "int16_t" && type != "signed short" &&
       type != "short int" && type != "signed short int")
     d.why = cat("voxel type '", type, "' (int16 streams)");
-  else if (encoding != "raw")
-    d.why = cat("encoding '", encoding, "' (raw streams)");
+  else if (encoding != "raw" && encoding != "gzip" && encoding != "gz")
+    d.why = cat("encoding '", encoding, "' (raw and gzip stream)");
   else if ((!skip.empty() && skip != "0") || (!lines.empty() && lines != "0"))
     d.why = "a byte or line skip";
   else if (data.find(' ') != std::string::npos || data == "LIST")
     d.why = "a list of data files";
   if (!d.why.empty()) return d;
   d.bigEndian = lowerCase(f["endian"]) == "big";
+  d.gzip = encoding != "raw";
   if (data.empty()) {
     d.file = path;
     d.offset = static_cast<std::uint64_t>(in.tellg());
@@ -168,6 +232,10 @@ std::shared_ptr<const VolumeSource> openVolumeSource(const std::string& path, st
   std::error_code ec;
   const std::uint64_t size = fs::file_size(d.file, ec);
   if (ec) throw Error(cat("'", path, "': its data file '", d.file, "' cannot be read: ", ec.message()));
+  if (d.gzip) {
+    const int fd = inflateToTemporary(d.file, d.offset, bytes, why);
+    return fd < 0 ? nullptr : std::make_shared<RawFileSource>(g, fd, d.bigEndian, path);
+  }
   if (size < d.offset + bytes)
     throw Error(cat("'", path, "': the data ends after ", size > d.offset ? size - d.offset : 0, " of ",
                     bytes, " bytes"));

@@ -1,6 +1,6 @@
 // Volumes read slab by slab (openVolumeSource, the streamed BlockPyramid): the same slices, pyramid and
 // packed volume as the whole volume read into memory, for raw NRRD (attached and detached, either byte
-// order) and MetaImage; files that cannot stream say why.
+// order), gzip NRRD and MetaImage; files that cannot stream say why.
 #include "LAOCore/BlockPyramid.h"
 #include "LAOCore/PackedVolume.h"
 #include "LAOCore/Phantom.h"
@@ -74,13 +74,14 @@ TEST(StreamedVolume, SlicesPyramidAndPackingEqualTheWholeVolume) {
   writeSlabs(v, dir / "vol.nrrd");
   writeSlabs(v, dir / "vol.mha");
   const std::string nhdr = writeBigEndianNhdr(v, dir);
+  writeVolume(v, dir / "gz.nrrd"); // ITK's NRRD writer compresses: inflated once into a temporary
   const BlockPyramid whole(v);
   // Levels 0-2, empty stored and empty, mixed over the blocks, as an LOD selection leaves them.
   const std::uint8_t choices[] = {0, 1, 2, multires::kEmptyFlag | 1, multires::kEmptyLevel, 0};
   std::vector<std::uint8_t> levels(static_cast<std::size_t>(whole.blockCount()));
   for (std::size_t b = 0; b < levels.size(); ++b) levels[b] = choices[b % 6];
   const PackedVolume packedWhole(whole, levels);
-  for (const std::string& path : {dir / "vol.nrrd", dir / "vol.mha", nhdr}) {
+  for (const std::string& path : {dir / "vol.nrrd", dir / "vol.mha", nhdr, dir / "gz.nrrd"}) {
     std::string why;
     const auto source = openVolumeSource(path, &why);
     ASSERT_TRUE(source) << path << ": " << why;
@@ -101,11 +102,8 @@ TEST(StreamedVolume, SlicesPyramidAndPackingEqualTheWholeVolume) {
 TEST(StreamedVolume, FilesThatCannotStreamSayWhy) {
   TempDir dir;
   const Volume v = phantom();
-  writeVolume(v, dir / "gz.nrrd"); // ITK's NRRD writer compresses
   writeVolume(v, dir / "v.nii");
   std::string why;
-  EXPECT_FALSE(openVolumeSource(dir / "gz.nrrd", &why));
-  EXPECT_NE(why.find("encoding 'gzip'"), std::string::npos) << why;
   EXPECT_FALSE(openVolumeSource(dir / "v.nii", &why));
   EXPECT_NE(why.find("raw NRRD and MetaImage"), std::string::npos) << why;
   // A raw file whose data was cut short is an error naming the bytes, not a stream that reads garbage.
@@ -116,5 +114,14 @@ TEST(StreamedVolume, FilesThatCannotStreamSayWhy) {
     ADD_FAILURE() << "a cut file opened";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("the data ends after"), std::string::npos) << e.what();
+  }
+  // A gzip stream cut short: the same, from the inflation.
+  writeVolume(v, dir / "gzcut.nrrd");
+  std::filesystem::resize_file(dir / "gzcut.nrrd", std::filesystem::file_size(dir / "gzcut.nrrd") - 100);
+  try {
+    openVolumeSource(dir / "gzcut.nrrd", &why);
+    ADD_FAILURE() << "a cut gzip file opened";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("gzip data"), std::string::npos) << e.what();
   }
 }
