@@ -73,7 +73,8 @@ std::string lowerExtension(const std::string& path) {
 // holds 14 (float RGB light).
 // lao compute writes a .nrrd slab by slab (a .mha from the light on the whole grid: 12 B a voxel and ITK's
 // copy).
-// Read slab by slab (streamed): no CT; the pyramid holds 0.8 B a voxel while the LOD is chosen and packed,
+// Read slab by slab (streamed): no CT; the pyramid holds up to 0.8 B a voxel (nothing for uniform blocks)
+// while the LOD is chosen and packed,
 // with the atlases; the CPU packed pass adds its field (2 B a voxel) only where --max-memory leaves room
 // for it, and traces by the exact method otherwise (Pipeline::passMethod).
 CommandCost costOf(const char* command, const LAOOptions& o, const std::string& output = {},

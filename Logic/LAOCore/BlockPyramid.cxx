@@ -30,11 +30,8 @@ BlockPyramid::BlockPyramid(const Volume& ct) : geometry_(ct.geometry), ct_(&ct) 
     throw Error(
         cat("block pyramid: volume of ", d.x, "x", d.y, "x", d.z, " with ", ct.voxels.size(), " voxels"));
   allocate();
-  parallelFor(blockCount(), defaultThreadCount(), nullptr, [&](long b) {
-    std::int16_t full[kFullSamples];
-    copyLevel(static_cast<int>(b), 0, full);
-    buildBlock(static_cast<int>(b), full);
-  });
+  for (int bz = 0; bz < blocks_.z; ++bz)
+    buildRow(bz, [&](int b, std::int16_t* full) { copyLevel(b, 0, full); });
 }
 
 BlockPyramid::BlockPyramid(std::shared_ptr<const VolumeSource> source)
@@ -47,29 +44,60 @@ BlockPyramid::BlockPyramid(std::shared_ptr<const VolumeSource> source)
   for (int bz = 0; bz < blocks_.z; ++bz) { // one block row of slices at a time, read once
     const int z0 = bz * kBlockSize, slices = std::min(kBlockSize, d.z - z0);
     source_->readSlices(z0, z0 + slices, slab.data());
-    const int row = blocks_.x * blocks_.y;
-    parallelFor(row, defaultThreadCount(), nullptr, [&](long i) {
-      const int b = bz * row + static_cast<int>(i);
-      std::int16_t full[kFullSamples];
-      copyFromSlab(b, slab.data(), z0, slices, full);
-      buildBlock(b, full);
-    });
+    buildRow(bz, [&](int b, std::int16_t* full) { copyFromSlab(b, slab.data(), z0, slices, full); });
   }
 }
 
 void BlockPyramid::allocate() {
   blocks_ = (geometry_.dims + kBlockSize - 1) / kBlockSize;
-  const int nb = blockCount();
-  data_.resize(static_cast<std::size_t>(nb) * kBlockSamples);
-  stats_.resize(nb);
-  joint_.assign(static_cast<std::size_t>(nb) * (kLevels - 1) * kJoint, 0);
+  stats_.resize(blockCount());
+  slot_.assign(blockCount(), -1);
+  rows_.resize(blocks_.z);
 }
 
-void BlockPyramid::buildBlock(int b, const std::int16_t* full) {
+// A block row: the statistics of every block, then its samples and histograms where it is not uniform (a
+// uniform block's are the same for every block of its value and voxel count: one shared copy each).
+void BlockPyramid::buildRow(int bz, const std::function<void(int, std::int16_t*)>& fetch) {
+  const int row = blocks_.x * blocks_.y, first = bz * row;
+  parallelFor(row, defaultThreadCount(), nullptr, [&](long i) {
+    std::int16_t full[kFullSamples];
+    fetch(first + static_cast<int>(i), full);
+    blockStats(first + static_cast<int>(i), full);
+  });
+  Row& r = rows_[bz];
+  int stored = 0;
+  for (int b = first; b < first + row; ++b) {
+    const Stats& st = stats_[b];
+    if (st.min != st.max) {
+      slot_[b] = stored++;
+      continue;
+    }
+    auto& samples = uniformLevels_[st.min];
+    if (samples.empty()) samples.assign(kBlockSamples, st.min);
+    auto& joint = uniformJoint_[st.voxels];
+    if (joint.empty()) {
+      joint.assign(static_cast<std::size_t>(kLevels - 1) * kJoint, 0);
+      for (int l = 0; l < kLevels - 1; ++l)
+        joint[static_cast<std::size_t>(l) * kJoint] = static_cast<std::uint16_t>(st.voxels);
+    }
+  }
+  r.data.assign(static_cast<std::size_t>(stored) * kBlockSamples, 0);
+  r.joint.assign(static_cast<std::size_t>(stored) * (kLevels - 1) * kJoint, 0);
+  parallelFor(row, defaultThreadCount(), nullptr, [&](long i) {
+    const int b = first + static_cast<int>(i);
+    if (slot_[b] < 0) return;
+    std::int16_t full[kFullSamples];
+    fetch(b, full);
+    buildBlock(b, full);
+  });
+}
+
+void BlockPyramid::blockStats(int b, const std::int16_t* full) {
   const glm::ivec3 d = geometry_.dims, bc = blockCoord(b);
   Stats& st = stats_[b];
   st.min = 32767;
   st.max = -32768;
+  st.voxels = 0;
   for (int z = 0; z < kBlockSize; ++z)
     for (int y = 0; y < kBlockSize; ++y)
       for (int x = 0; x < kBlockSize; ++x) {
@@ -80,12 +108,18 @@ void BlockPyramid::buildBlock(int b, const std::int16_t* full) {
         st.max = std::max(st.max, h);
         ++st.voxels;
       }
+}
+
+void BlockPyramid::buildBlock(int b, const std::int16_t* full) {
+  const glm::ivec3 d = geometry_.dims, bc = blockCoord(b);
+  const Stats& st = stats_[b];
   // Each level is the mean of 2x2x2 samples of the one above (box filter), kept in float until rounding.
   std::vector<float> prev(full, full + kFullSamples), next;
   for (int l = 1; l < kLevels; ++l) {
     const int n = samplesPerEdge(l), m = 2 * n;
     next.assign(static_cast<std::size_t>(n) * n * n, 0.0f);
-    std::int16_t* out = data_.data() + static_cast<std::size_t>(b) * kBlockSamples + levelOffset(l);
+    std::int16_t* out =
+        rows_[bc.z].data.data() + static_cast<std::size_t>(slot_[b]) * kBlockSamples + levelOffset(l);
     for (int z = 0; z < n; ++z)
       for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
@@ -105,7 +139,8 @@ void BlockPyramid::buildBlock(int b, const std::int16_t* full) {
   for (int l = 1; l < kLevels; ++l) {
     const int n = samplesPerEdge(l), f = kBlockSize / n;
     const std::int16_t* lev = level(b, l);
-    std::uint16_t* J = joint_.data() + (static_cast<std::size_t>(b) * (kLevels - 1) + (l - 1)) * kJoint;
+    std::uint16_t* J =
+        rows_[bc.z].joint.data() + (static_cast<std::size_t>(slot_[b]) * (kLevels - 1) + (l - 1)) * kJoint;
     for (int z = 0; z < kBlockSize; ++z)
       for (int y = 0; y < kBlockSize; ++y)
         for (int x = 0; x < kBlockSize; ++x) {
@@ -157,20 +192,28 @@ glm::ivec3 BlockPyramid::blockCoord(int i) const {
 }
 
 void BlockPyramid::releaseData() {
-  std::vector<std::int16_t>().swap(data_);
-  std::vector<std::uint16_t>().swap(joint_);
+  std::vector<Row>().swap(rows_);
+  uniformLevels_.clear();
+  uniformJoint_.clear();
   ct_ = nullptr;
   source_.reset();
 }
 
 std::size_t BlockPyramid::bytes() const {
-  return data_.size() * sizeof(data_[0]) + joint_.size() * sizeof(joint_[0]) + stats_.size() * sizeof(Stats);
+  std::size_t n = stats_.size() * sizeof(Stats) + slot_.size() * sizeof(slot_[0]);
+  for (const Row& r : rows_) n += r.data.size() * sizeof(r.data[0]) + r.joint.size() * sizeof(r.joint[0]);
+  n += uniformLevels_.size() * kBlockSamples * sizeof(std::int16_t) +
+       uniformJoint_.size() * (kLevels - 1) * kJoint * sizeof(std::uint16_t);
+  return n;
 }
 
 const std::int16_t* BlockPyramid::level(int block, int level) const {
   if (level < 1 || level >= kLevels) throw Error(cat("block pyramid: level ", level, " is not stored"));
   if (released()) throw Error("block pyramid: its data was released after packing");
-  return data_.data() + static_cast<std::size_t>(block) * kBlockSamples + levelOffset(level);
+  const int slot = slot_[static_cast<std::size_t>(block)];
+  if (slot < 0) return uniformLevels_.at(stats_[block].min).data() + levelOffset(level);
+  return rows_[block / (blocks_.x * blocks_.y)].data.data() + static_cast<std::size_t>(slot) * kBlockSamples +
+         levelOffset(level);
 }
 
 void BlockPyramid::copyLevel(int block, int level, std::int16_t* out) const {
@@ -196,7 +239,11 @@ void BlockPyramid::copyLevel(int block, int level, std::int16_t* out) const {
 
 const std::uint16_t* BlockPyramid::jointHistogram(int block, int level) const {
   if (released()) throw Error("block pyramid: its data was released after packing");
-  return joint_.data() + (static_cast<std::size_t>(block) * (kLevels - 1) + (level - 1)) * kJoint;
+  const int slot = slot_[static_cast<std::size_t>(block)];
+  if (slot < 0)
+    return uniformJoint_.at(stats_[block].voxels).data() + static_cast<std::size_t>(level - 1) * kJoint;
+  return rows_[block / (blocks_.x * blocks_.y)].joint.data() +
+         (static_cast<std::size_t>(slot) * (kLevels - 1) + (level - 1)) * kJoint;
 }
 
 double BlockPyramid::binValue(int block, int bin) const {

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -89,16 +90,27 @@ private:
     int voxels = 0;
   };
   void allocate();
-  void buildBlock(int b, const std::int16_t* full); // stats, levels 1-4 and histograms from level 0
+  void buildRow(int bz, const std::function<void(int, std::int16_t*)>& fetch); // fetch: a block's level 0
+  void blockStats(int b, const std::int16_t* full);
+  void buildBlock(int b, const std::int16_t* full); // levels 1-4 and histograms from level 0
   // Block row bz's padded voxels, from the slices [16 bz, 16 bz + 16) of `slab` (clamped at the edges).
   void copyFromSlab(int block, const std::int16_t* slab, int z0, int slices, std::int16_t* out) const;
   Geometry geometry_;
   const Volume* ct_ = nullptr;
   std::shared_ptr<const VolumeSource> source_;
   glm::ivec3 blocks_{0};
-  std::vector<std::int16_t> data_; // per block: levels 1-4 back to back (585 samples)
+  // Per block row, its blocks that are not uniform (min < max), in order: levels 1-4 back to back (585
+  // samples) and 4 joint histograms (levels x bins^2). A uniform block (air, padding) shares the samples
+  // of its value and the histograms of its voxel count: on CT most blocks are, and they cost nothing.
+  struct Row {
+    std::vector<std::int16_t> data;
+    std::vector<std::uint16_t> joint;
+  };
+  std::vector<Row> rows_;
+  std::vector<std::int32_t> slot_; // per block: its place in its row, or -1 (uniform)
+  std::map<std::int16_t, std::vector<std::int16_t>> uniformLevels_;
+  std::map<int, std::vector<std::uint16_t>> uniformJoint_;
   std::vector<Stats> stats_;
-  std::vector<std::uint16_t> joint_; // per block: 4 levels x bins^2
 };
 
 } // namespace lao

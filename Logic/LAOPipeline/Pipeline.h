@@ -153,7 +153,8 @@ public:
   const std::string& regionRestartReason() const; // why the last TF or clip change restarted the pass
   std::string passMethod() const; // how the pass traces when not its usual way ("exact method: ..."), or ""
   // Any thread: the current pass re-lights a TF or clip change as a region (so a front end may keep the
-  // light it shows until the new state's arrives); false before the first pass and on GL.
+  // light it shows until the new state's arrives); false before the first pass, with light LOD and with the
+  // exact method.
   bool relightsRegions() const { return relightsRegions_; }
   std::size_t bytesHeld() const; // the CT (while held), pyramid, atlas, packed light and renderer caches
 

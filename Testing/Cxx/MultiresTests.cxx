@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
+#include <numeric>
 #include <random>
 
 using namespace lao;
@@ -68,6 +70,39 @@ TEST(BlockPyramid, LevelsAreMeansAndStatsCoverRealVoxels) {
     EXPECT_TRUE(std::equal(copy, copy + 512, py.level(b, 1)));
   }
   EXPECT_THROW(py.level(0, 0), Error);
+}
+
+// Uniform blocks (one HU throughout, as air or padding) share their samples and histograms: each level
+// holds that HU, and each joint histogram counts every real voxel in bin (0, 0), as the general
+// computation gives for a block whose [min, max] is one value; the other blocks keep their own.
+TEST(BlockPyramid, UniformBlocksShareTheirSamplesAndHistograms) {
+  // 40 x 36 x 20: uniform air blocks, uniform edge blocks of several voxel counts, and a varying corner.
+  Geometry g;
+  g.dims = {40, 36, 20};
+  const Volume v = test::makeVolume(g, [](const glm::dvec3& p) {
+    return p.x < 10 && p.y < 10 && p.z < 10 ? 100.0 * std::sin(p.x + 2 * p.y + 3 * p.z) : -1000.0;
+  });
+  const BlockPyramid py(v);
+  int uniform = 0, varying = 0;
+  for (int b = 0; b < py.blockCount(); ++b) {
+    if (py.minimum(b) != py.maximum(b)) {
+      ++varying;
+      continue;
+    }
+    ++uniform;
+    for (int l = 1; l < kLevels; ++l) {
+      const int n = samplesPerEdge(l);
+      const std::int16_t* s = py.level(b, l);
+      EXPECT_TRUE(std::all_of(s, s + n * n * n, [&](std::int16_t h) { return h == py.minimum(b); })) << b;
+      const std::uint16_t* j = py.jointHistogram(b, l);
+      EXPECT_EQ(j[0], py.voxelCount(b)) << b;
+      EXPECT_EQ(std::accumulate(j, j + kHistogramBins * kHistogramBins, 0), py.voxelCount(b)) << b;
+    }
+  }
+  EXPECT_GT(uniform, 4);
+  EXPECT_GE(varying, 1);
+  // The shared copies cost nothing per block: far less than 585 samples and 4 histograms a block.
+  EXPECT_LT(py.bytes(), static_cast<std::size_t>(py.blockCount()) * (585 * 2 + 4 * 256 * 2) / 2);
 }
 
 TEST(Packing, FullLODReproducesVoxelsExactly) {
