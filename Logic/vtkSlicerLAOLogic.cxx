@@ -5,6 +5,7 @@
 #include "LAOCore/Error.h"
 #include "LAOCore/LargeBuffer.h"
 #include "LAOIO/Presets.h"
+#include "LAOIO/VolumeIO.h"
 #include "LAOPipeline/Pipeline.h"
 #include "LAOPipeline/PipelineWorker.h"
 #include "LAOVTK/LAOPresentation.h"
@@ -285,6 +286,13 @@ bool vtkSlicerLAOLogic::SyncVolume() {
   const lao::Geometry g = lao::vtk::geometryFromIJKToRAS(
       glm::ivec3(image->GetDimensions()[0], image->GetDimensions()[1], image->GetDimensions()[2]), matrix);
   const int n = lao::sliceSubdivision(g, requested);
+  lao::ReadOptions budget = lao::viewReadOptions(this->ParametersNode->GetSettings(), "LAO",
+                                                 "the LAO parameters node's maxMemoryMB");
+  budget.sliceSubdivision = n;
+  lao::checkReadBudget(g, budget,
+                       lao::cat("volume node ", volume->GetID(), " (",
+                                volume->GetName() ? volume->GetName() : "",
+                                ")")); // refused: the pipeline keeps the previous volume and its light
   this->SliceSubdivision = requested;
   this->SlicesSubdivided = n;
   lao::Pipeline* pipeline = this->Pipeline.get();
@@ -321,6 +329,7 @@ bool vtkSlicerLAOLogic::SyncPipeline() {
     this->Pipeline->setParameters(p);
     this->Pipeline->setLOD(node->GetSettings().lod());
     this->Pipeline->setEngine(node->GetSettings().engine);
+    this->Pipeline->setMemoryLimit(node->GetSettings().memoryLimitBytes());
     this->ApplyRenderSettings(node->GetSettings().render(*this->Settings)); // the node's rendering rows
   } catch (const std::exception& e) {
     this->Fail(e.what());

@@ -14,7 +14,9 @@
 
 #include <QAction>
 #include <QComboBox>
+#include <QCoreApplication>
 #include <QDockWidget>
+#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHeaderView>
@@ -45,6 +47,8 @@
 #include <vtkRenderer.h>
 #include <vtkVolume.h>
 
+#include <chrono>
+#include <future>
 #include <utility>
 
 namespace lao::viewer {
@@ -298,17 +302,41 @@ void ViewerWindow::reportError(const QString& line) {
     QMessageBox::critical(this, "LAO viewer", line);
 }
 
+namespace {
+// Runs work() on a thread of its own while this one keeps drawing (the view, the status bar, the light of
+// the shown volume), so a long read never freezes the window. User input waits in Qt's queue until it
+// returns: no second open or edit interleaves with it. Its exception is rethrown here.
+template <class F> auto whileDrawing(F work) -> decltype(work()) {
+  auto task = std::async(std::launch::async, std::move(work));
+  while (task.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready)
+    QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
+  return task.get();
+}
+
+ReadOptions viewerReadOptions(const Settings& s) {
+  ReadOptions o = viewReadOptions(s, "the viewer", "the memory limit, --max-memory");
+  // Auto: thick slices get linear ones between them for the light, up to 2^26 voxels. The interactive
+  // view packs and uploads the whole grid with every light update, so more slices delay the first LAO
+  // frame several times over on a software OpenGL (BENCHMARKS.md, the viewer's rows).
+  o.maxSubdividedVoxels = std::size_t(1) << 26;
+  return o;
+}
+} // namespace
+
+// The budget is checked from the header (or the DICOM series' first slice) before any voxel is read; a
+// refused volume leaves the shown one as it was.
 bool ViewerWindow::openPath(const QString& path) {
   try {
-    ReadOptions options;
-    // Auto: thick slices get linear ones between them for the light, up to 2^26 voxels. The interactive
-    // view packs and uploads the whole grid with every light update, so more slices delay the first LAO
-    // frame several times over on a software OpenGL (BENCHMARKS.md, the viewer's rows).
-    options.sliceSubdivision = model_->settings().sliceSubdivision;
-    options.maxSubdividedVoxels = std::size_t(1) << 26;
+    ReadOptions options = viewerReadOptions(model_->settings());
     const std::string p = path.toStdString();
+    struct Loading { // loading() is true while this runs; the status bar says what is read
+      bool& on;
+      explicit Loading(bool& b) : on(b) { on = true; }
+      ~Loading() { on = false; }
+    } loading(loading_);
+    status_->setText(QString("Reading %1 ...").arg(path));
     if (QFileInfo(path).isDir()) {
-      const std::vector<DicomSeriesInfo> series = listDicomSeries(p);
+      const std::vector<DicomSeriesInfo> series = whileDrawing([p] { return listDicomSeries(p); });
       if (series.size() > 1 && !errorHandler_) { // interactive: the series table, the preselected first
         QDialog dialog(this);
         dialog.setWindowTitle("DICOM series");
@@ -329,11 +357,18 @@ bool ViewerWindow::openPath(const QString& path) {
         options.seriesUid = series[std::max(0, table->currentRow())].uid;
       }
     }
-    auto ct = std::make_shared<const Volume>(readVolume(p, options).volume);
+    // The read and the volume's range and histogram (kept with it, VolumeStats.h) off this thread.
+    auto ct = whileDrawing([p, options] {
+      auto v = std::make_shared<const Volume>(readVolume(p, options).volume);
+      scalarRange(*v);
+      volumeHistogram(*v);
+      return v;
+    });
     const bool first = !ct_;
     ct_ = ct;
     path_ = path;
     subdivisionRead_ = model_->settings().sliceSubdivision;
+    pipeline_.setMemoryLimit(options.maxBytes); // its caches within what the volume was admitted under
     pipeline_.setVolume(ct_);
     laoVolume_.setVolume(ct_);
     if (first) renderer_->AddVolume(laoVolume_.volume()); // not before: the mapper wants scalars

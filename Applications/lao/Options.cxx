@@ -17,7 +17,6 @@ namespace lao::cli {
 
 namespace {
 constexpr std::size_t kWidth = 110, kColumn = 32; // help: line width, column of the option texts
-const Range kMegabytes{1, 1 << 20};               // --max-memory, --budget
 const Range kThreads{1, 1024}, kDirections{1, 100000}, kContrast{0, 1}, kFraction{0, 1};
 const char* const kSides = "anterior, posterior, left, right, superior or inferior";
 
@@ -395,11 +394,6 @@ void addInputOptions(CLI::App& app, InputOptions& o) {
                "resample tilted or irregularly spaced series onto a regular grid instead of refusing")
       ->group("input");
   addFieldOptions(app, FieldGroup::Input, o.fields);
-  ranged(app.add_option("--max-memory", o.maxMemoryMB,
-                        "refuse, before reading, a volume whose run would need more memory than this (MB)"),
-         kMegabytes, false, "4096")
-      ->type_name("MB")
-      ->group("input");
 }
 
 namespace {
@@ -432,15 +426,18 @@ LoadedVolume load(const InputOptions& o, const CommandCost& cost) {
 
 std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, const CommandCost& cost,
                                                   bool verbose) {
-  if (o.inputs.size() != 1 || !std::filesystem::is_regular_file(o.inputs[0])) return nullptr;
+  if (o.inputs.size() != 1 || !std::filesystem::exists(o.inputs[0])) return nullptr;
   const std::string& path = o.inputs[0];
   std::string why;
-  std::shared_ptr<const VolumeSource> source = openVolumeSource(path, &why);
+  std::vector<std::string> warnings;
+  std::shared_ptr<const VolumeSource> source = openVolumeSource(path, &why, o.series, &warnings);
   if (source && sliceSubdivision(source->geometry(), o.sliceSubdivision()) > 1) {
     why = "its slices are subdivided (--slice-subdivision 1 keeps them)";
     source.reset();
   }
   if (source) checkReadBudget(source->geometry(), readOptionsFor(o, cost), cat("'", path, "'"));
+  if (source) // (read whole, load() prints them)
+    for (const std::string& w : warnings) std::cerr << "lao: warning: " << w << "\n";
   if (verbose)
     std::cerr << (source ? cat("lao: reading ", path, " slab by slab\n")
                          : cat("lao: reading ", path, " whole, not slab by slab: ", why, "\n"));

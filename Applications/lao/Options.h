@@ -72,9 +72,12 @@ struct InputOptions {
   std::vector<std::string> inputs;
   std::string series;
   bool resample = false;
-  double maxMemoryMB = 4096;
-  FieldTexts fields; // --slice-subdivision
-  std::size_t maxMemoryBytes() const { return static_cast<std::size_t>(maxMemoryMB * 1048576.0); }
+  FieldTexts fields; // --slice-subdivision, --max-memory
+  std::size_t maxMemoryBytes() const {
+    Settings s;
+    applyFieldOptions(fields, s);
+    return s.memoryLimitBytes();
+  }
   int sliceSubdivision() const {
     Settings s;
     applyFieldOptions(fields, s);
@@ -95,10 +98,10 @@ struct CommandCost {
 // reader's warnings.
 LoadedVolume load(const InputOptions& o, const CommandCost& cost);
 
-// The one input as a volume read slab by slab (never held whole), when the file can be read so (raw NRRD,
-// MetaImage) and no slice subdivision applies; null otherwise, and the caller loads it whole. --verbose
-// says which, and why not.
-// The budget is checked as load() checks it, from the header.
+// The one input as a volume read slab by slab (never held whole), when it can be read so (raw NRRD,
+// MetaImage, a regular DICOM series slice by slice) and no slice subdivision applies; null otherwise, and the
+// caller loads it whole. --verbose says which, and why not. The budget is checked as load() checks it, from
+// the header.
 std::shared_ptr<const VolumeSource> streamedInput(const InputOptions& o, const CommandCost& cost,
                                                   bool verbose);
 

@@ -228,6 +228,13 @@ std::deque<ParameterField> settingRows() {
                          "over the in-plane spacing, rounded (1 below 1.5, at most 4), 1 = off (thick "
                          "slices then show stripes at the slice period; docs/METHOD.md)",
                          "--slice-subdivision")))),
+      in(G::Input, I::Data,
+         special("auto", 0,
+                 shown("Memory limit", 256, 0,
+                       field("maxMemoryMB", "maxMemoryMB", SETTING(double, maxMemoryMB), {1, 1 << 20}, "MB",
+                             "refuse, before reading, a volume whose run would need more memory than this, "
+                             "and keep the caches within it: auto = half the physical memory",
+                             "--max-memory")))),
 
       // ---- rendering (RenderSettings; the 3D Slicer view takes its sample distance from Slicer's quality)
       // --

@@ -4,6 +4,7 @@
 #include "LAOCore/ParameterTable.h"
 
 #include <algorithm>
+#include <unistd.h>
 
 namespace lao {
 
@@ -11,6 +12,13 @@ bool LODOptions::operator==(const LODOptions& o) const {
   return mode == o.mode && settings.budgetBytes == o.settings.budgetBytes &&
          settings.minLevel == o.settings.minLevel && settings.maxLevel == o.settings.maxLevel &&
          settings.emptyLevel == o.settings.emptyLevel && light.contrast == o.light.contrast;
+}
+
+std::size_t Settings::memoryLimitBytes() const {
+  if (maxMemoryMB > 0.0) return static_cast<std::size_t>(maxMemoryMB * 1048576.0);
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return std::size_t(4) << 30; // unknown: the CLI's former default
+  return static_cast<std::size_t>(double(pages) * double(page) * kAutoMemoryShare);
 }
 
 LODOptions Settings::lod() const {

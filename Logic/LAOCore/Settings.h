@@ -40,6 +40,7 @@ struct Settings {
   double lightLOD = -1.0; // auto LOD, CPU engine: block contrast up to which light is interpolated; < 0 off
   Engine engine = Engine::Auto;
   int sliceSubdivision = 0; // 0 = auto (Volume.h, sliceSubdivision())
+  double maxMemoryMB = 0.0; // 0 = auto: kAutoMemoryShare of the physical memory (memoryLimitBytes())
   Shading shading = Shading::LAOPhong;
   double renderStep = 0.5; // RenderSettings::stepFactor
   double exposure = 2.0;
@@ -49,6 +50,11 @@ struct Settings {
   Projection projection = Projection::Orthographic;
 
   LODOptions lod() const;
+  // What a run may hold: maxMemoryMB, or auto's share of the physical memory. Every front end refuses,
+  // from the header and before any allocation, a volume whose run would need more, and the pipeline
+  // keeps its caches within it (Pipeline::setMemoryLimit).
+  static constexpr double kAutoMemoryShare = 0.5;
+  std::size_t memoryLimitBytes() const;
   void setLOD(const LODOptions& lod); // budget 0 (no limit) is kept as the largest budget
   // base's size, background and threads with these settings' shading, step, exposure, emission, read, jitter.
   RenderSettings render(RenderSettings base = {}) const;

@@ -107,7 +107,80 @@ FloatVolume::Pointer readStack(const detail::SeriesScan& s) {
   return image;
 }
 
+// What a user is told about the series chosen: others in the folder, files left out, a modality not CT.
+std::vector<std::string> seriesWarnings(const std::vector<detail::SeriesScan>& scans,
+                                        const detail::SeriesScan& s, const std::string& folder) {
+  std::vector<std::string> w;
+  if (scans.size() > 1)
+    w.push_back(cat("folder '", folder, "' holds ", scans.size(), " series; loaded ", describe(s),
+                    " (choose another with ReadOptions::seriesUid)"));
+  if (!s.ignoredFiles.empty())
+    w.push_back(cat(s.ignoredFiles.size(), " file(s) in '", folder,
+                    "' are not readable DICOM and were ignored, e.g. '",
+                    std::filesystem::path(s.ignoredFiles.front()).filename().string(), "'"));
+  if (s.info.modality != "CT")
+    w.push_back(cat("series ", s.info.uid, " has modality '", s.info.modality,
+                    "', not CT: its values are used as if they were HU"));
+  return w;
+}
+
+// A regular stack read one file (slice) at a time: the pixels each slice's ImageFileReader gives, as the
+// series reader gives them (same ImageIO, same rescale), rounded as readDicomSeries rounds them.
+class DicomSliceSource final : public VolumeSource {
+public:
+  DicomSliceSource(detail::SeriesScan s, const Geometry& g, std::string source)
+      : scan_(std::move(s)), geometry_(g), source_(std::move(source)) {}
+  const Geometry& geometry() const override { return geometry_; }
+  std::string describe() const override { return source_; }
+  void readSlices(int z0, int z1, std::int16_t* out) const override {
+    const detail::QuietLibraries quiet;
+    const glm::ivec3 plane(geometry_.dims.x, geometry_.dims.y, 1);
+    const std::size_t n = std::size_t(plane.x) * plane.y;
+    for (int k = z0; k < z1; ++k) {
+      const std::string& f = scan_.info.files[k];
+      auto reader = itk::ImageFileReader<itk::Image<float, 2>>::New();
+      reader->SetImageIO(itk::GDCMImageIO::New());
+      reader->SetFileName(f);
+      try {
+        reader->Update();
+      } catch (const itk::ExceptionObject& e) {
+        throw Error(cat(source_, ": cannot read '", f, "': ", detail::libraryCause(e.GetDescription())),
+                    e.GetDescription());
+      }
+      const auto size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+      if (int(size[0]) != plane.x || int(size[1]) != plane.y)
+        throw Error(cat(source_, ": '", f, "' holds ", size[0], " x ", size[1], " pixels, the series ",
+                        plane.x, " x ", plane.y));
+      const std::vector<std::int16_t> hu =
+          detail::toInt16(reader->GetOutput()->GetBufferPointer(), n, plane, cat(source_, ", slice ", k));
+      std::copy(hu.begin(), hu.end(), out + std::size_t(k - z0) * n);
+    }
+  }
+
+private:
+  detail::SeriesScan scan_;
+  Geometry geometry_;
+  std::string source_;
+};
+
 } // namespace
+
+std::shared_ptr<const VolumeSource> detail::openDicomSource(const std::string& folder,
+                                                            const std::string& seriesUid, std::string* why,
+                                                            std::vector<std::string>* warnings) {
+  const detail::QuietLibraries quiet;
+  const std::vector<detail::SeriesScan> scans = detail::scanDicomFolder(folder);
+  const detail::SeriesScan& s = chooseSeries(scans, seriesUid, folder);
+  const detail::SeriesLayout layout = detail::planSeriesLayout(s, true);
+  if (layout.resample) {
+    *why = cat("its slices need resampling (", layout.resampleReason, ")");
+    return nullptr;
+  }
+  checkPixelData(s);
+  if (warnings) *warnings = seriesWarnings(scans, s, folder);
+  return std::make_shared<DicomSliceSource>(s, layout.geometry,
+                                            cat("DICOM series ", s.info.uid, " in '", folder, "'"));
+}
 
 LoadedVolume readDicomSeries(const std::string& folder, const ReadOptions& options) {
   const detail::QuietLibraries quiet; // GDCM's own traces; the errors below say what is wrong
@@ -119,16 +192,7 @@ LoadedVolume readDicomSeries(const std::string& folder, const ReadOptions& optio
   out.seriesUid = s.info.uid;
   out.description = s.info.description;
   out.modality = s.info.modality;
-  if (scans.size() > 1)
-    out.warnings.push_back(cat("folder '", folder, "' holds ", scans.size(), " series; loaded ", describe(s),
-                               " (choose another with ReadOptions::seriesUid)"));
-  if (!s.ignoredFiles.empty())
-    out.warnings.push_back(cat(s.ignoredFiles.size(), " file(s) in '", folder,
-                               "' are not readable DICOM and were ignored, e.g. '",
-                               std::filesystem::path(s.ignoredFiles.front()).filename().string(), "'"));
-  if (s.info.modality != "CT")
-    out.warnings.push_back(cat("series ", s.info.uid, " has modality '", s.info.modality,
-                               "', not CT: its values are used as if they were HU"));
+  out.warnings = seriesWarnings(scans, s, folder);
 
   const detail::SeriesLayout layout = detail::planSeriesLayout(s, options.resample);
   const std::string source = cat("DICOM series ", s.info.uid, " in '", folder, "'");

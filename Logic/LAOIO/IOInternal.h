@@ -1,11 +1,13 @@
 #pragma once
 // Private to LAOIO: the pieces the DICOM scanner, the DICOM reader and VolumeIO share.
+#include "LAOCore/VolumeSource.h"
 #include "LAOIO/DicomSeriesReader.h"
 
 #include <glm/glm.hpp>
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -71,6 +73,11 @@ SeriesLayout planSeriesLayout(const SeriesScan& series, bool allowResample);
 // point on that slice's plane. Points outside every slice get `background`.
 std::vector<float> resampleSlices(const float* slices, const SeriesScan& series, const Geometry& out,
                                   float background);
+
+// The chosen series read slice by slice (VolumeSource); null with the reason when its stack needs
+// resampling. The reader's warnings go to *warnings when given.
+std::shared_ptr<const VolumeSource> openDicomSource(const std::string& folder, const std::string& seriesUid,
+                                                    std::string* why, std::vector<std::string>* warnings);
 
 // Rounds to the nearest integer and checks it fits int16; names source and the voxel otherwise.
 std::vector<std::int16_t> toInt16(const float* values, std::size_t count, const glm::ivec3& dims,

@@ -325,6 +325,21 @@ glm::ivec3 dimsOf(const itk::ImageIOBase& io, const std::string& path) {
 }
 } // namespace
 
+ReadOptions viewReadOptions(const Settings& s, const std::string& who, const std::string& limitName) {
+  constexpr double kFullBytes = 68, kAutoBytes = 56; // measured, see the header
+  ReadOptions o;
+  const bool packed = s.lodMode == LODMode::Auto;
+  o.maxBytes = s.memoryLimitBytes();
+  o.bytesPerVoxel = packed ? kAutoBytes : kFullBytes;
+  o.fixedBytes = packed ? static_cast<std::size_t>(1.4 * s.lodBudgetMB * 1048576.0) : 0;
+  o.cost =
+      cat("for ", who, " with ", packed ? "auto" : "full", " LOD (about ", o.bytesPerVoxel, " bytes a voxel",
+          packed ? cat(" + ", std::lround(o.fixedBytes / 1048576.0), " MiB of atlases") : "", ")");
+  o.limitName = limitName;
+  o.sliceSubdivision = s.sliceSubdivision;
+  return o;
+}
+
 void checkReadBudget(const Geometry& g, const ReadOptions& o, const std::string& what) {
   detail::checkBudget(g.dims, g.spacing, o, what, 0.0, 0.0); // nothing held whole: the run's cost alone
 }

@@ -6,6 +6,7 @@
 // caller names that path.
 #include "LAOCore/AttributeMap.h"
 #include "LAOCore/RGBImage.h"
+#include "LAOCore/Settings.h"
 #include "LAOCore/Volume.h"
 #include "LAOCore/VolumeSource.h"
 
@@ -43,6 +44,14 @@ struct ReadOptions {
   std::size_t maxSubdividedVoxels = 0;
 };
 
+// The budget of a front end that shows the volume in a VTK view (the viewer, 3D Slicer): maxBytes from the
+// settings' memory limit, and what it holds per voxel (BENCHMARKS.md, "Memory per voxel": lao-viewer's
+// peak RSS on the 128^3 and 256^3 phantoms, the slope) — the CT, the pipeline's light and pass, the view's
+// render volume (HU and light, 4 x int16) and the OpenGL driver's copy of its texture; 3D Slicer's light
+// volume node reads the pipeline's light in place, so the logic holds the same. Auto LOD adds the
+// atlases. `who` and `limitName` word the refusal; the slice subdivision is the settings'.
+ReadOptions viewReadOptions(const Settings& s, const std::string& who, const std::string& limitName);
+
 // Folder -> DICOM series (readDicomSeries). A .dcm file -> the series it belongs to, from its folder.
 // Any other file -> readVolumeFile. Then ReadOptions::sliceSubdivision (a warning says it happened).
 LoadedVolume readVolume(const std::string& pathOrFolder, const ReadOptions& options = {});
@@ -60,9 +69,14 @@ Geometry readVolumeGeometry(const std::string& path);
 // The file read slab by slab with positioned reads (volumes beyond memory): int16 NRRD (.nrrd, .nhdr) raw,
 // or gzip inflated once, in order, into an unnamed file in the temporary folder; raw MetaImage (.mha,
 // .mhd); any byte order. Null, with the reason in *why, for any other file (compressed MetaImage, another
-// voxel type, NIfTI, DICOM) or a gzip NRRD without room for its copy: readVolume reads those whole. No
+// voxel type, NIfTI) or a gzip NRRD without room for its copy: readVolume reads those whole. No
 // slice subdivision.
-std::shared_ptr<const VolumeSource> openVolumeSource(const std::string& path, std::string* why);
+// A DICOM folder (or a .dcm file: its folder) streams slice by slice, one file at a time, when its stack is
+// regular (no resampling); seriesUid picks the series as ReadOptions::seriesUid does, and the reader's
+// warnings (other series, files left out, not CT) go to *warnings.
+std::shared_ptr<const VolumeSource> openVolumeSource(const std::string& path, std::string* why,
+                                                     const std::string& seriesUid = {},
+                                                     std::vector<std::string>* warnings = nullptr);
 
 // Writers are atomic: they write "<dir>/.<name>.tmp-<pid>.<ext>" and rename it onto path, removing the
 // temporary on failure, so path is either the old file or the complete new one. Detached-header formats

@@ -216,10 +216,15 @@ DataPlace metaPlace(const std::string& path, std::uint64_t dataBytes) {
 }
 } // namespace
 
-std::shared_ptr<const VolumeSource> openVolumeSource(const std::string& path, std::string* why) {
+std::shared_ptr<const VolumeSource> openVolumeSource(const std::string& path, std::string* why,
+                                                     const std::string& seriesUid,
+                                                     std::vector<std::string>* warnings) {
   const std::string ext = lowerCase(fs::path(path).extension().string());
+  if (fs::is_directory(path)) return detail::openDicomSource(path, seriesUid, why, warnings);
+  if (ext == ".dcm")
+    return detail::openDicomSource(fs::path(path).parent_path().string(), seriesUid, why, warnings);
   if (ext != ".nrrd" && ext != ".nhdr" && ext != ".mha" && ext != ".mhd") {
-    *why = "only raw NRRD and MetaImage files are read slab by slab";
+    *why = "only raw NRRD and MetaImage files and DICOM series are read slab by slab";
     return nullptr;
   }
   const Geometry g = readVolumeGeometry(path);

@@ -94,6 +94,7 @@ public:
   void setEngine(Engine e);
   // All of them at once, each changed row at the invalidation level the field table gives it (rendering
   // rows: none; they are render()'s). The three above are this with one part changed. Validated (throws).
+  // The memory row is the front end's: it refuses volumes by it and passes it to setMemoryLimit().
   void setSettings(const Settings& s);
   Settings settings() const;         // the LAO, LOD and engine rows as set (the others at their defaults)
   void setThreads(unsigned threads); // 0 = all cores

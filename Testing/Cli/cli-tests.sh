@@ -232,8 +232,13 @@ if [ -d "$head_ct" ]; then # a duplicated slice: GDCM's own multi-line report st
   check1 dicom-duplicate-slice 1 "^lao: error: DICOM series .* 'CTHead10\.dcm' and 'CTHead10copy\.dcm' lie at the same position" -- \
     "$lao" compute "$tmp/dup" -o "$tmp/x.nrrd"
   rm -rf "$tmp/dup"
+  # A regular series streams slice by slice (the voxels equal the whole read: DicomSeries.ReadSliceBySlice...).
+  check dicom-streamed 0 "reading .*slicer_ctheadaxial_64 slab by slab" -- "$lao" compute "$head_ct" \
+    -o "$tmp/l-dicom.nrrd" --lod auto --backend cpu --slice-subdivision 1 --rays octahedron-vertices:0 --verbose
+  check dicom-streamed-light 0 "sizes: 3 64 64 93" -- head -c 400 "$tmp/l-dicom.nrrd" # the series: 64 x 64, 93 slices
+  rm -f "$tmp/l-dicom.nrrd"
 else
-  echo "skip dicom-duplicate-slice: $head_ct is absent (the shared CT data)"
+  echo "skip dicom-duplicate-slice, dicom-streamed: $head_ct is absent (the shared CT data)"
 fi
 mkdir "$tmp/damaged" && cp "$(dirname "$0")/../Fuzz/regressions/FuzzDicom/truncated-meta-information.dcm" "$tmp/damaged/"
 check1 dicom-damaged-meta 1 "^lao: error: DICOM folder '.*damaged': 'truncated-meta-information\.dcm' is damaged \(element \(0002,0003\)" -- \

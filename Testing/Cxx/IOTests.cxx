@@ -1,5 +1,7 @@
 // LAOIO unit tests: synthetic DICOM series written with ITK GDCMImageIO (volume, light and PNG files:
 // VolumeFileTests.cxx).
+#include "LAOCore/BlockPyramid.h"
+#include "LAOCore/PackedVolume.h"
 #include "LAOIO/DicomSeriesReader.h"
 #include "LAOIO/IOInternal.h"
 #include "LAOIO/VolumeIO.h"
@@ -220,6 +222,49 @@ TEST(DicomSeries, RescaleSlopeAndInterceptGiveHU) {
   const LoadedVolume v = readDicomSeries(dir.str());
   for (int k = 0; k < s.slices; ++k) EXPECT_EQ(v.volume.at(3, 4, k), s.hu(3, 4, k));
   EXPECT_EQ(v.volume.at(0, 0, 0), -1000);
+}
+
+// Read slice by slice (openVolumeSource on the folder, one file at a time): the same voxels, geometry,
+// warnings and block pyramid as the whole read, on an oblique, shuffled series with a rescale and sides
+// that are not multiples of a block.
+TEST(DicomSeries, ReadSliceBySliceItIsTheWholeRead) {
+  TempDir dir;
+  Synth s = oblique();
+  s.columns = 37;
+  s.rows = 33;
+  s.slices = 19;
+  s.slope = 2.0;
+  s.intercept = -1000.0;
+  s.value = [](int i, int j, int k, const glm::dvec3&) {
+    return 2.0 * ((i * 7 + j * 13 + k * 101) % 700) - 1000;
+  };
+  writeSeries(s, dir.str());
+  const LoadedVolume whole = readDicomSeries(dir.str());
+  std::string why;
+  std::vector<std::string> warnings = {"not replaced"};
+  const auto source = openVolumeSource(dir.str(), &why, {}, &warnings);
+  ASSERT_TRUE(source) << why;
+  EXPECT_TRUE(source->geometry().sameGrid(whole.volume.geometry, 0.0));
+  EXPECT_EQ(warnings, whole.warnings);
+  const std::size_t plane = std::size_t(s.columns) * s.rows;
+  std::vector<std::int16_t> slices(whole.volume.voxels.size());
+  source->readSlices(0, 5, slices.data()); // in two slabs
+  source->readSlices(5, s.slices, slices.data() + 5 * plane);
+  EXPECT_EQ(slices, whole.volume.voxels);
+  const BlockPyramid a(whole.volume), b(source);
+  ASSERT_EQ(a.blockCount(), b.blockCount());
+  ASSERT_EQ(a.blockCount(), 3 * 3 * 2);
+  std::vector<std::uint8_t> levels(a.blockCount(), 0);
+  for (int k = 0; k < a.blockCount(); ++k) {
+    EXPECT_EQ(a.minimum(k), b.minimum(k)) << k;
+    EXPECT_EQ(a.maximum(k), b.maximum(k)) << k;
+    levels[k] = static_cast<std::uint8_t>(k % 3);
+  }
+  EXPECT_EQ(PackedVolume(a, levels).atlas(), PackedVolume(b, levels).atlas());
+  // A .dcm file names its folder's series, as readVolume reads it.
+  const auto fromFile = openVolumeSource((dir / s.fileName(0)), &why);
+  ASSERT_TRUE(fromFile) << why;
+  EXPECT_TRUE(fromFile->geometry().sameGrid(whole.volume.geometry, 0.0));
 }
 
 TEST(DicomSeries, MissingFolderIsNamed) {

@@ -5,6 +5,7 @@
 #include "vtkMRMLLAOParametersNode.h"
 #include "vtkSlicerLAOLogic.h"
 
+#include "LAOCore/Phantom.h"
 #include "LAOPipeline/Pipeline.h"
 #include "LAOVTK/VTKAdapters.h"
 
@@ -27,6 +28,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <regex>
 
 using lao::test::SlicerTest;
 
@@ -236,6 +238,40 @@ TEST_F(SlicerTest, AMissingInputIsOneErrorLine) {
   expectVTKMessages(1);
   EXPECT_STREQ(s.logic->GetLastError(), "the LAO parameters node references no scalar volume");
   EXPECT_EQ(s.logic->GetLightVolumeNode(), nullptr);
+}
+
+// A volume whose LAO would need more than the node's memory limit is refused in one line before anything is
+// converted or allocated; the light of the previous volume stays, and going back to it costs nothing.
+TEST_F(SlicerTest, AVolumeOverTheMemoryLimitIsRefusedAndTheLightStays) {
+  SlicerScene s;
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  vtkMRMLVectorVolumeNode* lightNode = s.logic->GetLightVolumeNode();
+  ASSERT_NE(lightNode, nullptr);
+  vtkImageData* shownImage = lightNode->GetImageData();
+  const auto light = s.logic->GetPipeline().light().light;
+  const long restarts = s.logic->GetNumberOfLAORestarts();
+  s.node->SetParameter("maxMemoryMB", "2");
+  vtkMRMLScalarVolumeNode* large = lao::test::addVolumeNode(s.scene, lao::makeHeadPhantom(64), "Large");
+  s.node->SetAndObserveVolumeNodeID(large->GetID());
+  EXPECT_EQ(s.logic->Step(1.0), -1);
+  expectVTKMessages(1);
+  const std::string line = s.logic->GetLastError();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(
+      line, m,
+      std::regex(lao::cat("volume node ", large->GetID(),
+                          " \\(Large\\): 64 x 64 x 64 voxels need about ([0-9]+) MiB for LAO with full LOD "
+                          "\\(about ([0-9.]+) bytes a voxel\\), over the limit of 2 MiB \\(the LAO "
+                          "parameters node's maxMemoryMB\\)"))))
+      << line;
+  EXPECT_EQ(std::stol(m[1]), std::lround(64.0 * 64 * 64 * std::stod(m[2]) / 1048576.0)) << line;
+  EXPECT_EQ(s.logic->GetLightVolumeNode(), lightNode);
+  EXPECT_EQ(lightNode->GetImageData(), shownImage) << "the shown light stays";
+  EXPECT_EQ(s.logic->GetPipeline().light().light, light) << "the pipeline keeps the previous volume";
+  EXPECT_EQ(s.logic->GetPipeline().volume()->dims(), s.ct.dims());
+  s.node->SetAndObserveVolumeNodeID(s.volume->GetID());
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts) << "its light was kept: nothing redone";
 }
 
 TEST_F(SlicerTest, SceneCloseLeavesNoObservers) {

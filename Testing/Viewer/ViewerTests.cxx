@@ -13,6 +13,7 @@
 #include <QElapsedTimer>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <vtkInteractorStyle.h>
@@ -22,7 +23,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <regex>
 
 using namespace lao;
 namespace fs = std::filesystem;
@@ -224,6 +227,61 @@ TEST_F(Viewer, BadFolderIsReportedAndThePreviousVolumeStays) {
   EXPECT_EQ(errors[0].count('\n'), 0); // one line
   EXPECT_EQ(w->volume(), shown);
   errors.clear();
+}
+
+// The memory limit refuses from the header: this one promises 512 x 512 x 400 int16 voxels whose data file
+// holds 1 KiB, so a refusal that read (or allocated) first would fail on the file, not on the budget.
+TEST_F(Viewer, AVolumeOverTheMemoryLimitIsRefusedFromItsHeaderAndThePreviousStays) {
+  REQUIRE_DISPLAY();
+  QTemporaryDir dir;
+  ASSERT_TRUE(w->openPath(QString::fromStdString(pitFile(dir))));
+  const auto shown = w->volume();
+  Settings s = w->settings();
+  s.maxMemoryMB = 16;
+  ASSERT_TRUE(w->setSettings(s));
+  const QString header = dir.filePath("large.nhdr");
+  {
+    QFile f(header);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("NRRD0004\ntype: short\ndimension: 3\nsizes: 512 512 400\nspacings: 1 1 1\nencoding: raw\n"
+            "endian: little\ndata file: large.raw\n");
+    QFile data(dir.filePath("large.raw"));
+    ASSERT_TRUE(data.open(QIODevice::WriteOnly));
+    data.write(QByteArray(1024, '\0'));
+  }
+  EXPECT_FALSE(w->openPath(header));
+  ASSERT_EQ(errors.size(), 1);
+  const std::string line = errors[0].toStdString();
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_match(line, m,
+                       std::regex("'.*large\\.nhdr': 512 x 512 x 400 voxels need about ([0-9]+) MiB for "
+                                  "the viewer with (full|auto) LOD \\(about ([0-9.]+) bytes a voxel"
+                                  "(?: \\+ ([0-9]+) MiB of atlases)?\\), over the limit of 16 MiB "
+                                  "\\(the memory limit, --max-memory\\)")))
+      << line;
+  const double atlases = m[4].matched ? std::stod(m[4]) : 0.0;
+  EXPECT_EQ(m[4].matched, m[2] == "auto") << line;
+  EXPECT_NEAR(std::stod(m[1]), 512.0 * 512 * 400 * std::stod(m[3]) / 1048576.0 + atlases, 1.0) << line;
+  EXPECT_EQ(w->volume(), shown) << "the shown volume stays";
+  EXPECT_TRUE(w->lightComplete() || waitForLight(*w));
+  errors.clear();
+}
+
+// The read runs on a worker: this thread keeps processing events (a 0 ms timer fires once per loop) while
+// loading() is true. Read on this thread, the timer could not fire before openPath() returned.
+TEST_F(Viewer, OpeningAVolumeKeepsTheWindowDrawing) {
+  REQUIRE_DISPLAY();
+  int whileLoading = 0;
+  QTimer tick;
+  tick.setInterval(0);
+  QObject::connect(&tick, &QTimer::timeout, [&] { whileLoading += w->loading(); });
+  tick.start();
+  ASSERT_TRUE(w->openPath(QString::fromStdString(headCT())));
+  tick.stop();
+  EXPECT_GT(whileLoading, 0) << "no event was processed while the volume was read";
+  EXPECT_FALSE(w->loading());
+  EXPECT_GE(w->volume()->dims().z, 64); // the head CT's 64 slices (subdivided or not)
 }
 
 TEST_F(Viewer, SavedParametersLoadBackIdentical) {
