@@ -44,6 +44,10 @@
 #define LAO_SHADING_LAO_PHONG 3
 // Most clip planes a pass takes (uniform array size).
 #define LAO_MAX_CLIP_PLANES 8
+// An atlas deeper than the largest 3D texture is split along z into up to this many textures (slot
+// boundaries, so a block's samples lie in one); the shaders choose the texture per texel
+// (packed_field.glsl, LAO_ATLAS_PARTS).
+#define LAO_MAX_ATLAS_PARTS 4
 // Most ray directions one packed LAO dispatch sums before it stores into the half-float light atlas: each
 // store is off by up to one half-float ulp (2^-11 relative), so fewer stores keep the result within 1e-3
 // of the CPU's.

@@ -50,12 +50,14 @@ std::vector<int> packingOrder(const std::vector<std::uint8_t>& levels) {
   return order;
 }
 
-// A grid of 16^3 slots holding `cells` 4^3 cells, as near a cube as the slot count allows.
-glm::ivec3 slotGrid(long cells) {
+// A grid of 16^3 slots holding `cells` 4^3 cells, as near a cube as the slot count allows with at most
+// maxXY slots along x and y.
+glm::ivec3 slotGrid(long cells, int maxXY) {
   const long slots = std::max(1L, (cells + kSlotCells - 1) / kSlotCells);
   glm::ivec3 grid;
-  grid.x = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(slots)) - 1e-9));
-  grid.y = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(slots) / grid.x) - 1e-9));
+  grid.x = std::min(maxXY, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(slots)) - 1e-9)));
+  grid.y =
+      std::min(maxXY, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(slots) / grid.x) - 1e-9)));
   grid.z = static_cast<int>((slots + static_cast<long>(grid.x) * grid.y - 1) /
                             (static_cast<long>(grid.x) * grid.y));
   return grid;
@@ -83,8 +85,10 @@ std::vector<std::uint8_t> uniformNeighbourhoods(const BlockPyramid& pyramid,
 }
 } // namespace
 
-PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::uint8_t>& levels)
+PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::uint8_t>& levels, int maxSide)
     : pyramid_(&pyramid) {
+  if (maxSide != 0 && maxSide < kBlockSize)
+    throw Error(cat("packing: an atlas side of at most ", maxSide, " texels holds no 16^3 slot"));
   const int nb = pyramid.blockCount();
   if (static_cast<int>(levels.size()) != nb)
     throw Error(cat("packing: ", levels.size(), " block levels for ", nb, " blocks"));
@@ -96,7 +100,7 @@ PackedVolume::PackedVolume(const BlockPyramid& pyramid, const std::vector<std::u
     const int n = std::max(1, samplesPerEdge(storageLevel(levels[b])) / kCellSize); // 2^3, 1^3: a whole cell
     cells += n * n * n;
   }
-  const glm::ivec3 grid = slotGrid(cells);
+  const glm::ivec3 grid = slotGrid(cells, maxSide > 0 ? maxSide / kBlockSize : 65535 / kBlockSize);
   atlas_ = grid * kBlockSize;
   if (atlas_.x > 65535 || atlas_.y > 65535 || atlas_.z > 65535)
     throw Error(

@@ -21,7 +21,10 @@ namespace lao {
 
 class PackedVolume {
 public:
-  PackedVolume(const BlockPyramid& pyramid, const std::vector<std::uint8_t>& levels);
+  // The slot grid is as near a cube as the slot count allows, with atlas.x and atlas.y at most maxSide
+  // texels (rounded down to whole slots; 0: no limit): a GL whose 3D textures are smaller than the cube
+  // gets a deeper atlas it splits along z (GLPackedTextures).
+  PackedVolume(const BlockPyramid& pyramid, const std::vector<std::uint8_t>& levels, int maxSide = 0);
 
   const BlockPyramid& pyramid() const { return *pyramid_; }
   const glm::ivec3& atlasSize() const { return atlas_; }

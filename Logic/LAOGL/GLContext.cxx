@@ -140,12 +140,26 @@ GLInfo currentInfo() {
   return i;
 }
 
+int max3DTextureSide() {
+  if (faultInjected("texture-size")) return 16;
+  int largest = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &largest);
+  if (const char* v = std::getenv("LAO_GL_MAX_3D_TEXTURE")) {
+    char* end = nullptr;
+    const long n = std::strtol(v, &end, 10);
+    if (end == v || *end || n < 16)
+      throw Error(cat("LAO_GL_MAX_3D_TEXTURE='", v, "': expected a whole number of texels, at least 16"));
+    largest = static_cast<int>(std::min<long>(largest, n));
+  }
+  return largest;
+}
+
 void checkCapabilities(int w, int h, int d) {
   const GLInfo i = currentInfo();
   if (epoxy_is_desktop_gl() == 0 || i.major * 10 + i.minor < 43)
     throw Error(cat("OpenGL ", i.version, " (", i.renderer,
                     "): LAO needs desktop OpenGL 4.3 or newer for compute shaders"));
-  const int need = std::max({w, h, d}), largest = faultInjected("texture-size") ? 16 : i.max3DTextureSize;
+  const int need = std::max({w, h, d}), largest = max3DTextureSide();
   if (need > largest)
     throw Error(cat("volume of ", w, "x", h, "x", d, " voxels exceeds the largest 3D texture of ", i.renderer,
                     " (", largest, " per side)"));

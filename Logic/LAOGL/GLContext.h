@@ -31,6 +31,10 @@ private:
 
 // Info about the current context.
 GLInfo currentInfo();
+// The largest 3D texture side LAO uses on the current context: GL_MAX_3D_TEXTURE_SIZE, lowered by
+// LAO_GL_MAX_3D_TEXTURE=<n> (tests force the packed atlas into several textures with it) and by the
+// texture-size fault (16). Read at every call.
+int max3DTextureSide();
 // Throws lao::Error unless the current context is OpenGL >= 4.3 with compute shaders and can hold a 3D
 // texture of the given size; the message names what is missing and what was found.
 void checkCapabilities(int width, int height, int depth);

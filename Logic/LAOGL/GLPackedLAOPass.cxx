@@ -40,17 +40,18 @@ GLPackedLAOPass::GLPackedLAOPass(const GLPackedTextures& textures, const VolumeP
   if (setup_.clipIndex.size() > LAO_MAX_CLIP_PLANES)
     throw Error(cat(p.clipPlanes.size(), " clip planes: the GL pass takes at most ", LAO_MAX_CLIP_PLANES));
   const glm::ivec3 as = pv_.atlasSize(), nb = pv_.pyramid().blockCounts();
-  checkCapabilities(as.x, as.y, as.z);
   std::vector<glm::vec4> dirWeight;
   for (int k = 0; k < directionCount(); ++k)
     dirWeight.emplace_back(glm::vec3(setup_.indexDirection(k)), static_cast<float>(setup_.weights[k]));
-  program_ = computeProgram("lao_packed.comp");
+  program_ = computeProgram("lao_packed.comp", {cat("LAO_ATLAS_PARTS ", tex_->atlasParts())});
   directions_ = uploadBuffer(dirWeight.data(), dirWeight.size() * sizeof(glm::vec4));
   uploadTables();
-  atlasLight_ = lightTexture(as);
-  blockLight_ = lightTexture(nb);
   const float one[4] = {1, 1, 1, 1}; // unused texels and stored blocks keep 1, as in PackedLAO
-  glClearTexImage(atlasLight_.id(), 0, GL_RGBA, GL_FLOAT, one);
+  for (int part = 0; part < tex_->atlasParts(); ++part) { // the light atlas in the atlas's parts
+    atlasLight_.push_back(lightTexture(tex_->partSize(part)));
+    glClearTexImage(atlasLight_.back().id(), 0, GL_RGBA, GL_FLOAT, one);
+  }
+  blockLight_ = lightTexture(nb);
   glClearTexImage(blockLight_.id(), 0, GL_RGBA, GL_FLOAT, one);
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     throw Error(cat("GL packed LAO setup for a ", as.x, "x", as.y, "x", as.z, " atlas failed (GL error 0x",
@@ -76,8 +77,18 @@ void GLPackedLAOPass::bindProgram() const {
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, tau_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, emission_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, directions_.id());
-  glBindImageTexture(0, atlasLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA16F);
+  glBindImageTexture(0, atlasLight_[0].id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA16F);
   glBindImageTexture(1, blockLight_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA16F);
+  if (tex_->atlasParts() > 1) { // parts 1-3 at texture units 6-8 and image units 2-4 (part 0 where unused)
+    for (int part = 1; part < LAO_MAX_ATLAS_PARTS; ++part) {
+      const int q = part < tex_->atlasParts() ? part : 0;
+      glBindTextureUnit(5 + part, tex_->atlas(q));
+      prog.set(cat("atlas", part).c_str(), 5 + part);
+      glBindImageTexture(1 + part, atlasLight_[q].id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA16F);
+    }
+    prog.set("atlasPartDepth", tex_->partDepth());
+  }
+  prog.set("atlasSize", pv_.atlasSize());
   const LAOSetup& su = setup_;
   const float a = static_cast<float>(su.offset), R = static_cast<float>(su.radius);
   prog.set("dims", su.geometry.dims);
@@ -203,7 +214,13 @@ void GLPackedLAOPass::relightStep(int n) {
 }
 
 void GLPackedLAOPass::download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const {
-  *atlasLight = readRGB(atlasLight_.id(), pv_.atlas().size());
+  atlasLight->clear(); // the parts in z order: the atlas layout
+  for (int part = 0; part < tex_->atlasParts(); ++part) {
+    const glm::ivec3 ps = tex_->partSize(part);
+    const std::vector<glm::vec3> light =
+        readRGB(atlasLight_[part].id(), static_cast<std::size_t>(ps.x) * ps.y * ps.z);
+    atlasLight->insert(atlasLight->end(), light.begin(), light.end());
+  }
   *blockLight = readRGB(blockLight_.id(), static_cast<std::size_t>(pv_.pyramid().blockCount()));
 }
 

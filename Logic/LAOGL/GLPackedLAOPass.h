@@ -34,7 +34,8 @@ public:
   const LAOSetup& setup() const { return setup_; }
   // Light per atlas texel (atlas layout) and per block (meaningful for blocks not in the atlas).
   void download(std::vector<glm::vec3>* atlasLight, std::vector<glm::vec3>* blockLight) const;
-  GLuint atlasLightTexture() const { return atlasLight_.id(); }
+  // The light atlas in the textures' parts (GLPackedTextures::atlasParts()).
+  GLuint atlasLightTexture(int part = 0) const { return atlasLight_.at(static_cast<std::size_t>(part)).id(); }
   GLuint blockLightTexture() const { return blockLight_.id(); }
 
   // ---- region updates (docs/METHOD.md, "Re-lighting a region") ----
@@ -60,7 +61,8 @@ private:
   const PackedVolume& pv_;
   LAOSetup setup_;
   GLProgram program_;
-  Texture atlasLight_, blockLight_;
+  std::vector<Texture> atlasLight_;
+  Texture blockLight_;
   Buffer tau_, emission_, directions_;
   int done_ = 0;
   struct Queue { // a region update's tiles of one dispatch mode

@@ -26,7 +26,8 @@ GLRenderPass::GLRenderPass(const GLPackedTextures& textures, const VolumePropert
   huLo_ = textures.range().lo;
   huHi_ = textures.range().hi;
   init();
-  program_ = computeProgram("raycast.comp", {"LAO_PACKED 1"});
+  parts_ = textures.atlasParts();
+  program_ = computeProgram("raycast.comp", {"LAO_PACKED 1", cat("LAO_ATLAS_PARTS ", parts_)});
 }
 
 GLRenderPass::GLRenderPass(const Volume& ct, const VolumeProperty& vp, const LAOParameters& p)
@@ -77,6 +78,8 @@ RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s,
                               const GLPackedLAOPass* light) const {
   if (!packed_)
     throw Error("GL render: a full-resolution render pass needs the full-resolution LAO pass's light");
+  if ((packedTex_->atlasParts() > 1) != (parts_ > 1)) // compiled for the other layout (LAO_ATLAS_PARTS)
+    throw Error("GL render: the packed atlas was re-split since this render pass was made: make it again");
   // The units packed_field.glsl declares; the ray caster never reads the reverse index (unit 2).
   const GLuint textures[] = {packedTex_->atlas(), packedTex_->forwardIndex(), packedTex_->blockValues()};
   const char* names[] = {"atlas", "forwardIndex", "blockValues"};
@@ -85,11 +88,23 @@ RGBImage GLRenderPass::render(const Camera& camera, const RenderSettings& s,
     glBindTextureUnit(units[i], textures[i]);
     program_.set(names[i], units[i]);
   }
+  const int parts = packedTex_->atlasParts();
   if (light) {
     glBindTextureUnit(4, light->atlasLightTexture());
     program_.set("atlasLightTex", 4);
     glBindTextureUnit(5, light->blockLightTexture());
     program_.set("blockLightTex", 5);
+  }
+  if (parts > 1) { // parts 1-3 at units 6-8 (atlas) and 9-11 (light); part 0 where unused
+    for (int part = 1; part < LAO_MAX_ATLAS_PARTS; ++part) {
+      const int q = part < parts ? part : 0;
+      glBindTextureUnit(5 + part, packedTex_->atlas(q));
+      program_.set(cat("atlas", part).c_str(), 5 + part);
+      if (!light) continue;
+      glBindTextureUnit(8 + part, light->atlasLightTexture(q));
+      program_.set(cat("atlasLightTex", part).c_str(), 8 + part);
+    }
+    program_.set("atlasPartDepth", packedTex_->partDepth());
   }
   program_.set("blocks", blocks_);
   return renderImpl(camera, s, light != nullptr);

@@ -57,6 +57,7 @@ private:
   bool packed_ = false;
   glm::ivec3 blocks_{0};
   GLProgram program_;
+  int parts_ = 1; // packed: the atlas parts it was compiled for
   // Per step factor: the render tables; per size: the output image.
   mutable double tableStepFactor_ = -1.0;
   mutable Buffer table_, emission_;

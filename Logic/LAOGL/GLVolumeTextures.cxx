@@ -1,6 +1,7 @@
 #include "LAOGL/GLVolumeTextures.h"
 
 #include "LAOCore/Error.h"
+#include "LAOCore/MultiresConstants.h"
 #include "LAOGL/GLContext.h"
 
 #include <algorithm>
@@ -78,20 +79,37 @@ GLPackedTextures::GLPackedTextures(const PackedVolume& pv) {
   update(pv);
 }
 
+glm::ivec3 GLPackedTextures::partSize(int part) const {
+  return {atlasSize_.x, atlasSize_.y, std::min(partDepth_, atlasSize_.z - part * partDepth_)};
+}
+
 void GLPackedTextures::update(const PackedVolume& pv) {
   const glm::ivec3 as = pv.atlasSize(), nb = pv.pyramid().blockCounts(), cells = pv.cellCount();
-  checkCapabilities(as.x, as.y, as.z);
+  // Parts at slot boundaries (a block's samples never straddle two), each within the largest texture.
+  const int depth = max3DTextureSide() / LAO_BLOCK_SIZE * LAO_BLOCK_SIZE,
+            parts = depth > 0 ? (as.z + depth - 1) / depth : 0;
+  if (parts < 1 || parts > LAO_MAX_ATLAS_PARTS)
+    throw Error(cat("packed atlas of ", as.x, "x", as.y, "x", as.z, " texels exceeds ", LAO_MAX_ATLAS_PARTS,
+                    " textures of the largest 3D texture (", max3DTextureSide(), " per side)"));
+  checkCapabilities(as.x, as.y, std::min(as.z, depth));
   const bool sameGrid = pv_ && pv_->pyramid().blockCounts() == nb; // block grid: the volume's, unchanged
-  if (!pv_ || atlasSize_ != as) {
-    atlas_ = storage3D(GL_R16I, as);
+  if (!pv_ || atlasSize_ != as || partDepth_ != depth) {
+    atlasSize_ = as;
+    partDepth_ = depth;
+    atlas_.clear();
+    for (int p = 0; p < parts; ++p) atlas_.push_back(storage3D(GL_R16I, partSize(p)));
     reverse_ = storage3D(GL_RGBA16UI, cells);
   }
   if (!sameGrid) {
     forward_ = storage3D(GL_RGBA16UI, nb);
     values_ = storage3D(GL_R16I, nb);
   }
-  fill3D(atlas_.id(), as, GL_RED_INTEGER, GL_SHORT, pv.atlas().data(),
-         pv.atlas().size() * sizeof(std::int16_t));
+  const std::size_t plane = static_cast<std::size_t>(as.x) * as.y;
+  for (int p = 0; p < parts; ++p) { // part p: the atlas's slices from p * depth, contiguous
+    const glm::ivec3 ps = partSize(p);
+    fill3D(atlas_[p].id(), ps, GL_RED_INTEGER, GL_SHORT, pv.atlas().data() + plane * p * depth,
+           plane * ps.z * sizeof(std::int16_t));
+  }
   fill3D(forward_.id(), nb, GL_RGBA_INTEGER, GL_UNSIGNED_SHORT, pv.forwardIndex().data(),
          pv.forwardIndex().size() * 8);
   fill3D(reverse_.id(), cells, GL_RGBA_INTEGER, GL_UNSIGNED_SHORT, pv.reverseIndex().data(),
@@ -99,7 +117,6 @@ void GLPackedTextures::update(const PackedVolume& pv) {
   fill3D(values_.id(), nb, GL_RED_INTEGER, GL_SHORT, pv.blockValues().data(),
          pv.blockValues().size() * sizeof(std::int16_t));
   pv_ = &pv;
-  atlasSize_ = as;
   range_ = scalarRange(pv.pyramid()); // the range LAOSetup and the packed renderers' tables cover
   if (const GLenum e = uploadError(); e != GL_NO_ERROR)
     throw Error(cat("GL upload of a ", as.x, "x", as.y, "x", as.z, " atlas failed (GL error 0x", std::hex, e,

@@ -3,14 +3,16 @@
 // invalidation level re-uploads only what it changes: a camera or LAO-parameter change nothing, a TF change
 // the passes' own tables and (packed) the LOD's atlas and indices. Needs a current OpenGL >= 4.3 context.
 //   full resolution  the CT as R16I
-//   packed           PackedVolume's atlas (R16I), forward index (RGBA16UI), reverse index (RGBA16UI) and
-//                    block values (R16I), laid out as PackedVolume.h documents
+//   packed           PackedVolume's atlas (R16I; split along z into up to LAO_MAX_ATLAS_PARTS textures
+//                    when deeper than the largest 3D texture), forward index (RGBA16UI), reverse index
+//                    (RGBA16UI) and block values (R16I), laid out as PackedVolume.h documents
 #include "LAOCore/Classification.h"
 #include "LAOCore/PackedVolume.h"
 #include "LAOCore/Volume.h"
 #include "LAOGL/GLObjects.h"
 
 #include <cstddef>
+#include <vector>
 
 namespace lao::gl {
 
@@ -46,7 +48,13 @@ public:
 
   const PackedVolume& volume() const { return *pv_; }
   HURange range() const { return range_; } // every value the atlas and block values hold
-  GLuint atlas() const { return atlas_.id(); }
+  // The atlas in parts along z, each at most max3DTextureSide() deep (a multiple of 16): part p holds
+  // atlas z in [p * partDepth(), (p + 1) * partDepth()). One part when the atlas fits one texture.
+  int atlasParts() const { return static_cast<int>(atlas_.size()); }
+  int partDepth() const { return partDepth_; }
+  GLuint atlas(int part = 0) const { return atlas_.at(static_cast<std::size_t>(part)).id(); }
+  // The parts' sizes: what a texture of atlas texels (the light) is split into alike.
+  glm::ivec3 partSize(int part) const;
   GLuint forwardIndex() const { return forward_.id(); }
   GLuint reverseIndex() const { return reverse_.id(); }
   GLuint blockValues() const { return values_.id(); }
@@ -55,7 +63,9 @@ private:
   const PackedVolume* pv_ = nullptr;
   HURange range_;
   glm::ivec3 atlasSize_{0};
-  Texture atlas_, forward_, reverse_, values_;
+  int partDepth_ = 0;
+  std::vector<Texture> atlas_;
+  Texture forward_, reverse_, values_;
 };
 
 } // namespace lao::gl

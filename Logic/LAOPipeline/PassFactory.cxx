@@ -75,7 +75,13 @@ bool buildResolution(const PassInputs& in, EngineResources& r) {
   if (!r.pyramid)
     r.pyramid = in.ct ? std::make_unique<BlockPyramid>(*in.ct) : std::make_unique<BlockPyramid>(in.source);
   r.selection = std::make_unique<LODSelection>(selectLOD(*r.pyramid, in.vp, in.lao, in.lod.settings));
-  r.packed = std::make_unique<PackedVolume>(*r.pyramid, r.selection->level);
+  // On GL the atlas's x and y fit one 3D texture; its depth is split into several (GLPackedTextures).
+  int side = 0;
+  if (r.resolved == Engine::GL) {
+    r.makeCurrent();
+    side = gl::max3DTextureSide();
+  }
+  r.packed = std::make_unique<PackedVolume>(*r.pyramid, r.selection->level, side);
   return true;
 }
 

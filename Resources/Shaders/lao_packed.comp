@@ -14,8 +14,9 @@ layout(std430, binding = 0) readonly buffer Tau { float tau[]; };          // op
 layout(std430, binding = 1) readonly buffer Emission { vec4 emission[]; }; // c_E per HU
 layout(std430, binding = 2) readonly buffer Directions { vec4 dirWeight[]; }; // index units per mm, w_k
 layout(std430, binding = 3) readonly buffer Tiles { uint tiles[]; }; // region updates: tile indices
-layout(rgba16f, binding = 0) uniform image3D atlasLight;
+layout(rgba16f, binding = 0) uniform image3D atlasLight; // part 0 of LAO_ATLAS_PARTS (packed_field.glsl)
 layout(rgba16f, binding = 1) uniform image3D blockLight;
+uniform ivec3 atlasSize; // texels, all parts
 
 uniform int mode;
 
@@ -35,6 +36,34 @@ uniform int tileCount;
 
 #include "packed_field.glsl"
 #include "clip_planes.glsl"
+
+#if LAO_ATLAS_PARTS > 1
+layout(rgba16f, binding = 2) uniform image3D atlasLight1;
+layout(rgba16f, binding = 3) uniform image3D atlasLight2;
+layout(rgba16f, binding = 4) uniform image3D atlasLight3;
+int partOf(inout ivec3 t) {
+  int p = t.z / atlasPartDepth;
+  t.z -= p * atlasPartDepth;
+  return p;
+}
+vec4 loadLight(ivec3 t) {
+  int p = partOf(t);
+  if (p == 0) return imageLoad(atlasLight, t);
+  if (p == 1) return imageLoad(atlasLight1, t);
+  if (p == 2) return imageLoad(atlasLight2, t);
+  return imageLoad(atlasLight3, t);
+}
+void storeLight(ivec3 t, vec4 v) {
+  int p = partOf(t);
+  if (p == 0) imageStore(atlasLight, t, v);
+  else if (p == 1) imageStore(atlasLight1, t, v);
+  else if (p == 2) imageStore(atlasLight2, t, v);
+  else imageStore(atlasLight3, t, v);
+}
+#else
+vec4 loadLight(ivec3 t) { return imageLoad(atlasLight, t); }
+void storeLight(ivec3 t, vec4 v) { imageStore(atlasLight, t, v); }
+#endif
 
 // A removed point this far (index units, a box) from the kept region is never read: the renderer's blends
 // read texels within one block of a sample. It keeps light 1, as PackedLAO leaves the points it skips.
@@ -119,7 +148,7 @@ vec4 accumulated(vec4 old, vec3 x) {
 
 void main() {
   if (mode == LAO_PACKED_MODE_ATLAS) {
-    ivec3 size = imageSize(atlasLight);
+    ivec3 size = atlasSize;
     ivec3 id = invocation(size);
     if (any(greaterThanEqual(id, size))) return;
     uvec4 r = texelFetch(reverseIndex, id / LAO_CELL_SIZE, 0);
@@ -129,7 +158,7 @@ void main() {
     ivec3 local = cell * LAO_CELL_SIZE + id % LAO_CELL_SIZE;
     if (any(greaterThanEqual(local, ivec3(BS >> L)))) return; // 2^3 / 1^3 blocks fill part of a cell
     vec3 x = vec3(ivec3(r.rgb) * BS) + (vec3(local) + 0.5) * spacingOf(L) - 0.5;
-    imageStore(atlasLight, id, accumulated(imageLoad(atlasLight, id), x));
+    storeLight(id, accumulated(loadLight(id), x));
   } else { // LAO_PACKED_MODE_BLOCKS
     ivec3 id = invocation(blocks);
     if (any(greaterThanEqual(id, blocks))) return;

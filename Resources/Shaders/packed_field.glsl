@@ -17,7 +17,28 @@ int storageLevel(int v) { return v == LAO_EMPTY_LEVEL ? LAO_EMPTY_LEVEL : (v & 1
 bool isEmptyLevel(int v) { return v == LAO_EMPTY_LEVEL || (v & LAO_EMPTY_FLAG) != 0; }
 float spacingOf(int L) { return float(BS) / float(BS >> (L == LAO_EMPTY_LEVEL ? LAO_LEVEL_COUNT - 1 : L)); }
 
-float atlasValue(ivec3 b, ivec3 s) { return float(texelFetch(atlas, ivec3(texelFetch(forwardIndex, b, 0).rgb) + s, 0).r); }
+// The atlas in LAO_ATLAS_PARTS textures along z (GLPackedTextures): part p holds z from p * atlasPartDepth.
+#ifndef LAO_ATLAS_PARTS
+#define LAO_ATLAS_PARTS 1
+#endif
+#if LAO_ATLAS_PARTS > 1
+layout(binding = 6) uniform isampler3D atlas1;
+layout(binding = 7) uniform isampler3D atlas2;
+layout(binding = 8) uniform isampler3D atlas3;
+uniform int atlasPartDepth;
+int atlasTexel(ivec3 t) {
+  int p = t.z / atlasPartDepth;
+  ivec3 q = ivec3(t.xy, t.z - p * atlasPartDepth);
+  if (p == 0) return texelFetch(atlas, q, 0).r;
+  if (p == 1) return texelFetch(atlas1, q, 0).r;
+  if (p == 2) return texelFetch(atlas2, q, 0).r;
+  return texelFetch(atlas3, q, 0).r;
+}
+#else
+int atlasTexel(ivec3 t) { return texelFetch(atlas, t, 0).r; }
+#endif
+
+float atlasValue(ivec3 b, ivec3 s) { return float(atlasTexel(ivec3(texelFetch(forwardIndex, b, 0).rgb) + s)); }
 
 // Trilinear interpolation inside a block of n > 1 samples per edge: the first of the 8 samples around q and
 // the fractions; cornerProduct(k, fr) is corner k's weight (k: x bit 0, y bit 1, z bit 2).
@@ -116,7 +137,23 @@ int levelAt(vec3 p) {
 layout(binding = 4) uniform sampler3D atlasLightTex; // RGBA16F per atlas texel (texelFetch)
 layout(binding = 5) uniform sampler3D blockLightTex; // RGBA16F per block (blocks not in the atlas)
 
-vec3 lightValue(ivec3 b, ivec3 s) { return texelFetch(atlasLightTex, ivec3(texelFetch(forwardIndex, b, 0).rgb) + s, 0).rgb; }
+#if LAO_ATLAS_PARTS > 1
+layout(binding = 9) uniform sampler3D atlasLightTex1; // the light atlas in the atlas's parts
+layout(binding = 10) uniform sampler3D atlasLightTex2;
+layout(binding = 11) uniform sampler3D atlasLightTex3;
+vec3 lightTexel(ivec3 t) {
+  int p = t.z / atlasPartDepth;
+  ivec3 q = ivec3(t.xy, t.z - p * atlasPartDepth);
+  if (p == 0) return texelFetch(atlasLightTex, q, 0).rgb;
+  if (p == 1) return texelFetch(atlasLightTex1, q, 0).rgb;
+  if (p == 2) return texelFetch(atlasLightTex2, q, 0).rgb;
+  return texelFetch(atlasLightTex3, q, 0).rgb;
+}
+#else
+vec3 lightTexel(ivec3 t) { return texelFetch(atlasLightTex, t, 0).rgb; }
+#endif
+
+vec3 lightValue(ivec3 b, ivec3 s) { return lightTexel(ivec3(texelFetch(forwardIndex, b, 0).rgb) + s); }
 
 vec3 trilinearLightIn(ivec3 bc, int L, vec3 q) {
   if ((BS >> L) == 1) return lightValue(bc, ivec3(0));

@@ -274,6 +274,16 @@ for fault in no-device:"no headless OpenGL" context:"eglCreateContext failed" sh
     "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --rays octahedron-vertices:0 --radius 6 --backend gl
 done
 rm -f "$tmp/light-f.nrrd"
+# A packed atlas deeper than the largest 3D texture is split along z (LAO_GL_MAX_3D_TEXTURE lowers the
+# limit: 26 slots at most 2 wide and high, 112 texels deep, in 4 textures of 32): the same image.
+check phantom-48 0 "wrote" -- "$lao" phantom -o "$tmp/ph48.nrrd" --size 48
+check gl-atlas-one 0 "wrote" -- "$lao" render "$tmp/ph48.nrrd" -o "$tmp/a1.png" --lod auto --backend gl --size 48x48
+check gl-atlas-split 0 "wrote" -- env LAO_GL_MAX_3D_TEXTURE=32 "$lao" render "$tmp/ph48.nrrd" -o "$tmp/a4.png" \
+  --lod auto --backend gl --size 48x48
+check gl-atlas-split-same 0 "PSNR inf dB" -- "$lao" compare "$tmp/a1.png" "$tmp/a4.png"
+check1 gl-atlas-too-deep 2 "^lao: error: .*packed atlas of 16x16x432 texels exceeds 4 textures of the largest 3D texture \(16 per side\)" -- \
+  env LAO_GL_MAX_3D_TEXTURE=16 "$lao" render "$tmp/ph48.nrrd" -o "$tmp/x.png" --lod auto --backend gl --size 48x48
+rm -f "$tmp/ph48.nrrd" "$tmp/a1.png" "$tmp/a4.png"
 # Memory: a run that would need more than --max-memory is refused from the header, before any work.
 check1 max-memory-packed 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 358 MiB for lao render --lod auto read slab by slab \(about 0\.8 bytes a voxel \+ 358 MiB of atlases\), over the limit of 100 MiB \(--max-memory\)$" -- \
   "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --budget 256 --max-memory 100

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 
@@ -451,6 +452,79 @@ TEST(GLRenderPass, PackedMatchesCPUExactPackedRenderer) {
     EXPECT_GT(meanLuminance(b, 0, 0, rs.width, rs.height), 3.0) << "empty image";
     EXPECT_GE(db, 45.0) << toString(sh);
   }
+}
+
+// An atlas deeper than the largest 3D texture (lowered with LAO_GL_MAX_3D_TEXTURE) is split along z into
+// several textures. The split pass lights every texel as one texture holding the same atlas does, the
+// light on the CT grid is the near-cubic atlas's, and the split render pass draws the same image (within
+// the GL bound: the two layouts are different shader programs).
+TEST(GLPackedLAOPass, AnAtlasSplitIntoSeveralTexturesLightsAndRendersAsOne) {
+  REQUIRE_GL();
+  context();
+  const Volume v = blobs(40);
+  VolumeProperty vp = test::stepOpacity(0.0, 800.0);
+  vp.color.points = {{-1000, {0.2, 0.3, 0.9}}, {0, {0.9, 0.6, 0.4}}, {1000, {1, 1, 0.9}}};
+  LAOParameters p = params();
+  p.emission.enabled = true;
+  p.emission.color.points = {{300, {1, 0.4, 0.1}}};
+  p.emission.strength.points = {{300, 0}, {900, 0.8}};
+  const BlockPyramid py(v);
+  LODSettings st;
+  st.budgetBytes = 250000;
+  const LODSelection sel = selectLOD(py, vp, p, st);
+  const PackedVolume cube(py, sel.level), tall(py, sel.level, 16); // tall: one slot wide and high
+  ASSERT_EQ(tall.atlasSize().x, 16);
+  ASSERT_EQ(tall.atlasSize().y, 16);
+  const int slots = tall.atlasSize().z / 16;
+  ASSERT_GE(slots, 3) << "too few slots to split";
+  const gl::GLPackedTextures cubeTex(cube), tallOne(tall);
+  ASSERT_EQ(tallOne.atlasParts(), 1);
+  const int depth = 16 * ((slots + 2) / 3); // three parts, the last one shorter where slots % 3 != 0
+  ASSERT_EQ(setenv("LAO_GL_MAX_3D_TEXTURE", std::to_string(depth).c_str(), 1), 0);
+  const gl::GLPackedTextures tallSplit(tall);
+  unsetenv("LAO_GL_MAX_3D_TEXTURE");
+  ASSERT_EQ(tallSplit.atlasParts(), (slots + depth / 16 - 1) / (depth / 16));
+  ASSERT_GE(tallSplit.atlasParts(), 2);
+  EXPECT_EQ(tallSplit.partDepth(), depth);
+
+  gl::GLPackedLAOPass one(tallOne, vp, p), split(tallSplit, vp, p), cubic(cubeTex, vp, p);
+  for (gl::GLPackedLAOPass* pass : {&one, &split, &cubic}) pass->computeAll();
+  std::vector<glm::vec3> a1, b1, a2, b2, a3, b3;
+  one.download(&a1, &b1);
+  split.download(&a2, &b2);
+  cubic.download(&a3, &b3);
+  ASSERT_EQ(a2.size(), tall.atlas().size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a1.size(); ++i)
+    worst = std::max(worst, static_cast<double>(channelDifference(a1[i], a2[i])));
+  for (std::size_t b = 0; b < b1.size(); ++b)
+    worst = std::max(worst, static_cast<double>(channelDifference(b1[b], b2[b])));
+  const LightVolume onGrid = tall.reconstructField(a2, b2), cubeGrid = cube.reconstructField(a3, b3);
+  double worstGrid = 0.0;
+  long occluded = 0;
+  for (std::size_t i = 0; i < onGrid.voxels.size(); ++i) {
+    worstGrid =
+        std::max(worstGrid, static_cast<double>(channelDifference(onGrid.voxels[i], cubeGrid.voxels[i])));
+    occluded += onGrid.voxels[i].x < 0.8f;
+  }
+  std::printf(
+      "atlas %dx%dx%d in %d textures of depth %d: |split - one| %.2e, on the grid |split - cube| %.2e\n",
+      tall.atlasSize().x, tall.atlasSize().y, tall.atlasSize().z, tallSplit.atlasParts(), depth, worst,
+      worstGrid);
+  EXPECT_LE(worst, 1e-3); // one half-float ulp of each store, as MatchesCPUExactMethod
+  EXPECT_LE(worstGrid, 1e-3);
+  EXPECT_GT(occluded, 1000) << "the light compared is really shadowed";
+
+  const gl::GLRenderPass splitRender(tallSplit, vp, p), cubeRender(cubeTex, vp, p);
+  RenderSettings rs;
+  rs.width = rs.height = 64;
+  rs.shading = Shading::LAOPhong;
+  const Camera cam = Camera::fromView(ViewPreset::Anterior, v.geometry, Projection::Perspective);
+  const RGBImage x = splitRender.render(cam, rs, &split), y = cubeRender.render(cam, rs, &cubic);
+  const double db = psnr(x, y);
+  std::printf("split vs cubic atlas render: PSNR %.1f dB\n", db);
+  EXPECT_GT(meanLuminance(x, 0, 0, rs.width, rs.height), 3.0) << "empty image";
+  EXPECT_GE(db, 45.0);
 }
 
 // Invalidation levels: a camera change uploads nothing; an LAO-parameter change only the new LAO pass's
