@@ -2,6 +2,7 @@
 
 // LAO includes
 #include "LAOCore/Classification.h"
+#include "LAOCore/DisplayVolume.h"
 #include "LAOCore/Error.h"
 #include "LAOCore/LargeBuffer.h"
 #include "LAOIO/Presets.h"
@@ -295,6 +296,15 @@ bool vtkSlicerLAOLogic::SyncVolume() {
                                 ")")); // refused: the pipeline keeps the previous volume and its light
   this->SliceSubdivision = requested;
   this->SlicesSubdivided = n;
+  // A view above the limit: the light and the 3D views' render volume on every step-th voxel.
+  lao::Geometry subdivided = g;
+  subdivided.dims.z = (g.dims.z - 1) * n + 1;
+  subdivided.spacing.z = g.spacing.z / n;
+  this->ViewStep = lao::viewStep(subdivided, this->ParametersNode->GetSettings());
+  lao::DisplayOptions display;
+  display.maskClipped = true;
+  display.step = this->ViewStep;
+  this->Worker->setDisplay(display);
   lao::Pipeline* pipeline = this->Pipeline.get();
   this->Worker->enqueue([pipeline, image, matrix, n] {
     auto input = std::make_shared<const lao::Volume>(lao::vtk::fromImageData(image, matrix));
@@ -419,11 +429,19 @@ const char* vtkSlicerLAOLogic::GetEngineReason() {
 }
 namespace {
 // The input's IJKToRAS for a grid with n times its slices (the k column divided by n).
-void subdividedIJKToRAS(vtkMRMLScalarVolumeNode* input, int n, vtkMatrix4x4* out) {
+// The light's grid: the input's slices subdivided n times, every step-th voxel of that (the view).
+void subdividedIJKToRAS(vtkMRMLScalarVolumeNode* input, int n, int step, vtkMatrix4x4* out) {
   input->GetIJKToRASMatrix(out);
-  for (int r = 0; r < 3; ++r) out->SetElement(r, 2, out->GetElement(r, 2) / n);
+  for (int r = 0; r < 3; ++r) {
+    out->SetElement(r, 2, out->GetElement(r, 2) / n);
+    for (int c = 0; c < 3; ++c) out->SetElement(r, c, out->GetElement(r, c) * step);
+  }
 }
 } // namespace
+
+int vtkSlicerLAOLogic::GetViewStep() {
+  return this->ViewStep;
+}
 
 vtkMRMLVectorVolumeNode* vtkSlicerLAOLogic::GetLightVolumeNode() {
   return this->LightVolumeNode;
@@ -451,7 +469,7 @@ void vtkSlicerLAOLogic::WriteLight(std::shared_ptr<const lao::LightVolume> light
   image->SetDimensions(d.x, d.y, d.z);
   image->GetPointData()->SetScalars(scalars);
   vtkNew<vtkMatrix4x4> ijkToRAS;
-  subdividedIJKToRAS(volume, this->SlicesSubdivided, ijkToRAS);
+  subdividedIJKToRAS(volume, this->SlicesSubdivided, this->ViewStep, ijkToRAS);
   MRMLNodeModifyBlocker blocker(out);
   out->SetIJKToRASMatrix(ijkToRAS);
   out->SetAndObserveTransformNodeID(volume->GetTransformNodeID());
@@ -563,7 +581,7 @@ bool vtkSlicerLAOLogic::UpdateRendering() {
     this->ShaderPropertyNode->Modified();
     vtkMRMLVectorVolumeNode* volume = this->RenderVolumeNode;
     vtkNew<vtkMatrix4x4> ijkToRAS;
-    subdividedIJKToRAS(this->ObservedVolume, this->SlicesSubdivided, ijkToRAS);
+    subdividedIJKToRAS(this->ObservedVolume, this->SlicesSubdivided, this->ViewStep, ijkToRAS);
     {
       MRMLNodeModifyBlocker blocker(volume);
       volume->SetIJKToRASMatrix(ijkToRAS);

@@ -89,8 +89,11 @@ public:
   const char* GetEngineReason();
 
   /// The incident light (3 float components, RGB) on the input's grid (slices subdivided), created at the
-  /// first Step() and named "<volume> LAO light"; null before.
+  /// first Step() and named "<volume> LAO light"; null before. When the 3D views of the whole grid would
+  /// be over the node's memory limit (maxMemoryMB), on every GetViewStep()-th voxel of it (the render
+  /// volume too; its HU low-pass filtered first, lao::displayHU).
   vtkMRMLVectorVolumeNode* GetLightVolumeNode();
+  int GetViewStep();
 
   /// Shows LAO in the 3D views through 3D Slicer's own volume rendering (the Volume Rendering module's
   /// nodes; its logic registers them): a render volume "<volume> LAO render" (HU and the light RGB, four
@@ -166,6 +169,7 @@ private:
   std::array<double, 16> VolumeIJKToRAS{}; // and its geometry
   int SliceSubdivision = -1;               // the node's row the volume was converted with (0: auto)
   int SlicesSubdivided = 1;                // applied to the volume the pipeline holds
+  int ViewStep = 1; // the light and render volumes hold every ViewStep-th voxel (the memory limit)
   bool InputsChanged = true;
   int Done = 0, Total = 0;
   std::string LastError, EngineReason;

@@ -358,19 +358,28 @@ bool ViewerWindow::openPath(const QString& path) {
       }
     }
     // The read and the volume's range and histogram (kept with it, VolumeStats.h) off this thread.
-    auto ct = whileDrawing([p, options] {
+    // A view above the limit is drawn on every step-th voxel (its HU filtered here too), its light
+    // published on that grid.
+    const Settings settings = model_->settings();
+    const auto [ct, step] = whileDrawing([p, options, settings] {
       auto v = std::make_shared<const Volume>(readVolume(p, options).volume);
       scalarRange(*v);
       volumeHistogram(*v);
-      return v;
+      const int st = lao::viewStep(v->geometry, settings);
+      if (st > 1) displayHU(*v, st);
+      return std::make_pair(v, st);
     });
     const bool first = !ct_;
     ct_ = ct;
     path_ = path;
     subdivisionRead_ = model_->settings().sliceSubdivision;
     pipeline_.setMemoryLimit(options.maxBytes); // its caches within what the volume was admitted under
+    viewStep_ = step;
+    DisplayOptions display;
+    display.step = step;
+    worker_->setDisplay(display);
     pipeline_.setVolume(ct_);
-    laoVolume_.setVolume(ct_);
+    laoVolume_.setVolume(ct_, step);
     if (first) renderer_->AddVolume(laoVolume_.volume()); // not before: the mapper wants scalars
     for (auto& c : clip_) {
       double b[6];
@@ -382,8 +391,16 @@ bool ViewerWindow::openPath(const QString& path) {
     panel_->setHistogram(*volumeHistogram(*ct_), r.lo, r.hi); // the HU histogram behind the TF editors
     pushToPipeline();
     setView(ViewPreset::Anterior);
-    status_->setText(
-        QString("%1: %2 x %3 x %4").arg(path).arg(ct_->dims().x).arg(ct_->dims().y).arg(ct_->dims().z));
+    status_->setText(QString("%1: %2 x %3 x %4%5")
+                         .arg(path)
+                         .arg(ct_->dims().x)
+                         .arg(ct_->dims().y)
+                         .arg(ct_->dims().z)
+                         .arg(step > 1 ? QString(", shown on every %1 voxel (the memory limit)")
+                                             .arg(step == 2   ? "2nd"
+                                                  : step == 3 ? "3rd"
+                                                              : "4th")
+                                       : QString()));
     return true;
   } catch (const Error& e) {
     reportError(QString::fromStdString(e.what())); // the previous volume stays

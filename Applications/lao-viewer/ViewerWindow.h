@@ -52,7 +52,9 @@ public:
       2.0; // a drag step re-lit within this: re-light while dragging
   const LightSnapshot& heldLight() const { return held_.snapshot; } // arrived during a drag, not yet shown
   widgets::ParametersModel* model() const { return model_; }        // what the panel edits
-  bool loading() const { return loading_; } // openPath() is reading (on a worker; this thread draws)
+  bool loading() const { return loading_; }  // openPath() is reading (on a worker; this thread draws)
+  int viewStep() const { return viewStep_; } // the view shows every viewStep-th voxel (the memory limit)
+  const LightSnapshot& shownLight() const { return shown_; }
 
 public slots:
   bool openPath(const QString& path); // DICOM folder (series chooser when several) or volume file
@@ -118,6 +120,7 @@ private:
   PublishedLight held_; // arrived during a drag
   bool interacting_ = false;
   bool loading_ = false;
+  int viewStep_ = 1;
   int lightUpdates_ = 0;
   // Re-lighting during a clip plane drag (Pipeline.h, "Re-lighting a region"): on while a drag step's
   // region update completes within kDragRelightSeconds; a move while one runs waits for it.

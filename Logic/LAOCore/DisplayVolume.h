@@ -20,6 +20,9 @@ enum class DisplayLight { RGB, Grey };
 
 struct DisplayOptions {
   DisplayLight light = DisplayLight::RGB;
+  // The display grid: every step-th voxel of the CT along each axis (displayGrid), so a view of a volume
+  // above the memory limit uploads step^3 times less (viewStep in LAOIO/VolumeIO.h picks it); 1: the CT's.
+  int step = 1;
   // Voxels removed by the clip planes (both clip modes) get the lowest HU and no light, as 3D Slicer's
   // own volume clipping masks voxels: for views whose mapper cannot clip (Slicer's displayable manager).
   bool maskClipped = false;
@@ -37,8 +40,17 @@ struct DisplayVolume {
   bool empty() const { return !data; }
 };
 
+// The CT grid's voxels (step i, step j, step k): (dims - 1) / step + 1 a side, spacing times step, the same
+// origin and axes.
+Geometry displayGrid(const Geometry& ct, int step);
+
+// The HU on that grid, low-pass filtered before it is decimated (a separable tent of half-width step:
+// weights (step - |d|) / step^2 per axis, so a 2-voxel bone shell neither vanishes nor aliases into rings
+// between the samples), rounded; made once and kept with the volume (Image::derived). step 1: the voxels.
+std::shared_ptr<const std::vector<std::int16_t>> displayHU(const Volume& ct, int step);
+
 // `light` null: `fill` everywhere (the unoccluded start). Throws lao::Error when the light is not on the
-// CT's grid.
+// display grid (displayGrid(ct.geometry, options.step)); the HU are displayHU's.
 DisplayVolume packDisplayVolume(const Volume& ct, const LightVolume* light, float fill,
                                 const DisplayOptions& options, const LAOParameters& clipping);
 

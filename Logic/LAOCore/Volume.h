@@ -36,6 +36,7 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     stats_.reset();
     histogram_.reset();
+    display_.reset();
   }
   template <typename Make> std::shared_ptr<const VolumeStats> stats(Make make) const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -48,10 +49,20 @@ public:
     return histogram_;
   }
 
+  // The HU on a display grid (DisplayVolume.h, displayHU): one step kept.
+  template <typename Make>
+  std::shared_ptr<const std::vector<std::int16_t>> display(int step, Make make) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!display_ || displayStep_ != step) display_ = make(), displayStep_ = step;
+    return display_;
+  }
+
 private:
   mutable std::mutex mutex_;
   mutable std::shared_ptr<const VolumeStats> stats_;
   mutable std::shared_ptr<const std::vector<double>> histogram_;
+  mutable std::shared_ptr<const std::vector<std::int16_t>> display_;
+  mutable int displayStep_ = 0;
 };
 
 struct Geometry {

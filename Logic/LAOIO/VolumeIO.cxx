@@ -2,6 +2,8 @@
 // shared with the DICOM reader.
 #include "LAOIO/IOInternal.h"
 
+#include "LAOCore/DisplayVolume.h"
+
 #include <itkGDCMImageIO.h>
 #include <itkImage.h>
 #include <itkImageFileReader.h>
@@ -325,16 +327,43 @@ glm::ivec3 dimsOf(const itk::ImageIOBase& io, const std::string& path) {
 }
 } // namespace
 
+namespace {
+// Measured, see the header: per voxel of the volume, and per voxel of the view's grid (with the 2 B of
+// its filtered HU when the step is above 1).
+constexpr double kFullInputBytes = 34, kFullViewBytes = 36, kAutoInputBytes = 11, kAutoViewBytes = 47;
+double inputBytes(const Settings& s) {
+  return s.lodMode == LODMode::Auto ? kAutoInputBytes : kFullInputBytes;
+}
+double viewVoxelBytes(const Settings& s) {
+  return s.lodMode == LODMode::Auto ? kAutoViewBytes : kFullViewBytes;
+}
+double atlasBytes(const Settings& s) {
+  return s.lodMode == LODMode::Auto ? 1.4 * s.lodBudgetMB * 1048576.0 : 0.0;
+}
+} // namespace
+
+double viewBytes(const Geometry& g, const Settings& s, int step) {
+  return double(g.voxelCount()) * inputBytes(s) +
+         double(displayGrid(g, step).voxelCount()) * viewVoxelBytes(s) + atlasBytes(s);
+}
+
+int viewStep(const Geometry& g, const Settings& s) {
+  int step = 1;
+  while (step < kMaxViewStep && viewBytes(g, s, step) > double(s.memoryLimitBytes())) ++step;
+  return step;
+}
+
 ReadOptions viewReadOptions(const Settings& s, const std::string& who, const std::string& limitName) {
-  constexpr double kFullBytes = 68, kAutoBytes = 56; // measured, see the header
   ReadOptions o;
   const bool packed = s.lodMode == LODMode::Auto;
+  const double coarsest = 1.0 / (kMaxViewStep * kMaxViewStep * kMaxViewStep);
   o.maxBytes = s.memoryLimitBytes();
-  o.bytesPerVoxel = packed ? kAutoBytes : kFullBytes;
-  o.fixedBytes = packed ? static_cast<std::size_t>(1.4 * s.lodBudgetMB * 1048576.0) : 0;
-  o.cost =
-      cat("for ", who, " with ", packed ? "auto" : "full", " LOD (about ", o.bytesPerVoxel, " bytes a voxel",
-          packed ? cat(" + ", std::lround(o.fixedBytes / 1048576.0), " MiB of atlases") : "", ")");
+  o.bytesPerVoxel =
+      inputBytes(s) + viewVoxelBytes(s) * coarsest; // refused only when the coarsest view is over
+  o.fixedBytes = static_cast<std::size_t>(atlasBytes(s));
+  o.cost = cat("for ", who, " with ", packed ? "auto" : "full", " LOD and its view on every ", kMaxViewStep,
+               "th voxel (about ", o.bytesPerVoxel, " bytes a voxel",
+               packed ? cat(" + ", std::lround(o.fixedBytes / 1048576.0), " MiB of atlases") : "", ")");
   o.limitName = limitName;
   o.sliceSubdivision = s.sliceSubdivision;
   return o;

@@ -44,13 +44,20 @@ struct ReadOptions {
   std::size_t maxSubdividedVoxels = 0;
 };
 
-// The budget of a front end that shows the volume in a VTK view (the viewer, 3D Slicer): maxBytes from the
-// settings' memory limit, and what it holds per voxel (BENCHMARKS.md, "Memory per voxel": lao-viewer's
-// peak RSS on the 128^3 and 256^3 phantoms, the slope) — the CT, the pipeline's light and pass, the view's
-// render volume (HU and light, 4 x int16) and the OpenGL driver's copy of its texture; 3D Slicer's light
-// volume node reads the pipeline's light in place, so the logic holds the same. Auto LOD adds the
-// atlases. `who` and `limitName` word the refusal; the slice subdivision is the settings'.
+// The budget of a front end that shows the volume in a VTK view (the viewer, 3D Slicer), from the
+// settings' memory limit and what it holds (BENCHMARKS.md, "The viewer's memory per voxel": lao-viewer's
+// peak RSS on the 128^3 and 256^3 phantoms and with the 256^3 one's view on every 2nd voxel): per voxel of
+// the volume, the CT and the pipeline (with full LOD its light and pass); per voxel of the view's grid, the
+// published light, the render volume (HU and light, 4 x int16), its packed copies in flight and the OpenGL
+// driver's copy of the texture; auto LOD adds the atlases. 3D Slicer's light volume node reads the pipeline's
+// light in place, so the logic holds what the viewer holds. A view above the limit is drawn on every step-th
+// voxel (viewStep, up to kMaxViewStep); the read refuses, from the header, only a volume whose view would not
+// fit even then. `who` and `limitName` word the refusal; the slice subdivision is the settings'.
+constexpr int kMaxViewStep = 4;
 ReadOptions viewReadOptions(const Settings& s, const std::string& who, const std::string& limitName);
+double viewBytes(const Geometry& g, const Settings& s,
+                 int step);                         // all of it, the view on every step-th voxel
+int viewStep(const Geometry& g, const Settings& s); // the finest that fits (kMaxViewStep at most)
 
 // Folder -> DICOM series (readDicomSeries). A .dcm file -> the series it belongs to, from its folder.
 // Any other file -> readVolumeFile. Then ReadOptions::sliceSubdivision (a warning says it happened).

@@ -1,6 +1,7 @@
 #include "LAOPipeline/Pipeline.h"
 
 #include "LAOCore/Classification.h"
+#include "LAOCore/DisplayVolume.h"
 #include "LAOCore/Error.h"
 #include "LAOCore/ParameterTable.h"
 #include "LAOPipeline/PassFactory.h"
@@ -27,6 +28,25 @@ struct Pipeline::State {
 };
 
 namespace {
+// Every step-th voxel's light, a CT slice at a time where the pass reconstructs slices (auto LOD), else
+// from its light on the whole grid.
+LightVolume lightOnDisplayGrid(LAOPass& pass, const Geometry& ct, int step) {
+  LightVolume out(displayGrid(ct, step));
+  const glm::ivec3 d = out.dims();
+  std::vector<glm::vec3> slice(static_cast<std::size_t>(ct.dims.x) * ct.dims.y);
+  std::unique_ptr<LightVolume> whole;
+  for (int k = 0; k < d.z; ++k) {
+    const int z = k * step;
+    if (!whole && !pass.lightSlices(z, z + 1, slice.data()))
+      whole = std::make_unique<LightVolume>(pass.lightOnGrid());
+    const glm::vec3* in = whole ? &whole->voxels[static_cast<std::size_t>(z) * slice.size()] : slice.data();
+    for (int j = 0; j < d.y; ++j)
+      for (int i = 0; i < d.x; ++i)
+        out.at(i, j, k) = in[static_cast<std::size_t>(j * step) * ct.dims.x + i * step];
+  }
+  return out;
+}
+
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -50,6 +70,7 @@ struct Pipeline::Work {
   std::unique_ptr<FrameRenderer> renderer;
   LightSnapshot snapshot;
   long snapshotVersion = -1;
+  int snapshotStep = 1;
   std::string regionRestartReason;
   bool relightBegan = false; // the last sync() began a region update: the step returns at once
 
@@ -62,6 +83,13 @@ struct Pipeline::Work {
     pass.reset();
     snapshot = {};
     snapshotVersion = -1;
+  }
+  // The CT grid the light lies on.
+  Geometry geometry() const {
+    if (state.ct) return state.ct->geometry;
+    if (state.source) return state.source->geometry();
+    if (res.pyramid) return res.pyramid->geometry();
+    throw Error("the pipeline has no volume");
   }
   int directionCount() const { return pass ? pass->directionCount() : 0; }
   int directionsDone() const { return pass ? pass->directionsDone() : 0; }
@@ -448,14 +476,23 @@ LightSnapshot Pipeline::light() {
     if (generation_ != w.generation || w.generation == 0) return {};
   }
   ensurePass();
-  if (w.snapshot.light && w.snapshotVersion == w.pass->lightVersion()) return w.snapshot;
+  const int step = lightStep_.load();
+  if (w.snapshot.light && w.snapshotVersion == w.pass->lightVersion() && w.snapshotStep == step)
+    return w.snapshot;
   w.res.makeCurrent();
-  w.snapshot.light = std::make_shared<const LightVolume>(w.pass->lightOnGrid());
+  w.snapshot.light = std::make_shared<const LightVolume>(
+      step == 1 ? w.pass->lightOnGrid() : lightOnDisplayGrid(*w.pass, w.geometry(), step));
   w.snapshotVersion = w.pass->lightVersion();
+  w.snapshotStep = step;
   w.snapshot.done = w.directionsDone();
   w.snapshot.total = w.directionCount();
   w.snapshot.generation = w.generation;
   return w.snapshot;
+}
+
+void Pipeline::setLightStep(int step) {
+  displayGrid(Geometry{}, step); // validates it
+  lightStep_ = step;
 }
 
 bool Pipeline::lightSlices(int z0, int z1, glm::vec3* out) {

@@ -138,6 +138,10 @@ public:
     return p;
   }
   LightSnapshot light(); // empty when the state changed since the light was computed
+  // The grid light() hands out: displayGrid(CT grid, step) (DisplayVolume.h), so a VTK view within a
+  // memory limit never receives (or holds) the light of every voxel; 1 (default): the CT's own grid. With
+  // auto LOD the coarser light is read slice by slice from the pass (lightSlices), never whole.
+  void setLightStep(int step);
   // Slices [z0, z1) of that light into out (x fastest), false when light() would be empty. With auto LOD
   // only those slices are reconstructed, so a caller writing slab by slab never holds the whole grid.
   bool lightSlices(int z0, int z1, glm::vec3* out);
@@ -186,6 +190,7 @@ private:
   PipelineCounters counters_;
   std::atomic<bool> cancel_{false};
   std::atomic<bool> relightsRegions_{false};
+  std::atomic<int> lightStep_{1};
   std::unique_ptr<Work> work_; // the worker's state: data, LOD, LAO pass, engine
 };
 

@@ -22,6 +22,8 @@ PipelineWorker::~PipelineWorker() {
 }
 
 void PipelineWorker::setDisplay(const DisplayOptions& options) {
+  pipeline_.setLightStep(options.step); // the light arrives on the display grid
+  std::lock_guard<std::mutex> lock(mutex_);
   display_ = options;
 }
 void PipelineWorker::setCallbacks(Callbacks callbacks) {
@@ -89,9 +91,14 @@ void PipelineWorker::publish() {
   // Woken without a change (a scene event that changed nothing): the same light is not packed again.
   if (p.snapshot.generation == published_.first && p.snapshot.done == published_.second) return;
   published_ = {p.snapshot.generation, p.snapshot.done};
-  if (display_) {
-    if (!ct || !p.snapshot.light->geometry.sameGrid(ct->geometry, 1e-4)) return;
-    p.display = packDisplayVolume(*ct, p.snapshot.light.get(), 1.0f, *display_, clipping);
+  std::optional<DisplayOptions> display;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    display = display_;
+  }
+  if (display) { // light of another grid (a step or volume changing meanwhile) is not shown
+    if (!ct || !p.snapshot.light->geometry.sameGrid(displayGrid(ct->geometry, display->step), 1e-4)) return;
+    p.display = packDisplayVolume(*ct, p.snapshot.light.get(), 1.0f, *display, clipping);
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);

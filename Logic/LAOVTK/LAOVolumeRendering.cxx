@@ -63,12 +63,19 @@ void LAOVolume::setVolume(const Volume& ct) {
   setVolume(std::make_shared<const Volume>(ct));
 }
 
-void LAOVolume::setVolume(std::shared_ptr<const Volume> ct) {
+DisplayOptions LAOVolume::options() const {
+  DisplayOptions o;
+  o.step = step_;
+  return o;
+}
+
+void LAOVolume::setVolume(std::shared_ptr<const Volume> ct, int step) {
   if (!ct) throw Error("setVolume: no volume");
   ct->geometry.validate("volume");
+  geometry_ = displayGrid(ct->geometry, step);
   ct_ = std::move(ct);
-  geometry_ = ct_->geometry;
-  presentation_.setDisplayVolume(packDisplayVolume(*ct_, nullptr, 1.0f, DisplayOptions{}, lao_));
+  step_ = step;
+  presentation_.setDisplayVolume(packDisplayVolume(*ct_, nullptr, 1.0f, options(), lao_));
   volume_->SetUserMatrix(rigidIndexToRAS(geometry_));
 }
 
@@ -78,14 +85,14 @@ void LAOVolume::setLight(const LightVolume* light, float fill) {
     presentation_.setFlatLight(fill);
     return;
   }
-  presentation_.setDisplayVolume(packDisplayVolume(*ct_, light, fill, DisplayOptions{}, lao_));
+  presentation_.setDisplayVolume(packDisplayVolume(*ct_, light, fill, options(), lao_));
 }
 
 void LAOVolume::setLight(const DisplayVolume& d) {
   if (d.empty() || !d.geometry.sameGrid(geometry_, 1e-4))
     throw Error(cat("packed LAO light on a ", d.geometry.dims.x, "x", d.geometry.dims.y, "x",
-                    d.geometry.dims.z, " grid: expected the CT's ", geometry_.dims.x, "x", geometry_.dims.y,
-                    "x", geometry_.dims.z, " grid"));
+                    d.geometry.dims.z, " grid: expected the display grid's ", geometry_.dims.x, "x",
+                    geometry_.dims.y, "x", geometry_.dims.z, " grid"));
   presentation_.setDisplayVolume(d);
 }
 

@@ -36,10 +36,11 @@ public:
   LAOVolume();
   ~LAOVolume();
 
-  // Data level: the CT (shared, not copied) and its geometry; the light starts at 1 (unoccluded).
-  void setVolume(std::shared_ptr<const Volume> ct);
+  // Data level: the CT (shared, not copied) and its geometry; the light starts at 1 (unoccluded). Drawn on
+  // displayGrid(ct grid, step) (DisplayVolume.h): a view within a memory limit.
+  void setVolume(std::shared_ptr<const Volume> ct, int step = 1);
   void setVolume(const Volume& ct); // a copy
-  // The light on the CT grid (a Pipeline snapshot), packed here; null: `fill` everywhere (a uniform when
+  // The light on the display grid (a Pipeline snapshot), packed here; null: `fill` everywhere (a uniform when
   // the CT's packed volume is there already: nothing is re-uploaded).
   void setLight(const LightVolume* light, float fill = 1.0f);
   // Light packed on the worker for the current CT (its grid; lao::Error otherwise): VTK reads the buffer in
@@ -64,7 +65,9 @@ public:
   const LAOPresentation& presentation() const { return presentation_; }
 
 private:
-  Geometry geometry_;
+  DisplayOptions options() const; // the display grid's step
+  Geometry geometry_;             // the display grid
+  int step_ = 1;
   std::shared_ptr<const Volume> ct_;
   LAOParameters lao_;
   LAOPresentation presentation_;

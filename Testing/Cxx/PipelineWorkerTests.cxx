@@ -4,6 +4,7 @@
 // errors are one line in the status. CPU engine; these suites also run under ThreadSanitizer
 // (-DLAO_SANITIZE=thread, README).
 #include "LAOCore/Classification.h"
+#include "LAOCore/DisplayVolume.h"
 #include "LAOCore/Error.h"
 #include "LAOCore/Phantom.h"
 #include "LAOPipeline/Pipeline.h"
@@ -86,6 +87,68 @@ TEST(PipelineWorker, PublishesTheCompleteLightPackedForTheView) {
   EXPECT_EQ(s.done, 6);
   EXPECT_TRUE(s.error.empty());
   EXPECT_EQ(s.lod, "full resolution");
+}
+
+// A display step (a view within a memory limit): the light arrives on every 2nd voxel, equal to the full
+// grid's light there (full and auto LOD: auto reads those slices from the packed pass), with the HU
+// filtered by the tent.
+TEST(PipelineWorker, ADisplayStepPublishesTheLightOfEverySecondVoxel) {
+  for (LODMode mode : {LODMode::Full, LODMode::Auto}) {
+    Pipeline p;
+    configure(p, 33);
+    LODOptions lod;
+    lod.mode = mode;
+    p.setLOD(lod);
+    const LightSnapshot full = p.computeAll().complete() ? p.light() : LightSnapshot{};
+    ASSERT_TRUE(full.light);
+    PipelineWorker w(p, 0.05);
+    DisplayOptions d;
+    d.step = 2;
+    w.setDisplay(d);
+    w.start();
+    w.wake();
+    const PublishedLight l = untilComplete(w, p);
+    ASSERT_TRUE(l.snapshot.light);
+    const std::shared_ptr<const Volume> ct = p.volume();
+    const Geometry g = displayGrid(ct->geometry, 2);
+    ASSERT_EQ(g.dims, glm::ivec3(17)); // 33 voxels: 0, 2, ..., 32
+    EXPECT_DOUBLE_EQ(g.spacing.x, 2.0 * ct->geometry.spacing.x);
+    ASSERT_TRUE(l.snapshot.light->geometry.sameGrid(g, 1e-12));
+    int differ = 0;
+    for (int k = 0; k < 17; ++k)
+      for (int j = 0; j < 17; ++j)
+        for (int i = 0; i < 17; ++i)
+          differ += l.snapshot.light->at(i, j, k) != full.light->at(2 * i, 2 * j, 2 * k);
+    EXPECT_EQ(differ, 0) << (mode == LODMode::Auto ? "auto" : "full") << " LOD";
+    ASSERT_EQ(l.display.data->size(), 4 * g.voxelCount());
+    const std::shared_ptr<const std::vector<std::int16_t>> hu = displayHU(*ct, 2);
+    for (std::size_t i = 0; i < g.voxelCount(); i += 13) EXPECT_EQ((*l.display.data)[4 * i], (*hu)[i]);
+  }
+}
+
+// The display grid's HU: the tent keeps a linear ramp exactly and a 1-voxel plane between two samples
+// (point sampling would lose it) at a quarter of its contrast on both sides.
+TEST(DisplayVolume, TheDisplayGridsHUKeepRampsAndThinPlanes) {
+  Geometry g;
+  g.dims = {9, 9, 9};
+  Volume ramp(g), plane(g, -1000);
+  for (int k = 0; k < 9; ++k)
+    for (int j = 0; j < 9; ++j)
+      for (int i = 0; i < 9; ++i) {
+        ramp.at(i, j, k) = static_cast<std::int16_t>(10 * i + 3 * j - 7 * k);
+        if (i == 3) plane.at(i, j, k) = 1000;
+      }
+  const auto r = displayHU(ramp, 2), q = displayHU(plane, 2);
+  const Geometry d = displayGrid(g, 2);
+  ASSERT_EQ(d.dims, glm::ivec3(5));
+  for (int k = 1; k < 4; ++k) // inside (the edges renormalise a cut tent)
+    for (int j = 1; j < 4; ++j)
+      for (int i = 1; i < 4; ++i)
+        EXPECT_EQ((*r)[(k * 5 + j) * 5 + i], 20 * i + 6 * j - 14 * k) << i << j << k;
+  EXPECT_EQ((*q)[(2 * 5 + 2) * 5 + 1], -500); // display x 1 = voxel 2: 3/4 of -1000 and 1/4 of 1000
+  EXPECT_EQ((*q)[(2 * 5 + 2) * 5 + 2], -500); // display x 2 = voxel 4: the same, on the other side
+  EXPECT_EQ((*q)[(2 * 5 + 2) * 5 + 3], -1000);
+  EXPECT_EQ(displayHU(ramp, 2), r) << "kept with the volume";
 }
 
 // A change while a step runs: the step is cancelled, the pipeline restarts once, and no light of the old

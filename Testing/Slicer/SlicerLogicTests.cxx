@@ -6,6 +6,7 @@
 #include "vtkSlicerLAOLogic.h"
 
 #include "LAOCore/Phantom.h"
+#include "LAOIO/VolumeIO.h"
 #include "LAOPipeline/Pipeline.h"
 #include "LAOVTK/VTKAdapters.h"
 
@@ -272,6 +273,57 @@ TEST_F(SlicerTest, AVolumeOverTheMemoryLimitIsRefusedAndTheLightStays) {
   s.node->SetAndObserveVolumeNodeID(s.volume->GetID());
   ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
   EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts) << "its light was kept: nothing redone";
+}
+
+// A volume whose 3D views over the whole grid would be over the node's memory limit, but not over every
+// 2nd voxel: the light volume node and the render volume hold every 2nd voxel, the light equal to
+// lao::Pipeline's at those voxels, and the light node's IJKToRAS spans the same extent.
+TEST_F(SlicerTest, AViewOverTheMemoryLimitHoldsEverySecondVoxel) {
+  SlicerScene s;
+  const lao::Volume head = lao::makeHeadPhantom(64);
+  vtkMRMLScalarVolumeNode* input = lao::test::addVolumeNode(s.scene, head, "Head");
+  s.node->SetAndObserveVolumeNodeID(input->GetID());
+  const lao::Settings st = s.node->GetSettings();
+  s.node->SetParameter("maxMemoryMB",
+                       (lao::viewBytes(head.geometry, st, 1) + lao::viewBytes(head.geometry, st, 2)) / 2 /
+                           1048576.0);
+  ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
+  EXPECT_EQ(s.logic->GetViewStep(), 2);
+  vtkMRMLVectorVolumeNode* lightNode = s.logic->GetLightVolumeNode();
+  vtkImageData* image = lightNode->GetImageData();
+  int d[3];
+  image->GetDimensions(d);
+  EXPECT_EQ(d[0], 32); // 64 voxels: 0, 2, ..., 62
+  EXPECT_EQ(d[1], 32);
+  EXPECT_EQ(d[2], 32);
+  vtkNew<vtkMatrix4x4> a, b;
+  input->GetIJKToRASMatrix(a);
+  lightNode->GetIJKToRASMatrix(b);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(b->GetElement(r, c), 2.0 * a->GetElement(r, c), 1e-12);
+    EXPECT_NEAR(b->GetElement(r, 3), a->GetElement(r, 3), 1e-12);
+  }
+  lao::Pipeline p; // the whole grid's light, without Slicer
+  p.setEngine(lao::Engine::CPU);
+  p.setVolume(std::make_shared<lao::Volume>(head));
+  p.setVolumeProperty(boneTF());
+  lao::LAOParameters lp = s.node->GetParameters();
+  const glm::dvec3 sp = head.geometry.spacing;
+  lp.opacityUnitDistance = 0.8 * std::cbrt(sp.x * sp.y * sp.z);
+  p.setParameters(lp);
+  p.computeAll();
+  const auto whole = p.light().light;
+  int differ = 0;
+  for (int k = 0; k < 32; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+        for (int c = 0; c < 3; ++c)
+          differ += !sameLight(static_cast<float>(image->GetScalarComponentAsDouble(i, j, k, c)),
+                               whole->at(2 * i, 2 * j, 2 * k)[c]);
+  EXPECT_EQ(differ, 0);
+  ASSERT_TRUE(s.logic->SetShowInThreeDViews(true)) << s.logic->GetLastError();
+  s.logic->GetRenderVolumeNode()->GetImageData()->GetDimensions(d);
+  EXPECT_EQ(d[0] * d[1] * d[2], 32 * 32 * 32);
 }
 
 TEST_F(SlicerTest, SceneCloseLeavesNoObservers) {

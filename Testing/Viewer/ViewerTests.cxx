@@ -1,5 +1,6 @@
 // lao-viewer driven through its public slots, under Xvfb (ctest runs it with xvfb-run; without an X display
 // every test skips saying so). Fails on any VTK or Qt warning, as 3D Slicer's tests do.
+#include "LAOCore/DisplayVolume.h"
 #include "LAOCore/Error.h"
 #include "LAOCore/ImageMetrics.h"
 #include "LAOCore/Phantom.h"
@@ -256,7 +257,8 @@ TEST_F(Viewer, AVolumeOverTheMemoryLimitIsRefusedFromItsHeaderAndThePreviousStay
   ASSERT_TRUE(
       std::regex_match(line, m,
                        std::regex("'.*large\\.nhdr': 512 x 512 x 400 voxels need about ([0-9]+) MiB for "
-                                  "the viewer with (full|auto) LOD \\(about ([0-9.]+) bytes a voxel"
+                                  "the viewer with (full|auto) LOD and its view on every 4th voxel \\(about "
+                                  "([0-9.]+) bytes a voxel"
                                   "(?: \\+ ([0-9]+) MiB of atlases)?\\), over the limit of 16 MiB "
                                   "\\(the memory limit, --max-memory\\)")))
       << line;
@@ -266,6 +268,36 @@ TEST_F(Viewer, AVolumeOverTheMemoryLimitIsRefusedFromItsHeaderAndThePreviousStay
   EXPECT_EQ(w->volume(), shown) << "the shown volume stays";
   EXPECT_TRUE(w->lightComplete() || waitForLight(*w));
   errors.clear();
+}
+
+// A volume whose full-resolution view is over the memory limit but whose view on every 2nd voxel fits is
+// shown so: the light arrives on that grid, completes, and the view draws it.
+TEST_F(Viewer, AViewOverTheMemoryLimitIsDrawnOnEverySecondVoxel) {
+  REQUIRE_DISPLAY();
+  QTemporaryDir dir;
+  const std::string pit = pitFile(dir);
+  Settings s = w->settings();
+  const Geometry g = readVolumeGeometry(pit);
+  s.maxMemoryMB = (viewBytes(g, s, 1) + viewBytes(g, s, 2)) / 2 / 1048576.0; // between the two
+  ASSERT_TRUE(w->setSettings(s));
+  ASSERT_TRUE(w->openPath(QString::fromStdString(pit)));
+  EXPECT_EQ(w->viewStep(), 2);
+  ASSERT_TRUE(waitForLight(*w));
+  const LightSnapshot& shown = w->shownLight();
+  ASSERT_TRUE(shown.light);
+  EXPECT_TRUE(shown.light->geometry.sameGrid(displayGrid(g, 2), 1e-9));
+  EXPECT_EQ(shown.light->dims(), glm::ivec3(24, 24, 24)); // 48 voxels: 0, 2, ..., 46
+  float darkest = 1.0f;
+  for (const glm::vec3& l : shown.light->voxels) darkest = std::min(darkest, l.x);
+  EXPECT_LT(darkest, 0.9f) << "the light is really occluded somewhere";
+  EXPECT_GT(meanLuminance(toRGB(w->grabView()), 0, 0, 256, 256), 3.0) << "the view draws it";
+  // The same volume under a limit its full view fits: every voxel again.
+  s.maxMemoryMB = 0; // auto: half the physical memory
+  ASSERT_TRUE(w->setSettings(s));
+  ASSERT_TRUE(w->openPath(QString::fromStdString(pit)));
+  EXPECT_EQ(w->viewStep(), 1);
+  ASSERT_TRUE(waitForLight(*w));
+  EXPECT_TRUE(w->shownLight().light->geometry.sameGrid(g, 1e-9));
 }
 
 // The read runs on a worker: this thread keeps processing events (a 0 ms timer fires once per loop) while
