@@ -41,18 +41,28 @@ const detail::SeriesScan& chooseSeries(const std::vector<detail::SeriesScan>& sc
   return scans.front();
 }
 
+// One file's pixels as the series reader reads them (GDCMImageIO, rescale applied); null with the
+// library's cause in *why (and its full text in *details) when it cannot be read.
+itk::Image<float, 2>::Pointer readSlice(const std::string& f, std::string* why,
+                                        std::string* details = nullptr) {
+  auto reader = itk::ImageFileReader<itk::Image<float, 2>>::New();
+  reader->SetImageIO(itk::GDCMImageIO::New());
+  reader->SetFileName(f);
+  try {
+    reader->Update();
+  } catch (const itk::ExceptionObject& e) {
+    *why = detail::libraryCause(e.GetDescription());
+    if (details) *details = e.GetDescription();
+    return nullptr;
+  }
+  return reader->GetOutput();
+}
+
 // ImageSeriesReader's exception does not always say which slice failed; find it by reading each alone.
 std::string findUnreadable(const std::vector<std::string>& files) {
-  for (const std::string& f : files) {
-    auto reader = itk::ImageFileReader<itk::Image<float, 2>>::New();
-    reader->SetImageIO(itk::GDCMImageIO::New());
-    reader->SetFileName(f);
-    try {
-      reader->Update();
-    } catch (const itk::ExceptionObject& e) {
-      return cat("'", f, "': ", detail::libraryCause(e.GetDescription()));
-    }
-  }
+  std::string why;
+  for (const std::string& f : files)
+    if (!readSlice(f, &why)) return cat("'", f, "': ", why);
   return {};
 }
 
@@ -138,21 +148,15 @@ public:
     const std::size_t n = std::size_t(plane.x) * plane.y;
     for (int k = z0; k < z1; ++k) {
       const std::string& f = scan_.info.files[k];
-      auto reader = itk::ImageFileReader<itk::Image<float, 2>>::New();
-      reader->SetImageIO(itk::GDCMImageIO::New());
-      reader->SetFileName(f);
-      try {
-        reader->Update();
-      } catch (const itk::ExceptionObject& e) {
-        throw Error(cat(source_, ": cannot read '", f, "': ", detail::libraryCause(e.GetDescription())),
-                    e.GetDescription());
-      }
-      const auto size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+      std::string why, details;
+      const itk::Image<float, 2>::Pointer slice = readSlice(f, &why, &details);
+      if (!slice) throw Error(cat(source_, ": cannot read '", f, "': ", why), details);
+      const auto size = slice->GetLargestPossibleRegion().GetSize();
       if (int(size[0]) != plane.x || int(size[1]) != plane.y)
         throw Error(cat(source_, ": '", f, "' holds ", size[0], " x ", size[1], " pixels, the series ",
                         plane.x, " x ", plane.y));
       const std::vector<std::int16_t> hu =
-          detail::toInt16(reader->GetOutput()->GetBufferPointer(), n, plane, cat(source_, ", slice ", k));
+          detail::toInt16(slice->GetBufferPointer(), n, plane, cat(source_, ", slice ", k));
       std::copy(hu.begin(), hu.end(), out + std::size_t(k - z0) * n);
     }
   }

@@ -242,7 +242,7 @@ TEST_F(SlicerTest, AMissingInputIsOneErrorLine) {
 }
 
 // A volume whose LAO would need more than the node's memory limit is refused in one line before anything is
-// converted or allocated; the light of the previous volume stays, and going back to it costs nothing.
+// converted or allocated; the light of the previous volume stays.
 TEST_F(SlicerTest, AVolumeOverTheMemoryLimitIsRefusedAndTheLightStays) {
   SlicerScene s;
   ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
@@ -261,18 +261,25 @@ TEST_F(SlicerTest, AVolumeOverTheMemoryLimitIsRefusedAndTheLightStays) {
   ASSERT_TRUE(std::regex_match(
       line, m,
       std::regex(lao::cat("volume node ", large->GetID(),
-                          " \\(Large\\): 64 x 64 x 64 voxels need about ([0-9]+) MiB for LAO with full LOD "
-                          "\\(about ([0-9.]+) bytes a voxel\\), over the limit of 2 MiB \\(the LAO "
-                          "parameters node's maxMemoryMB\\)"))))
+                          " \\(Large\\): 64 x 64 x 64 voxels need about ([0-9.]+) MiB for LAO with full LOD "
+                          "and its view on every 4th voxel \\(about ([0-9.]+) bytes a voxel\\), over the "
+                          "limit of 2 MiB \\(the LAO parameters node's maxMemoryMB\\)"))))
       << line;
-  EXPECT_EQ(std::stol(m[1]), std::lround(64.0 * 64 * 64 * std::stod(m[2]) / 1048576.0)) << line;
+  EXPECT_NEAR(std::stod(m[1]), 64.0 * 64 * 64 * std::stod(m[2]) / 1048576.0, 0.01) << line; // 3 digits
   EXPECT_EQ(s.logic->GetLightVolumeNode(), lightNode);
   EXPECT_EQ(lightNode->GetImageData(), shownImage) << "the shown light stays";
   EXPECT_EQ(s.logic->GetPipeline().light().light, light) << "the pipeline keeps the previous volume";
   EXPECT_EQ(s.logic->GetPipeline().volume()->dims(), s.ct.dims());
+  // Back to the first volume (a node switch converts the volume again, as any other switch): its light.
   s.node->SetAndObserveVolumeNodeID(s.volume->GetID());
   ASSERT_TRUE(s.logic->Compute()) << s.logic->GetLastError();
-  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts) << "its light was kept: nothing redone";
+  EXPECT_EQ(s.logic->GetNumberOfLAORestarts(), restarts + 1);
+  const auto again = s.logic->GetPipeline().light().light;
+  ASSERT_EQ(again->voxels.size(), light->voxels.size());
+  int differ = 0;
+  for (std::size_t i = 0; i < light->voxels.size(); ++i)
+    for (int c = 0; c < 3; ++c) differ += !sameLight(again->voxels[i][c], light->voxels[i][c]);
+  EXPECT_EQ(differ, 0);
 }
 
 // A volume whose 3D views over the whole grid would be over the node's memory limit, but not over every
