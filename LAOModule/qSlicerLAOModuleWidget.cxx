@@ -283,9 +283,12 @@ void qSlicerLAOModuleWidget::step() {
   const int r = logic->Step(0.0); // never waits: the worker computes
   d->ProgressBar->setRange(0, std::max(1, logic->GetNumberOfDirections()));
   d->ProgressBar->setValue(logic->GetNumberOfDirectionsDone());
-  if (r < 0)
+  if (r < 0) {
     d->StatusLabel->setText(QString(logic->GetLastError()));
-  else
+  } else {
     d->StatusLabel->setText(QString(logic->GetEngineReason()));
+    d->Panel->setEngineInfo(QString(logic->GetEngineReason()));
+    d->Panel->setLODInfo(QString(logic->GetLODSummary())); // the chosen LOD's reduction, the view's step
+  }
   if (r != 0) d->Timer->stop(); // complete, or an error: wait for the next change
 }

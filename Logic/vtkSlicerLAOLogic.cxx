@@ -380,6 +380,13 @@ int vtkSlicerLAOLogic::Step(double seconds) {
     return -1;
   }
   this->EngineReason = status.engine;
+  this->LODSummary = status.lod;
+  if (this->ViewStep > 1)
+    this->LODSummary += lao::cat("; the 3D views and the light volume hold every ",
+                                 this->ViewStep == 2   ? "2nd"
+                                 : this->ViewStep == 3 ? "3rd"
+                                                       : "4th",
+                                 " voxel (the memory limit, maxMemoryMB)");
   if (status.total > 0 && status.generation == this->Pipeline->generation()) this->Total = status.total;
   const bool complete =
       this->ShownGeneration == this->Pipeline->generation() && this->Total > 0 && this->Done == this->Total;
@@ -424,6 +431,10 @@ long vtkSlicerLAOLogic::GetNumberOfRegionUpdates() {
 const char* vtkSlicerLAOLogic::GetLastError() {
   return this->LastError.c_str();
 }
+const char* vtkSlicerLAOLogic::GetLODSummary() {
+  return this->LODSummary.c_str();
+}
+
 const char* vtkSlicerLAOLogic::GetEngineReason() {
   return this->EngineReason.c_str();
 }

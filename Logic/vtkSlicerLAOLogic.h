@@ -87,6 +87,9 @@ public:
   const char* GetLastError();
   /// Why the engine was chosen, in words (after the first Step()).
   const char* GetEngineReason();
+  /// What auto LOD chose (levels, the data reduction), "full resolution" without it, and the view's
+  /// step when the memory limit thins it (after the first Step()).
+  const char* GetLODSummary();
 
   /// The incident light (3 float components, RGB) on the input's grid (slices subdivided), created at the
   /// first Step() and named "<volume> LAO light"; null before. When the 3D views of the whole grid would
@@ -172,7 +175,7 @@ private:
   int ViewStep = 1; // the light and render volumes hold every ViewStep-th voxel (the memory limit)
   bool InputsChanged = true;
   int Done = 0, Total = 0;
-  std::string LastError, EngineReason;
+  std::string LastError, EngineReason, LODSummary;
 };
 
 #endif

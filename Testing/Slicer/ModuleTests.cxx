@@ -52,6 +52,7 @@
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QIcon>
+#include <QLabel>
 #include <QPainter>
 #include <QProgressBar>
 #include <QTest>
@@ -300,6 +301,10 @@ TEST_F(ModuleTest, PanelDrivenAsAUserDoes) {
   ASSERT_TRUE(bar && widget->findChild<qMRMLNodeComboBox*>("VolumeNodeComboBox"));
   ASSERT_NO_FATAL_FAILURE(expectPickingAVolumeLightsIt(m, widget, ct, bar));
   vtkMRMLLAOParametersNode* node = logic->GetActiveParametersNode();
+  // The panel shows what the LOD chose and why the engine, as the logic reports them.
+  EXPECT_FALSE(QString(logic->GetLODSummary()).isEmpty());
+  EXPECT_EQ(widget->panel()->lodInfoLabel()->text(), QString(logic->GetLODSummary()));
+  EXPECT_EQ(widget->panel()->engineInfoLabel()->text(), QString(logic->GetEngineReason()));
 
   // Each edit below: the parameters node (or the TF node) modified once, LAO restarted or re-lit once.
   const EditOnce once = [&](const char* what, vtkObject* edited, const std::function<void()>& edit) {
