@@ -73,18 +73,20 @@ std::string lowerExtension(const std::string& path) {
 // holds 14 (float RGB light).
 // lao compute writes a .nrrd slab by slab (a .mha from the light on the whole grid: 12 B a voxel and ITK's
 // copy).
-// Read slab by slab (streamed): no CT; the pyramid holds up to 0.8 B a voxel (nothing for uniform blocks)
-// while the LOD is chosen and packed,
-// with the atlases; the CPU packed pass adds its field (2 B a voxel) only where --max-memory leaves room
-// for it, and traces by the exact method otherwise (Pipeline::passMethod).
+// Read slab by slab (streamed): no CT; from the header only the block statistics (0.01 B a voxel) and the
+// atlases: the pyramid's samples and histograms (up to 0.8 B a voxel, nothing for uniform blocks) are
+// counted as they are read, and the read stops in one line past what the atlases leave of --max-memory
+// (BlockPyramid). The CPU packed pass adds its field (2 B a voxel) only where --max-memory leaves room for
+// it, and traces by the exact method otherwise (Pipeline::passMethod).
 CommandCost costOf(const char* command, const LAOOptions& o, const std::string& output = {},
                    bool streamed = false) {
   const bool packed = o.packed();
   const double atlases = 1.4 * o.budgetMB() * 1048576.0;
-  if (streamed && std::string(command) == "info") return {"lao info read slab by slab", 0.8, atlases};
+  constexpr double kStreamed = 0.01; // the block statistics
+  if (streamed && std::string(command) == "info") return {"lao info read slab by slab", kStreamed, atlases};
   if (streamed && std::string(command) == "compute")
-    return {"lao compute --lod auto read slab by slab", 0.8, atlases};
-  if (streamed) return {"lao render --lod auto read slab by slab", 0.8, atlases};
+    return {"lao compute --lod auto read slab by slab", kStreamed, atlases};
+  if (streamed) return {"lao render --lod auto read slab by slab", kStreamed, atlases};
   if (std::string(command) == "info") return {"lao info", 4};
   if (std::string(command) == "compute" && !packed) return {"lao compute --lod full", 64};
   if (std::string(command) == "compute")

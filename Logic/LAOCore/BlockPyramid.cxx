@@ -34,7 +34,7 @@ BlockPyramid::BlockPyramid(const Volume& ct) : geometry_(ct.geometry), ct_(&ct) 
     buildRow(bz, [&](int b, std::int16_t* full) { copyLevel(b, 0, full); });
 }
 
-BlockPyramid::BlockPyramid(std::shared_ptr<const VolumeSource> source)
+BlockPyramid::BlockPyramid(std::shared_ptr<const VolumeSource> source, std::size_t maxBytes)
     : geometry_(source->geometry()), source_(std::move(source)) {
   geometry_.validate(source_->describe().c_str());
   allocate();
@@ -45,6 +45,10 @@ BlockPyramid::BlockPyramid(std::shared_ptr<const VolumeSource> source)
     const int z0 = bz * kBlockSize, slices = std::min(kBlockSize, d.z - z0);
     source_->readSlices(z0, z0 + slices, slab.data());
     buildRow(bz, [&](int b, std::int16_t* full) { copyFromSlab(b, slab.data(), z0, slices, full); });
+    if (maxBytes != std::numeric_limits<std::size_t>::max() && bytes() + slab.size() * 2 > maxBytes)
+      throw Error(cat(source_->describe(), ": its block pyramid needs more than the ", maxBytes / 1048576,
+                      " MiB left by the memory limit (", (bytes() + slab.size() * 2) / 1048576, " MiB after ",
+                      bz + 1, " of ", blocks_.z, " block rows)"));
   }
 }
 

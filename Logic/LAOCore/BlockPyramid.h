@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <vector>
@@ -51,7 +52,11 @@ public:
   // Streamed: one pass over the source's slices, 16 at a time (a block row); level 0 is read from the
   // source again when it is needed (forEachFullBlock), so the source must outlive the pyramid. The same
   // samples, statistics and histograms as from the volume in memory.
-  explicit BlockPyramid(std::shared_ptr<const VolumeSource> source);
+  // What its samples and histograms take depends on the data (a uniform block's are shared), so it is
+  // counted as the rows are read: past maxBytes it stops with lao::Error in one line, naming the source,
+  // the limit and how far it got.
+  explicit BlockPyramid(std::shared_ptr<const VolumeSource> source,
+                        std::size_t maxBytes = std::numeric_limits<std::size_t>::max());
 
   const Geometry& geometry() const { return geometry_; }
   const glm::ivec3& blockCounts() const { return blocks_; }

@@ -72,8 +72,16 @@ bool buildResolution(const PassInputs& in, EngineResources& r) {
   r.packed.reset();
   r.selection.reset();
   if (!autoLOD(in)) return false;
-  if (!r.pyramid)
-    r.pyramid = in.ct ? std::make_unique<BlockPyramid>(*in.ct) : std::make_unique<BlockPyramid>(in.source);
+  if (!r.pyramid && in.ct) r.pyramid = std::make_unique<BlockPyramid>(*in.ct);
+  if (!r.pyramid) { // streamed: the pyramid within what the atlases (1.4 x the budget, as counted) leave
+    const double atlases = 1.4 * double(in.lod.settings.budgetBytes);
+    const std::size_t none = std::numeric_limits<std::size_t>::max(),
+                      room = in.memoryLimit == none ? none
+                             : double(in.memoryLimit) > atlases
+                                 ? static_cast<std::size_t>(double(in.memoryLimit) - atlases)
+                                 : 0;
+    r.pyramid = std::make_unique<BlockPyramid>(in.source, room);
+  }
   r.selection = std::make_unique<LODSelection>(selectLOD(*r.pyramid, in.vp, in.lao, in.lod.settings));
   // On GL the atlas's x and y fit one 3D texture; its depth is split into several (GLPackedTextures).
   int side = 0;

@@ -285,7 +285,7 @@ check1 gl-atlas-too-deep 2 "^lao: error: .*packed atlas of 16x16x432 texels exce
   env LAO_GL_MAX_3D_TEXTURE=16 "$lao" render "$tmp/ph48.nrrd" -o "$tmp/x.png" --lod auto --backend gl --size 48x48
 rm -f "$tmp/ph48.nrrd" "$tmp/a1.png" "$tmp/a4.png"
 # Memory: a run that would need more than --max-memory is refused from the header, before any work.
-check1 max-memory-packed 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 358 MiB for lao render --lod auto read slab by slab \(about 0\.8 bytes a voxel \+ 358 MiB of atlases\), over the limit of 100 MiB \(--max-memory\)$" -- \
+check1 max-memory-packed 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 358 MiB for lao render --lod auto read slab by slab \(about 0\.01 bytes a voxel \+ 358 MiB of atlases\), over the limit of 100 MiB \(--max-memory\)$" -- \
   "$lao" render "$tmp/ph.nrrd" -o "$tmp/x.png" --budget 256 --max-memory 100
 check1 max-memory 1 "^lao: error: '.*ph\.nrrd': 32 x 32 x 32 voxels need about 2 MiB for lao compute --lod full \(about 64 bytes a voxel\), over the limit of 1 MiB \(--max-memory\)$" -- \
   "$lao" compute "$tmp/ph.nrrd" -o "$tmp/x.nrrd" --max-memory 1

@@ -99,6 +99,29 @@ TEST(StreamedVolume, SlicesPyramidAndPackingEqualTheWholeVolume) {
   }
 }
 
+// The pyramid of a streamed volume counts its bytes as it reads (they depend on the data: uniform blocks
+// share theirs) and stops in one line past its limit, having held no more than that.
+TEST(StreamedVolume, APyramidOverItsLimitStopsInOneLine) {
+  Geometry g;
+  g.dims = {64, 64, 64};
+  Volume noise(g);
+  std::uint32_t x = 12345;
+  for (std::int16_t& h : noise.voxels) h = static_cast<std::int16_t>((x = x * 1664525u + 1013904223u) >> 22);
+  const auto source = std::make_shared<VolumeInMemory>(noise);
+  const std::size_t need = BlockPyramid(source).bytes();
+  EXPECT_GT(need, noise.voxels.size() / 2) << "noise: no block is uniform, each keeps its samples";
+  EXPECT_NO_THROW(BlockPyramid(source, need + 64 * 64 * 16 * 2)); // its bytes and one slab
+  try {
+    BlockPyramid(source, need / 2);
+    ADD_FAILURE() << "a pyramid over its limit was built";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("a volume in memory: its block pyramid needs more than the "), std::string::npos) << m;
+    EXPECT_NE(m.find(" of 4 block rows)"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+  }
+}
+
 TEST(StreamedVolume, FilesThatCannotStreamSayWhy) {
   TempDir dir;
   const Volume v = phantom();
