@@ -67,7 +67,8 @@ public slots:
   void setView(lao::ViewPreset view);
   void resetCamera();
   bool saveScreenshot(const QString& path);
-  bool exportLight(const QString& path);    // NRRD, as `lao compute`
+  bool
+  exportLight(const QString& path); // NRRD, as `lao compute` (on the view's grid when the limit thins it)
   bool saveParameters(const QString& path); // JSON, as --params
   bool loadParameters(const QString& path);
   void setClipPlaneEnabled(int index, bool on);

@@ -602,6 +602,9 @@ long peakRSSKiB() {
 // A 320^3 volume (62.5 MiB as int16) read slab by slab with a 96 MiB limit: this test process's peak RSS
 // stays under it (the whole volume, its pyramid and the fast method's field would need about 150 MiB).
 TEST(Pipeline, AStreamedRunStaysWithinItsMemoryLimit) {
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "a sanitizer build: its shadow memory is part of the peak RSS this test measures";
+#endif
   const std::size_t limit = std::size_t(96) << 20;
   LODOptions lod;
   lod.mode = LODMode::Auto;
