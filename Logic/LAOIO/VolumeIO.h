@@ -74,13 +74,13 @@ void checkReadBudget(const Geometry& g, const ReadOptions& o, const std::string&
 // The grid a volume file's header gives (as readVolumeFile reads it), without its voxels.
 Geometry readVolumeGeometry(const std::string& path);
 // The file read slab by slab with positioned reads (volumes beyond memory): int16 NRRD (.nrrd, .nhdr) raw,
-// or gzip inflated once, in order, into an unnamed file in the temporary folder; raw MetaImage (.mha,
-// .mhd); any byte order. Null, with the reason in *why, for any other file (compressed MetaImage, another
-// voxel type, NIfTI) or a gzip NRRD without room for its copy: readVolume reads those whole. No
-// slice subdivision.
-// A DICOM folder (or a .dcm file: its folder) streams slice by slice, one file at a time, when its stack is
-// regular (no resampling); seriesUid picks the series as ReadOptions::seriesUid does, and the reader's
-// warnings (other series, files left out, not CT) go to *warnings.
+// or gzip inflated once, in order, into an unnamed file in the temporary folder; MetaImage (.mha,
+// .mhd), raw or compressed (zlib, inflated once as gzip NRRD); any byte order. Null, with the reason in
+// *why, for any other file (another voxel type, NIfTI) or a gzip NRRD without room for its copy: readVolume
+// reads those whole. No slice subdivision. A DICOM folder (or a .dcm file: its folder) streams slice by
+// slice, one file at a time, when its stack is regular (no resampling); seriesUid picks the series as
+// ReadOptions::seriesUid does, and the reader's warnings (other series, files left out, not CT) go to
+// *warnings.
 std::shared_ptr<const VolumeSource> openVolumeSource(const std::string& path, std::string* why,
                                                      const std::string& seriesUid = {},
                                                      std::vector<std::string>* warnings = nullptr);

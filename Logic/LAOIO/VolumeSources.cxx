@@ -84,8 +84,9 @@ struct DataPlace {
   bool bigEndian = false, gzip = false;
 };
 
-// The gzip stream of `file` from `offset` inflated into an unnamed file in the temporary folder (gone when
-// closed): `bytes` of voxels, read once in order. -1 with *why when there is no room for it.
+// The gzip (or zlib: compressed MetaImage) stream of `file` from `offset` inflated into an unnamed file in
+// the temporary folder (gone when closed): `bytes` of voxels, read once in order. -1 with *why when there is
+// no room for it.
 int inflateToTemporary(const std::string& file, std::uint64_t offset, std::uint64_t bytes, std::string* why) {
   const std::string dir = fs::temp_directory_path().string();
   struct statvfs st {};
@@ -190,10 +191,9 @@ DataPlace metaPlace(const std::string& path, std::uint64_t dataBytes) {
     if (key == "elementdatafile") break; // the last field; LOCAL data follows it
   }
   const std::string compressed = lowerCase(f["compresseddata"]);
+  d.gzip = compressed == "true"; // a zlib stream: inflated once, as gzip NRRD (inflateToTemporary)
   if (f["elementtype"] != "MET_SHORT")
     d.why = cat("element type '", f["elementtype"], "' (MET_SHORT streams)");
-  else if (compressed == "true")
-    d.why = "compressed data";
   else if (f["elementdatafile"].empty() || f["elementdatafile"] == "LIST" ||
            f["elementdatafile"].find('%') != std::string::npos)
     d.why = "a list of data files";
@@ -211,7 +211,9 @@ DataPlace metaPlace(const std::string& path, std::uint64_t dataBytes) {
   const long long header = f["headersize"].empty() ? 0 : std::stoll(f["headersize"]);
   std::error_code ec;
   const std::uint64_t size = fs::file_size(d.file, ec);
-  d.offset = header >= 0 ? static_cast<std::uint64_t>(header) : (size >= dataBytes ? size - dataBytes : 0);
+  // HeaderSize -1: the data is the file's last bytes (raw only; a compressed stream starts at its header).
+  d.offset = header >= 0 || d.gzip ? static_cast<std::uint64_t>(std::max(0LL, header))
+                                   : (size >= dataBytes ? size - dataBytes : 0);
   return d;
 }
 } // namespace

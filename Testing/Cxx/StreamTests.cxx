@@ -1,6 +1,6 @@
 // Volumes read slab by slab (openVolumeSource, the streamed BlockPyramid): the same slices, pyramid and
 // packed volume as the whole volume read into memory, for raw NRRD (attached and detached, either byte
-// order), gzip NRRD and MetaImage; files that cannot stream say why.
+// order), gzip NRRD and MetaImage (raw and compressed); files that cannot stream say why.
 #include "LAOCore/BlockPyramid.h"
 #include "LAOCore/PackedVolume.h"
 #include "LAOCore/Phantom.h"
@@ -75,13 +75,20 @@ TEST(StreamedVolume, SlicesPyramidAndPackingEqualTheWholeVolume) {
   writeSlabs(v, dir / "vol.mha");
   const std::string nhdr = writeBigEndianNhdr(v, dir);
   writeVolume(v, dir / "gz.nrrd"); // ITK's NRRD writer compresses: inflated once into a temporary
+  writeVolume(v, dir / "z.mha");   // and its MetaImage writer (a zlib stream): the same
+  {
+    std::ifstream z(dir / "z.mha");
+    std::string header(400, '\0');
+    z.read(&header[0], 400);
+    ASSERT_NE(header.find("CompressedData = True"), std::string::npos) << "the .mha is really compressed";
+  }
   const BlockPyramid whole(v);
   // Levels 0-2, empty stored and empty, mixed over the blocks, as an LOD selection leaves them.
   const std::uint8_t choices[] = {0, 1, 2, multires::kEmptyFlag | 1, multires::kEmptyLevel, 0};
   std::vector<std::uint8_t> levels(static_cast<std::size_t>(whole.blockCount()));
   for (std::size_t b = 0; b < levels.size(); ++b) levels[b] = choices[b % 6];
   const PackedVolume packedWhole(whole, levels);
-  for (const std::string& path : {dir / "vol.nrrd", dir / "vol.mha", nhdr, dir / "gz.nrrd"}) {
+  for (const std::string& path : {dir / "vol.nrrd", dir / "vol.mha", nhdr, dir / "gz.nrrd", dir / "z.mha"}) {
     std::string why;
     const auto source = openVolumeSource(path, &why);
     ASSERT_TRUE(source) << path << ": " << why;
