@@ -9,6 +9,7 @@ add_library(LAOCore STATIC
   Camera.cxx
   Classification.cxx
   DisplayVolume.cxx
+  Halo.cxx
   ImageMetrics.cxx
   LAOError.cxx
   LAOParameters.cxx

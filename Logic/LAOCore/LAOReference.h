@@ -83,7 +83,8 @@ public:
   bool addDirections(int n, const LAOComputeOptions& opt = {});
   bool computeAll(const LAOComputeOptions& opt = {}) { return addDirections(directionCount() - done_, opt); }
   const LightVolume& result() const;
-  double raySamples() const { return samplesTaken_; } // samples evaluated so far (statistics)
+  double raySamples() const { return samplesTaken_; }       // samples evaluated so far (statistics)
+  std::size_t tracedPoints() const { return activeCount_; } // voxels (or points) the pass traces
 
   // ---- re-lighting a region (LightRegion.h; reference mode) ----
   // Whether (vp, p) can replace this pass's state by a region update: the same rays and sampling, so only

@@ -66,7 +66,7 @@ struct WidgetHint {
 // The front ends that offer a row (a bit each). All by default; the projection is the CLI's (the viewer's and
 // Slicer's 3D views have their own camera), the render step the CLI's and the viewer's (Slicer's volume
 // rendering quality sets its sample distance).
-enum FrontEnd : unsigned { kCLI = 1, kViewer = 2, kSlicer = 4, kAllFrontEnds = 7 };
+enum FrontEnd : unsigned { kCLI = 1, kViewer = 2, kSlicer = 4, kParaView = 8, kAllFrontEnds = 15 };
 
 // A value outside the range that a row also accepts, shown and parsed by its name (QSpinBox's special
 // value): sliceSubdivision 0 = "auto", lightLOD -1 = "off".

@@ -2,6 +2,7 @@
 set(LAO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared CT data folder")
 
 add_executable(LAOCoreTests
+  HaloTests.cxx
   LAOErrorTests.cxx
   PhantomTests.cxx
   LAOReferenceTests.cxx

@@ -1,0 +1,320 @@
+#include "vtkLAOLightFilter.h"
+
+#include "LAOCore/Error.h"
+#include "LAOCore/Halo.h"
+#include "LAOCore/LAOReference.h"
+#include "LAOCore/ParameterTable.h"
+#include "LAOIO/Presets.h"
+#include "LAOVTK/VTKAdapters.h"
+
+#include <vtkColorTransferFunction.h>
+#include <vtkDataArray.h>
+#include <vtkExtentTranslator.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationIntegerRequestKey.h>
+#include <vtkInformationVector.h>
+#include <vtkMatrix3x3.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+vtkStandardNewMacro(vtkLAOLightFilter);
+
+struct vtkLAOLightFilter::Internals {
+  lao::Settings settings; // its LAO rows are the filter's parameters
+  std::string preset = "ct-bone";
+  vtkSmartPointer<vtkColorTransferFunction> color;
+  vtkSmartPointer<vtkPiecewiseFunction> opacity;
+  std::string text; // GetParameterText's result
+};
+
+namespace {
+using SDDP = vtkStreamingDemandDrivenPipeline;
+
+const lao::ParameterField* laoRow(const char* key) {
+  const lao::ParameterField* f = key ? lao::findParameterField(key) : nullptr;
+  return f && f->isLAO() && f->offeredBy(lao::kParaView) ? f : nullptr;
+}
+
+// ParaView's world frame is the engine's physical frame (no RAS flip: ParaView's readers keep the file's
+// coordinates, as `lao` does). Voxel 0 is the image's extent start.
+lao::Geometry geometryOf(vtkImageData* image) {
+  int e[6];
+  image->GetExtent(e);
+  lao::Geometry g;
+  g.dims = {e[1] - e[0] + 1, e[3] - e[2] + 1, e[5] - e[4] + 1};
+  const double* s = image->GetSpacing();
+  g.spacing = {s[0], s[1], s[2]};
+  double o[3];
+  image->TransformIndexToPhysicalPoint(e[0], e[2], e[4], o);
+  g.origin = {o[0], o[1], o[2]};
+  vtkMatrix3x3* d = image->GetDirectionMatrix();
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) g.direction[c][r] = d->GetElement(r, c);
+  return g;
+}
+
+// HU rounded (halves away from zero) and clamped to int16, as the engine's other readers.
+lao::Volume volumeOf(vtkImageData* image, vtkDataArray* scalars) {
+  lao::Volume v(geometryOf(image));
+  if (static_cast<std::size_t>(scalars->GetNumberOfTuples()) != v.voxels.size())
+    throw lao::Error("LAO Light: the CT array '" + std::string(scalars->GetName() ? scalars->GetName() : "") +
+                     "' has " + std::to_string(scalars->GetNumberOfTuples()) +
+                     " values, expected one per point (" + std::to_string(v.voxels.size()) + ")");
+  for (std::size_t n = 0; n < v.voxels.size(); ++n) {
+    const double hu = scalars->GetTuple1(static_cast<vtkIdType>(n));
+    if (std::isnan(hu))
+      throw lao::Error("LAO Light: the CT array holds NaN at point " + std::to_string(n) +
+                       ", expected HU values");
+    v.voxels[n] = static_cast<std::int16_t>(std::clamp(std::round(hu), -32768.0, 32767.0));
+  }
+  return v;
+}
+
+lao::IndexBox boxOf(const int e[6]) {
+  return lao::IndexBox::fromExtent(e);
+}
+// The extent a request returns: the piece of a piece request.
+lao::IndexBox ownExtent(vtkInformation* out) {
+  int ext[6];
+  out->Get(SDDP::UPDATE_EXTENT(), ext);
+  const int pieces =
+      out->Has(SDDP::UPDATE_NUMBER_OF_PIECES()) ? out->Get(SDDP::UPDATE_NUMBER_OF_PIECES()) : 1;
+  if (pieces <= 1) return boxOf(ext);
+  // What the executive makes of the piece request before RequestData (CAN_PRODUCE_SUB_EXTENT): the same
+  // translator, so the piece lit here is the piece returned.
+  int piece[6];
+  const int mode = out->Has(vtkExtentTranslator::UPDATE_SPLIT_MODE())
+                       ? out->Get(vtkExtentTranslator::UPDATE_SPLIT_MODE())
+                       : vtkExtentTranslator::BLOCK_MODE;
+  vtkNew<vtkExtentTranslator> translator;
+  translator->PieceToExtentThreadSafe(out->Get(SDDP::UPDATE_PIECE_NUMBER()), pieces,
+                                      out->Get(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS()), ext, piece, mode, 0);
+  return boxOf(piece);
+}
+
+// The halo a piece needs (none when not asked for).
+glm::ivec3 haloFor(vtkInformation* in, const lao::LAOParameters& p, bool requestHalo) {
+  lao::Geometry g;
+  if (in->Has(vtkDataObject::SPACING())) {
+    double s[3];
+    in->Get(vtkDataObject::SPACING(), s);
+    g.spacing = {s[0], s[1], s[2]};
+  }
+  if (!requestHalo || !(p.radius > 0.0) || !glm::all(glm::greaterThan(g.spacing, glm::dvec3(0.0))))
+    return glm::ivec3(0);
+  return lao::haloVoxels(g, p);
+}
+} // namespace
+
+vtkLAOLightFilter::vtkLAOLightFilter() : Impl(new Internals) {
+  this->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS,
+                               vtkDataSetAttributes::SCALARS);
+}
+
+vtkLAOLightFilter::~vtkLAOLightFilter() {
+  delete this->Impl;
+}
+
+void vtkLAOLightFilter::SetPreset(const char* nameOrPath) {
+  const std::string p = nameOrPath ? nameOrPath : "";
+  if (p == this->Impl->preset) return;
+  this->Impl->preset = p;
+  this->Modified();
+}
+
+const char* vtkLAOLightFilter::GetPreset() const {
+  return this->Impl->preset.c_str();
+}
+
+void vtkLAOLightFilter::SetColorTransferFunction(vtkColorTransferFunction* f) {
+  if (f == this->Impl->color) return;
+  this->Impl->color = f;
+  this->Modified();
+}
+
+void vtkLAOLightFilter::SetScalarOpacityFunction(vtkPiecewiseFunction* f) {
+  if (f == this->Impl->opacity) return;
+  this->Impl->opacity = f;
+  this->Modified();
+}
+
+vtkMTimeType vtkLAOLightFilter::GetMTime() {
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->Impl->color) t = std::max(t, this->Impl->color->GetMTime());
+  if (this->Impl->opacity) t = std::max(t, this->Impl->opacity->GetMTime());
+  return t;
+}
+
+void vtkLAOLightFilter::SetParameterNumber(const char* key, double v) {
+  const lao::ParameterField* f = laoRow(key);
+  if (!f || f->kind() == lao::FieldKind::Vec3 || f->kind() > lao::FieldKind::Vec3) {
+    vtkErrorMacro("LAO Light: '" << (key ? key : "") << "' is not a numeric LAO parameter");
+    return;
+  }
+  lao::Settings s = this->Impl->settings;
+  lao::setNumericValue(*f, s, v);
+  if (!lao::fieldEquals(*f, s, this->Impl->settings)) {
+    this->Impl->settings = s;
+    this->Modified();
+  }
+}
+
+void vtkLAOLightFilter::SetParameterVector(const char* key, double x, double y, double z) {
+  const lao::ParameterField* f = laoRow(key);
+  if (!f || f->kind() != lao::FieldKind::Vec3) {
+    vtkErrorMacro("LAO Light: '" << (key ? key : "") << "' is not a vector LAO parameter");
+    return;
+  }
+  lao::Settings s = this->Impl->settings;
+  lao::fieldValue<glm::dvec3>(*f, s) = {x, y, z};
+  if (!lao::fieldEquals(*f, s, this->Impl->settings)) {
+    this->Impl->settings = s;
+    this->Modified();
+  }
+}
+
+void vtkLAOLightFilter::SetParameterText(const char* key, const char* text) {
+  const lao::ParameterField* f = laoRow(key);
+  if (!f) {
+    vtkErrorMacro("LAO Light: '" << (key ? key : "") << "' is not an LAO parameter");
+    return;
+  }
+  lao::Settings s = this->Impl->settings;
+  try {
+    lao::parseField(*f, s, text ? text : "");
+  } catch (const std::exception& e) {
+    vtkErrorMacro(<< e.what());
+    return;
+  }
+  if (!lao::fieldEquals(*f, s, this->Impl->settings)) {
+    this->Impl->settings = s;
+    this->Modified();
+  }
+}
+
+const char* vtkLAOLightFilter::GetParameterText(const char* key) {
+  const lao::ParameterField* f = laoRow(key);
+  this->Impl->text = f ? lao::formatField(*f, this->Impl->settings) : std::string();
+  return f ? this->Impl->text.c_str() : nullptr;
+}
+
+int vtkLAOLightFilter::RequestInformation(vtkInformation*, vtkInformationVector**,
+                                          vtkInformationVector* outputVector) {
+  // Pieces: the executive then turns a piece request into an extent of the whole (vtkExtentTranslator).
+  outputVector->GetInformationObject(0)->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
+  return 1;
+}
+
+int vtkLAOLightFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputVector,
+                                           vtkInformationVector* outputVector) {
+  vtkInformation* in = inputVector[0]->GetInformationObject(0);
+  vtkInformation* out = outputVector->GetInformationObject(0);
+  int whole[6];
+  in->Get(SDDP::WHOLE_EXTENT(), whole);
+  const lao::IndexBox own = ownExtent(out);
+  const glm::ivec3 halo = haloFor(in, this->Impl->settings.lao, this->RequestHalo);
+  std::copy(&halo.x, &halo.x + 3, this->Halo);
+  // The piece grown by the halo, asked for as one extent: an image source reads just that (a source that
+  // cannot gives more, and RequestData crops it). The ghost levels say the same to partitioned sources.
+  const auto grown = own.grown(halo, boxOf(whole)).extent();
+  in->Set(SDDP::UPDATE_EXTENT(), grown.data(), 6);
+  in->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+  in->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+  const int ghosts =
+      out->Has(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS()) ? out->Get(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS()) : 0;
+  in->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), ghosts + std::max({halo.x, halo.y, halo.z}));
+  return 1;
+}
+
+int vtkLAOLightFilter::RequestData(vtkInformation*, vtkInformationVector** inputVector,
+                                   vtkInformationVector* outputVector) {
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  vtkInformation* out = outputVector->GetInformationObject(0);
+  int ext[6], inExt[6];
+  out->Get(SDDP::UPDATE_EXTENT(), ext);
+  input->GetExtent(inExt);
+  const lao::IndexBox own = boxOf(ext);
+  // The input may hold more than the grown piece (a source that reads whole): light only the grown piece,
+  // so each rank's light depends on its halo alone.
+  vtkInformation* in = inputVector[0]->GetInformationObject(0);
+  int whole[6];
+  in->Get(SDDP::WHOLE_EXTENT(), whole);
+  lao::IndexBox held = own.grown(haloFor(in, this->Impl->settings.lao, this->RequestHalo), boxOf(whole));
+  held = {glm::max(held.lo, boxOf(inExt).lo), glm::min(held.hi, boxOf(inExt).hi)};
+  if (own.empty()) {
+    output->Initialize();
+    return 1;
+  }
+  if (glm::any(glm::lessThan(own.lo, held.lo)) || glm::any(glm::greaterThan(own.hi, held.hi))) {
+    vtkErrorMacro("LAO Light: the input extent does not hold the requested one");
+    return 0;
+  }
+  vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
+  if (!scalars || scalars->GetNumberOfComponents() != 1) {
+    vtkErrorMacro("LAO Light: the input needs a point array of HU with one component");
+    return 0;
+  }
+  try {
+    lao::VolumeProperty vp;
+    if (this->Impl->color && this->Impl->opacity) {
+      vp.color = lao::vtk::fromVTK(this->Impl->color.Get());
+      vp.scalarOpacity = lao::vtk::fromVTK(this->Impl->opacity.Get());
+    } else
+      vp = lao::findPreset(this->Impl->preset).volumeProperty;
+    const lao::Volume ct =
+        lao::extractBox(volumeOf(input, scalars), {held.lo - boxOf(inExt).lo, held.hi - boxOf(inExt).lo});
+    lao::LAOReference lao(ct, vp, this->Impl->settings.lao);
+    lao::LAOComputeOptions options;
+    options.progress = [this](double f) { this->UpdateProgress(f); };
+    lao.computeAll(options);
+    const lao::LightVolume light = lao::extractBox(lao.result(), held, own);
+    this->OwnVoxels = static_cast<vtkIdType>(own.voxelCount());
+    this->HaloVoxels = static_cast<vtkIdType>(held.voxelCount() - own.voxelCount());
+    this->TracedVoxels = static_cast<vtkIdType>(lao.tracedPoints());
+
+    // The input's point arrays on the own extent (ghost marks dropped: the halo is not returned), then the
+    // light.
+    output->SetExtent(ext);
+    vtkPointData* from = input->GetPointData();
+    vtkPointData* to = output->GetPointData();
+    to->CopyFieldOff(vtkDataSetAttributes::GhostArrayName());
+    to->CopyAllocate(from, this->OwnVoxels);
+    vtkIdType n = 0;
+    for (int k = ext[4]; k <= ext[5]; ++k)
+      for (int j = ext[2]; j <= ext[3]; ++j)
+        for (int i = ext[0]; i <= ext[1]; ++i) {
+          int ijk[3] = {i, j, k};
+          to->CopyData(from, input->ComputePointId(ijk), n++);
+        }
+    auto array = vtkSmartPointer<vtkFloatArray>::New();
+    array->SetName("LAOLight");
+    array->SetNumberOfComponents(3);
+    array->SetNumberOfTuples(this->OwnVoxels);
+    std::copy(&light.voxels[0].x, &light.voxels[0].x + 3 * light.voxels.size(), array->GetPointer(0));
+    to->AddArray(array);
+  } catch (const std::exception& e) {
+    vtkErrorMacro(<< e.what());
+    return 0;
+  }
+  return 1;
+}
+
+void vtkLAOLightFilter::PrintSelf(ostream& os, vtkIndent indent) {
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Preset: " << this->Impl->preset << "\n";
+  for (const lao::ParameterField& f : lao::parameterFields())
+    if (laoRow(f.key)) os << indent << f.key << ": " << lao::formatField(f, this->Impl->settings) << "\n";
+  os << indent << "RequestHalo: " << this->RequestHalo << "\n";
+  os << indent << "Halo: " << this->Halo[0] << " " << this->Halo[1] << " " << this->Halo[2] << "\n";
+}

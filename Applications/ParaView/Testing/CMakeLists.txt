@@ -1,0 +1,56 @@
+# Tests of the plugin (ctest label paraview), driven from C++ against ParaView's own libraries: no ParaView
+# Python is needed (python3-paraview conflicts with the VTK development package the main build uses).
+find_package(MPI REQUIRED COMPONENTS C)
+add_executable(LAOParaViewDistributed LAOParaViewDistributed.cxx)
+target_link_libraries(LAOParaViewDistributed PRIVATE LAOParaViewFilters LAOCore ParaView::VTKExtensionsCore
+  VTK::ParallelMPI VTK::IOImage VTK::CommonSystem)
+target_include_directories(LAOParaViewDistributed PRIVATE ${LAO_ROOT}/Logic)
+
+# OpenMPI: loopback TCP (its shared-memory transport hangs in containers) and root allowed (CI runs as root).
+set(mpi_env OMPI_MCA_btl=self,tcp OMPI_MCA_btl_tcp_if_include=lo OMPI_ALLOW_RUN_AS_ROOT=1
+  OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+function(lao_mpi_test name ranks)
+  add_test(NAME ${name} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks}
+    $<TARGET_FILE:LAOParaViewDistributed> ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS paraview ENVIRONMENT "${mpi_env}" TIMEOUT 300)
+endfunction()
+# Each test writes its own phantom (tests run in parallel).
+set(dir ${CMAKE_CURRENT_BINARY_DIR})
+lao_mpi_test(ParaView.Distributed1RankEqualsOneProcess 1 --input ${dir}/p1.nrrd --phantom 96)
+lao_mpi_test(ParaView.Distributed2RanksEqualOneProcess 2 --input ${dir}/p2.nrrd --phantom 96)
+lao_mpi_test(ParaView.Distributed4RanksEqualOneProcess 4 --input ${dir}/p4.nrrd --phantom 96)
+lao_mpi_test(ParaView.Distributed2RanksWithoutHaloShowSeams 2 --input ${dir}/p2s.nrrd --phantom 96 --no-halo
+  --expect-seams)
+
+# Against `lao compute` (an independent front end of the same engine) on the same file, with the same main TF
+# and the LAO defaults on both sides: ct-bone's main TF alone, its LAO and settings sections removed.
+set(LAO_CLI "" CACHE FILEPATH "The main build's lao executable (the reference light); empty: those tests skip")
+file(READ ${LAO_RESOURCES_DIR}/Presets/ct-bone.json preset)
+string(JSON preset REMOVE "${preset}" lao)
+string(JSON preset REMOVE "${preset}" settings)
+file(WRITE ${dir}/ct-bone-main-tf.json "${preset}")
+set(tf ${dir}/ct-bone-main-tf.json)
+function(lao_reference_test name ranks input)
+  if(NOT EXISTS "${LAO_CLI}")
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "skipped: LAO_CLI (the main build's lao) is not set")
+    set_tests_properties(${name} PROPERTIES LABELS paraview SKIP_REGULAR_EXPRESSION "skipped:")
+    return()
+  endif()
+  set(light ${dir}/${name}-light.mha)
+  add_test(NAME ${name}.Reference COMMAND ${LAO_CLI} compute ${input} -o ${light} --preset ${tf}
+    --backend cpu --lod full --slice-subdivision 1)
+  set_tests_properties(${name}.Reference PROPERTIES FIXTURES_SETUP ${name} LABELS paraview)
+  lao_mpi_test(${name} ${ranks} --input ${input} --reference ${light} --preset ${tf})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED ${name})
+endfunction()
+if(EXISTS "${LAO_CLI}")
+  add_test(NAME ParaView.Phantom COMMAND ${LAO_CLI} phantom --size 96 -o ${dir}/phantom-96.nrrd)
+  set_tests_properties(ParaView.Phantom PROPERTIES FIXTURES_SETUP phantom LABELS paraview)
+endif()
+lao_reference_test(ParaView.LightEqualsLaoCompute 1 ${dir}/phantom-96.nrrd)
+lao_reference_test(ParaView.LightOn2RanksEqualsLaoCompute 2 ${dir}/phantom-96.nrrd)
+foreach(t ParaView.LightEqualsLaoCompute.Reference ParaView.LightOn2RanksEqualsLaoCompute.Reference)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES FIXTURES_REQUIRED phantom)
+  endif()
+endforeach()
