@@ -55,6 +55,10 @@ struct PhantomArgs {
   std::string output;
   std::string size = "128";
 };
+struct ConvertArgs {
+  InputOptions input;
+  std::string output;
+};
 struct CompareArgs {
   std::vector<std::string> images;
 };
@@ -424,6 +428,17 @@ void runPhantom(const PhantomArgs& a) {
   std::cerr << "wrote " << a.output << "\n";
 }
 
+// The CT as read (DICOM series in HU, LPS geometry), for tools without a DICOM reader of this quality:
+// ParaView's LAO Light filter reads the raw NRRD piece by piece.
+void runConvert(const ConvertArgs& a) {
+  if (a.output.empty()) throw Error("convert needs -o FILE");
+  if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
+  const LoadedVolume v = load(a.input, {"the volume and its copy", 2.0});
+  writeVolume(v.volume, a.output);
+  const Geometry& g = v.volume.geometry;
+  std::cerr << cat("wrote ", a.output, ": ", g.dims.x, " x ", g.dims.y, " x ", g.dims.z, " voxels\n");
+}
+
 template <typename E> std::vector<std::string> names(std::initializer_list<E> values) { // their saved names
   std::vector<std::string> v;
   for (E e : values) v.push_back(toString(e));
@@ -555,6 +570,20 @@ void addPhantom(CLI::App& app) {
   setRun(*c, [a] { runPhantom(*a); });
 }
 
+void addConvert(CLI::App& app) {
+  auto a = std::make_shared<ConvertArgs>();
+  CLI::App* c = addCommand(
+      app, "convert", "write the CT as a volume file (a DICOM series to NRRD, say)", "<input> -o ct.nrrd",
+      "Reads a DICOM series (HU, LPS geometry, as every command reads it) or a volume file and writes it as "
+      "int16 .nrrd (raw), .mha, .nii or .nii.gz: the form other tools read, e.g. ParaView's LAO Light "
+      "filter, which reads a raw NRRD piece by piece on each MPI rank.");
+  addInputOptions(*c, a->input);
+  c->add_option("-o", a->output, "output volume (.nrrd, .mha, .nii or .nii.gz); required")
+      ->type_name("FILE")
+      ->group("output");
+  setRun(*c, [a] { runConvert(*a); });
+}
+
 void addCompare(CLI::App& app) {
   auto a = std::make_shared<CompareArgs>();
   CLI::App* c =
@@ -572,6 +601,7 @@ void addCommands(CLI::App& app) {
   addRender(app);
   addPresets(app);
   addPhantom(app);
+  addConvert(app);
   addCompare(app);
 }
 

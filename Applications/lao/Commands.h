@@ -1,5 +1,5 @@
 #pragma once
-// The `lao` commands: info, compute, render, presets, phantom, compare, as CLI11 subcommands.
+// The `lao` commands: info, compute, render, presets, phantom, convert, compare, as CLI11 subcommands.
 #include <CLI/CLI.hpp>
 
 namespace lao::cli {

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
       std::find_if(commands.begin(), commands.end(), [&](CLI::App* c) { return c->get_name() == first; });
   if (command == commands.end())
     return fail("error: unknown command '" + first +
-                    "' (expected info, compute, render, presets, phantom or compare)",
+                    "' (expected info, compute, render, presets, phantom, convert or compare)",
                 2);
   for (int i = 2; i < argc; ++i) // --help anywhere: the help, whatever else the line holds
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {

@@ -237,8 +237,16 @@ if [ -d "$head_ct" ]; then # a duplicated slice: GDCM's own multi-line report st
     -o "$tmp/l-dicom.nrrd" --lod auto --backend cpu --slice-subdivision 1 --rays octahedron-vertices:0 --verbose
   check dicom-streamed-light 0 "sizes: 3 64 64 93" -- head -c 400 "$tmp/l-dicom.nrrd" # the series: 64 x 64, 93 slices
   rm -f "$tmp/l-dicom.nrrd"
+  # convert: the series as a raw NRRD with the same grid and voxels (what ParaView's LAO Light filter reads).
+  check convert-dicom 0 "wrote .*head\.nrrd: 64 x 64 x 93 voxels" -- "$lao" convert "$head_ct" -o "$tmp/head.nrrd"
+  check convert-same-volume 0 "^same$" -- sh -c "a=\$('$lao' info '$head_ct' 2>/dev/null | grep -E '^(dimensions|spacing|origin|direction| +axis|HU range)' | sed 's/(.*//'); \
+    b=\$('$lao' info '$tmp/head.nrrd' 2>/dev/null | grep -E '^(dimensions|spacing|origin|direction| +axis|HU range)' | sed 's/(.*//'); \
+    [ -n \"\$a\" ] && [ \"\$a\" = \"\$b\" ] && echo same"
+  check1 convert-own-input 1 "^lao: error: output '.*head\.nrrd' is the input: choose another output path$" -- \
+    "$lao" convert "$tmp/head.nrrd" -o "$tmp/head.nrrd"
+  rm -f "$tmp/head.nrrd"
 else
-  echo "skip dicom-duplicate-slice, dicom-streamed: $head_ct is absent (the shared CT data)"
+  echo "skip dicom-duplicate-slice, dicom-streamed, convert-*: $head_ct is absent (the shared CT data)"
 fi
 mkdir "$tmp/damaged" && cp "$(dirname "$0")/../Fuzz/regressions/FuzzDicom/truncated-meta-information.dcm" "$tmp/damaged/"
 check1 dicom-damaged-meta 1 "^lao: error: DICOM folder '.*damaged': 'truncated-meta-information\.dcm' is damaged \(element \(0002,0003\)" -- \

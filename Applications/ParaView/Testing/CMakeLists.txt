@@ -54,3 +54,17 @@ foreach(t ParaView.LightEqualsLaoCompute.Reference ParaView.LightOn2RanksEqualsL
     set_tests_properties(${t} PROPERTIES FIXTURES_REQUIRED phantom)
   endif()
 endforeach()
+
+# The plugin as ParaView itself loads it (its plugin loader, a builtin session of the server manager), and
+# LAO Light's settings through a saved and reloaded state (.pvsm). No views, so no display is needed. An
+# empty PV_PLUGIN_PATH: ParaView autoloads the plugins found there, and the test checks LAOLight is undefined
+# before it loads the plugin itself.
+add_executable(LAOParaViewPluginState LAOParaViewPluginState.cxx)
+target_link_libraries(LAOParaViewPluginState PRIVATE ParaView::RemotingApplication
+  ParaView::RemotingServerManager ParaView::RemotingCore ParaView::RemotingClientServerStream VTK::CommonCore
+  VTK::CommonDataModel)
+add_dependencies(LAOParaViewPluginState LAOParaView) # loaded at run time, not linked
+add_test(NAME ParaView.PluginLoadsAndItsStateRoundTrips COMMAND LAOParaViewPluginState
+  $<TARGET_FILE:LAOParaView> ${dir}/plugin-state.pvsm)
+set_tests_properties(ParaView.PluginLoadsAndItsStateRoundTrips PROPERTIES LABELS paraview TIMEOUT 300
+  ENVIRONMENT PV_PLUGIN_PATH=)

@@ -1,7 +1,7 @@
 // Runs the LAO Light filter on every MPI rank, each on its piece of the image (piece requests through the
 // executive; the filter asks for its halo), and checks every rank's light against a single process's.
 //   mpiexec -n N LAOParaViewDistributed --input CT.nrrd [--phantom SIZE] [--reference LIGHT.mha]
-//           [--preset P] [--radius MM] [--no-halo --expect-seams]
+//           [--preset P] [--radius MM] [--no-halo --expect-seams] [--no-check]
 // Exit 0 when every voxel is within 1e-6 of the single-process light (with --expect-seams: when some voxel
 // differs by more than 1e-3, the control that shows the halo is what makes the pieces right).
 #include "vtkLAOLightFilter.h"
@@ -23,13 +23,14 @@
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <sys/resource.h>
 
 namespace {
 struct Options {
   std::string input, reference, preset = "ct-bone";
   int phantom = 0;
   double radius = 0.0;
-  bool halo = true, expectSeams = false;
+  bool halo = true, expectSeams = false, check = true;
 };
 
 bool parse(int argc, char** argv, Options& o) {
@@ -130,25 +131,28 @@ int main(int argc, char** argv) {
     counts[2] = piece->GetTracedVoxels();
     int e[6];
     mine->GetExtent(e);
+    rusage use{};
+    getrusage(RUSAGE_SELF, &use);
     std::printf(
         "rank %d of %d: extent %d-%d %d-%d %d-%d, halo %d %d %d voxels, own %lld, halo %lld (%.1f%%), "
-        "traced %lld, %.2f s\n",
+        "traced %lld, %.2f s, peak RSS %.0f MB\n",
         rank, ranks, e[0], e[1], e[2], e[3], e[4], e[5], piece->GetHalo()[0], piece->GetHalo()[1],
         piece->GetHalo()[2], static_cast<long long>(counts[0]), static_cast<long long>(counts[1]),
         100.0 * static_cast<double>(counts[1]) / std::max<double>(1.0, static_cast<double>(counts[0])),
-        static_cast<long long>(counts[2]), timer->GetElapsedTime());
+        static_cast<long long>(counts[2]), timer->GetElapsedTime(), use.ru_maxrss / 1024.0);
     std::fflush(stdout);
 
+    if (!o.check) ok = 2; // nothing compared
     // The single process's light: the same filter on the whole image, in this process.
     vtkNew<vtkNrrdReader> wholeReader;
     wholeReader->SetFileName(o.input.c_str());
     auto whole = lightFilter(o, wholeReader->GetOutputPort());
-    whole->UpdatePiece(0, 1, 0);
+    if (o.check) whole->UpdatePiece(0, 1, 0);
     vtkDataArray* light = mine->GetPointData()->GetArray("LAOLight");
     vtkDataArray* single = whole->GetOutput()->GetPointData()->GetArray("LAOLight");
-    ok = light && single;
-    if (ok) worst = difference(mine, light, whole->GetOutput(), single, &counts[3]);
-    if (ok && !o.reference.empty()) {
+    if (o.check) ok = light && single;
+    if (ok == 1) worst = difference(mine, light, whole->GetOutput(), single, &counts[3]);
+    if (ok == 1 && !o.reference.empty()) {
       vtkNew<vtkMetaImageReader> ref;
       ref->SetFileName(o.reference.c_str());
       ref->Update();
@@ -170,11 +174,13 @@ int main(int argc, char** argv) {
   controller->AllReduce(counts, sums, 5, vtkCommunicator::SUM_OP);
   bool pass = allOk != 0;
   if (rank == 0 && pass) {
-    std::printf("%d ranks: own %lld voxels, halo %lld (%.1f%% of own), traced %lld; largest difference from "
-                "one process %.3g (%lld voxels over 1e-6)",
-                ranks, static_cast<long long>(sums[0]), static_cast<long long>(sums[1]),
+    std::printf("%d ranks: own %lld voxels, halo %lld (%.1f%% of own), traced %lld", ranks,
+                static_cast<long long>(sums[0]), static_cast<long long>(sums[1]),
                 100.0 * static_cast<double>(sums[1]) / std::max<double>(1.0, static_cast<double>(sums[0])),
-                static_cast<long long>(sums[2]), worstAll, static_cast<long long>(sums[3]));
+                static_cast<long long>(sums[2]));
+    if (o.check)
+      std::printf("; largest difference from one process %.3g (%lld voxels over 1e-6)", worstAll,
+                  static_cast<long long>(sums[3]));
     if (!o.reference.empty())
       std::printf(", from `lao compute` %.3g (%lld voxels over 1e-6)", worstReferenceAll,
                   static_cast<long long>(sums[4]));

@@ -260,7 +260,9 @@ int vtkLAOLightFilter::RequestData(vtkInformation*, vtkInformationVector** input
     vtkErrorMacro("LAO Light: the input extent does not hold the requested one");
     return 0;
   }
+  // An empty array name (a proxy made before its input ran) means the active scalars.
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
+  if (!scalars) scalars = input->GetPointData()->GetScalars();
   if (!scalars || scalars->GetNumberOfComponents() != 1) {
     vtkErrorMacro("LAO Light: the input needs a point array of HU with one component");
     return 0;
