@@ -433,9 +433,19 @@ void runPhantom(const PhantomArgs& a) {
 void runConvert(const ConvertArgs& a) {
   if (a.output.empty()) throw Error("convert needs -o FILE");
   if (a.input.inputs.size() == 1) refuseOverwritingInput(a.input.inputs[0], a.output);
-  const LoadedVolume v = load(a.input, {"the volume and its copy", 2.0});
-  writeVolume(v.volume, a.output);
+  const LoadedVolume v = load(a.input, {"the volume", 2.0});
   const Geometry& g = v.volume.geometry;
+  if (writesSlabs(a.output)) { // raw: readers reach any slab by its offset (ParaView's, piece by piece)
+    const std::size_t plane = static_cast<std::size_t>(g.dims.x) * g.dims.y;
+    writeVolumeSlabs(
+        g, 64,
+        [&](int z0, int z1, std::int16_t* out) {
+          std::copy(v.volume.voxels.begin() + z0 * plane, v.volume.voxels.begin() + z1 * plane, out);
+        },
+        a.output);
+  } else {
+    writeVolume(v.volume, a.output);
+  }
   std::cerr << cat("wrote ", a.output, ": ", g.dims.x, " x ", g.dims.y, " x ", g.dims.z, " voxels\n");
 }
 
@@ -575,7 +585,8 @@ void addConvert(CLI::App& app) {
   CLI::App* c = addCommand(
       app, "convert", "write the CT as a volume file (a DICOM series to NRRD, say)", "<input> -o ct.nrrd",
       "Reads a DICOM series (HU, LPS geometry, as every command reads it) or a volume file and writes it as "
-      "int16 .nrrd (raw), .mha, .nii or .nii.gz: the form other tools read, e.g. ParaView's LAO Light "
+      "int16 .nrrd or .mha (uncompressed), .nii or .nii.gz: the form other tools read, e.g. ParaView's LAO "
+      "Light "
       "filter, which reads a raw NRRD piece by piece on each MPI rank.");
   addInputOptions(*c, a->input);
   c->add_option("-o", a->output, "output volume (.nrrd, .mha, .nii or .nii.gz); required")

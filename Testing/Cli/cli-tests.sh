@@ -242,6 +242,7 @@ if [ -d "$head_ct" ]; then # a duplicated slice: GDCM's own multi-line report st
   check convert-same-volume 0 "^same$" -- sh -c "a=\$('$lao' info '$head_ct' 2>/dev/null | grep -E '^(dimensions|spacing|origin|direction| +axis|HU range)' | sed 's/(.*//'); \
     b=\$('$lao' info '$tmp/head.nrrd' 2>/dev/null | grep -E '^(dimensions|spacing|origin|direction| +axis|HU range)' | sed 's/(.*//'); \
     [ -n \"\$a\" ] && [ \"\$a\" = \"\$b\" ] && echo same"
+  check convert-raw 0 "^encoding: raw$" -- head -c 600 "$tmp/head.nrrd"
   check1 convert-own-input 1 "^lao: error: output '.*head\.nrrd' is the input: choose another output path$" -- \
     "$lao" convert "$tmp/head.nrrd" -o "$tmp/head.nrrd"
   rm -f "$tmp/head.nrrd"

@@ -51,6 +51,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.halo = false;
     else if (a == "--expect-seams")
       o.expectSeams = true;
+    else if (a == "--no-check") // a benchmark: no single-process run to compare with
+      o.check = false;
     else {
       std::fprintf(stderr, "LAOParaViewDistributed: unknown argument '%s'\n", a.c_str());
       return false;
