@@ -54,5 +54,6 @@ paraview_plugin_build(
   AUTOLOAD LAOParaView
   LIBRARY_SUBDIRECTORY paraview-plugins)
 
+add_subdirectory(Rendering) # the LAO shading against ParaView's VTK, for the tests
 enable_testing()
 add_subdirectory(Testing)

@@ -65,7 +65,8 @@ struct WidgetHint {
 
 // The front ends that offer a row (a bit each). All by default; the projection is the CLI's (the viewer's and
 // Slicer's 3D views have their own camera), the render step the CLI's and the viewer's (Slicer's volume
-// rendering quality sets its sample distance).
+// rendering quality sets its sample distance). ParaView's LAO Light filter takes the LAO rows it is offered
+// (its properties are generated from them; the others are its executive's and representation's business).
 enum FrontEnd : unsigned { kCLI = 1, kViewer = 2, kSlicer = 4, kParaView = 8, kAllFrontEnds = 15 };
 
 // A value outside the range that a row also accepts, shown and parsed by its name (QSpinBox's special

@@ -4,7 +4,8 @@ find_package(MPI REQUIRED COMPONENTS C)
 add_executable(LAOParaViewDistributed LAOParaViewDistributed.cxx)
 target_link_libraries(LAOParaViewDistributed PRIVATE LAOParaViewFilters LAOCore ParaView::VTKExtensionsCore
   VTK::ParallelMPI VTK::IOImage VTK::CommonSystem)
-target_include_directories(LAOParaViewDistributed PRIVATE ${LAO_ROOT}/Logic)
+target_include_directories(LAOParaViewDistributed PRIVATE ${LAO_ROOT}/Logic ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/Plugin/Filters)
 
 # OpenMPI: loopback TCP (its shared-memory transport hangs in containers) and root allowed (CI runs as root).
 set(mpi_env OMPI_MCA_btl=self,tcp OMPI_MCA_btl_tcp_if_include=lo OMPI_ALLOW_RUN_AS_ROOT=1
@@ -82,3 +83,29 @@ add_test(NAME ParaView.PluginLoadsAndItsStateRoundTrips COMMAND LAOParaViewPlugi
   $<TARGET_FILE:LAOParaView> ${dir}/plugin-state.pvsm)
 set_tests_properties(ParaView.PluginLoadsAndItsStateRoundTrips PROPERTIES LABELS paraview TIMEOUT 300
   ENVIRONMENT PV_PLUGIN_PATH=)
+
+# The LAO-shaded volume drawn on N ranks (each its piece, lit by the filter with its halo) and composited by
+# ParaView's IceT, against one process drawing the whole volume (PSNR), and the light's darkening of the
+# view into the skull. Needs an X server: xvfb-run, one display for all ranks.
+find_program(XVFB_RUN xvfb-run)
+if(TARGET LAOParaViewRendering AND XVFB_RUN)
+  add_executable(LAOParaViewComposite LAOParaViewComposite.cxx)
+  target_include_directories(LAOParaViewComposite PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/Plugin/Filters)
+  target_link_libraries(LAOParaViewComposite PRIVATE LAOParaViewRendering LAOParaViewFilters LAOPresets LAOCore
+    ParaView::RemotingViews VTK::ParallelMPI VTK::RenderingParallel VTK::IOImage VTK::CommonSystem)
+  vtk_module_autoinit(TARGETS LAOParaViewComposite MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+  foreach(ranks 2 4)
+    set(name ParaView.CompositedImage${ranks}RanksMatchesOneRank)
+    add_test(NAME ${name} COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" ${MPIEXEC_EXECUTABLE}
+      ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:LAOParaViewComposite> --input ${dir}/pc${ranks}.nrrd
+      --phantom 96 --output ${dir}/composite-${ranks}ranks)
+    set_tests_properties(${name} PROPERTIES LABELS paraview ENVIRONMENT "${mpi_env}" TIMEOUT 600)
+  endforeach()
+else()
+  foreach(ranks 2 4)
+    add_test(NAME ParaView.CompositedImage${ranks}RanksMatchesOneRank COMMAND ${CMAKE_COMMAND} -E echo
+      "skipped: X11 (the LAO rendering library) or xvfb-run is absent")
+    set_tests_properties(ParaView.CompositedImage${ranks}RanksMatchesOneRank PROPERTIES LABELS paraview
+      SKIP_REGULAR_EXPRESSION "skipped:")
+  endforeach()
+endif()

@@ -4,6 +4,7 @@
 //           [--preset P] [--radius MM] [--no-halo --expect-seams] [--no-check]
 // Exit 0 when every voxel is within 1e-6 of the single-process light (with --expect-seams: when some voxel
 // differs by more than 1e-3, the control that shows the halo is what makes the pieces right).
+#include "TestPhantom.h"
 #include "vtkLAOLightFilter.h"
 
 #include "LAOCore/Phantom.h"
@@ -61,21 +62,6 @@ bool parse(int argc, char** argv, Options& o) {
   return !o.input.empty();
 }
 
-// The head phantom as a raw NRRD (what `lao phantom` writes: LPS, voxel 0 at the origin), little-endian.
-void writePhantom(int n, const std::string& path) {
-  const lao::Volume v = lao::makeHeadPhantom(n);
-  const lao::Geometry& g = v.geometry;
-  std::ofstream f(path + ".part", std::ios::binary);
-  f.precision(17);
-  f << "NRRD0004\ntype: short\ndimension: 3\nspace: left-posterior-superior\nsizes: " << g.dims.x << " "
-    << g.dims.y << " " << g.dims.z << "\nspace directions: (" << g.spacing.x << ",0,0) (0," << g.spacing.y
-    << ",0) (0,0," << g.spacing.z << ")\nkinds: domain domain domain\nendian: little\nencoding: raw\n"
-    << "space origin: (" << g.origin.x << "," << g.origin.y << "," << g.origin.z << ")\n\n";
-  f.write(reinterpret_cast<const char*>(v.voxels.data()), static_cast<std::streamsize>(v.voxels.size() * 2));
-  f.close();
-  std::rename((path + ".part").c_str(), path.c_str());
-}
-
 // The largest difference of the LAOLight of `piece` from `whole`'s at the same voxels, and how many of its
 // voxels differ by more than 1e-6.
 double difference(vtkImageData* piece, vtkDataArray* mine, vtkImageData* whole, vtkDataArray* theirs,
@@ -114,7 +100,7 @@ int main(int argc, char** argv) {
   const int rank = controller->GetLocalProcessId(), ranks = controller->GetNumberOfProcesses();
   Options o;
   int ok = parse(argc, argv, o);
-  if (ok && o.phantom > 0 && rank == 0) writePhantom(o.phantom, o.input);
+  if (ok && o.phantom > 0 && rank == 0) lao::paraview::test::writePhantom(o.phantom, o.input);
   controller->Barrier();
 
   double worst = 0.0, worstReference = 0.0;
