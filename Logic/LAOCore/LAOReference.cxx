@@ -87,6 +87,14 @@ const LightVolume& LAOReference::result() const {
   return light_;
 }
 
+LightVolume LAOReference::takeResult() {
+  result();
+  LightVolume out = std::move(light_);
+  light_ = LightVolume();
+  ++lightVersion_;
+  return out;
+}
+
 LAOReference::LAOReference(PaddedField field, const LAOSetup& setup, std::vector<Run> points)
     : LAOReference(setup) { // results go to pointLight_
   if (!field.geometry().sameGrid(setup_.geometry) || field.range().lo != setup_.range.lo ||

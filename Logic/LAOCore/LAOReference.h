@@ -83,6 +83,9 @@ public:
   bool addDirections(int n, const LAOComputeOptions& opt = {});
   bool computeAll(const LAOComputeOptions& opt = {}) { return addDirections(directionCount() - done_, opt); }
   const LightVolume& result() const;
+  // The light moved out, for a caller that is done with the pass (no further directions or re-lights): the
+  // light of a large volume is not held twice.
+  LightVolume takeResult();
   double raySamples() const { return samplesTaken_; }       // samples evaluated so far (statistics)
   std::size_t tracedPoints() const { return activeCount_; } // voxels (or points) the pass traces
 

@@ -357,3 +357,16 @@ TEST(PaddedField, CopiesVoxelsAndReplicatesTheBorder) {
   const PaddedField empty(g, {0, 0});
   for (std::size_t i = 0; i < 7 * 6 * 5; ++i) ASSERT_EQ(empty.data()[i], 0);
 }
+
+TEST(LAOReference, TakeResultMovesTheLightOut) {
+  const Volume v =
+      test::makeVolume(test::cube(16), [](const glm::dvec3& p) { return p.x > 8 ? 1000.0 : 0.0; });
+  LAOReference lao(v, test::stepOpacity(500, 10), params(4.0, 0.5));
+  lao.computeAll();
+  const LightVolume copy = lao.result();
+  const long version = lao.lightVersion();
+  const LightVolume taken = lao.takeResult();
+  EXPECT_EQ(taken.voxels, copy.voxels);
+  EXPECT_TRUE(taken.geometry.sameGrid(copy.geometry));
+  EXPECT_GT(lao.lightVersion(), version); // what a holder of the old light checks
+}

@@ -49,21 +49,43 @@ const lao::ParameterField* laoRow(const char* key) {
 
 using lao::paraview::geometryOf;
 
-// HU rounded (halves away from zero) and clamped to int16, as the engine's other readers.
-lao::Volume volumeOf(vtkImageData* image, vtkDataArray* scalars) {
-  lao::Volume v(geometryOf(image));
-  if (static_cast<std::size_t>(scalars->GetNumberOfTuples()) != v.voxels.size())
-    throw lao::Error("LAO Light: the CT array '" + std::string(scalars->GetName() ? scalars->GetName() : "") +
-                     "' has " + std::to_string(scalars->GetNumberOfTuples()) +
-                     " values, expected one per point (" + std::to_string(v.voxels.size()) + ")");
-  for (std::size_t n = 0; n < v.voxels.size(); ++n) {
-    const double hu = scalars->GetTuple1(static_cast<vtkIdType>(n));
-    if (std::isnan(hu))
-      throw lao::Error("LAO Light: the CT array holds NaN at point " + std::to_string(n) +
-                       ", expected HU values");
-    v.voxels[n] = static_cast<std::int16_t>(std::clamp(std::round(hu), -32768.0, 32767.0));
-  }
+// The HU of `box` (indices of the image's extent), rounded (halves away from zero) and clamped to int16 as
+// the engine's other readers do: only the box is converted, not the image the source gave.
+lao::Volume volumeOf(vtkImageData* image, vtkDataArray* scalars, const lao::IndexBox& box) {
+  int e[6];
+  image->GetExtent(e);
+  const lao::Geometry all = geometryOf(image);
+  lao::Geometry g = all;
+  g.dims = box.dims();
+  g.origin = all.indexToPhysical(glm::dvec3(box.lo - glm::ivec3(e[0], e[2], e[4])));
+  lao::Volume v(g);
+  std::size_t n = 0;
+  for (int k = box.lo.z; k <= box.hi.z; ++k)
+    for (int j = box.lo.y; j <= box.hi.y; ++j)
+      for (int i = box.lo.x; i <= box.hi.x; ++i, ++n) {
+        int ijk[3] = {i, j, k};
+        const double hu = scalars->GetTuple1(image->ComputePointId(ijk));
+        if (std::isnan(hu))
+          throw lao::Error("LAO Light: the CT array holds NaN at voxel (" + std::to_string(i) + ", " +
+                           std::to_string(j) + ", " + std::to_string(k) + "), expected HU values");
+        v.voxels[n] = static_cast<std::int16_t>(std::clamp(std::round(hu), -32768.0, 32767.0));
+      }
   return v;
+}
+
+// The light of `own` as a VTK array: the pass's own buffer when it lit just that box (no copy), else a copy
+// of the box (the halo's light is dropped with the pass's).
+vtkSmartPointer<vtkDataArray> lightArray(lao::LightVolume light, const lao::IndexBox& held,
+                                         const lao::IndexBox& own) {
+  if (held.lo == own.lo && held.hi == own.hi)
+    return lao::vtk::sharedArray(std::make_shared<const lao::LightVolume>(std::move(light)));
+  const lao::LightVolume mine = lao::extractBox(light, held, own);
+  light = lao::LightVolume(); // the halo's light goes before the copy is made
+  auto array = vtkSmartPointer<vtkFloatArray>::New();
+  array->SetNumberOfComponents(3);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(mine.voxels.size()));
+  std::copy(&mine.voxels[0].x, &mine.voxels[0].x + 3 * mine.voxels.size(), array->GetPointer(0));
+  return array;
 }
 
 lao::IndexBox boxOf(const int e[6]) {
@@ -260,16 +282,18 @@ int vtkLAOLightFilter::RequestData(vtkInformation*, vtkInformationVector** input
       vp.scalarOpacity = lao::vtk::fromVTK(this->Impl->opacity.Get());
     } else
       vp = lao::findPreset(this->Impl->preset).volumeProperty;
-    const lao::Volume ct =
-        lao::extractBox(volumeOf(input, scalars), {held.lo - boxOf(inExt).lo, held.hi - boxOf(inExt).lo});
-    lao::LAOReference lao(ct, vp, this->Impl->settings.lao);
-    lao::LAOComputeOptions options;
-    options.progress = [this](double f) { this->UpdateProgress(f); };
-    lao.computeAll(options);
-    const lao::LightVolume light = lao::extractBox(lao.result(), held, own);
+    vtkSmartPointer<vtkDataArray> array;
+    { // the pass (its CT copy and field) is gone before the output's arrays are made
+      const lao::Volume ct = volumeOf(input, scalars, held);
+      lao::LAOReference lao(ct, vp, this->Impl->settings.lao);
+      lao::LAOComputeOptions options;
+      options.progress = [this](double f) { this->UpdateProgress(f); };
+      lao.computeAll(options);
+      this->TracedVoxels = static_cast<vtkIdType>(lao.tracedPoints());
+      array = lightArray(lao.takeResult(), held, own);
+    }
     this->OwnVoxels = static_cast<vtkIdType>(own.voxelCount());
     this->HaloVoxels = static_cast<vtkIdType>(held.voxelCount() - own.voxelCount());
-    this->TracedVoxels = static_cast<vtkIdType>(lao.tracedPoints());
 
     // The input's point arrays on the own extent (ghost marks dropped: the halo is not returned), then the
     // light.
@@ -285,11 +309,7 @@ int vtkLAOLightFilter::RequestData(vtkInformation*, vtkInformationVector** input
           int ijk[3] = {i, j, k};
           to->CopyData(from, input->ComputePointId(ijk), n++);
         }
-    auto array = vtkSmartPointer<vtkFloatArray>::New();
     array->SetName("LAOLight");
-    array->SetNumberOfComponents(3);
-    array->SetNumberOfTuples(this->OwnVoxels);
-    std::copy(&light.voxels[0].x, &light.voxels[0].x + 3 * light.voxels.size(), array->GetPointer(0));
     to->AddArray(array);
   } catch (const std::exception& e) {
     vtkErrorMacro(<< e.what());
