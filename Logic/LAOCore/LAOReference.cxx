@@ -87,6 +87,14 @@ const LightVolume& LAOReference::result() const {
   return light_;
 }
 
+void LAOReference::lightOnly(const glm::ivec3& lo, const glm::ivec3& hi) {
+  if (pointMode_ || done_ > 0)
+    throw Error("LAOReference::lightOnly: only before the first direction of a full-resolution pass");
+  litLo_ = lo;
+  litHi_ = hi;
+  activeFor_ = -1; // the runs are made again, within the box
+}
+
 LightVolume LAOReference::takeResult() {
   result();
   LightVolume out = std::move(light_);

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -78,6 +79,10 @@ public:
   int samplesPerRay() const { return setup_.samplesPerRay(); } // M + 1
   double step() const { return setup_.step; }                  // Delta, mm
 
+  // Lights only the voxels of the index box [lo, hi] (inclusive); the others keep light 1. A distributed
+  // piece's own voxels: its halo is read by their rays, not lit. Before the first direction (lao::Error
+  // after).
+  void lightOnly(const glm::ivec3& lo, const glm::ivec3& hi);
   // Eq. 9: adds the next n directions (A^k = (1/k) w_k A_k + (1 - 1/k) A^{k-1}). Returns false when
   // cancelled, leaving the result at the previous count.
   bool addDirections(int n, const LAOComputeOptions& opt = {});
@@ -190,6 +195,7 @@ private:
   std::size_t relightCount_ = 0, relightVoxels_ = 0;
   int relightNext_ = -1;
   long lightVersion_ = 0;
+  glm::ivec3 litLo_{0}, litHi_{std::numeric_limits<int>::max() - 1}; // lightOnly()
 };
 
 } // namespace lao

@@ -350,15 +350,16 @@ void LAOReference::buildActive(bool skipEmpty) {
   const std::vector<std::uint8_t>& visible = visible_;
   runs_.clear();
   activeCount_ = 0;
-  for (int k = 0; k < d.z; ++k)
-    for (int j = 0; j < d.y; ++j) {
+  const glm::ivec3 lo = glm::max(litLo_, glm::ivec3(0)), end = glm::min(litHi_ + glm::ivec3(1), d);
+  for (int k = lo.z; k < end.z; ++k)
+    for (int j = lo.y; j < end.y; ++j) {
       const std::size_t b = (static_cast<std::size_t>(k) * d.y + j) * d.x;
       auto active = [&](int i) {
         if (skipEmpty && !visible[b + i]) return false;
         return !removedByClip(clip, glm::vec3(i, j, k));
       };
-      for (int i = 0; i < d.x;) {
-        while (i < d.x && !active(i)) {
+      for (int i = lo.x; i < end.x;) {
+        while (i < end.x && !active(i)) {
           // A removed voxel next to the kept region: a single-point run at its projection onto the cut.
           if ((!skipEmpty || visible[b + i]) && removedByClip(clip, glm::vec3(i, j, k)) &&
               nearKept(clip, glm::vec3(i, j, k), 1.0f)) {
@@ -368,7 +369,7 @@ void LAOReference::buildActive(bool skipEmpty) {
           ++i;
         }
         const int i0 = i;
-        while (i < d.x && active(i)) ++i;
+        while (i < end.x && active(i)) ++i;
         if (i > i0) { // from the row's start: a point's arithmetic does not depend on where its run begins
           runs_.push_back({glm::vec3(0, j, k), i - i0, 1, activeCount_, b + i0, i0});
           activeCount_ += static_cast<std::size_t>(i - i0);

@@ -59,3 +59,24 @@ TEST(Halo, APieceGrownByItsHaloLightsItsVoxelsAsTheWholeVolume) {
     EXPECT_GT(pieceError(v, whole, box, glm::ivec3(0), p), 1e-3);
   }
 }
+
+TEST(Halo, LightingOnlyTheOwnVoxelsGivesTheSameBitsAndTracesFewer) {
+  Volume v = makeHeadPhantom(glm::ivec3(40, 36, 32));
+  const LAOParameters p = params();
+  const IndexBox all{glm::ivec3(0), v.geometry.dims - glm::ivec3(1)};
+  const IndexBox own{{0, 0, 16}, {39, 35, 31}};
+  const IndexBox grown = own.grown(haloVoxels(v.geometry, p), all);
+  const Volume piece = extractBox(v, grown);
+  LAOReference every(piece, test::boneTF(), p), mine(piece, test::boneTF(), p);
+  mine.lightOnly(own.lo - grown.lo, own.hi - grown.lo);
+  every.computeAll();
+  mine.computeAll();
+  EXPECT_LT(mine.tracedPoints(), every.tracedPoints());
+  EXPECT_GT(mine.tracedPoints(), 0u);
+  // The row kernel's arithmetic does not depend on where a run starts: the own voxels' light is the same
+  // bits.
+  EXPECT_EQ(extractBox(mine.result(), grown, own).voxels, extractBox(every.result(), grown, own).voxels);
+  // Outside the box nothing is lit: light 1.
+  EXPECT_EQ(mine.result().at(0, 0, 0), glm::vec3(1.0f));
+  EXPECT_THROW(mine.lightOnly(own.lo, own.hi), Error);
+}

@@ -73,18 +73,23 @@ lao::Volume volumeOf(vtkImageData* image, vtkDataArray* scalars, const lao::Inde
   return v;
 }
 
-// The light of `own` as a VTK array: the pass's own buffer when it lit just that box (no copy), else a copy
-// of the box (the halo's light is dropped with the pass's).
+// The light of `own` as a VTK array: the pass's own buffer when it lit just that box (no copy), else the
+// box's rows copied out of it (the halo's light is dropped with the pass's).
 vtkSmartPointer<vtkDataArray> lightArray(lao::LightVolume light, const lao::IndexBox& held,
                                          const lao::IndexBox& own) {
   if (held.lo == own.lo && held.hi == own.hi)
     return lao::vtk::sharedArray(std::make_shared<const lao::LightVolume>(std::move(light)));
-  const lao::LightVolume mine = lao::extractBox(light, held, own);
-  light = lao::LightVolume(); // the halo's light goes before the copy is made
   auto array = vtkSmartPointer<vtkFloatArray>::New();
   array->SetNumberOfComponents(3);
-  array->SetNumberOfTuples(static_cast<vtkIdType>(mine.voxels.size()));
-  std::copy(&mine.voxels[0].x, &mine.voxels[0].x + 3 * mine.voxels.size(), array->GetPointer(0));
+  array->SetNumberOfTuples(static_cast<vtkIdType>(own.voxelCount()));
+  float* to = array->GetPointer(0);
+  const std::size_t row = static_cast<std::size_t>(own.dims().x);
+  for (int k = own.lo.z; k <= own.hi.z; ++k)
+    for (int j = own.lo.y; j <= own.hi.y; ++j, to += 3 * row) {
+      const glm::ivec3 at = glm::ivec3(own.lo.x, j, k) - held.lo;
+      const glm::vec3* from = &light.at(at.x, at.y, at.z);
+      std::copy(&from->x, &from->x + 3 * row, to);
+    }
   return array;
 }
 
@@ -286,6 +291,7 @@ int vtkLAOLightFilter::RequestData(vtkInformation*, vtkInformationVector** input
     { // the pass (its CT copy and field) is gone before the output's arrays are made
       const lao::Volume ct = volumeOf(input, scalars, held);
       lao::LAOReference lao(ct, vp, this->Impl->settings.lao);
+      lao.lightOnly(own.lo - held.lo, own.hi - held.lo); // the halo is read, not lit
       lao::LAOComputeOptions options;
       options.progress = [this](double f) { this->UpdateProgress(f); };
       lao.computeAll(options);
