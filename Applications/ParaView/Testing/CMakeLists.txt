@@ -109,3 +109,25 @@ else()
       SKIP_REGULAR_EXPRESSION "skipped:")
   endforeach()
 endif()
+
+# The LAO Volume representation in ParaView's own render view (a builtin session, the plugin loaded by
+# ParaView's loader): the phantom through LAO Light shown as "LAO Volume", rendered and saved, and the light
+# darkens the orbits against the representation's light forced to 1. Needs an X server: xvfb-run.
+if(TARGET LAOParaViewRendering AND XVFB_RUN)
+  add_executable(LAOParaViewRepresentation LAOParaViewRepresentation.cxx)
+  target_include_directories(LAOParaViewRepresentation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${LAO_ROOT}/Logic)
+  target_link_libraries(LAOParaViewRepresentation PRIVATE LAOPresets LAOCore ParaView::RemotingApplication
+    ParaView::RemotingViews ParaView::RemotingServerManager ParaView::RemotingCore VTK::IOImage
+    VTK::RenderingCore VTK::CommonDataModel VTK::CommonCore)
+  add_dependencies(LAOParaViewRepresentation LAOParaView) # loaded at run time, not linked
+  add_test(NAME ParaView.LAOVolumeRepresentationDrawsTheLight COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+    $<TARGET_FILE:LAOParaViewRepresentation> $<TARGET_FILE:LAOParaView> ${dir}/prep.nrrd
+    ${dir}/lao-volume-representation)
+  set_tests_properties(ParaView.LAOVolumeRepresentationDrawsTheLight PROPERTIES LABELS paraview TIMEOUT 300
+    ENVIRONMENT PV_PLUGIN_PATH=)
+else()
+  add_test(NAME ParaView.LAOVolumeRepresentationDrawsTheLight COMMAND ${CMAKE_COMMAND} -E echo
+    "skipped: X11 (the LAO rendering library) or xvfb-run is absent")
+  set_tests_properties(ParaView.LAOVolumeRepresentationDrawsTheLight PROPERTIES LABELS paraview
+    SKIP_REGULAR_EXPRESSION "skipped:")
+endif()

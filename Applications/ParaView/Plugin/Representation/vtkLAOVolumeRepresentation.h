@@ -8,8 +8,7 @@
 #include "LAOParaViewRepresentationsModule.h" // export macro
 #include "vtkImageVolumeRepresentation.h"
 
-class LAOPARAVIEWREPRESENTATIONS_EXPORT vtkLAOVolumeRepresentation : public vtkImageVolumeRepresentation
-{
+class LAOPARAVIEWREPRESENTATIONS_EXPORT vtkLAOVolumeRepresentation : public vtkImageVolumeRepresentation {
 public:
   static vtkLAOVolumeRepresentation* New();
   vtkTypeMacro(vtkLAOVolumeRepresentation, vtkImageVolumeRepresentation);

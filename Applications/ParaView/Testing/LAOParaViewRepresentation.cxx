@@ -1,0 +1,299 @@
+// The "LAO Volume" representation in ParaView's own render view (a builtin session's server manager, no
+// Python): the head phantom through ParaView's NRRD reader and LAO Light, shown with Representation = "LAO
+// Volume" and ct-bone as the view's colour map and opacity function. The light must darken the view into
+// the skull: the same view with the representation's LAOLighting off (light 1) is brighter in the orbits
+// than with LAO, by more than on the open forehead (as LAOParaViewComposite checks for LAOVolume itself).
+//   xvfb-run LAOParaViewRepresentation PLUGIN PHANTOM.nrrd PREFIX
+// Writes PREFIX.png (the default exposure), PREFIX-lit-dim.png and PREFIX-unlit-dim.png; exit 0 on PASS.
+#include "TestPhantom.h"
+
+#include "LAOIO/Presets.h"
+
+#include <vtkCamera.h>
+#include <vtkCompositeRepresentation.h>
+#include <vtkDataObject.h>
+#include <vtkImageData.h>
+#include <vtkInitializationHelper.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkPVArrayInformation.h>
+#include <vtkPVDataInformation.h>
+#include <vtkPVRenderView.h>
+#include <vtkPointData.h>
+#include <vtkProcessModule.h>
+#include <vtkRenderer.h>
+#include <vtkSMPVRepresentationProxy.h>
+#include <vtkSMParaViewPipelineControllerWithRendering.h>
+#include <vtkSMPluginManager.h>
+#include <vtkSMPropertyHelper.h>
+#include <vtkSMProxyManager.h>
+#include <vtkSMRenderViewProxy.h>
+#include <vtkSMSaveScreenshotProxy.h>
+#include <vtkSMSession.h>
+#include <vtkSMSessionProxyManager.h>
+#include <vtkSMSourceProxy.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkVector.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace {
+constexpr int kSize = 512;
+constexpr int kPhantom = 96;
+// As LAOParaViewComposite (LAOVolume drawn alone: x2.35 in the orbits, x1.92 on the forehead): light 1
+// against LAO's light at a quarter of the default exposure (at 2 the unlit skull clips to white).
+constexpr double kDimExposure = 0.5, kMinOrbitBrightening = 2.0, kMinCavityDarkening = 1.1;
+int failures = 0;
+
+void check(bool ok, const std::string& what) {
+  std::printf("%s: %s\n", ok ? "ok" : "FAIL", what.c_str());
+  std::fflush(stdout);
+  failures += !ok;
+}
+
+// Mean Rec. 709 luminance of the (2r+1)^2 pixels around (x, y) (bottom row 0, as VTK's images).
+double luminance(vtkImageData* image, int x, int y, int r) {
+  int dims[3];
+  image->GetDimensions(dims);
+  vtkDataArray* a = image->GetPointData()->GetScalars();
+  double sum = 0.0;
+  int n = 0;
+  for (int j = std::max(0, y - r); j <= std::min(dims[1] - 1, y + r); ++j)
+    for (int i = std::max(0, x - r); i <= std::min(dims[0] - 1, x + r); ++i, ++n) {
+      const vtkIdType id = static_cast<vtkIdType>(j) * dims[0] + i;
+      sum +=
+          0.2126 * a->GetComponent(id, 0) + 0.7152 * a->GetComponent(id, 1) + 0.0722 * a->GetComponent(id, 2);
+    }
+  return n ? sum / n : 0.0;
+}
+
+// The share of pixels brighter than the black background.
+double coverage(vtkImageData* image) {
+  int dims[3];
+  image->GetDimensions(dims);
+  int lit = 0;
+  for (int y = 0; y < dims[1]; ++y)
+    for (int x = 0; x < dims[0]; ++x) lit += luminance(image, x, y, 0) > 8.0;
+  return static_cast<double>(lit) / (static_cast<double>(dims[0]) * dims[1]);
+}
+
+void writePNG(vtkImageData* image, const std::string& path) {
+  vtkNew<vtkPNGWriter> w;
+  w->SetInputData(image);
+  w->SetFileName(path.c_str());
+  w->Write();
+}
+
+// ct-bone's main TF as the representation's colour map and opacity function (RGBPoints, Points), kept as
+// given (no automatic rescale to the data range), and its shading coefficients as the representation's
+// (ParaView's defaults are ambient 0, diffuse 1, specular 0: the LAO light scales k_a).
+void setMainTF(vtkSMProxy* rep) {
+  const lao::VolumeProperty vp = lao::findPreset("ct-bone").volumeProperty;
+  vtkSMProxy* lut = vtkSMPropertyHelper(rep, "LookupTable").GetAsProxy();
+  vtkSMProxy* pwf = vtkSMPropertyHelper(rep, "ScalarOpacityFunction").GetAsProxy();
+  std::vector<double> rgb, opacity;
+  for (const lao::ColorPoint& p : vp.color.points) rgb.insert(rgb.end(), {p.x, p.rgb.r, p.rgb.g, p.rgb.b});
+  for (const lao::ScalarPoint& p : vp.scalarOpacity.points)
+    opacity.insert(opacity.end(), {p.x, p.y, 0.5, 0.0});
+  vtkSMPropertyHelper(lut, "AutomaticRescaleRangeMode").Set(-1); // "Never"
+  vtkSMPropertyHelper(lut, "RGBPoints").Set(rgb.data(), static_cast<unsigned>(rgb.size()));
+  vtkSMPropertyHelper(lut, "ScalarRangeInitialized").Set(1);
+  vtkSMPropertyHelper(pwf, "Points").Set(opacity.data(), static_cast<unsigned>(opacity.size()));
+  vtkSMPropertyHelper(pwf, "ScalarRangeInitialized").Set(1);
+  lut->UpdateVTKObjects();
+  pwf->UpdateVTKObjects();
+  vtkSMPropertyHelper(rep, "Ambient").Set(vp.ambient);
+  vtkSMPropertyHelper(rep, "Diffuse").Set(vp.diffuse);
+  vtkSMPropertyHelper(rep, "Specular").Set(vp.specular);
+  vtkSMPropertyHelper(rep, "SpecularPower").Set(vp.specularPower);
+  rep->UpdateVTKObjects();
+}
+
+// From the front and 35 degrees above, parallel (the orbits stay in view), fitted to the data by ParaView.
+void setCamera(vtkSMRenderViewProxy* view, const double b[6]) {
+  const double c[3] = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+  const double e = 35.0 * M_PI / 180.0, d = 1000.0;
+  const double position[3] = {c[0], c[1] - d * std::cos(e), c[2] + d * std::sin(e)}; // LPS: anterior is -y
+  const double up[3] = {0.0, std::sin(e), std::cos(e)};
+  vtkSMPropertyHelper(view, "CameraPosition").Set(position, 3);
+  vtkSMPropertyHelper(view, "CameraFocalPoint").Set(c, 3);
+  vtkSMPropertyHelper(view, "CameraViewUp").Set(up, 3);
+  vtkSMPropertyHelper(view, "CameraParallelProjection").Set(1);
+  view->UpdateVTKObjects();
+  view->ResetCamera(const_cast<double*>(b));
+}
+
+// Where a point (ParaView's world: the phantom's LPS) lands in the captured image.
+void project(vtkSMRenderViewProxy* view, const double p[3], int* x, int* y) {
+  vtkRenderer* r = vtkPVRenderView::SafeDownCast(view->GetClientSideView())->GetRenderer();
+  r->SetWorldPoint(p[0], p[1], p[2], 1.0);
+  r->WorldToDisplay();
+  *x = static_cast<int>(std::lround(r->GetDisplayPoint()[0]));
+  *y = static_cast<int>(std::lround(r->GetDisplayPoint()[1]));
+}
+
+vtkSmartPointer<vtkImageData> capture(vtkSMRenderViewProxy* view, vtkSMProxy* rep, double exposure,
+                                      bool lit) {
+  vtkSMPropertyHelper(rep, "LAOExposure").Set(exposure);
+  vtkSMPropertyHelper(rep, "LAOLighting").Set(lit ? 1 : 0);
+  rep->UpdateVTKObjects();
+  return vtkSMSaveScreenshotProxy::CaptureImage(view, vtkVector2i(kSize, kSize));
+}
+
+vtkSmartPointer<vtkSMSourceProxy> newSource(vtkSMParaViewPipelineController* controller,
+                                            vtkSMSessionProxyManager* pxm, const char* group,
+                                            const char* name) {
+  vtkSmartPointer<vtkSMSourceProxy> p;
+  p.TakeReference(vtkSMSourceProxy::SafeDownCast(pxm->NewProxy(group, name)));
+  if (p) controller->PreInitializeProxy(p);
+  return p;
+}
+
+// The phantom through ParaView's NRRD reader and LAO Light (its defaults: ct-bone's main TF); null on
+// failure.
+vtkSmartPointer<vtkSMSourceProxy> pipeline(vtkSMParaViewPipelineController* controller,
+                                           vtkSMSessionProxyManager* pxm, const std::string& phantom) {
+  lao::paraview::test::writePhantom(kPhantom, phantom);
+  auto reader = newSource(controller, pxm, "sources", "NrrdReader");
+  check(reader != nullptr, "a NrrdReader proxy is made");
+  if (!reader) return nullptr;
+  vtkSMPropertyHelper(reader, "FileName").Set(phantom.c_str());
+  controller->PostInitializeProxy(reader);
+  reader->UpdateVTKObjects();
+  controller->RegisterPipelineProxy(reader, "Phantom");
+  reader->UpdatePipeline();
+  auto light = newSource(controller, pxm, "filters", "LAOLight");
+  check(light != nullptr, "an LAOLight proxy is made");
+  if (!light) return nullptr;
+  vtkSMPropertyHelper(light, "Input").Set(reader, 0);
+  controller->PostInitializeProxy(light);
+  light->UpdateVTKObjects();
+  controller->RegisterPipelineProxy(light, "LAOLight1");
+  light->UpdatePipeline();
+  check(light->GetDataInformation(0)->GetArrayInformation("LAOLight", vtkDataObject::POINT) != nullptr,
+        "LAO Light's output has LAOLight");
+  return light;
+}
+
+vtkSmartPointer<vtkSMRenderViewProxy> renderView(vtkSMParaViewPipelineController* controller,
+                                                 vtkSMSessionProxyManager* pxm) {
+  vtkSmartPointer<vtkSMRenderViewProxy> view;
+  view.TakeReference(vtkSMRenderViewProxy::SafeDownCast(pxm->NewProxy("views", "RenderView")));
+  check(view != nullptr, "a RenderView proxy is made");
+  if (!view) return nullptr;
+  controller->InitializeProxy(view);
+  const int size[2] = {kSize, kSize};
+  vtkSMPropertyHelper(view, "ViewSize").Set(size, 2);
+  vtkSMPropertyHelper(view, "OrientationAxesVisibility").Set(0);
+  if (view->GetProperty("UseColorPaletteForBackground"))
+    vtkSMPropertyHelper(view, "UseColorPaletteForBackground").Set(0);
+  const double black[3] = {0.0, 0.0, 0.0};
+  vtkSMPropertyHelper(view, "Background").Set(black, 3);
+  view->UpdateVTKObjects();
+  controller->RegisterViewProxy(view);
+  return view;
+}
+
+// The light's darkening of the view into the skull through the orbits, against the open forehead.
+void checkDarkening(vtkSMRenderViewProxy* view, vtkSMProxy* rep, const double b[6],
+                    const std::string& prefix) {
+  vtkSmartPointer<vtkImageData> lit = capture(view, rep, kDimExposure, true);
+  vtkSmartPointer<vtkImageData> unlit = capture(view, rep, kDimExposure, false);
+  writePNG(lit, prefix + "-lit-dim.png");
+  writePNG(unlit, prefix + "-unlit-dim.png");
+  // The phantom's points (LPS mm about its centre), as LAOParaViewComposite places them.
+  const double c[3] = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+  const double orbits[2][3] = {{c[0] - 32, c[1] - 80, c[2] - 10}, {c[0] + 32, c[1] - 80, c[2] - 10}};
+  const double forehead[3] = {c[0], c[1] - 80, c[2] + 45};
+  const int r = 6;
+  double litOrbit = 0.0, unlitOrbit = 0.0;
+  int x, y;
+  for (const auto& o : orbits) {
+    project(view, o, &x, &y);
+    litOrbit += luminance(lit, x, y, r) / 2.0;
+    unlitOrbit += luminance(unlit, x, y, r) / 2.0;
+  }
+  project(view, forehead, &x, &y);
+  const double litForehead = luminance(lit, x, y, r), unlitForehead = luminance(unlit, x, y, r);
+  const double orbitRatio = unlitOrbit / std::max(litOrbit, 1e-3);
+  const double foreheadRatio = unlitForehead / std::max(litForehead, 1e-3);
+  char line[256];
+  std::snprintf(line, sizeof line, "orbits: luminance LAO %.1f, light 1 %.1f: x%.2f (need >= %.1f)", litOrbit,
+                unlitOrbit, orbitRatio, kMinOrbitBrightening);
+  check(orbitRatio >= kMinOrbitBrightening, line);
+  std::snprintf(line, sizeof line,
+                "forehead (pixel %d,%d): luminance LAO %.1f, light 1 %.1f: x%.2f; orbits darkened x%.2f more "
+                "(need >= %.2f)",
+                x, y, litForehead, unlitForehead, foreheadRatio, orbitRatio / std::max(foreheadRatio, 1e-3),
+                kMinCavityDarkening);
+  check(orbitRatio / std::max(foreheadRatio, 1e-3) >= kMinCavityDarkening, line);
+}
+
+void run(vtkSMSession* session, const char* plugin, const std::string& phantom, const std::string& prefix) {
+  vtkNew<vtkSMParaViewPipelineControllerWithRendering> controller;
+  controller->InitializeSession(session);
+  vtkSMSessionProxyManager* pxm = session->GetSessionProxyManager();
+  const bool loaded = vtkSMProxyManager::GetProxyManager()->GetPluginManager()->LoadLocalPlugin(plugin);
+  check(loaded, std::string("the plugin loads: ") + plugin);
+  check(pxm->HasDefinition("representations", "LAOVolumeRepresentation"),
+        "the LAOVolumeRepresentation proxy is defined");
+  auto light = loaded ? pipeline(controller, pxm, phantom) : nullptr;
+  auto view = light ? renderView(controller, pxm) : nullptr;
+  if (!view) return;
+
+  vtkSMProxy* rep = controller->Show(light, 0, view);
+  check(rep != nullptr, "LAO Light's output is shown in the render view");
+  if (!rep) return;
+  check(vtkSMRepresentationProxy::SetRepresentationType(rep, "LAO Volume"),
+        "Representation = \"LAO Volume\"");
+  auto* composite = vtkCompositeRepresentation::SafeDownCast(rep->GetClientSideObject());
+  vtkObjectBase* active = composite ? composite->GetActiveRepresentation() : nullptr;
+  check(active && std::string(active->GetClassName()) == "vtkLAOVolumeRepresentation",
+        std::string("the active representation is a vtkLAOVolumeRepresentation (") +
+            (active ? active->GetClassName() : "none") + ")");
+  // The CT array as the colour array: ParaView picks one itself only for its own type "Volume".
+  const char* ct = vtkSMPropertyHelper(light, "SelectInputScalars").GetAsString(4);
+  check(vtkSMPVRepresentationProxy::SetScalarColoring(rep, ct, vtkDataObject::POINT),
+        std::string("coloured by the CT array '") + (ct ? ct : "") + "'");
+  setMainTF(rep);
+  double bounds[6];
+  light->GetDataInformation(0)->GetBounds(bounds);
+  setCamera(view, bounds);
+
+  vtkSmartPointer<vtkImageData> image = capture(view, rep, 2.0, true);
+  writePNG(image, prefix + ".png");
+  const double covered = coverage(image);
+  check(covered > 0.05, "the image is not empty: " + std::to_string(100.0 * covered) + "% of it is drawn (" +
+                            prefix + ".png)");
+  checkDarkening(view, rep, bounds, prefix);
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: LAOParaViewRepresentation PLUGIN PHANTOM.nrrd PREFIX\n");
+    return 2;
+  }
+  // As LAOParaViewPluginState: no user settings, and ParaView sees none of our arguments.
+  vtkInitializationHelper::SetLoadSettingsFilesDuringInitialization(false);
+  char* paraviewArgv[] = {argv[0], nullptr};
+  if (!vtkInitializationHelper::Initialize(1, paraviewArgv, vtkProcessModule::PROCESS_CLIENT)) {
+    std::fprintf(stderr, "LAOParaViewRepresentation: ParaView did not initialise\n");
+    return 1;
+  }
+  {
+    vtkNew<vtkSMSession> session; // builtin: client and server in this process
+    vtkProcessModule::GetProcessModule()->RegisterSession(session);
+    run(session, argv[1], argv[2], argv[3]);
+    session->GetSessionProxyManager()->UnRegisterProxies();
+    vtkProcessModule::GetProcessModule()->UnRegisterSession(session);
+  }
+  vtkInitializationHelper::Finalize();
+  std::printf("%s\n", failures ? "FAIL" : "PASS");
+  return failures ? 1 : 0;
+}
