@@ -10,12 +10,14 @@
 #include "LAOCore/Phantom.h"
 
 #include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkImageData.h>
 #include <vtkMPIController.h>
 #include <vtkMetaImageReader.h>
 #include <vtkNew.h>
 #include <vtkNrrdReader.h>
 #include <vtkPointData.h>
+#include <vtkStringArray.h>
 #include <vtkTimerLog.h>
 
 #include <algorithm>
@@ -83,6 +85,25 @@ double difference(vtkImageData* piece, vtkDataArray* mine, vtkImageData* whole, 
   return worst;
 }
 
+// The output's field data "LAOParameters" (key, value pairs) holds the filter's LAO parameters: what the LAO
+// Volume representation draws with.
+bool recordsItsParameters(vtkImageData* out, vtkLAOLightFilter* f) {
+  auto* a = vtkStringArray::SafeDownCast(out->GetFieldData()->GetAbstractArray("LAOParameters"));
+  int matched = 0;
+  for (vtkIdType i = 0; a && i + 1 < a->GetNumberOfValues(); i += 2) {
+    const char* expected = f->GetParameterText(a->GetValue(i).c_str());
+    if (!expected) continue; // not a row (the attributes' format version)
+    if (a->GetValue(i + 1) != expected) {
+      std::fprintf(stderr, "LAOParameters: %s = '%s', the filter's is '%s'\n", a->GetValue(i).c_str(),
+                   a->GetValue(i + 1).c_str(), expected);
+      return false;
+    }
+    ++matched;
+  }
+  if (matched < 10) std::fprintf(stderr, "LAOParameters: %d rows in the output's field data\n", matched);
+  return matched >= 10; // every LAO row: 16 today
+}
+
 vtkSmartPointer<vtkLAOLightFilter> lightFilter(const Options& o, vtkAlgorithmOutput* input) {
   auto f = vtkSmartPointer<vtkLAOLightFilter>::New();
   f->SetInputConnection(input);
@@ -138,7 +159,7 @@ int main(int argc, char** argv) {
     if (o.check) whole->UpdatePiece(0, 1, 0);
     vtkDataArray* light = mine->GetPointData()->GetArray("LAOLight");
     vtkDataArray* single = whole->GetOutput()->GetPointData()->GetArray("LAOLight");
-    if (o.check) ok = light && single;
+    if (o.check) ok = light && single && recordsItsParameters(mine, piece);
     if (ok == 1) worst = difference(mine, light, whole->GetOutput(), single, &counts[3]);
     if (ok == 1 && !o.reference.empty()) {
       vtkNew<vtkMetaImageReader> ref;

@@ -12,6 +12,7 @@
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
 #include <vtkExtentTranslator.h>
+#include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -24,6 +25,7 @@
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkStringArray.h>
 
 #include <algorithm>
 #include <cmath>
@@ -317,6 +319,15 @@ int vtkLAOLightFilter::RequestData(vtkInformation*, vtkInformationVector** input
         }
     array->SetName("LAOLight");
     to->AddArray(array);
+    // The LAO parameters the light was made with (key, value pairs: the MRML attributes), for what draws it:
+    // the LAO Volume representation takes the emission and Delta_0 from here.
+    auto parameters = vtkSmartPointer<vtkStringArray>::New();
+    parameters->SetName("LAOParameters");
+    for (const auto& [key, value] : this->Impl->settings.lao.toAttributes()) {
+      parameters->InsertNextValue(key);
+      parameters->InsertNextValue(value);
+    }
+    output->GetFieldData()->AddArray(parameters);
   } catch (const std::exception& e) {
     vtkErrorMacro(<< e.what());
     return 0;

@@ -8,6 +8,7 @@
 
 #include <vtkDataArray.h>
 #include <vtkDataObject.h>
+#include <vtkFieldData.h>
 #include <vtkGPUVolumeRayCastMapper.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -18,6 +19,7 @@
 #include <vtkPVRenderView.h>
 #include <vtkPointData.h>
 #include <vtkRenderer.h>
+#include <vtkStringArray.h>
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 
@@ -36,6 +38,7 @@ struct vtkLAOVolumeRepresentation::Internals {
   const vtkDataObject* piece = nullptr;
   vtkMTimeType pieceTime = 0;
   std::string array;
+  lao::LAOParameters parameters; // the light's (LAO Light's output field data)
 };
 
 vtkStandardNewMacro(vtkLAOVolumeRepresentation);
@@ -104,6 +107,18 @@ lao::RenderSettings renderSettings(double exposure) {
 }
 } // namespace
 
+namespace {
+// The LAO parameters LAO Light made the light with (its output's field data "LAOParameters": key, value
+// pairs), so the drawing's emission and Delta_0 are the light's; the defaults for another source.
+lao::LAOParameters parametersOf(vtkImageData* piece) {
+  auto* a = vtkStringArray::SafeDownCast(piece->GetFieldData()->GetAbstractArray("LAOParameters"));
+  if (!a) return {};
+  lao::AttributeMap m;
+  for (vtkIdType i = 0; i + 1 < a->GetNumberOfValues(); i += 2) m[a->GetValue(i)] = a->GetValue(i + 1);
+  return lao::LAOParameters::fromAttributes(m);
+}
+} // namespace
+
 int vtkLAOVolumeRepresentation::ProcessViewRequest(vtkInformationRequestKey* request, vtkInformation* inInfo,
                                                    vtkInformation* outInfo) {
   if (!this->Superclass::ProcessViewRequest(request, inInfo, outInfo)) return 0;
@@ -126,6 +141,7 @@ void vtkLAOVolumeRepresentation::UpdateLAO(vtkInformation* inInfo) {
       lao::Volume ct;
       d.hasLight = toEngine(piece, hu, &ct, &d.light);
       if (!d.hasLight) vtkWarningMacro("LAO Volume: the input has no LAOLight array (RGB); the light is 1");
+      d.parameters = parametersOf(piece);
       d.volume.setVolume(std::make_shared<const lao::Volume>(std::move(ct)));
       d.volume.volume()->SetUserMatrix(placement(piece));
       d.lightShown = false;
@@ -135,7 +151,7 @@ void vtkLAOVolumeRepresentation::UpdateLAO(vtkInformation* inInfo) {
       d.array = name;
     }
     if (d.hasData) {
-      d.volume.setTransferFunctions(lao::vtk::fromVTK(this->Property.GetPointer()), lao::LAOParameters());
+      d.volume.setTransferFunctions(lao::vtk::fromVTK(this->Property.GetPointer()), d.parameters);
       d.volume.setShading(renderSettings(this->LAOExposure));
       const bool lit = this->LAOLighting && d.hasLight;
       if (lit && !d.lightShown) d.volume.setLight(&d.light);
