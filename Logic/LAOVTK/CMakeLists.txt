@@ -20,17 +20,9 @@ set_target_properties(LAOVTK PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(VTK QUIET COMPONENTS RenderingVolumeOpenGL2 RenderingOpenGL2 RenderingVolume IOImage)
 find_package(X11)
 if(VTK_FOUND AND X11_FOUND)
-  set(vtk_shaders ${LAO_RESOURCES_DIR}/Shaders/vtk_lao_shading_dec.glsl
-    ${LAO_RESOURCES_DIR}/Shaders/vtk_lao_shading_impl.glsl)
-  set(embedded ${CMAKE_CURRENT_BINARY_DIR}/VTKEmbeddedFiles.cxx)
-  string(REPLACE ";" "|" shader_list "${vtk_shaders}")
-  add_custom_command(OUTPUT ${embedded}
-    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} "-DFILES=${shader_list}" -DNAMESPACE=lao::vtk
-      -DHEADER=LAOVTK/VTKEmbeddedFiles.h -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
-    DEPENDS ${vtk_shaders} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
-    COMMENT "Embedding the VTK shading"
-    VERBATIM)
-  add_library(LAOVTKRendering STATIC LAOPresentation.cxx LAOVolumeRendering.cxx DisplayCheck.cxx ${embedded})
+  include(${CMAKE_CURRENT_SOURCE_DIR}/VTKRendering.cmake)
+  lao_embed_vtk_shading(embedded)
+  add_library(LAOVTKRendering STATIC ${LAO_VTK_RENDERING_SOURCES} ${embedded})
   target_include_directories(LAOVTKRendering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(LAOVTKRendering PUBLIC LAOVTK VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2
     VTK::RenderingVolume PRIVATE X11::X11)

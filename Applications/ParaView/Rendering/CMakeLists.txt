@@ -6,19 +6,9 @@ if(NOT X11_FOUND)
   message(STATUS "LAO ParaView: X11 not found, the LAO rendering library and its tests are not built")
   return()
 endif()
-set(src ${LAO_ROOT}/Logic/LAOVTK)
-set(vtk_shaders ${LAO_RESOURCES_DIR}/Shaders/vtk_lao_shading_dec.glsl
-  ${LAO_RESOURCES_DIR}/Shaders/vtk_lao_shading_impl.glsl)
-set(embedded ${CMAKE_CURRENT_BINARY_DIR}/VTKEmbeddedFiles.cxx)
-string(REPLACE ";" "|" shader_list "${vtk_shaders}")
-add_custom_command(OUTPUT ${embedded}
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} "-DFILES=${shader_list}" -DNAMESPACE=lao::vtk
-    -DHEADER=LAOVTK/VTKEmbeddedFiles.h -P ${LAO_ROOT}/cmake/EmbedFiles.cmake
-  DEPENDS ${vtk_shaders} ${LAO_ROOT}/cmake/EmbedFiles.cmake
-  COMMENT "Embedding the VTK shading"
-  VERBATIM)
-add_library(LAOParaViewRendering STATIC ${src}/LAOPresentation.cxx ${src}/LAOVolumeRendering.cxx
-  ${src}/DisplayCheck.cxx ${embedded})
+include(${LAO_ROOT}/Logic/LAOVTK/VTKRendering.cmake)
+lao_embed_vtk_shading(embedded)
+add_library(LAOParaViewRendering STATIC ${LAO_VTK_RENDERING_SOURCES} ${embedded})
 target_include_directories(LAOParaViewRendering PUBLIC ${LAO_ROOT}/Logic)
 # VTKAdapters.cxx is already compiled into the static filter module: linked from there, not twice (two
 # archives defining the same symbols).
