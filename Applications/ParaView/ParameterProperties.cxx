@@ -87,12 +87,12 @@ std::string rangeDomain(const ParameterField& f, const char* type) {
 
 std::string property(const ParameterField& f, const Settings& defaults) {
   const std::string name = capitalised(f.key);
-  // ParaView's own labels: the name split at its capitals ("Absorption Opacity"), with the unit. (The panel
-  // labels are shared by the rows of one widget: "Rays" for family and subdivision.)
+  // ParaView's own labels: the name split at its capitals ("Absorption Opacity"). No unit: ParaView's Python
+  // names a property by its label without the spaces (light.Radius), and the unit is in the help text. (The
+  // panel labels are shared by the rows of one widget: "Rays" for family and subdivision.)
   std::string label;
   for (char c : name)
     label += std::string(std::isupper(static_cast<unsigned char>(c)) && !label.empty() ? " " : "") + c;
-  if (*f.unit) label += std::string(" (") + f.unit + ")";
   const std::string head =
       " name=\"" + name + "\" label=\"" + xmlEscaped(label) + "\" command=\"Set" + name + "\"";
   const std::string doc = "        <Documentation>" + xmlEscaped(fieldHelp(f)) + "</Documentation>\n";

@@ -80,7 +80,7 @@ EmissionTable emissionTable(const LAOParameters& p) {
 
 bool ShadingVariant::operator==(const ShadingVariant& o) const {
   return rgb == o.rgb && useLight == o.useLight && phong == o.phong && emission == o.emission &&
-         quadratic == o.quadratic && jitter == o.jitter && flat == o.flat;
+         quadratic == o.quadratic && jitter == o.jitter && flat == o.flat && compositable == o.compositable;
 }
 
 std::string laoShadingDeclarations(const ShadingVariant& v) {
@@ -88,12 +88,19 @@ std::string laoShadingDeclarations(const ShadingVariant& v) {
   return cat("//VTK::Shading::Dec\n#define LAO_RGB_LIGHT ", int(v.rgb), "\n#define LAO_USE_LIGHT ",
              int(v.useLight), "\n#define LAO_PHONG ", int(v.phong), "\n#define LAO_EMISSION ",
              int(v.emission), "\n#define LAO_QUADRATIC ", int(v.quadratic), "\n#define LAO_JITTER ",
-             int(v.jitter), "\n#define LAO_FLAT_LIGHT ", int(v.flat), "\n#define LAO_EMISSION_TABLE ",
-             kEmissionTableSize, "\n", shaderText("vtk_lao_shading_dec.glsl"));
+             int(v.jitter), "\n#define LAO_FLAT_LIGHT ", int(v.flat), "\n#define LAO_COMPOSITABLE ",
+             int(v.compositable), "\n#define LAO_EMISSION_TABLE ", kEmissionTableSize, "\n",
+             shaderText("vtk_lao_shading_dec.glsl"));
 }
 
 std::string laoShadingImplementation() {
   return shaderText("vtk_lao_shading_impl.glsl");
+}
+
+std::string laoShadingExit() {
+  // After the ray: VTK's own exit code stays, then a premultiplied colour no brighter than its opacity.
+  return "//VTK::Shading::Exit\n#if LAO_COMPOSITABLE\n  g_fragColor.rgb = min(g_fragColor.rgb, "
+         "vec3(g_fragColor.a));\n#endif\n";
 }
 
 LAOPresentation::LAOPresentation(Placement placement, vtkVolumeProperty* property, vtkShaderProperty* shader)
@@ -163,6 +170,11 @@ void LAOPresentation::setInteractive(bool on) {
   updateUniforms();
 }
 
+void LAOPresentation::setCompositable(bool on) {
+  compositable_ = on;
+  updateUniforms();
+}
+
 double LAOPresentation::sampleDistance() const {
   const glm::dvec3 s = display_.empty() ? glm::dvec3(1.0) : display_.geometry.spacing;
   return rs_.stepFactor * (placement_ == Placement::Physical ? std::min({s.x, s.y, s.z}) : 1.0);
@@ -213,10 +225,12 @@ void LAOPresentation::updateShader() {
   v.quadratic = rs_.quadraticLight && !interactive_;
   v.jitter = rs_.jitter && !interactive_;
   v.flat = flat_ > 0.0f;
+  v.compositable = compositable_;
   if (shaderInstalled_ && v == installed_) return;
   shader_->ClearAllFragmentShaderReplacements();
   shader_->AddFragmentShaderReplacement("//VTK::Shading::Dec", true, laoShadingDeclarations(v), false);
   shader_->AddFragmentShaderReplacement("//VTK::Shading::Impl", true, laoShadingImplementation(), false);
+  shader_->AddFragmentShaderReplacement("//VTK::Shading::Exit", true, laoShadingExit(), false);
   installed_ = v;
   shaderInstalled_ = true;
 }

@@ -54,13 +54,14 @@ EmissionTable emissionTable(const LAOParameters& p);
 // each variant once and keeps it (its shader cache), so switching back is free.
 struct ShadingVariant {
   bool rgb = true, useLight = true, phong = true, emission = false, quadratic = true, jitter = true,
-       flat = false;
+       flat = false, compositable = false;
   bool operator==(const ShadingVariant& o) const;
   bool operator!=(const ShadingVariant& o) const { return !(*this == o); }
 };
-// The GLSL the presentation installs (the Dec and Impl replacements), with its #defines.
+// The GLSL the presentation installs (the Dec, Impl and Exit replacements), with its #defines.
 std::string laoShadingDeclarations(const ShadingVariant& v);
 std::string laoShadingImplementation();
+std::string laoShadingExit();
 
 class LAOPresentation {
 public:
@@ -83,6 +84,10 @@ public:
   // During a drag: one trilinear light read, no jitter and lao+phong drawn as lao (the gradient's six
   // texture reads a sample); the still frame after it is as the settings say.
   void setInteractive(bool on);
+  // For sort-last compositing (ParaView's IceT blends 8-bit premultiplied pieces without clamping): the
+  // ray's colour is clamped to its opacity, since exposure and emission can make it exceed it, which IceT's
+  // "over" would wrap. Off (the default) for a frame shown as it is.
+  void setCompositable(bool on);
 
   vtkImageData* image() const;
   vtkVolumeProperty* property() const;
@@ -101,6 +106,7 @@ private:
   LAOParameters lao_;
   RenderSettings rs_;
   bool interactive_ = false;
+  bool compositable_ = false;
   float flat_ = 0.0f;
   ShadingVariant installed_;
   bool shaderInstalled_ = false;

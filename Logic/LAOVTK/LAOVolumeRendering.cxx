@@ -110,6 +110,10 @@ void LAOVolume::setInteractive(bool on) {
   presentation_.setInteractive(on);
 }
 
+void LAOVolume::setCompositable(bool on) {
+  presentation_.setCompositable(on);
+}
+
 void LAOVolume::setClipPlanes(const std::vector<ClipPlane>& planes) {
   if (planes.empty()) {
     mapper_->RemoveAllClippingPlanes();

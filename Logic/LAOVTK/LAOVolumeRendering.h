@@ -55,6 +55,8 @@ public:
   // software OpenGL the frame is 1.8x (light reads) and 2.6x (gradient) faster); the still frame after it is
   // as the settings say.
   void setInteractive(bool on);
+  // The colour clamped to the opacity for sort-last compositing (LAOPresentation::setCompositable).
+  void setCompositable(bool on);
   // Removed half-spaces are never drawn (keep dot(p - origin, n) >= 0, LPS mm), as in the own renderer.
   void setClipPlanes(const std::vector<ClipPlane>& planes);
   void setSampleDistance(double mm);

@@ -88,6 +88,7 @@ set_tests_properties(ParaView.PluginLoadsAndItsStateRoundTrips PROPERTIES LABELS
 # ParaView's IceT, against one process drawing the whole volume (PSNR), and the light's darkening of the
 # view into the skull. Needs an X server: xvfb-run, one display for all ranks.
 find_program(XVFB_RUN xvfb-run)
+set(with_display ${CMAKE_CURRENT_SOURCE_DIR}/with-display.sh) # $DISPLAY, else an xvfb-run of its own
 if(TARGET LAOParaViewRendering AND XVFB_RUN)
   add_executable(LAOParaViewComposite LAOParaViewComposite.cxx)
   target_include_directories(LAOParaViewComposite PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/Plugin/Filters)
@@ -96,10 +97,10 @@ if(TARGET LAOParaViewRendering AND XVFB_RUN)
   vtk_module_autoinit(TARGETS LAOParaViewComposite MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
   foreach(ranks 2 4)
     set(name ParaView.CompositedImage${ranks}RanksMatchesOneRank)
-    add_test(NAME ${name} COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" ${MPIEXEC_EXECUTABLE}
+    add_test(NAME ${name} COMMAND ${with_display} ${MPIEXEC_EXECUTABLE}
       ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:LAOParaViewComposite> --input ${dir}/pc${ranks}.nrrd
       --phantom 96 --output ${dir}/composite-${ranks}ranks)
-    set_tests_properties(${name} PROPERTIES LABELS paraview ENVIRONMENT "${mpi_env}" TIMEOUT 600)
+    set_tests_properties(${name} PROPERTIES LABELS paraview ENVIRONMENT "${mpi_env}" TIMEOUT 300)
   endforeach()
 else()
   foreach(ranks 2 4)
@@ -120,7 +121,7 @@ if(TARGET LAOParaViewRendering AND XVFB_RUN)
     ParaView::RemotingViews ParaView::RemotingServerManager ParaView::RemotingCore VTK::IOImage
     VTK::RenderingCore VTK::CommonDataModel VTK::CommonCore)
   add_dependencies(LAOParaViewRepresentation LAOParaView) # loaded at run time, not linked
-  add_test(NAME ParaView.LAOVolumeRepresentationDrawsTheLight COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+  add_test(NAME ParaView.LAOVolumeRepresentationDrawsTheLight COMMAND ${with_display}
     $<TARGET_FILE:LAOParaViewRepresentation> $<TARGET_FILE:LAOParaView> ${dir}/prep.nrrd
     ${dir}/lao-volume-representation)
   set_tests_properties(ParaView.LAOVolumeRepresentationDrawsTheLight PROPERTIES LABELS paraview TIMEOUT 300
@@ -130,4 +131,74 @@ else()
     "skipped: X11 (the LAO rendering library) or xvfb-run is absent")
   set_tests_properties(ParaView.LAOVolumeRepresentationDrawsTheLight PROPERTIES LABELS paraview
     SKIP_REGULAR_EXPRESSION "skipped:")
+endif()
+
+# The pvbatch scripts (Testing/ParaView) as a user runs them: `mpiexec -np N pvbatch --mpi lao_render.py`,
+# with ParaView's Python modules from python3-paraview unpacked beside, not installed
+# (LAO_PARAVIEW_PYTHONPATH, scripts/bootstrap-paraview: installing it would remove the main build's VTK).
+# The phantom on 1, 2 and 4 ranks, cut by a clip plane (x >= 0: `lao phantom` centres it on the origin) and
+# seen from 35 degrees above so the pieces (z slabs) overlap on screen: the ranks' images, composited by
+# ParaView's IceT, against the one-rank image; the same on 2 ranks without the halo shows its seam; the
+# image with the light forced to 1 differs (so the comparison can fail).
+set(LAO_PARAVIEW_PYTHONPATH "" CACHE PATH "ParaView's Python modules (an unpacked python3-paraview's dist-packages; empty: pvbatch's own)")
+find_program(PVBATCH pvbatch)
+set(pvbatch_env ${mpi_env} PV_PLUGIN_PATH=)
+if(LAO_PARAVIEW_PYTHONPATH)
+  list(APPEND pvbatch_env PYTHONPATH=${LAO_PARAVIEW_PYTHONPATH})
+endif()
+set(pvbatch_ok FALSE)
+if(PVBATCH AND XVFB_RUN AND TARGET LAOParaViewRendering AND EXISTS "${LAO_CLI}")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env ${pvbatch_env} ${PVBATCH} -c "import paraview.simple"
+    RESULT_VARIABLE pvbatch_rc OUTPUT_QUIET ERROR_VARIABLE pvbatch_err)
+  if(pvbatch_rc EQUAL 0)
+    set(pvbatch_ok TRUE)
+  else()
+    set(pvbatch_why "pvbatch cannot import paraview.simple (LAO_PARAVIEW_PYTHONPATH='${LAO_PARAVIEW_PYTHONPATH}')")
+  endif()
+else()
+  set(pvbatch_why "pvbatch, xvfb-run, X11 or LAO_CLI (the phantom) is absent")
+endif()
+set(pvbatch_tests 1Rank 2Ranks 4Ranks 1RankWithoutLAO 2RanksWithoutHalo 2RanksMatch1Rank 4RanksMatch1Rank
+  2RanksWithoutHaloShowSeams LightChangesTheImage RefusesAMissingInput)
+if(pvbatch_ok)
+  set(scripts ${LAO_ROOT}/Testing/ParaView)
+  function(lao_pvbatch_render name ranks image)
+    add_test(NAME ParaView.Pvbatch.${name} COMMAND ${with_display}
+      ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${PVBATCH} --mpi ${scripts}/lao_render.py
+      ${dir}/phantom-96.nrrd ${dir}/${image} --plugin $<TARGET_FILE:LAOParaView> --clip 0 0 0 1 0 0
+      --elevation 35 --expect-ranks ${ranks} ${ARGN})
+    set_tests_properties(ParaView.Pvbatch.${name} PROPERTIES LABELS paraview ENVIRONMENT "${pvbatch_env}"
+      TIMEOUT 300 FIXTURES_REQUIRED phantom FIXTURES_SETUP pvbatch-${name} PASS_REGULAR_EXPRESSION "wrote")
+  endfunction()
+  lao_pvbatch_render(1Rank 1 pvbatch-1rank.png)
+  lao_pvbatch_render(2Ranks 2 pvbatch-2ranks.png)
+  lao_pvbatch_render(4Ranks 4 pvbatch-4ranks.png)
+  lao_pvbatch_render(1RankWithoutLAO 1 pvbatch-1rank-light1.png --no-lao)
+  lao_pvbatch_render(2RanksWithoutHalo 2 pvbatch-2ranks-nohalo.png --set RequestHalo=0)
+  # Measured: 56.6 / 56.2 dB and 22 / 23 pixels off by more than 16 (at the top of the cut, where rays
+  # graze the pieces' boxes); without the halo 47.5 dB but 270 pixels (a bright seam at z = 0); light 1:
+  # 18.9 dB.
+  function(lao_pvbatch_compare name image setups)
+    add_test(NAME ParaView.Pvbatch.${name} COMMAND ${PVBATCH} ${scripts}/compare_images.py
+      ${dir}/pvbatch-1rank.png ${dir}/${image} ${ARGN})
+    set(fixtures pvbatch-1Rank)
+    foreach(s ${setups})
+      list(APPEND fixtures pvbatch-${s})
+    endforeach()
+    set_tests_properties(ParaView.Pvbatch.${name} PROPERTIES LABELS paraview ENVIRONMENT "${pvbatch_env}"
+      TIMEOUT 120 FIXTURES_REQUIRED "${fixtures}")
+  endfunction()
+  lao_pvbatch_compare(2RanksMatch1Rank pvbatch-2ranks.png 2Ranks --min-psnr 40 --max-pixels 60)
+  lao_pvbatch_compare(4RanksMatch1Rank pvbatch-4ranks.png 4Ranks --min-psnr 40 --max-pixels 60)
+  lao_pvbatch_compare(2RanksWithoutHaloShowSeams pvbatch-2ranks-nohalo.png 2RanksWithoutHalo --min-pixels 120)
+  lao_pvbatch_compare(LightChangesTheImage pvbatch-1rank-light1.png 1RankWithoutLAO --max-psnr 30)
+  add_test(NAME ParaView.Pvbatch.RefusesAMissingInput COMMAND ${PVBATCH} ${scripts}/lao_render.py
+    ${dir}/no-such-ct.nrrd ${dir}/never-written.png)
+  set_tests_properties(ParaView.Pvbatch.RefusesAMissingInput PROPERTIES LABELS paraview
+    ENVIRONMENT "${pvbatch_env}" PASS_REGULAR_EXPRESSION "^lao_render.py: [^\n]*no-such-ct.nrrd: no such file\n$")
+else()
+  foreach(t ${pvbatch_tests})
+    add_test(NAME ParaView.Pvbatch.${t} COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${pvbatch_why}")
+    set_tests_properties(ParaView.Pvbatch.${t} PROPERTIES LABELS paraview SKIP_REGULAR_EXPRESSION "skipped:")
+  endforeach()
 endif()

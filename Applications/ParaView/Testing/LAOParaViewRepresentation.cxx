@@ -72,6 +72,17 @@ double luminance(vtkImageData* image, int x, int y, int r) {
   return n ? sum / n : 0.0;
 }
 
+// PSNR of two captures of the same size (RGB, 8 bits).
+double psnr(vtkImageData* a, vtkImageData* b) {
+  vtkDataArray* x = a->GetPointData()->GetScalars();
+  vtkDataArray* y = b->GetPointData()->GetScalars();
+  double sse = 0.0;
+  for (vtkIdType i = 0; i < x->GetNumberOfTuples(); ++i)
+    for (int c = 0; c < 3; ++c) sse += std::pow(x->GetComponent(i, c) - y->GetComponent(i, c), 2.0);
+  const double mse = sse / (3.0 * static_cast<double>(x->GetNumberOfTuples()));
+  return mse > 0.0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 99.0;
+}
+
 // The share of pixels brighter than the black background.
 double coverage(vtkImageData* image) {
   int dims[3];
@@ -90,8 +101,8 @@ void writePNG(vtkImageData* image, const std::string& path) {
 }
 
 // ct-bone's main TF as the representation's colour map and opacity function (RGBPoints, Points), kept as
-// given (no automatic rescale to the data range), and its shading coefficients as the representation's
-// (ParaView's defaults are ambient 0, diffuse 1, specular 0: the LAO light scales k_a).
+// given (no automatic rescale to the data range, interpolated in RGB), and its shading coefficients as the
+// representation's (ParaView's defaults are ambient 0, diffuse 1, specular 0: the LAO light scales k_a).
 void setMainTF(vtkSMProxy* rep) {
   const lao::VolumeProperty vp = lao::findPreset("ct-bone").volumeProperty;
   vtkSMProxy* lut = vtkSMPropertyHelper(rep, "LookupTable").GetAsProxy();
@@ -101,6 +112,7 @@ void setMainTF(vtkSMProxy* rep) {
   for (const lao::ScalarPoint& p : vp.scalarOpacity.points)
     opacity.insert(opacity.end(), {p.x, p.y, 0.5, 0.0});
   vtkSMPropertyHelper(lut, "AutomaticRescaleRangeMode").Set(-1); // "Never"
+  vtkSMPropertyHelper(lut, "ColorSpace").Set(0); // RGB, as the preset (ParaView's default: Diverging)
   vtkSMPropertyHelper(lut, "RGBPoints").Set(rgb.data(), static_cast<unsigned>(rgb.size()));
   vtkSMPropertyHelper(lut, "ScalarRangeInitialized").Set(1);
   vtkSMPropertyHelper(pwf, "Points").Set(opacity.data(), static_cast<unsigned>(opacity.size()));
@@ -234,6 +246,41 @@ void checkDarkening(vtkSMRenderViewProxy* view, vtkSMProxy* rep, const double b[
   check(orbitRatio / std::max(foreheadRatio, 1e-3) >= kMinCavityDarkening, line);
 }
 
+// LAO Light's clip plane cuts the drawing as well as the light: keep x >= centre (LPS). Seen from the
+// front, a point 40 mm to the removed side shows the background, its mirror image stays drawn (both drawn
+// before the cut).
+void checkClipping(vtkSMRenderViewProxy* view, vtkSMProxy* rep, vtkSMSourceProxy* light, const double b[6],
+                   const std::string& prefix) {
+  const double c[3] = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+  const double removed[3] = {c[0] - 40, c[1], c[2] + 20}, kept[3] = {c[0] + 40, c[1], c[2] + 20};
+  auto sides = [&](vtkImageData* image, double* lumRemoved, double* lumKept) {
+    int x, y;
+    project(view, removed, &x, &y);
+    *lumRemoved = luminance(image, x, y, 4);
+    project(view, kept, &x, &y);
+    *lumKept = luminance(image, x, y, 4);
+  };
+  double before[2], after[2];
+  sides(capture(view, rep, 2.0, true), &before[0], &before[1]);
+  const std::string plane =
+      "6 " + std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + " 1 0 0";
+  vtkSMPropertyHelper(light, "ClipPlanes").Set(plane.c_str());
+  light->UpdateVTKObjects();
+  light->UpdatePipeline();
+  vtkSmartPointer<vtkImageData> cut = capture(view, rep, 2.0, true);
+  writePNG(cut, prefix + "-clipped.png");
+  sides(cut, &after[0], &after[1]);
+  char line[256];
+  std::snprintf(line, sizeof line, "before the cut both sides are drawn: luminance %.1f and %.1f (need > 8)",
+                before[0], before[1]);
+  check(before[0] > 8.0 && before[1] > 8.0, line);
+  std::snprintf(line, sizeof line,
+                "clip plane x >= %.1f: the removed side shows the background (luminance %.1f, need < 2), the "
+                "kept side is drawn (%.1f, need > 8) (%s-clipped.png)",
+                c[0], after[0], after[1], prefix.c_str());
+  check(after[0] < 2.0 && after[1] > 8.0, line);
+}
+
 void run(vtkSMSession* session, const char* plugin, const std::string& phantom, const std::string& prefix) {
   vtkNew<vtkSMParaViewPipelineControllerWithRendering> controller;
   controller->InitializeSession(session);
@@ -256,21 +303,34 @@ void run(vtkSMSession* session, const char* plugin, const std::string& phantom, 
   check(active && std::string(active->GetClassName()) == "vtkLAOVolumeRepresentation",
         std::string("the active representation is a vtkLAOVolumeRepresentation (") +
             (active ? active->GetClassName() : "none") + ")");
-  // The CT array as the colour array: ParaView picks one itself only for its own type "Volume".
+  double bounds[6];
+  light->GetDataInformation(0)->GetBounds(bounds);
+  setCamera(view, bounds);
+  // With no colour array picked and the default "LAO Transfer Function" (LAO Light's): the CT is LAO
+  // Light's active scalars and the main TF the one it recorded (ct-bone).
+  vtkSmartPointer<vtkImageData> own = capture(view, rep, 2.0, true);
+  writePNG(own, prefix + "-light-tf.png");
+  check(coverage(own) > 0.05, "drawn with no colour array picked: " + std::to_string(100.0 * coverage(own)) +
+                                  "% of the image (" + prefix + "-light-tf.png)");
+
+  // ParaView's colour map route: the CT array as the colour array (ParaView picks one itself only for its
+  // own type "Volume") and ct-bone as its colour map and opacity function: the same TF, so the same image.
   const char* ct = vtkSMPropertyHelper(light, "SelectInputScalars").GetAsString(4);
   check(vtkSMPVRepresentationProxy::SetScalarColoring(rep, ct, vtkDataObject::POINT),
         std::string("coloured by the CT array '") + (ct ? ct : "") + "'");
   setMainTF(rep);
-  double bounds[6];
-  light->GetDataInformation(0)->GetBounds(bounds);
-  setCamera(view, bounds);
-
+  vtkSMPropertyHelper(rep, "LAOTransferFunction").Set(1);
   vtkSmartPointer<vtkImageData> image = capture(view, rep, 2.0, true);
   writePNG(image, prefix + ".png");
   const double covered = coverage(image);
   check(covered > 0.05, "the image is not empty: " + std::to_string(100.0 * covered) + "% of it is drawn (" +
                             prefix + ".png)");
+  const double same = psnr(own, image);
+  check(same >= 40.0,
+        "LAO Light's recorded TF and the same TF as ParaView's colour map draw the same image: " +
+            std::to_string(same) + " dB (need >= 40)");
   checkDarkening(view, rep, bounds, prefix);
+  checkClipping(view, rep, light, bounds, prefix);
 }
 } // namespace
 

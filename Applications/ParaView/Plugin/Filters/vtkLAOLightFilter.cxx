@@ -129,6 +129,17 @@ glm::ivec3 haloFor(vtkInformation* in, const lao::LAOParameters& p, bool request
     return glm::ivec3(0);
   return lao::haloVoxels(g, p);
 }
+
+// Attributes as a field data array of (key, value) pairs.
+vtkSmartPointer<vtkStringArray> keyValues(const char* name, const lao::AttributeMap& m) {
+  auto a = vtkSmartPointer<vtkStringArray>::New();
+  a->SetName(name);
+  for (const auto& [key, value] : m) {
+    a->InsertNextValue(key);
+    a->InsertNextValue(value);
+  }
+  return a;
+}
 } // namespace
 
 vtkLAOLightFilter::vtkLAOLightFilter() : Impl(new Internals) {
@@ -319,15 +330,11 @@ int vtkLAOLightFilter::RequestData(vtkInformation*, vtkInformationVector** input
         }
     array->SetName("LAOLight");
     to->AddArray(array);
-    // The LAO parameters the light was made with (key, value pairs: the MRML attributes), for what draws it:
-    // the LAO Volume representation takes the emission and Delta_0 from here.
-    auto parameters = vtkSmartPointer<vtkStringArray>::New();
-    parameters->SetName("LAOParameters");
-    for (const auto& [key, value] : this->Impl->settings.lao.toAttributes()) {
-      parameters->InsertNextValue(key);
-      parameters->InsertNextValue(value);
-    }
-    output->GetFieldData()->AddArray(parameters);
+    if (scalars->GetName()) to->SetActiveScalars(scalars->GetName()); // the CT, for what draws it
+    // What the light was made with, for what draws it (the LAO Volume representation): the LAO parameters
+    // (emission, Delta_0, clip planes) and the main TF with its shading coefficients, as the MRML attributes.
+    output->GetFieldData()->AddArray(keyValues("LAOParameters", this->Impl->settings.lao.toAttributes()));
+    output->GetFieldData()->AddArray(keyValues("LAOVolumeProperty", vp.toAttributes()));
   } catch (const std::exception& e) {
     vtkErrorMacro(<< e.what());
     return 0;

@@ -17,6 +17,16 @@
         <DoubleRangeDomain name="range" min="0.0" max="8.0" />
         <Documentation>Scales the light: 2 shows an open flat surface in its colour map colour.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="LAOTransferFunction" label="LAO Transfer Function"
+                         command="SetLAOTransferFunction" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="LAO Light's" />
+          <Entry value="1" text="Color Map" />
+        </EnumerationDomain>
+        <Documentation>The main transfer function drawn: the one LAO Light made the light with (its preset
+        or functions, and their shading coefficients), or this representation's colour map and opacity
+        function.</Documentation>
+      </IntVectorProperty>
     </RepresentationProxy>
     <Extension name="UniformGridRepresentation">
       <RepresentationType subproxy="LAOVolumeRepresentation" text="LAO Volume" />
@@ -31,6 +41,7 @@
           <PropertyGroup label="LAO Volume">
             <Property name="LAOLighting" />
             <Property name="LAOExposure" />
+            <Property name="LAOTransferFunction" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Representation"
                                        value="LAO Volume" />

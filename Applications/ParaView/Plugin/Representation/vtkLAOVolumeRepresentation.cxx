@@ -14,9 +14,11 @@
 #include <vtkInformation.h>
 #include <vtkMatrix3x3.h>
 #include <vtkMatrix4x4.h>
+#include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPVLODVolume.h>
 #include <vtkPVRenderView.h>
+#include <vtkPlane.h>
 #include <vtkPointData.h>
 #include <vtkRenderer.h>
 #include <vtkStringArray.h>
@@ -27,7 +29,9 @@
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 struct vtkLAOVolumeRepresentation::Internals {
   lao::vtk::LAOVolume volume;
@@ -38,13 +42,16 @@ struct vtkLAOVolumeRepresentation::Internals {
   const vtkDataObject* piece = nullptr;
   vtkMTimeType pieceTime = 0;
   std::string array;
-  lao::LAOParameters parameters; // the light's (LAO Light's output field data)
+  lao::LAOParameters parameters;              // the light's (LAO Light's output field data)
+  std::optional<lao::VolumeProperty> lightTF; // the main TF LAO Light made the light with, if recorded
+  std::vector<lao::ClipPlane> clipped;        // the clip planes on the mapper
 };
 
 vtkStandardNewMacro(vtkLAOVolumeRepresentation);
 
 vtkLAOVolumeRepresentation::vtkLAOVolumeRepresentation() : Impl(new Internals) {
   this->Impl->volume.volume()->SetVisibility(0); // until a piece is uploaded
+  this->Impl->volume.setCompositable(true);      // IceT blends the ranks' 8-bit images
 }
 
 vtkLAOVolumeRepresentation::~vtkLAOVolumeRepresentation() {
@@ -52,10 +59,12 @@ vtkLAOVolumeRepresentation::~vtkLAOVolumeRepresentation() {
 }
 
 namespace {
-// The CT: the colour array the view selected (ColorArrayName, a point array). None selected: nothing is
-// drawn, as ParaView's own volume does (its colour map and opacity function belong to that array).
+// The CT: the colour array the view selected (ColorArrayName, a point array), else the active scalars (LAO
+// Light makes its CT array active), so "LAO Volume" draws without a colour array picked first.
 vtkDataArray* ctArray(vtkImageData* image, vtkInformation* selection) {
-  if (!selection || !selection->Has(vtkDataObject::FIELD_NAME())) return nullptr;
+  const bool selected = selection && selection->Has(vtkDataObject::FIELD_NAME()) &&
+                        selection->Get(vtkDataObject::FIELD_NAME())[0] != '\0';
+  if (!selected) return image->GetPointData()->GetScalars();
   if (selection->Has(vtkDataObject::FIELD_ASSOCIATION()) &&
       selection->Get(vtkDataObject::FIELD_ASSOCIATION()) != vtkDataObject::FIELD_ASSOCIATION_POINTS)
     return nullptr;
@@ -108,14 +117,27 @@ lao::RenderSettings renderSettings(double exposure) {
 } // namespace
 
 namespace {
-// The LAO parameters LAO Light made the light with (its output's field data "LAOParameters": key, value
-// pairs), so the drawing's emission and Delta_0 are the light's; the defaults for another source.
-lao::LAOParameters parametersOf(vtkImageData* piece) {
-  auto* a = vtkStringArray::SafeDownCast(piece->GetFieldData()->GetAbstractArray("LAOParameters"));
-  if (!a) return {};
+// What LAO Light made the light with: its output's field data `name` (key, value pairs: the MRML
+// attributes); nothing for another source.
+std::optional<lao::AttributeMap> recorded(vtkImageData* piece, const char* name) {
+  auto* a = vtkStringArray::SafeDownCast(piece->GetFieldData()->GetAbstractArray(name));
+  if (!a) return std::nullopt;
   lao::AttributeMap m;
   for (vtkIdType i = 0; i + 1 < a->GetNumberOfValues(); i += 2) m[a->GetValue(i)] = a->GetValue(i + 1);
-  return lao::LAOParameters::fromAttributes(m);
+  return m;
+}
+
+// The light's clip planes cut the drawing too. VTK's clipping planes are in world coordinates, here the
+// engine's LPS frame (LAOImageGeometry.h): no RAS flip, unlike LAOVolume::setClipPlanes.
+void clipMapper(vtkGPUVolumeRayCastMapper* mapper, const std::vector<lao::ClipPlane>& planes) {
+  mapper->RemoveAllClippingPlanes();
+  for (const lao::ClipPlane& c : planes) {
+    const glm::dvec3 n = glm::normalize(c.normal);
+    vtkNew<vtkPlane> plane; // keeps dot(n, p - o) >= 0, as ClipPlane
+    plane->SetOrigin(c.origin.x, c.origin.y, c.origin.z);
+    plane->SetNormal(n.x, n.y, n.z);
+    mapper->AddClippingPlane(plane);
+  }
 }
 } // namespace
 
@@ -141,7 +163,10 @@ void vtkLAOVolumeRepresentation::UpdateLAO(vtkInformation* inInfo) {
       lao::Volume ct;
       d.hasLight = toEngine(piece, hu, &ct, &d.light);
       if (!d.hasLight) vtkWarningMacro("LAO Volume: the input has no LAOLight array (RGB); the light is 1");
-      d.parameters = parametersOf(piece);
+      const auto parameters = recorded(piece, "LAOParameters");
+      d.parameters = parameters ? lao::LAOParameters::fromAttributes(*parameters) : lao::LAOParameters{};
+      const auto tf = recorded(piece, "LAOVolumeProperty");
+      d.lightTF = tf ? std::optional(lao::VolumeProperty::fromAttributes(*tf)) : std::nullopt;
       d.volume.setVolume(std::make_shared<const lao::Volume>(std::move(ct)));
       d.volume.volume()->SetUserMatrix(placement(piece));
       d.lightShown = false;
@@ -151,7 +176,14 @@ void vtkLAOVolumeRepresentation::UpdateLAO(vtkInformation* inInfo) {
       d.array = name;
     }
     if (d.hasData) {
-      d.volume.setTransferFunctions(lao::vtk::fromVTK(this->Property.GetPointer()), d.parameters);
+      // The light's own main TF unless the colour map is asked for (or the light did not record one).
+      const bool own = this->LAOTransferFunction == 0 && d.lightTF;
+      d.volume.setTransferFunctions(own ? *d.lightTF : lao::vtk::fromVTK(this->Property.GetPointer()),
+                                    d.parameters);
+      if (d.clipped != d.parameters.clipPlanes) {
+        clipMapper(d.volume.mapper(), d.parameters.clipPlanes);
+        d.clipped = d.parameters.clipPlanes;
+      }
       d.volume.setShading(renderSettings(this->LAOExposure));
       const bool lit = this->LAOLighting && d.hasLight;
       if (lit && !d.lightShown) d.volume.setLight(&d.light);
@@ -186,6 +218,10 @@ void vtkLAOVolumeRepresentation::SetLAOExposure(double exposure) {
   this->LAOExposure = exposure;
 }
 
+void vtkLAOVolumeRepresentation::SetLAOTransferFunction(int source) {
+  this->LAOTransferFunction = source;
+}
+
 bool vtkLAOVolumeRepresentation::AddToView(vtkView* view) {
   auto* rview = vtkPVRenderView::SafeDownCast(view);
   if (!rview || !this->Superclass::AddToView(view)) return false;
@@ -203,4 +239,5 @@ void vtkLAOVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "LAOLighting: " << this->LAOLighting << "\n";
   os << indent << "LAOExposure: " << this->LAOExposure << "\n";
+  os << indent << "LAOTransferFunction: " << this->LAOTransferFunction << "\n";
 }

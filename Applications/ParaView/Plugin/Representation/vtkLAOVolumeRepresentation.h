@@ -1,8 +1,9 @@
 // "LAO Volume": a CT image drawn with the project's LAO shading (lao::vtk::LAOVolume: VTK's GPU ray caster
 // with the LAO replacement) in ParaView's render view. The CT is the colour array, the light the point
-// array LAOLight (the LAO Light filter's output); the main TF is the representation's own colour map and
-// opacity function. Delivery and the bounds for ordered compositing are vtkImageVolumeRepresentation's:
-// each rank draws its piece, IceT blends them by those bounds.
+// array LAOLight (the LAO Light filter's output); the main TF is the light's own or the representation's
+// colour map and opacity function; the light's clip planes cut the drawing. Delivery and the bounds for
+// ordered compositing are vtkImageVolumeRepresentation's: each rank draws its piece, IceT blends them by
+// those bounds.
 #pragma once
 
 #include "LAOParaViewRepresentationsModule.h" // export macro
@@ -24,6 +25,10 @@ public:
   // Scales the light (RenderSettings::exposure; 2 makes an open flat surface show its TF colour).
   void SetLAOExposure(double exposure);
   vtkGetMacro(LAOExposure, double);
+  // The main TF drawn: 0, the one LAO Light made the light with (its output's field data LAOVolumeProperty;
+  // ParaView's colour map for another source); 1, ParaView's colour map and opacity function.
+  void SetLAOTransferFunction(int source);
+  vtkGetMacro(LAOTransferFunction, int);
 
 protected:
   vtkLAOVolumeRepresentation();
@@ -34,6 +39,7 @@ protected:
 
   bool LAOLighting = true;
   double LAOExposure = 2.0;
+  int LAOTransferFunction = 0;
 
 private:
   vtkLAOVolumeRepresentation(const vtkLAOVolumeRepresentation&) = delete;

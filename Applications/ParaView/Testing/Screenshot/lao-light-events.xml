@@ -5,6 +5,6 @@
   <pqevent object="pqClientMainWindow/menubar/menuFilters" command="activate" arguments="LAO" />
   <pqevent object="pqClientMainWindow/menubar/menuFilters/LAO" command="activate" arguments="LAOLight" />
   <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/Accept" command="activate" arguments="" />
-  <pqevent object="pqClientMainWindow/representationToolbar/displayRepresentation/comboBox" command="set_string" arguments="Slice" />
-  <pqevent object="pqClientMainWindow/variableToolbar/displayColor/Variables" command="set_string" arguments="LAOLight" />
+  <pqevent object="pqClientMainWindow/representationToolbar/displayRepresentation/comboBox" command="set_string" arguments="LAO Volume" />
+  <pqevent object="pqClientMainWindow/cameraToolbar/actionPositiveY" command="activate" arguments="" />
 </pqevents>

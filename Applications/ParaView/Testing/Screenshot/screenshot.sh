@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The ParaView GUI with the plugin: a CT opened, LAO Light applied from Filters -> LAO, its output shown as a
-# slice coloured by LAOLight (docs/images/paraview-lao-light.png). ParaView's own event playback drives the
+# The ParaView GUI with the plugin: a CT opened, LAO Light applied from Filters -> LAO, its output shown as
+# "LAO Volume" from the front (+Y, LPS) (docs/images/paraview-lao-light.png). ParaView's own event playback drives the
 # GUI (--test-script, no Python); Xvfb's frame buffer file is the screenshot.
 #   Applications/ParaView/Testing/Screenshot/screenshot.sh CT.nrrd OUT.png   (after scripts/test-paraview)
 set -euo pipefail
