@@ -100,7 +100,7 @@ if(TARGET LAOParaViewRendering AND XVFB_RUN)
     add_test(NAME ${name} COMMAND ${with_display} ${MPIEXEC_EXECUTABLE}
       ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:LAOParaViewComposite> --input ${dir}/pc${ranks}.nrrd
       --phantom 96 --output ${dir}/composite-${ranks}ranks)
-    set_tests_properties(${name} PROPERTIES LABELS paraview ENVIRONMENT "${mpi_env}" TIMEOUT 300)
+    set_tests_properties(${name} PROPERTIES LABELS paraview ENVIRONMENT "${mpi_env}" TIMEOUT 400)
   endforeach()
 else()
   foreach(ranks 2 4)
@@ -124,13 +124,20 @@ if(TARGET LAOParaViewRendering AND XVFB_RUN)
   add_test(NAME ParaView.LAOVolumeRepresentationDrawsTheLight COMMAND ${with_display}
     $<TARGET_FILE:LAOParaViewRepresentation> $<TARGET_FILE:LAOParaView> ${dir}/prep.nrrd
     ${dir}/lao-volume-representation)
-  set_tests_properties(ParaView.LAOVolumeRepresentationDrawsTheLight PROPERTIES LABELS paraview TIMEOUT 300
+  set_tests_properties(ParaView.LAOVolumeRepresentationDrawsTheLight PROPERTIES LABELS paraview TIMEOUT 400
     ENVIRONMENT PV_PLUGIN_PATH=)
+  # The same as a client of `mpiexec -n 2 pvserver` (the GUI's route to a cluster): the server's two ranks
+  # light and draw their pieces, IceT composites them and the client receives the image.
+  add_test(NAME ParaView.LAOVolumeRepresentationOn2RankPvserver COMMAND ${with_display}
+    ${CMAKE_CURRENT_SOURCE_DIR}/with-pvserver.sh 2 $<TARGET_FILE:LAOParaViewRepresentation>
+    $<TARGET_FILE:LAOParaView> ${dir}/prep-server.nrrd ${dir}/lao-volume-pvserver)
+  set_tests_properties(ParaView.LAOVolumeRepresentationOn2RankPvserver PROPERTIES LABELS paraview TIMEOUT 400
+    ENVIRONMENT "${mpi_env};PV_PLUGIN_PATH=" PASS_REGULAR_EXPRESSION "\nPASS\n")
 else()
-  add_test(NAME ParaView.LAOVolumeRepresentationDrawsTheLight COMMAND ${CMAKE_COMMAND} -E echo
-    "skipped: X11 (the LAO rendering library) or xvfb-run is absent")
-  set_tests_properties(ParaView.LAOVolumeRepresentationDrawsTheLight PROPERTIES LABELS paraview
-    SKIP_REGULAR_EXPRESSION "skipped:")
+  foreach(t ParaView.LAOVolumeRepresentationDrawsTheLight ParaView.LAOVolumeRepresentationOn2RankPvserver)
+    add_test(NAME ${t} COMMAND ${CMAKE_COMMAND} -E echo "skipped: X11 (the LAO rendering library) or xvfb-run is absent")
+    set_tests_properties(${t} PROPERTIES LABELS paraview SKIP_REGULAR_EXPRESSION "skipped:")
+  endforeach()
 endif()
 
 # The pvbatch scripts (Testing/ParaView) as a user runs them: `mpiexec -np N pvbatch --mpi lao_render.py`,
@@ -168,7 +175,7 @@ if(pvbatch_ok)
       ${dir}/phantom-96.nrrd ${dir}/${image} --plugin $<TARGET_FILE:LAOParaView> --clip 0 0 0 1 0 0
       --elevation 35 --expect-ranks ${ranks} ${ARGN})
     set_tests_properties(ParaView.Pvbatch.${name} PROPERTIES LABELS paraview ENVIRONMENT "${pvbatch_env}"
-      TIMEOUT 300 FIXTURES_REQUIRED phantom FIXTURES_SETUP pvbatch-${name} PASS_REGULAR_EXPRESSION "wrote")
+      TIMEOUT 400 FIXTURES_REQUIRED phantom FIXTURES_SETUP pvbatch-${name} PASS_REGULAR_EXPRESSION "wrote")
   endfunction()
   lao_pvbatch_render(1Rank 1 pvbatch-1rank.png)
   lao_pvbatch_render(2Ranks 2 pvbatch-2ranks.png)

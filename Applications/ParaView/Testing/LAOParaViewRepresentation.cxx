@@ -5,6 +5,8 @@
 // than with LAO, by more than on the open forehead (as LAOParaViewComposite checks for LAOVolume itself).
 //   xvfb-run LAOParaViewRepresentation PLUGIN PHANTOM.nrrd PREFIX
 // Writes PREFIX.png (the default exposure), PREFIX-lit-dim.png and PREFIX-unlit-dim.png; exit 0 on PASS.
+// With --server HOST:PORT the same runs as a client of a pvserver (on N ranks: each lights and draws its
+// piece, IceT composites them, the client gets the image), as ParaView's GUI connected to a cluster.
 #include "TestPhantom.h"
 
 #include "LAOIO/Presets.h"
@@ -19,6 +21,7 @@
 #include <vtkPVArrayInformation.h>
 #include <vtkPVDataInformation.h>
 #include <vtkPVRenderView.h>
+#include <vtkPVSession.h>
 #include <vtkPointData.h>
 #include <vtkProcessModule.h>
 #include <vtkRenderer.h>
@@ -281,12 +284,34 @@ void checkClipping(vtkSMRenderViewProxy* view, vtkSMProxy* rep, vtkSMSourceProxy
   check(after[0] < 2.0 && after[1] > 8.0, line);
 }
 
-void run(vtkSMSession* session, const char* plugin, const std::string& phantom, const std::string& prefix) {
+// As a pvserver's client: the server has several ranks, its first lit only its piece, and the frame was
+// drawn on the server (remote rendering: each rank its piece, IceT composites), not by the client.
+void checkServerSide(vtkSMSession* session, vtkSMRenderViewProxy* view, vtkSMSourceProxy* light) {
+  const int ranks = session->GetNumberOfProcesses(vtkPVSession::DATA_SERVER);
+  light->UpdatePropertyInformation();
+  const vtkIdType own = vtkSMPropertyHelper(light, "OwnVoxels").GetAsIdType();
+  int e[6];
+  light->GetDataInformation(0)->GetExtent(e);
+  const vtkIdType total = vtkIdType(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * (e[5] - e[4] + 1);
+  check(ranks > 1 && own > 0 && own < total, "the server has " + std::to_string(ranks) +
+                                                 " ranks; its first lit " + std::to_string(own) + " of " +
+                                                 std::to_string(total) + " voxels");
+  auto* rv = vtkPVRenderView::SafeDownCast(view->GetClientSideView());
+  check(rv && rv->GetUseDistributedRenderingForRender(),
+        "the frame was drawn on the server (remote rendering)");
+}
+
+void run(vtkSMSession* session, bool remote, const char* plugin, const std::string& phantom,
+         const std::string& prefix) {
   vtkNew<vtkSMParaViewPipelineControllerWithRendering> controller;
   controller->InitializeSession(session);
   vtkSMSessionProxyManager* pxm = session->GetSessionProxyManager();
-  const bool loaded = vtkSMProxyManager::GetProxyManager()->GetPluginManager()->LoadLocalPlugin(plugin);
-  check(loaded, std::string("the plugin loads: ") + plugin);
+  // Connected to a pvserver: on its ranks too, as the GUI's plugin manager loads a REQUIRED_ON_SERVER one.
+  vtkSMPluginManager* plugins = vtkSMProxyManager::GetProxyManager()->GetPluginManager();
+  const bool loaded =
+      plugins->LoadLocalPlugin(plugin) && (!remote || plugins->LoadRemotePlugin(plugin, session));
+  check(loaded,
+        std::string("the plugin loads") + (remote ? " on the client and the server: " : ": ") + plugin);
   check(pxm->HasDefinition("representations", "LAOVolumeRepresentation"),
         "the LAOVolumeRepresentation proxy is defined");
   auto light = loaded ? pipeline(controller, pxm, phantom) : nullptr;
@@ -331,12 +356,15 @@ void run(vtkSMSession* session, const char* plugin, const std::string& phantom, 
             std::to_string(same) + " dB (need >= 40)");
   checkDarkening(view, rep, bounds, prefix);
   checkClipping(view, rep, light, bounds, prefix);
+  if (remote) checkServerSide(session, view, light);
 }
 } // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: LAOParaViewRepresentation PLUGIN PHANTOM.nrrd PREFIX\n");
+  const bool remote = argc == 6 && std::string(argv[4]) == "--server";
+  if (argc != 4 && !remote) {
+    std::fprintf(stderr,
+                 "usage: LAOParaViewRepresentation PLUGIN PHANTOM.nrrd PREFIX [--server HOST:PORT]\n");
     return 2;
   }
   // As LAOParaViewPluginState: no user settings, and ParaView sees none of our arguments.
@@ -346,13 +374,27 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "LAOParaViewRepresentation: ParaView did not initialise\n");
     return 1;
   }
-  {
-    vtkNew<vtkSMSession> session; // builtin: client and server in this process
-    vtkProcessModule::GetProcessModule()->RegisterSession(session);
-    run(session, argv[1], argv[2], argv[3]);
-    session->GetSessionProxyManager()->UnRegisterProxies();
-    vtkProcessModule::GetProcessModule()->UnRegisterSession(session);
+  vtkProcessModule* pm = vtkProcessModule::GetProcessModule();
+  vtkSmartPointer<vtkSMSession> session;
+  if (remote) { // a pvserver (with-pvserver.sh: mpiexec -n N pvserver): it draws, IceT composites its ranks
+    const std::string server = argv[5];
+    const std::size_t colon = server.rfind(':');
+    const vtkIdType id = colon == std::string::npos
+                             ? 0
+                             : vtkSMSession::ConnectToRemote(server.substr(0, colon).c_str(),
+                                                             std::atoi(server.c_str() + colon + 1));
+    session = vtkSMSession::SafeDownCast(pm->GetSession(id));
+    check(session != nullptr, "connected to the pvserver at " + server);
+  } else {
+    session = vtkSmartPointer<vtkSMSession>::New(); // builtin: client and server in this process
+    pm->RegisterSession(session);
   }
+  if (session) {
+    run(session, remote, argv[1], argv[2], argv[3]);
+    session->GetSessionProxyManager()->UnRegisterProxies();
+    pm->UnRegisterSession(session);
+  }
+  session = nullptr;
   vtkInitializationHelper::Finalize();
   std::printf("%s\n", failures ? "FAIL" : "PASS");
   return failures ? 1 : 0;
