@@ -152,6 +152,16 @@ class Errors:
         self.count += 1
 
 
+def check_parallel_rendering(view):
+    """Several ranks draw only if ParaView's OpenGL check passed on every one of them. When it failed on one
+    (a display it could not open), ParaView 5.11 still starts ordered compositing on rank 0 alone and waits
+    for the others forever (measured: a hang in its first frame); a clear line instead."""
+    ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+    if ranks > 1 and not view.GetClientSideObject().GetRemoteRenderingAvailable():
+        fail("ParaView's OpenGL check failed on some of the %d ranks, so they cannot draw their pieces "
+             "(each rank needs an X display or an offscreen OpenGL)" % ranks)
+
+
 def main(argv):
     a = arguments(argv)
     errors = Errors()
@@ -169,6 +179,7 @@ def main(argv):
         check_ranks(light, a.expect_ranks)
 
     view = simple.CreateRenderView()
+    check_parallel_rendering(view)
     view.ViewSize = [a.width, a.height]
     view.OrientationAxesVisibility = 0
     if view.GetProperty("UseColorPaletteForBackground") is not None:
