@@ -3,14 +3,15 @@
 # runs ctest under one xvfb-run, so the tests share one server: an xvfb-run per test races when tests run
 # side by side (a server that is just stopping takes the next one's socket with it).
 #
-# Xvfb now and then refuses one of several clients that connect at the same moment, as every pvbatch rank
-# does (ParaView's rendering capability check): XOpenDisplay from 8 processes at once, 40 times, failed once
-# in 320 here, and about one 4-rank run in ten aborts with "bad X server connection". When the failure hits
-# ParaView's OpenGL check instead, that check fails on one rank and lao_render.py refuses in one line (ParaView
-# 5.11 itself would hang: docs/paraview.md). Such a run (either message, or no end within 90 s where a run
+# -noreset, here and in scripts/test-paraview: by default Xvfb resets when its last client leaves and drops
+# the connections that arrive meanwhile. With ranks and tests opening and closing windows side by side that
+# was measured here: XOpenDisplay from 8 processes at once, 60 times, failed 8 times in 480 ("Connection
+# reset by peer"), and 0 times in 960 with -noreset. A failure in ParaView's OpenGL check made ParaView 5.11
+# hang (docs/paraview.md), which lao_render.py now refuses in one line. As a last guard a run that still
+# meets one of those ("bad X server connection", "OpenGL check failed", or no end within 90 s where a run
 # takes 10) is started again, at most three times, and says so; any other failure is the test's.
 run() {
-  if [ -n "${DISPLAY:-}" ]; then timeout 90 "$@"; else timeout 90 xvfb-run -a -s "-screen 0 1280x1024x24" "$@"; fi
+  if [ -n "${DISPLAY:-}" ]; then timeout 90 "$@"; else timeout 90 xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" "$@"; fi
 }
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
